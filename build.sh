@@ -1,0 +1,278 @@
+#!/usr/bin/env bash
+# build.sh — build and test pipeline for epike (Epistemic Pike).
+#
+#   ./build.sh setup         install what is missing (wasm target, rustfmt,
+#                            clippy, wasm-bindgen-cli pinned to Cargo.lock)
+#   ./build.sh test          setup + fmt, clippy (native and wasm32), native
+#                            tests, wasm32 release build, wasm32 tests (Node),
+#                            web bundle
+#   ./build.sh web           build web/pkg (wasm-bindgen --target web)
+#   ./build.sh serve [PORT]  web + serve web/ on http://127.0.0.1:PORT/
+#   ./build.sh bench [ARGS]  cargo run --release -- bench [ARGS]
+#   ./build.sh help          this text
+#
+# CI runs `bash .ci/run`, which is `./build.sh test`, on a fresh clone and
+# possibly a fresh machine: everything the pipeline needs is installed here.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")"
+ROOT="$(pwd)"
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+WASM_TARGET=wasm32-unknown-unknown
+TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
+WASM_RELEASE="$TARGET_DIR/$WASM_TARGET/release/epike.wasm"
+WEB_PKG="$ROOT/web/pkg"
+
+# ---------------------------------------------------------------- helpers --
+
+banner() {
+    printf '\n\033[1m==== [build.sh] %s ====\033[0m\n' "$*"
+}
+
+info() { printf '[build.sh] %s\n' "$*"; }
+warn() { printf '[build.sh] WARNING: %s\n' "$*" >&2; }
+die()  { printf '[build.sh] ERROR: %s\n' "$*" >&2; exit 1; }
+
+# ------------------------------------------------------------------ setup --
+
+# Version of the `wasm-bindgen` crate this build uses. The CLI must match it
+# exactly. Read from Cargo.lock; fall back to the `=X` pin in Cargo.toml when
+# no lockfile can be generated (e.g. the crate does not resolve yet).
+wasm_bindgen_version() {
+    if [[ ! -f Cargo.lock ]]; then
+        info "Cargo.lock missing: cargo generate-lockfile" >&2
+        cargo generate-lockfile >&2 || warn "cargo generate-lockfile failed"
+    fi
+    local v=""
+    if [[ -f Cargo.lock ]]; then
+        v="$(awk '
+            /^\[\[package\]\]/ { inpkg = 0 }
+            /^name = "wasm-bindgen"$/ { inpkg = 1; next }
+            inpkg && /^version = / { gsub(/^version = "|"$/, ""); print; exit }
+        ' Cargo.lock)"
+    fi
+    if [[ -z "$v" ]]; then
+        v="$(sed -n 's/^wasm-bindgen *= *"=\([0-9][0-9.]*\)".*/\1/p' Cargo.toml | head -n1)"
+        [[ -n "$v" ]] && warn "wasm-bindgen not in Cargo.lock; using the pin in Cargo.toml ($v)" >&2
+    fi
+    [[ -n "$v" ]] || die "cannot determine the wasm-bindgen version (Cargo.lock / Cargo.toml)"
+    printf '%s\n' "$v"
+}
+
+installed_cli_version() {  # $1 = binary name; prints its version or nothing
+    command -v "$1" >/dev/null 2>&1 || return 0
+    "$1" --version 2>/dev/null | awk '{ print $2; exit }'
+}
+
+# Another `cargo install wasm-bindgen-cli` may be running on this machine
+# (e.g. started by hand in the background): wait for it instead of racing it.
+wait_for_other_cli_install() {
+    local waited=0
+    while pgrep -f 'cargo install wasm-bindgen-cli' >/dev/null 2>&1; do
+        if (( waited == 0 )); then
+            info "another 'cargo install wasm-bindgen-cli' is running; waiting for it"
+        fi
+        sleep 5
+        waited=$((waited + 5))
+        if (( waited >= 1800 )); then
+            warn "still running after ${waited}s; going on without it"
+            break
+        fi
+    done
+}
+
+setup_rust() {
+    if ! command -v rustup >/dev/null 2>&1; then
+        die "rustup not found on PATH; install a Rust toolchain first"
+    fi
+    if ! rustup target list --installed | grep -qx "$WASM_TARGET"; then
+        info "rustup target add $WASM_TARGET"
+        rustup target add "$WASM_TARGET"
+    fi
+    local installed comp
+    installed="$(rustup component list --installed)"
+    for comp in rustfmt clippy; do
+        if ! grep -q "^$comp" <<<"$installed"; then
+            info "rustup component add $comp"
+            rustup component add "$comp"
+        fi
+    done
+}
+
+setup_node() {
+    # wasm-bindgen-test-runner runs the wasm32 tests in Node.
+    if command -v node >/dev/null 2>&1; then
+        return 0
+    fi
+    if [[ "$(id -u)" == 0 ]] && command -v apt-get >/dev/null 2>&1; then
+        info "node not found: apt-get install nodejs"
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs
+    else
+        die "node not found (needed by wasm-bindgen-test-runner); install Node.js"
+    fi
+}
+
+setup_wasm_bindgen_cli() {
+    local want have have_runner
+    want="$(wasm_bindgen_version)"
+    have="$(installed_cli_version wasm-bindgen)"
+    have_runner="$(installed_cli_version wasm-bindgen-test-runner)"
+    if [[ "$have" == "$want" && "$have_runner" == "$want" ]]; then
+        return 0
+    fi
+    wait_for_other_cli_install
+    have="$(installed_cli_version wasm-bindgen)"
+    have_runner="$(installed_cli_version wasm-bindgen-test-runner)"
+    if [[ "$have" == "$want" && "$have_runner" == "$want" ]]; then
+        return 0
+    fi
+    info "wasm-bindgen-cli: have '${have:-none}', need '$want' (this compiles for a few minutes)"
+    if ! cargo install wasm-bindgen-cli --version "$want" --locked; then
+        # The registry may lack a version pinned by the CLI's own lockfile
+        # (seen: webpki-roots 1.0.11). Resolve its dependencies afresh; the
+        # CLI itself stays at exactly $want.
+        warn "'cargo install --locked' failed; retrying without --locked"
+        cargo install wasm-bindgen-cli --version "$want"
+    fi
+    have="$(installed_cli_version wasm-bindgen)"
+    [[ "$have" == "$want" ]] || die "wasm-bindgen is '$have' after install, expected '$want'"
+}
+
+cmd_setup() {
+    banner "setup"
+    local t0=$SECONDS
+    setup_rust
+    setup_node
+    setup_wasm_bindgen_cli
+    info "toolchain: $(rustc --version); $(wasm-bindgen --version); node $(node --version)"
+    info "setup done in $((SECONDS - t0))s"
+}
+
+# ------------------------------------------------------- web (hook/step) --
+
+# Builds the page's wasm bundle into web/pkg (loaded by web/index.html).
+# Hook: an optional wasm-opt pass (npm `binaryen`, not Debian's) goes here.
+web_build() {
+    cargo build --lib --target "$WASM_TARGET" --release || return
+    [[ -f "$WASM_RELEASE" ]] || die "missing $WASM_RELEASE"
+    wasm-bindgen --target web --out-dir "$WEB_PKG" "$WASM_RELEASE" || return
+    info "web bundle: $(du -h "$WEB_PKG/epike_bg.wasm" | cut -f1) web/pkg/epike_bg.wasm"
+}
+
+# Hook: browser tests of web/ (headless Chromium, see shared/TOOLCHAIN.md).
+# Not written yet; add the step to TEST_STEPS below once it exists.
+browser_tests() {
+    info "no browser tests yet"
+}
+
+cmd_web() {
+    cmd_setup
+    banner "web: wasm-bindgen --target web -> web/pkg"
+    web_build
+}
+
+cmd_serve() {
+    local port="${1:-8000}"
+    [[ "$port" =~ ^[0-9]+$ ]] || die "serve: PORT must be a number, got '$port'"
+    cmd_web
+    banner "serve"
+    info "serving web/ at http://127.0.0.1:$port/  (Ctrl-C to stop)"
+    exec python3 -m http.server "$port" --bind 127.0.0.1 --directory "$ROOT/web"
+}
+
+# ------------------------------------------------------------------- test --
+
+# Each step: "name|command". Run in order; the first failure stops the run.
+TEST_STEPS=(
+    "fmt|cargo fmt --check"
+    "clippy (native)|cargo clippy --all-targets -- -D warnings"
+    "clippy (wasm32)|cargo clippy --target $WASM_TARGET --lib -- -D warnings"
+    "test (native)|cargo test"
+    "build (wasm32 release)|cargo build --lib --target $WASM_TARGET --release"
+    "test (wasm32, Node)|cargo test --target $WASM_TARGET"
+    "web bundle|web_build"
+    # "browser tests|browser_tests"    # hook: enable once written
+)
+
+cmd_test() {
+    local t_all=$SECONDS
+    cmd_setup
+
+    local log
+    log="$(mktemp -t epike-build.XXXXXX)"
+    trap 'rm -f "$log"' EXIT
+
+    local n=0 total=${#TEST_STEPS[@]} step name cmd t0 rc
+    local -a done_steps=()
+    for step in "${TEST_STEPS[@]}"; do
+        name="${step%%|*}"
+        cmd="${step#*|}"
+        n=$((n + 1))
+        banner "step $n/$total: $name  ($cmd)"
+        t0=$SECONDS
+        # Not `cmd | tee || rc=$?`: inside a `||` list bash ignores set -e,
+        # so a failing command in the middle of a function would go unnoticed.
+        set +e
+        # shellcheck disable=SC2086  # word splitting of $cmd is intended
+        ( set -e; $cmd ) 2>&1 | tee -a "$log"
+        rc=${PIPESTATUS[0]}
+        set -e
+        if (( rc != 0 )); then
+            printf '\n[build.sh] FAILED at step %d/%d: %s (exit %d) after %ds\n' \
+                "$n" "$total" "$name" "$rc" "$((SECONDS - t_all))"
+            printf '[build.sh] passed before it: %s\n' "${done_steps[*]:-none}"
+            exit "$rc"
+        fi
+        done_steps+=("$name ($((SECONDS - t0))s)")
+    done
+
+    # Sum libtest / wasm-bindgen-test-runner result lines over all test runs.
+    local passed failed ignored
+    read -r passed failed ignored < <(awk '
+        /^test result: / {
+            for (i = 1; i <= NF; i++) {
+                if ($(i+1) ~ /^passed/)  p += $i
+                if ($(i+1) ~ /^failed/)  f += $i
+                if ($(i+1) ~ /^ignored/) g += $i
+            }
+        }
+        END { printf "%d %d %d\n", p, f, g }
+    ' "$log")
+
+    banner "summary"
+    local s
+    for s in "${done_steps[@]}"; do info "ok  $s"; done
+    info "all $total steps passed in $((SECONDS - t_all))s"
+    printf 'tests: %d passed, %d failed, %d skipped\n' "$passed" "$failed" "$ignored"
+}
+
+# ------------------------------------------------------------------ bench --
+
+cmd_bench() {
+    banner "bench: cargo run --release -- bench $*"
+    cargo run --release -- bench "$@"
+}
+
+# ------------------------------------------------------------------- main --
+
+usage() {
+    sed -n '2,/this text$/p' "$0" | sed 's/^# \{0,1\}//'
+}
+
+main() {
+    local cmd="${1:-help}"
+    [[ $# -gt 0 ]] && shift
+    case "$cmd" in
+        setup) cmd_setup ;;
+        test)  cmd_test ;;
+        web)   cmd_web ;;
+        serve) cmd_serve "$@" ;;
+        bench) cmd_bench "$@" ;;
+        help|-h|--help) usage ;;
+        *) usage >&2; die "unknown command '$cmd'" ;;
+    esac
+}
+
+main "$@"

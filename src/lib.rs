@@ -1,0 +1,13 @@
+//! # Epistemic Pike
+//!
+//! A reference implementation of Zhang & Williams, "Adaptation and
+//! Communication in Human-Robot Teaming to Handle Discrepancies in Agents'
+//! Beliefs about Plans" (ICAPS 2023).
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod kb;
+pub mod logic;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;

@@ -1,0 +1,190 @@
+//! The language `L_KB(At, Ag)` of one task: its vocabulary (atoms), its
+//! agents, and the table of constraints that formulas and knowledge bases
+//! refer to (paper, "Conditional Doxastic Logic on Knowledge Bases").
+//!
+//! Constraints are interned: the same constraint (after
+//! [`Expr::normalized`]) always gets the same [`ConstraintId`], so `in(c)`
+//! holds by name or by syntactic identity.
+
+use super::constraint::Expr;
+use super::vocabulary::{is_identifier, Vocabulary};
+use crate::error::{Error, Result};
+use std::collections::HashMap;
+
+/// Most agents in one language.
+pub const MAX_AGENTS: usize = 8;
+/// Most constraints one language may intern (task, intents, encoding, queries).
+pub const MAX_CONSTRAINTS: usize = 1 << 20;
+
+/// Index of an agent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct AgentId(pub u8);
+
+/// Index of an interned constraint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ConstraintId(pub u32);
+
+/// Where a constraint comes from; decides what may be explained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ConstraintKind {
+    /// A constraint of the task (`C`), possibly believed by some agents only.
+    Task,
+    /// An announced intent or a settled choice.
+    Intent,
+    /// Plan-library encoding: guards and ordering nogoods.
+    Encoding,
+    /// A record of an execution (`e ∧ ¬guard(o)…`).
+    Execution,
+    /// Only used inside queries (`entailed(c)`, `sat(c)`).
+    Query,
+}
+
+/// One interned constraint.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ConstraintInfo {
+    /// The constraint in normal form.
+    pub expr: Expr,
+    /// Its name, e.g. `C1`, if it has one.
+    pub name: Option<String>,
+    /// A sentence for people, e.g. "The mug has to go with the coffee".
+    pub label: Option<String>,
+    /// Where it comes from.
+    pub kind: ConstraintKind,
+}
+
+/// Vocabulary, agents and the constraint table of one task.
+#[derive(Clone, Debug, Default)]
+pub struct Language {
+    vocabulary: Vocabulary,
+    agents: Vec<String>,
+    constraints: Vec<ConstraintInfo>,
+    by_expr: HashMap<Expr, ConstraintId>,
+    by_name: HashMap<String, ConstraintId>,
+}
+
+impl Language {
+    /// A language over a vocabulary and named agents.
+    pub fn new(vocabulary: Vocabulary, agents: &[&str]) -> Result<Self> {
+        if agents.is_empty() || agents.len() > MAX_AGENTS {
+            return Err(Error::limit("agents", format!("between 1 and {MAX_AGENTS} agents")));
+        }
+        for (i, a) in agents.iter().enumerate() {
+            if !is_identifier(a) {
+                return Err(Error::invalid(format!("agents[{i}]"), format!("agent name {a:?} is not an identifier")));
+            }
+            if agents[..i].contains(a) {
+                return Err(Error::invalid(format!("agents[{i}]"), format!("duplicate agent {a}")));
+            }
+            if vocabulary.symbol(a).is_some() {
+                return Err(Error::invalid(format!("agents[{i}]"), format!("agent {a} has the name of a variable or time point")));
+            }
+        }
+        Ok(Language {
+            vocabulary,
+            agents: agents.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        })
+    }
+
+    /// The vocabulary.
+    pub fn vocabulary(&self) -> &Vocabulary {
+        &self.vocabulary
+    }
+
+    /// Agent names in order.
+    pub fn agents(&self) -> &[String] {
+        &self.agents
+    }
+
+    /// All agent ids.
+    pub fn agent_ids(&self) -> impl Iterator<Item = AgentId> + Clone {
+        (0..self.agents.len() as u8).map(AgentId)
+    }
+
+    /// The agent called `name`.
+    pub fn agent(&self, name: &str) -> Option<AgentId> {
+        self.agents.iter().position(|a| a == name).map(|i| AgentId(i as u8))
+    }
+
+    /// The name of an agent.
+    pub fn agent_name(&self, a: AgentId) -> &str {
+        &self.agents[a.0 as usize]
+    }
+
+    /// Intern a constraint (normalised); an existing one keeps its kind and name.
+    pub fn intern(&mut self, expr: &Expr, kind: ConstraintKind) -> Result<ConstraintId> {
+        let expr = expr.normalized();
+        if let Some(&id) = self.by_expr.get(&expr) {
+            let info = &mut self.constraints[id.0 as usize];
+            if info.kind == ConstraintKind::Query && kind != ConstraintKind::Query {
+                info.kind = kind;
+            }
+            return Ok(id);
+        }
+        if self.constraints.len() >= MAX_CONSTRAINTS {
+            return Err(Error::limit("", format!("at most {MAX_CONSTRAINTS} distinct constraints")));
+        }
+        let id = ConstraintId(self.constraints.len() as u32);
+        self.by_expr.insert(expr.clone(), id);
+        self.constraints.push(ConstraintInfo { expr, name: None, label: None, kind });
+        Ok(id)
+    }
+
+    /// Intern a constraint under a name with an optional label for people.
+    pub fn add_named(&mut self, name: &str, expr: &Expr, label: Option<&str>, kind: ConstraintKind) -> Result<ConstraintId> {
+        if !is_identifier(name) {
+            return Err(Error::invalid("", format!("constraint name {name:?} is not an identifier")));
+        }
+        if self.by_name.contains_key(name) || self.vocabulary.symbol(name).is_some() || self.agent(name).is_some() {
+            return Err(Error::invalid("", format!("duplicate name {name}")));
+        }
+        let id = self.intern(expr, kind)?;
+        let info = &mut self.constraints[id.0 as usize];
+        if let Some(other) = &info.name {
+            return Err(Error::invalid("", format!("constraint {name} is the same constraint as {other}")));
+        }
+        info.name = Some(name.to_string());
+        info.label = label.map(str::to_string);
+        info.kind = kind;
+        self.by_name.insert(name.to_string(), id);
+        Ok(id)
+    }
+
+    /// Look up an interned constraint without adding it.
+    pub fn find(&self, expr: &Expr) -> Option<ConstraintId> {
+        self.by_expr.get(&expr.normalized()).copied()
+    }
+
+    /// The constraint called `name`.
+    pub fn constraint_by_name(&self, name: &str) -> Option<ConstraintId> {
+        self.by_name.get(name).copied()
+    }
+
+    /// One constraint.
+    pub fn constraint(&self, c: ConstraintId) -> &ConstraintInfo {
+        &self.constraints[c.0 as usize]
+    }
+
+    /// Number of interned constraints.
+    pub fn constraint_count(&self) -> usize {
+        self.constraints.len()
+    }
+
+    /// How a constraint is written in formulas: its name, or its expression.
+    pub fn constraint_text(&self, c: ConstraintId) -> String {
+        let info = self.constraint(c);
+        match &info.name {
+            Some(n) => n.clone(),
+            None => info.expr.display(&self.vocabulary).to_string(),
+        }
+    }
+
+    /// For people: the label if there is one, else the constraint as written.
+    pub fn constraint_label(&self, c: ConstraintId) -> String {
+        let info = self.constraint(c);
+        match &info.label {
+            Some(l) => l.clone(),
+            None => self.constraint_text(c),
+        }
+    }
+}

@@ -1,0 +1,2 @@
+//! The `epike` command-line tool.
+fn main() {}

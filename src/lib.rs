@@ -8,6 +8,8 @@
 pub mod error;
 pub mod kb;
 pub mod logic;
+pub mod model;
+pub mod update;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

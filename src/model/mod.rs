@@ -1,0 +1,16 @@
+//! Plausibility models whose worlds are knowledge bases, states, truth, and
+//! bisimulation contraction (paper, "Background" and "Conditional Doxastic
+//! Logic on Knowledge Bases"; DESIGN.md §2).
+
+mod contraction;
+mod plausibility;
+mod plausibility_model;
+mod state;
+mod truth;
+mod world_set;
+
+pub use plausibility::Plausibility;
+pub use plausibility_model::{PlausibilityModel, WorldId, MAX_WORLDS};
+pub use state::State;
+pub use truth::Truth;
+pub use world_set::WorldSet;

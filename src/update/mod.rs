@@ -1,0 +1,9 @@
+//! Action models, the action-priority update and the paper's actions
+//! (paper, "Dynamic Model of Evolution"; DESIGN.md §2).
+
+mod action_model;
+pub mod actions;
+mod product;
+
+pub use action_model::{ActionKind, ActionModel, Event, PostLiteral, MAX_EVENTS};
+pub use actions::{Predecessor, MAX_PREDECESSORS};

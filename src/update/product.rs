@@ -1,0 +1,92 @@
+//! The action-priority update `s ⊗ A` (Baltag & Smets 2008; DESIGN.md §2).
+//!
+//! Worlds are the pairs `(w, σ)` with `(M, w) ⊨ pre(σ)`, each KB changed by
+//! `post(σ)`; for agent `a`, `(w,σ) ~_a (w',σ')` iff `w ~_a w'` and
+//! `σ ~_a σ'`, and `(w,σ) ≤_a (w',σ')` iff `σ <_a σ'`, or `σ ≃_a σ'` and
+//! `w ≤_a w'` — inside a class, the lexicographic order of
+//! (event rank, world rank), re-densified. Designated: surviving pairs of
+//! designated worlds and designated events. The result is contracted.
+
+use super::action_model::ActionModel;
+use crate::error::{Error, ErrorKind, Result};
+use crate::kb::Reasoner;
+use crate::logic::Language;
+use crate::model::{Plausibility, PlausibilityModel, State, Truth, MAX_WORLDS};
+use std::rc::Rc;
+
+impl State {
+    /// `s ⊗ A`, contracted. Fails if no designated pair survives (the action
+    /// is not applicable) or the product exceeds [`MAX_WORLDS`].
+    pub fn update(&self, language: &Language, reasoner: &mut Reasoner, action: &ActionModel) -> Result<State> {
+        self.product(language, reasoner, action).map(|s| s.contracted())
+    }
+
+    /// `s ⊗ A` without contraction (for tests of the definition).
+    pub fn product(&self, language: &Language, reasoner: &mut Reasoner, action: &ActionModel) -> Result<State> {
+        let model = self.model();
+        if action.order().agents() != model.agents() {
+            return Err(Error::invalid("", "the action and the model have different numbers of agents"));
+        }
+        let mut truth = Truth::new(model);
+        let pres: Vec<_> =
+            action.events().iter().map(|e| truth.extension(language, reasoner, &e.precondition)).collect();
+        let mut pairs = Vec::new();
+        for w in 0..model.len() {
+            for (s, pre) in pres.iter().enumerate() {
+                if pre.contains(w) {
+                    pairs.push((w, s));
+                }
+            }
+        }
+        if pairs.len() > MAX_WORLDS {
+            return Err(Error::limit("", format!("the update would have {} worlds (at most {MAX_WORLDS})", pairs.len())));
+        }
+        let designated: Vec<usize> = pairs
+            .iter()
+            .enumerate()
+            .filter(|(_, (w, s))| self.designated().contains(w) && action.designated().contains(s))
+            .map(|(i, _)| i)
+            .collect();
+        if designated.is_empty() {
+            return Err(Error {
+                location: String::new(),
+                kind: ErrorKind::NotApplicable(
+                    "no designated event's precondition holds at a designated world".to_string(),
+                ),
+            });
+        }
+        let kbs = pairs
+            .iter()
+            .map(|&(w, s)| {
+                let mut kb = model.kb(w);
+                for lit in &action.events()[s].postcondition {
+                    kb = reasoner.edit(kb, lit.constraint, lit.add);
+                }
+                kb
+            })
+            .collect();
+        let names = pairs
+            .iter()
+            .map(|&(w, s)| {
+                if action.events().len() == 1 {
+                    model.name(w).to_string()
+                } else {
+                    format!("{}.{}", model.name(w), action.events()[s].name)
+                }
+            })
+            .collect();
+        let (wo, eo) = (model.order(), action.order());
+        let agents = model.agents();
+        let width = eo.len() as u32;
+        let mut class = Vec::with_capacity(agents);
+        let mut rank = Vec::with_capacity(agents);
+        for a in 0..agents {
+            // Class labels and lexicographic ranks; Plausibility::new renumbers and densifies.
+            class.push(pairs.iter().map(|&(w, s)| wo.class(a, w) * width + eo.class(a, s)).collect());
+            rank.push(pairs.iter().map(|&(w, s)| eo.rank(a, s) * MAX_WORLDS as u32 + wo.rank(a, w)).collect());
+        }
+        let order = Plausibility::new(agents, pairs.len(), class, rank)?;
+        let model = PlausibilityModel::new(kbs, names, order)?;
+        State::new(Rc::new(model), designated)
+    }
+}

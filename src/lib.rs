@@ -9,6 +9,7 @@ pub mod error;
 pub mod kb;
 pub mod logic;
 pub mod model;
+pub mod plan;
 pub mod update;
 
 #[cfg(target_arch = "wasm32")]

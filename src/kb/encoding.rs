@@ -5,7 +5,7 @@
 //! activates `c`, so the defining literal is the constraint's activation
 //! literal and a knowledge base is a set of assumptions.
 
-use crate::logic::{ConstraintId, Expr, TimePointId, Vocabulary};
+use crate::logic::{ConstraintId, Expr, TimePointId, VarId, Vocabulary};
 use varisat::{ExtendFormula, Lit, Solver};
 
 /// Literals of the atoms and defined constraints inside one solver.
@@ -52,6 +52,11 @@ impl Encoding {
             not_guards: vec![None; vocabulary.time_points().len()],
             clauses,
         }
+    }
+
+    /// The literal of `v = d`.
+    pub fn value_lit(&self, v: VarId, d: u32) -> Lit {
+        self.value_lits[v.0 as usize][d as usize]
     }
 
     /// The literal of time point `e`.

@@ -4,7 +4,7 @@
 
 use super::encoding::Encoding;
 use super::hash::FastMap;
-use crate::logic::{ConstraintId, Language, TimePointId};
+use crate::logic::{ConstraintId, Language, TimePointId, VarId};
 use varisat::{Lit, Solver};
 
 /// Most distinct knowledge bases one reasoner keeps.
@@ -147,6 +147,16 @@ impl Reasoner {
     /// `KB ⊨ suc`: with `X = {e : KB ⊨ e}`, is `KB ∧ ⋀_{e∉X} ¬guard(e)` satisfiable?
     pub fn success(&mut self, language: &Language, kb: KbId) -> bool {
         self.ask(language, kb, Query::Success)
+    }
+
+    /// Is `KB ∧ ⋀ assignments` satisfiable? Not cached (used to enumerate subplans).
+    pub fn satisfiable_with(&mut self, language: &Language, kb: KbId, assignments: &[(VarId, u32)]) -> bool {
+        if !self.consistent(language, kb) {
+            return false;
+        }
+        let extra: Vec<Lit> = assignments.iter().map(|&(v, d)| self.encoding.value_lit(v, d)).collect();
+        self.stats.queries += 1;
+        self.solve(language, kb, Some(&extra))
     }
 
     /// Answer a query, from the cache when possible.

@@ -3,6 +3,7 @@
 
 use super::plausibility_model::{PlausibilityModel, WorldId};
 use crate::error::{Error, Result};
+use crate::kb::KbId;
 use crate::logic::AgentId;
 use std::rc::Rc;
 
@@ -83,6 +84,15 @@ impl State {
     /// The global states `(M, w)`, one per designated world.
     pub fn split(&self) -> Vec<State> {
         self.designated.iter().map(|&w| self.with(vec![w])).collect()
+    }
+
+    /// The same state with every world's KB changed by `f` (then contracted).
+    pub fn map_kbs(&self, mut f: impl FnMut(KbId) -> KbId) -> State {
+        let m = &self.model;
+        let kbs = m.kbs().iter().map(|&kb| f(kb)).collect();
+        let model = PlausibilityModel::new(kbs, m.names().to_vec(), m.order().clone())
+            .expect("changing KBs keeps the shape of a valid model");
+        State { model: Rc::new(model), designated: self.designated.clone() }.contracted()
     }
 
     /// The same model pointed at other worlds.

@@ -191,7 +191,10 @@ TEST_STEPS=(
     "clippy (wasm32)|cargo clippy --target $WASM_TARGET --lib -- -D warnings"
     "test (native)|cargo test"
     "build (wasm32 release)|cargo build --lib --target $WASM_TARGET --release"
-    "test (wasm32, Node)|cargo test --target $WASM_TARGET"
+    # --tests: lib, bin and integration-test targets, no doc tests. Doc tests
+    # cross-compiled to wasm32 are reported "ok" even when they fail (checked
+    # with wasm-bindgen-test-runner 0.2.130); they run natively above.
+    "test (wasm32, Node)|cargo test --target $WASM_TARGET --tests"
     "web bundle|web_build"
     # "browser tests|browser_tests"    # hook: enable once written
 )
@@ -200,9 +203,9 @@ cmd_test() {
     local t_all=$SECONDS
     cmd_setup
 
-    local log
-    log="$(mktemp -t epike-build.XXXXXX)"
-    trap 'rm -f "$log"' EXIT
+    TEST_LOG="$(mktemp -t epike-build.XXXXXX)"
+    trap 'rm -f "$TEST_LOG"' EXIT
+    local log="$TEST_LOG"
 
     local n=0 total=${#TEST_STEPS[@]} step name cmd t0 rc
     local -a done_steps=()
@@ -222,6 +225,7 @@ cmd_test() {
         if (( rc != 0 )); then
             printf '\n[build.sh] FAILED at step %d/%d: %s (exit %d) after %ds\n' \
                 "$n" "$total" "$name" "$rc" "$((SECONDS - t_all))"
+            local IFS=','
             printf '[build.sh] passed before it: %s\n' "${done_steps[*]:-none}"
             exit "$rc"
         fi

@@ -6,11 +6,13 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod files;
 pub mod kb;
 pub mod logic;
 pub mod model;
 pub mod plan;
 pub mod update;
+pub mod view;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -18,7 +18,8 @@ fn case1_statements() {
     let mut r = Reasoner::new(&lang);
     let w1 = r.kb([c1]);
     let w2 = r.kb([]);
-    let order = Plausibility::from_levels(2, &[vec![vec![vec![0]], vec![vec![1]]], vec![vec![vec![1], vec![0]]]]).unwrap();
+    let order =
+        Plausibility::from_levels(2, &[vec![vec![vec![0]], vec![vec![1]]], vec![vec![vec![1], vec![0]]]]).unwrap();
     let m = PlausibilityModel::new(vec![w1, w2], vec!["w1".into(), "w2".into()], order).unwrap();
     let s = State::new(Rc::new(m), vec![0]).unwrap();
     for (f, want) in [

@@ -28,7 +28,8 @@ pub enum Expr {
 }
 
 impl Expr {
-    /// `!self`
+    /// `!self` (also available as the `!` operator).
+    #[allow(clippy::should_implement_trait)]
     pub fn not(self) -> Expr {
         Expr::Not(Box::new(self))
     }
@@ -192,5 +193,12 @@ impl fmt::Display for ExprDisplay<'_> {
                 self.child(f, b, 2)
             }
         }
+    }
+}
+
+impl std::ops::Not for Expr {
+    type Output = Expr;
+    fn not(self) -> Expr {
+        Expr::Not(Box::new(self))
     }
 }

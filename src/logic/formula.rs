@@ -46,7 +46,8 @@ pub enum Formula {
 }
 
 impl Formula {
-    /// `!self`
+    /// `!self` (also available as the `!` operator).
+    #[allow(clippy::should_implement_trait)]
     pub fn not(self) -> Formula {
         Formula::Not(Box::new(self))
     }
@@ -73,7 +74,9 @@ impl Formula {
     /// Nesting depth (an atom has depth 1).
     pub fn depth(&self) -> usize {
         match self {
-            Formula::True | Formula::False | Formula::In(_) | Formula::Entailed(_) | Formula::Sat(_) | Formula::Suc => 1,
+            Formula::True | Formula::False | Formula::In(_) | Formula::Entailed(_) | Formula::Sat(_) | Formula::Suc => {
+                1
+            }
             Formula::Not(f) => 1 + f.depth(),
             Formula::And(fs) | Formula::Or(fs) => 1 + fs.iter().map(Formula::depth).max().unwrap_or(0),
             Formula::Implies(a, b) | Formula::Iff(a, b) => 1 + a.depth().max(b.depth()),
@@ -169,5 +172,12 @@ impl fmt::Display for FormulaDisplay<'_> {
                 self.child(f, b, 2)
             }
         }
+    }
+}
+
+impl std::ops::Not for Formula {
+    type Output = Formula;
+    fn not(self) -> Formula {
+        Formula::Not(Box::new(self))
     }
 }

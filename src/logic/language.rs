@@ -76,14 +76,13 @@ impl Language {
                 return Err(Error::invalid(format!("agents[{i}]"), format!("duplicate agent {a}")));
             }
             if vocabulary.symbol(a).is_some() {
-                return Err(Error::invalid(format!("agents[{i}]"), format!("agent {a} has the name of a variable or time point")));
+                return Err(Error::invalid(
+                    format!("agents[{i}]"),
+                    format!("agent {a} has the name of a variable or time point"),
+                ));
             }
         }
-        Ok(Language {
-            vocabulary,
-            agents: agents.iter().map(|s| s.to_string()).collect(),
-            ..Default::default()
-        })
+        Ok(Language { vocabulary, agents: agents.iter().map(|s| s.to_string()).collect(), ..Default::default() })
     }
 
     /// The vocabulary.
@@ -131,7 +130,13 @@ impl Language {
     }
 
     /// Intern a constraint under a name with an optional label for people.
-    pub fn add_named(&mut self, name: &str, expr: &Expr, label: Option<&str>, kind: ConstraintKind) -> Result<ConstraintId> {
+    pub fn add_named(
+        &mut self,
+        name: &str,
+        expr: &Expr,
+        label: Option<&str>,
+        kind: ConstraintKind,
+    ) -> Result<ConstraintId> {
         if !is_identifier(name) {
             return Err(Error::invalid("", format!("constraint name {name:?} is not an identifier")));
         }

@@ -299,7 +299,9 @@ impl Grammar for ConstraintGrammar<'_> {
                     }
                     None => match voc.assignments_with_value(&name) {
                         [(v, d)] => Ok(Expr::Assign(*v, *d)),
-                        [] => Err(p.error_at(start, format!("unknown name '{name}' (not a time point, variable or value)"))),
+                        [] => Err(
+                            p.error_at(start, format!("unknown name '{name}' (not a time point, variable or value)"))
+                        ),
                         many => Err(p.error_at(
                             start,
                             format!(
@@ -418,7 +420,9 @@ impl Grammar for FormulaGrammar<'_> {
                 }
                 _ => Err(p.error_at(
                     p.at(),
-                    format!("unknown word '{name}': a formula is built from in(…), entailed(…), sat(…), suc, B[agent] …"),
+                    format!(
+                        "unknown word '{name}': a formula is built from in(…), entailed(…), sat(…), suc, B[agent] …"
+                    ),
                 )),
             },
             _ => Err(p.unexpected("a formula")),

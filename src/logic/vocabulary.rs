@@ -107,10 +107,8 @@ impl Vocabulary {
             self.values.entry(v.to_string()).or_default().push((id, i as u32));
         }
         self.symbols.insert(name.to_string(), Symbol::Variable(id));
-        self.variables.push(DecisionVariable {
-            name: name.to_string(),
-            values: values.iter().map(|s| s.to_string()).collect(),
-        });
+        self.variables
+            .push(DecisionVariable { name: name.to_string(), values: values.iter().map(|s| s.to_string()).collect() });
         Ok(id)
     }
 

@@ -24,7 +24,8 @@ fn class_signatures(order: &Plausibility, colour: &[u32]) -> Vec<Vec<ClassSignat
     let n = colour.len();
     (0..order.agents())
         .map(|a| {
-            let mut per_class: Vec<std::collections::BTreeMap<u32, u32>> = vec![Default::default(); order.class_count(a)];
+            let mut per_class: Vec<std::collections::BTreeMap<u32, u32>> =
+                vec![Default::default(); order.class_count(a)];
             for w in 0..n {
                 let e = per_class[order.class(a, w) as usize].entry(colour[w]).or_insert(u32::MAX);
                 *e = (*e).min(order.rank(a, w));

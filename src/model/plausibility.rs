@@ -24,7 +24,10 @@ impl Plausibility {
         }
         for a in 0..agents {
             if class[a].len() != elements || rank[a].len() != elements {
-                return Err(Error::invalid("", format!("agent {a}: expected a class and a rank for {elements} elements")));
+                return Err(Error::invalid(
+                    "",
+                    format!("agent {a}: expected a class and a rank for {elements} elements"),
+                ));
             }
         }
         let mut p = Plausibility { class, rank };
@@ -64,7 +67,10 @@ impl Plausibility {
                             return Err(Error::invalid(format!("[{a}][{k}][{l}]"), format!("no element {w}")));
                         }
                         if c[w] != u32::MAX {
-                            return Err(Error::invalid(format!("[{a}][{k}][{l}]"), format!("element {w} appears twice")));
+                            return Err(Error::invalid(
+                                format!("[{a}][{k}][{l}]"),
+                                format!("element {w} appears twice"),
+                            ));
                         }
                         c[w] = k as u32;
                         r[w] = l as u32;

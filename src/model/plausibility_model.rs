@@ -29,7 +29,10 @@ impl PlausibilityModel {
             return Err(Error::limit("worlds", format!("at most {MAX_WORLDS} worlds, got {}", kbs.len())));
         }
         if names.len() != kbs.len() || order.len() != kbs.len() {
-            return Err(Error::invalid("worlds", "names, KBs and the plausibility order disagree on the number of worlds"));
+            return Err(Error::invalid(
+                "worlds",
+                "names, KBs and the plausibility order disagree on the number of worlds",
+            ));
         }
         Ok(PlausibilityModel { kbs, names, order })
     }

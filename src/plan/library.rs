@@ -84,8 +84,7 @@ impl PlanLibrary {
             let c = Expr::Implies(Box::new(Expr::Time(TimePointId(i as u32))), Box::new(Expr::guard(&tp.guard)));
             encoding.push(language.intern(&c, ConstraintKind::Encoding)?);
         }
-        let edges: Vec<(usize, usize)> =
-            orderings.iter().map(|o| (o.before.0 as usize, o.after.0 as usize)).collect();
+        let edges: Vec<(usize, usize)> = orderings.iter().map(|o| (o.before.0 as usize, o.after.0 as usize)).collect();
         let mut nogoods = 0;
         for cycle in elementary_cycles(n, &edges)? {
             let mut guard: Vec<(VarId, u32)> = cycle.iter().flat_map(|&i| orderings[i].guard.clone()).collect();

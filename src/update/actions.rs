@@ -66,7 +66,12 @@ pub fn execution(
     }
     let n = events.len();
     let agents = language.agents().len();
-    ActionModel::new(ActionKind::Execution { agent, time_point: e }, events, Plausibility::uniform(agents, n), (0..n).collect())
+    ActionModel::new(
+        ActionKind::Execution { agent, time_point: e },
+        events,
+        Plausibility::uniform(agents, n),
+        (0..n).collect(),
+    )
 }
 
 /// Intent announcement of `c` by `agent`: pre `B_a sat(c)`, post `in(c)`.
@@ -96,7 +101,8 @@ fn check_explainable(f: &Formula, what: &str) -> Result<()> {
 /// Explanation of `φ` by `agent` (`φ ::= ¬φ | B_b φ | in(c)`): pre `B_a φ`, no post.
 pub fn explanation(language: &Language, agent: AgentId, formula: Formula) -> Result<ActionModel> {
     check_explainable(&formula, "an explained formula")?;
-    let event = Event { name: "explain".into(), precondition: formula.clone().believed_by(agent), postcondition: vec![] };
+    let event =
+        Event { name: "explain".into(), precondition: formula.clone().believed_by(agent), postcondition: vec![] };
     Ok(ActionModel::public(ActionKind::Explanation { agent, formula }, language.agents().len(), event))
 }
 
@@ -115,7 +121,12 @@ pub fn question(language: &Language, from: AgentId, to: AgentId, formula: Formul
         Event { name: "unsure".into(), precondition: yes.not().and(no.not()), postcondition: vec![] },
     ];
     let agents = language.agents().len();
-    ActionModel::new(ActionKind::Question { from, to, formula }, events, Plausibility::discrete(agents, 3), vec![0, 1, 2])
+    ActionModel::new(
+        ActionKind::Question { from, to, formula },
+        events,
+        Plausibility::discrete(agents, 3),
+        vec![0, 1, 2],
+    )
 }
 
 /// The answer to a question, announced by the asked agent: the matching

@@ -39,7 +39,10 @@ impl State {
             }
         }
         if pairs.len() > MAX_WORLDS {
-            return Err(Error::limit("", format!("the update would have {} worlds (at most {MAX_WORLDS})", pairs.len())));
+            return Err(Error::limit(
+                "",
+                format!("the update would have {} worlds (at most {MAX_WORLDS})", pairs.len()),
+            ));
         }
         let designated: Vec<usize> = pairs
             .iter()

@@ -9,6 +9,7 @@ pub mod error;
 pub mod files;
 pub mod kb;
 pub mod logic;
+pub mod cases;
 pub mod model;
 pub mod plan;
 pub mod update;

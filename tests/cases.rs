@@ -1,0 +1,42 @@
+//! Every case in the registry loads and passes its checks: the examples are
+//! the test corpus (DESIGN.md §3).
+
+use epike::cases::{load_case_file, CaseIndex};
+use std::path::Path;
+
+#[test]
+fn every_registered_case_loads_and_passes_its_checks() {
+    let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
+    let index = CaseIndex::read(&index_path).unwrap();
+    assert!(index.cases.len() >= 8);
+    let mut failures = Vec::new();
+    for entry in &index.cases {
+        let mut case = load_case_file(&CaseIndex::path_of(&index_path, entry))
+            .unwrap_or_else(|e| panic!("{}: {}", entry.id, e.report()));
+        assert_eq!(case.family, entry.family, "{}", entry.id);
+        assert!(case.checks.len() >= 2, "{} pins too few beliefs", entry.id);
+        for r in case.run_checks() {
+            if r.actual != r.expect {
+                failures.push(format!("{}: {} expected {} got {}", entry.id, r.formula, r.expect, r.actual));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_case_file_in_domains_is_registered() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains");
+    let index = CaseIndex::read(&root.join("index.json")).unwrap();
+    for family in &index.families {
+        let dir = root.join(&family.id);
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        for f in entries.flatten() {
+            let name = f.file_name().to_string_lossy().to_string();
+            if let Some(stem) = name.strip_suffix(".json") {
+                let id = format!("{}/{stem}", family.id);
+                assert!(index.find(&id).is_some(), "{id} is not in domains/index.json");
+            }
+        }
+    }
+}

@@ -9,9 +9,11 @@ pub mod error;
 pub mod files;
 pub mod kb;
 pub mod logic;
+pub mod agents;
 pub mod cases;
 pub mod model;
 pub mod plan;
+pub mod search;
 pub mod update;
 pub mod view;
 

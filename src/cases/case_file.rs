@@ -262,7 +262,8 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
     for (k, o) in doc.orderings.iter().enumerate() {
         let here = format!("orderings[{k}]");
         let tp = |n: &str, f: &str| {
-            voc.time_point_id(n).ok_or_else(|| Error::invalid(format!("{here}.{f}"), format!("unknown time point {n:?}")))
+            voc.time_point_id(n)
+                .ok_or_else(|| Error::invalid(format!("{here}.{f}"), format!("unknown time point {n:?}")))
         };
         orderings.push(OrderingConstraint {
             before: tp(&o.before, "before")?,
@@ -419,9 +420,8 @@ fn from_beliefs(
                     Error::invalid(format!("{at}.variable"), format!("unknown decision variable {variable:?}"))
                 })?;
                 let value = |name: &str, where_: &str| {
-                    voc.value_index(v, name).ok_or_else(|| {
-                        Error::invalid(where_, format!("{name:?} is not a value of {variable}"))
-                    })
+                    voc.value_index(v, name)
+                        .ok_or_else(|| Error::invalid(where_, format!("{name:?} is not a value of {variable}")))
                 };
                 let candidates: Vec<u32> = match candidates {
                     Some(cs) => cs

@@ -47,13 +47,22 @@ impl CaseIndex {
         for (i, c) in index.cases.iter().enumerate() {
             let at = format!("cases[{i}]");
             if !index.families.iter().any(|f| f.id == c.family) {
-                return Err(at_file(Error::invalid(format!("{at}.family"), format!("unknown family {:?}", c.family)), file));
+                return Err(at_file(
+                    Error::invalid(format!("{at}.family"), format!("unknown family {:?}", c.family)),
+                    file,
+                ));
             }
             if index.cases[..i].iter().any(|d| d.id == c.id) {
-                return Err(at_file(Error::invalid(format!("{at}.id"), format!("case {} is listed twice", c.id)), file));
+                return Err(at_file(
+                    Error::invalid(format!("{at}.id"), format!("case {} is listed twice", c.id)),
+                    file,
+                ));
             }
             if c.file.contains("..") || c.file.starts_with('/') {
-                return Err(at_file(Error::invalid(format!("{at}.file"), "a case file is a path inside domains/"), file));
+                return Err(at_file(
+                    Error::invalid(format!("{at}.file"), "a case file is a path inside domains/"),
+                    file,
+                ));
             }
         }
         Ok(index)

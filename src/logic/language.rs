@@ -17,7 +17,7 @@ pub const MAX_AGENTS: usize = 8;
 pub const MAX_CONSTRAINTS: usize = 1 << 20;
 
 /// Index of an agent.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 pub struct AgentId(pub u8);
 
 /// Index of an interned constraint.
@@ -140,7 +140,11 @@ impl Language {
         if !is_identifier(name) {
             return Err(Error::invalid("", format!("constraint name {name:?} is not an identifier")));
         }
-        if self.by_name.contains_key(name) || self.vocabulary.symbol(name).is_some() || self.agent(name).is_some() {
+        if self.by_name.contains_key(name)
+            || self.vocabulary.symbol(name).is_some()
+            || self.agent(name).is_some()
+            || !self.vocabulary.assignments_with_value(name).is_empty()
+        {
             return Err(Error::invalid("", format!("duplicate name {name}")));
         }
         let id = self.intern(expr, kind)?;

@@ -154,9 +154,11 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Recursion guard against stack overflow; the depth limit itself is
+    /// checked on the parsed formula, whose depth counts differently.
     fn enter(&mut self) -> Result<(), ParseError> {
         self.depth += 1;
-        if self.depth > MAX_FORMULA_DEPTH {
+        if self.depth > 4 * MAX_FORMULA_DEPTH + 8 {
             Err(self.error_at(self.at(), format!("nested deeper than {MAX_FORMULA_DEPTH} levels")))
         } else {
             Ok(())
@@ -340,13 +342,19 @@ impl FormulaGrammar<'_> {
     fn argument(&mut self, p: &mut Parser) -> Result<ConstraintId, ParseError> {
         p.expect(Tok::LParen, "'('")?;
         let start = p.at();
-        let id = match (p.peek().clone(), p.peek2().clone()) {
-            (Tok::Ident(name), Tok::RParen) if self.language.constraint_by_name(&name).is_some() => {
+        let id = match p.peek().clone() {
+            Tok::Ident(name) if self.language.constraint_by_name(&name).is_some() => {
                 p.bump();
+                if *p.peek() != Tok::RParen {
+                    return Err(p.unexpected(&format!("')' after the constraint name {name}")));
+                }
                 self.language.constraint_by_name(&name).ok_or_else(|| p.unexpected("a constraint"))?
             }
             _ => {
                 let expr = ConstraintGrammar { vocabulary: self.language.vocabulary() }.top(p)?;
+                if expr.depth() > MAX_FORMULA_DEPTH {
+                    return Err(p.error_at(start, format!("constraint nested deeper than {MAX_FORMULA_DEPTH} levels")));
+                }
                 self.language.intern(&expr, ConstraintKind::Query).map_err(|e| p.error_at(start, e.to_string()))?
             }
         };
@@ -448,6 +456,9 @@ pub fn parse_constraint(src: &str, vocabulary: &Vocabulary) -> Result<Expr, Pars
     let mut p = Parser::new(src)?;
     let e = ConstraintGrammar { vocabulary }.top(&mut p)?;
     p.finish()?;
+    if e.depth() > MAX_FORMULA_DEPTH {
+        return Err(p.error_at(0, format!("constraint nested deeper than {MAX_FORMULA_DEPTH} levels")));
+    }
     Ok(e)
 }
 
@@ -456,6 +467,9 @@ pub fn parse_formula(src: &str, language: &mut Language) -> Result<Formula, Pars
     let mut p = Parser::new(src)?;
     let f = FormulaGrammar { language }.top(&mut p)?;
     p.finish()?;
+    if f.depth() > MAX_FORMULA_DEPTH {
+        return Err(p.error_at(0, format!("formula nested deeper than {MAX_FORMULA_DEPTH} levels")));
+    }
     Ok(f)
 }
 

@@ -23,6 +23,16 @@ impl State {
 
     /// `s ⊗ A` without contraction (for tests of the definition).
     pub fn product(&self, language: &Language, reasoner: &mut Reasoner, action: &ActionModel) -> Result<State> {
+        self.product_traced(language, reasoner, action).map(|(s, _)| s)
+    }
+
+    /// `s ⊗ A` without contraction, with the pair `(w, σ)` each new world comes from.
+    pub fn product_traced(
+        &self,
+        language: &Language,
+        reasoner: &mut Reasoner,
+        action: &ActionModel,
+    ) -> Result<(State, Vec<(usize, usize)>)> {
         let model = self.model();
         if action.order().agents() != model.agents() {
             return Err(Error::invalid("", "the action and the model have different numbers of agents"));
@@ -90,6 +100,6 @@ impl State {
         }
         let order = Plausibility::new(agents, pairs.len(), class, rank)?;
         let model = PlausibilityModel::new(kbs, names, order)?;
-        State::new(Rc::new(model), designated)
+        Ok((State::new(Rc::new(model), designated)?, pairs))
     }
 }

@@ -1,0 +1,13 @@
+//! The online agents and the team simulator (paper, "Online Execution
+//! Problem" and "Experiment Results"; DESIGN.md §2).
+
+mod agent;
+mod simulator;
+mod words;
+
+pub use agent::{AgentKind, Decision, TeamAgent};
+pub use simulator::{
+    run_team, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord, DEFAULT_MAX_STEPS,
+    MAX_STEPS,
+};
+pub use words::{act_words, constraint_words, formula_words};

@@ -1,0 +1,395 @@
+//! The team simulator (paper, "Experiment Results"; DESIGN.md §2 "The team
+//! simulator"): each agent starts from its own state, the ego is asked first
+//! after every action, every action is applied to every agent's state and to
+//! the truth, questions are answered by the asked agent from its own state,
+//! and the run ends when nobody acts or at a step cap.
+
+use super::agent::{AgentKind, Decision, TeamAgent};
+use super::words::{act_words, formula_words};
+use crate::cases::{Case, CaseText};
+use crate::error::{Error, Result};
+use crate::logic::{AgentId, ConstraintKind, Formula};
+use crate::search::{Act, RootAction, StateId, StopReason, Tree, Workspace, MAX_ITERATIONS};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+
+/// Default step cap of a run.
+pub const DEFAULT_MAX_STEPS: u32 = 40;
+/// Most steps a run may be given.
+pub const MAX_STEPS: u32 = 1000;
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// The truth's KB entails `suc`.
+    Success,
+    /// The truth's KB is inconsistent.
+    Failure,
+    /// Neither: nobody acts (or the step cap was hit).
+    Hang,
+}
+
+/// Options of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct RunOptions {
+    /// MCTS iterations per decision.
+    pub iterations: u32,
+    /// The seed; same seed, same run.
+    pub seed: u64,
+    /// Step cap (actions taken, answers included).
+    pub max_steps: u32,
+    /// Keep the search tree of the decision with this index (0-based), if any.
+    pub keep_tree: Option<usize>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { iterations: 1000, seed: 0, max_steps: DEFAULT_MAX_STEPS, keep_tree: None }
+    }
+}
+
+/// One agent's decision, as data.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DecisionRecord {
+    /// Index of this decision in the run.
+    pub index: usize,
+    /// The agent.
+    pub agent: String,
+    /// The subroutine of Algorithm 1 (`None`: nothing to search).
+    pub subroutine: Option<String>,
+    /// The chosen action (`None`: wait).
+    pub action: Option<String>,
+    /// The root's actions with scores and visits.
+    pub root: Vec<RootAction>,
+    /// Iterations run.
+    pub iterations: u32,
+    /// Why the search stopped.
+    pub stop: Option<StopReason>,
+}
+
+/// A belief of one agent that changed with a step.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct BeliefChange {
+    /// The agent.
+    pub agent: String,
+    /// What it now believes, in words.
+    pub now_believes: String,
+    /// Gained (true) or lost (false).
+    pub gained: bool,
+}
+
+/// One step of a run: who did what.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StepRecord {
+    /// Step number (1-based).
+    pub step: u32,
+    /// The actor.
+    pub agent: String,
+    /// The action (machine text).
+    pub action: String,
+    /// The line for people.
+    pub words: String,
+    /// The decisions asked for before this step.
+    pub decisions: Vec<usize>,
+    /// Beliefs that changed (as seen at the true world).
+    pub changes: Vec<BeliefChange>,
+}
+
+/// A whole run.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RunRecord {
+    /// The case id.
+    pub case: String,
+    /// The team, by agent.
+    pub team: Vec<AgentKind>,
+    /// The options.
+    pub options: RunOptions,
+    /// The steps.
+    pub steps: Vec<StepRecord>,
+    /// Every decision asked for.
+    pub decisions: Vec<DecisionRecord>,
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// Did the step cap end the run?
+    pub step_cap_hit: bool,
+    /// On failure: does every agent believe execution failed?
+    pub all_believe_failure: bool,
+    /// On success: does every agent believe execution succeeded?
+    pub all_believe_success: bool,
+    /// The transcript for people, one line per step, with the outcome.
+    pub transcript: Vec<String>,
+}
+
+/// A team on a case: the workspace, the agents, the truth.
+pub struct Simulation {
+    /// The shared workspace.
+    pub ws: Workspace,
+    /// The case's words.
+    pub text: CaseText,
+    /// The case id.
+    pub case_id: String,
+    /// The ego.
+    pub ego: AgentId,
+    /// The agents, by agent index.
+    pub agents: Vec<TeamAgent>,
+    /// The truth `(M, {w*})`.
+    pub truth: StateId,
+    /// Decisions made so far.
+    pub decisions: Vec<(Decision, u32)>,
+    /// The record so far.
+    pub record: RunRecord,
+    trees: Vec<(usize, Tree)>,
+    done: bool,
+}
+
+impl Simulation {
+    /// Set up a team (one kind per agent) on a case.
+    pub fn new(case: Case, team: &[AgentKind], options: RunOptions) -> Result<Self> {
+        if team.len() != case.language.agents().len() {
+            return Err(Error::invalid(
+                "team",
+                format!("the case has {} agents; the team names {}", case.language.agents().len(), team.len()),
+            ));
+        }
+        if options.iterations == 0 || options.iterations > MAX_ITERATIONS {
+            return Err(Error::invalid("iterations", format!("between 1 and {MAX_ITERATIONS}")));
+        }
+        if options.max_steps == 0 || options.max_steps > MAX_STEPS {
+            return Err(Error::invalid("max_steps", format!("between 1 and {MAX_STEPS}")));
+        }
+        let mut ws = Workspace::new(case.language, case.reasoner, case.library)?;
+        let truth = ws.intern(&case.initial);
+        let mut agents = Vec::new();
+        for (i, &kind) in team.iter().enumerate() {
+            agents.push(TeamAgent::new(&mut ws, kind, AgentId(i as u8), &case.initial)?);
+        }
+        let record = RunRecord {
+            case: case.id.clone(),
+            team: team.to_vec(),
+            options,
+            steps: vec![],
+            decisions: vec![],
+            outcome: Outcome::Hang,
+            step_cap_hit: false,
+            all_believe_failure: false,
+            all_believe_success: false,
+            transcript: vec![],
+        };
+        Ok(Simulation {
+            ws,
+            text: case.text,
+            case_id: case.id,
+            ego: case.ego,
+            agents,
+            truth,
+            decisions: vec![],
+            record,
+            trees: vec![],
+            done: false,
+        })
+    }
+
+    /// Has the run ended?
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The kept search tree of decision `index`, if any.
+    pub fn tree(&self, index: usize) -> Option<&Tree> {
+        self.trees.iter().find(|(i, _)| *i == index).map(|(_, t)| t)
+    }
+
+    fn rng(&self, agent: AgentId) -> StdRng {
+        let step = self.record.steps.len() as u64;
+        let mix = self.record.options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            ^ (step << 8 | agent.0 as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        StdRng::seed_from_u64(mix)
+    }
+
+    /// Ask agents in turn (ego first); the first that acts gives the step.
+    /// `stop` can cut a search short (a deadline or a cancel).
+    pub fn decide(&mut self, stop: &mut dyn FnMut(u32) -> bool) -> Option<(AgentId, Act, Vec<usize>)> {
+        let n = self.agents.len();
+        let order: Vec<AgentId> =
+            std::iter::once(self.ego).chain((0..n as u8).map(AgentId).filter(|&a| a != self.ego)).collect();
+        let mut asked = Vec::new();
+        for a in order {
+            let index = self.record.decisions.len();
+            let keep = self.record.options.keep_tree == Some(index);
+            let rng = self.rng(a);
+            let d = self.agents[a.0 as usize].decide(&mut self.ws, self.record.options.iterations, rng, keep, stop);
+            self.record.decisions.push(DecisionRecord {
+                index,
+                agent: self.text.agent(a).to_string(),
+                subroutine: d.goal.map(|g| format!("{g:?}")),
+                action: d.act.as_ref().map(|x| x.text(&self.ws.language)),
+                root: d.root.clone(),
+                iterations: d.iterations,
+                stop: d.stop,
+            });
+            asked.push(index);
+            let act = d.act.clone();
+            if let Some(t) = d.tree.clone() {
+                self.trees.push((index, t));
+            }
+            self.decisions.push((d, self.record.steps.len() as u32));
+            if let Some(act) = act {
+                return Some((a, act, asked));
+            }
+        }
+        self.record.transcript.push(format!("({} asked; nobody acts.)", asked.len()));
+        None
+    }
+
+    /// The belief facts of every agent at the true world, in words.
+    fn beliefs(&mut self) -> Vec<(usize, String)> {
+        let mut topics: Vec<Formula> = Vec::new();
+        let truth = self.ws.state(self.truth).clone();
+        for &kb in truth.model().kbs() {
+            for &c in self.ws.reasoner.constraints(kb) {
+                let k = self.ws.language.constraint(c).kind;
+                if matches!(k, ConstraintKind::Task | ConstraintKind::Intent) && !topics.contains(&Formula::In(c)) {
+                    topics.push(Formula::In(c));
+                }
+            }
+        }
+        let mut out = Vec::new();
+        let failure = self.ws.failure().clone();
+        for a in self.ws.language.agent_ids() {
+            for t in &topics {
+                for phi in [t.clone(), t.clone().not()] {
+                    if self.ws.holds(self.truth, &phi.clone().believed_by(a)) {
+                        out.push((a.0 as usize, formula_words(&self.ws.language, &self.text, &phi)));
+                    }
+                }
+            }
+            if self.ws.holds(self.truth, &failure.clone().believed_by(a)) {
+                out.push((a.0 as usize, "the task has failed".to_string()));
+            }
+            if self.ws.holds(self.truth, &Formula::Suc.believed_by(a)) {
+                out.push((a.0 as usize, "the task has succeeded".to_string()));
+            }
+        }
+        out
+    }
+
+    /// Apply an action by `actor` to every agent and the truth (a question is
+    /// answered first by the asked agent; the answer is what everyone observes).
+    pub fn apply(&mut self, actor: AgentId, act: Act, decisions: Vec<usize>) -> Result<()> {
+        let before = self.beliefs();
+        let mut observed = vec![(actor, act.clone())];
+        if let Act::Ask { to, formula } = &act {
+            let answer = self.agents[to.0 as usize].answer(&mut self.ws, formula);
+            observed = vec![(*to, Act::Answer { formula: formula.clone(), answer })];
+        }
+        let mut words = vec![act_words(&self.ws.language, &self.text, actor, &act)];
+        for (who, a) in &observed {
+            if *a != act {
+                words.push(act_words(&self.ws.language, &self.text, *who, a));
+            }
+            for agent in &mut self.agents {
+                agent.observe(&mut self.ws, *who, a).map_err(|e| e.within(&format!("agent {}", agent.me.0)))?;
+            }
+            let t = self.ws.apply(self.truth, *who, a).map_err(|m| Error::invalid("truth", m))?;
+            self.truth = t.state;
+        }
+        let after = self.beliefs();
+        let mut changes = Vec::new();
+        for (a, b) in &after {
+            if !before.contains(&(*a, b.clone())) {
+                changes.push(BeliefChange {
+                    agent: self.text.agents[*a].clone(),
+                    now_believes: b.clone(),
+                    gained: true,
+                });
+            }
+        }
+        for (a, b) in &before {
+            if !after.contains(&(*a, b.clone())) {
+                changes.push(BeliefChange {
+                    agent: self.text.agents[*a].clone(),
+                    now_believes: b.clone(),
+                    gained: false,
+                });
+            }
+        }
+        let step = self.record.steps.len() as u32 + 1;
+        let line = words.join(" ");
+        self.record.transcript.push(format!("{step}. {line}"));
+        for c in &changes {
+            let verb = if c.gained { "now believes" } else { "no longer believes" };
+            self.record.transcript.push(format!("   ({} {verb}: {}.)", c.agent, c.now_believes));
+        }
+        self.record.steps.push(StepRecord {
+            step,
+            agent: self.text.agent(actor).to_string(),
+            action: act.text(&self.ws.language),
+            words: line,
+            decisions,
+            changes,
+        });
+        Ok(())
+    }
+
+    /// One step: decide and apply. Returns false when the run has ended.
+    pub fn step(&mut self, stop: &mut dyn FnMut(u32) -> bool) -> Result<bool> {
+        if self.done {
+            return Ok(false);
+        }
+        if self.record.steps.len() as u32 >= self.record.options.max_steps {
+            self.record.step_cap_hit = true;
+            self.finish();
+            return Ok(false);
+        }
+        match self.decide(stop) {
+            Some((a, act, asked)) => {
+                self.apply(a, act, asked)?;
+                Ok(true)
+            }
+            None => {
+                self.finish();
+                Ok(false)
+            }
+        }
+    }
+
+    /// Run to the end.
+    pub fn run(&mut self, stop: &mut dyn FnMut(u32) -> bool) -> Result<()> {
+        while self.step(stop)? {}
+        Ok(())
+    }
+
+    fn finish(&mut self) {
+        self.done = true;
+        let failure = self.ws.failure().clone();
+        let truth = self.truth;
+        let outcome = if self.ws.holds(truth, &failure) {
+            Outcome::Failure
+        } else if self.ws.holds(truth, &Formula::Suc) {
+            Outcome::Success
+        } else {
+            Outcome::Hang
+        };
+        let ids: Vec<AgentId> = self.ws.language.agent_ids().collect();
+        let mut all_fail = true;
+        let mut all_suc = true;
+        for (i, &a) in ids.iter().enumerate() {
+            let s = self.agents[i].state;
+            all_fail &= self.ws.holds(s, &failure.clone().believed_by(a));
+            all_suc &= self.ws.holds(s, &Formula::Suc.believed_by(a));
+        }
+        self.record.outcome = outcome;
+        self.record.all_believe_failure = outcome == Outcome::Failure && all_fail;
+        self.record.all_believe_success = outcome == Outcome::Success && all_suc;
+        let cap = if self.record.step_cap_hit { " (step cap reached)" } else { "" };
+        self.record.transcript.push(format!("Outcome: {outcome:?}{cap}."));
+    }
+}
+
+/// Run a team on a case to the end.
+pub fn run_team(case: Case, team: &[AgentKind], options: RunOptions) -> Result<RunRecord> {
+    let mut sim = Simulation::new(case, team, options)?;
+    sim.run(&mut |_| false)?;
+    Ok(sim.record)
+}

@@ -1,0 +1,241 @@
+//! Reading JSON files with errors that name the file and the JSON path, the
+//! order-preserving name → value objects the formats use, and a compact
+//! pretty-printer for writing them back (`docs/formats.md`).
+
+use crate::error::{Error, ErrorKind, Result};
+use serde::de::{DeserializeOwned, MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::fmt;
+use std::io::Read;
+use std::marker::PhantomData;
+use std::path::Path;
+
+/// Largest model or action file accepted, in bytes (4 MiB).
+pub const MAX_FILE_BYTES: usize = 4 << 20;
+
+/// A JSON object `{"name": value, …}` read in document order, duplicates kept
+/// (validation reports them with their name). serde_json's `preserve_order`
+/// feature is not needed: its deserializer streams object entries in order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Named<V>(pub Vec<(String, V)>);
+
+impl<V> Default for Named<V> {
+    fn default() -> Self {
+        Named(Vec::new())
+    }
+}
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for Named<V> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        struct NamedVisitor<V>(PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> Visitor<'de> for NamedVisitor<V> {
+            type Value = Named<V>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("an object of names")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> std::result::Result<Named<V>, A::Error> {
+                let mut out = Vec::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    let value = map.next_value::<V>()?;
+                    out.push((key, value));
+                }
+                Ok(Named(out))
+            }
+        }
+        deserializer.deserialize_map(NamedVisitor(PhantomData))
+    }
+}
+
+impl<V: Serialize> Serialize for Named<V> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+impl<V> Named<V> {
+    /// The first name that occurs twice, with the index of its second occurrence.
+    pub fn duplicate(&self) -> Option<(usize, &str)> {
+        (0..self.0.len())
+            .find(|&i| self.0[..i].iter().any(|(k, _)| *k == self.0[i].0))
+            .map(|i| (i, self.0[i].0.as_str()))
+    }
+}
+
+/// A document that must be a JSON object (serde would also accept a derived
+/// struct written as an array of its fields in order).
+pub(crate) struct ObjectOnly<T>(pub T);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for ObjectOnly<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        struct ObjectVisitor<T>(PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for ObjectVisitor<T> {
+            type Value = T;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a JSON object")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<T, A::Error> {
+                T::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+            }
+        }
+        deserializer.deserialize_map(ObjectVisitor(PhantomData)).map(ObjectOnly)
+    }
+}
+
+/// `file: path` for an error at `path` inside `file` (just `file` when the path is empty).
+pub(crate) fn at_file(mut e: Error, file: &str) -> Error {
+    e.location = if e.location.is_empty() { file.to_string() } else { format!("{file}: {}", e.location) };
+    e
+}
+
+/// Deserialize a document, with the JSON path of any error (and line/column from serde_json).
+pub(crate) fn from_json<T: DeserializeOwned>(text: &str, file: &str) -> Result<T> {
+    if text.len() > MAX_FILE_BYTES {
+        return Err(Error::limit(file, format!("the file has {} bytes (at most {MAX_FILE_BYTES})", text.len())));
+    }
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let location = if path == "." { file.to_string() } else { format!("{file}: {path}") };
+        Error::invalid(location, e.into_inner().to_string())
+    })?;
+    de.end().map_err(|e| Error::invalid(file, e.to_string()))?;
+    Ok(value)
+}
+
+/// Read a whole file as UTF-8 text, refusing files larger than [`MAX_FILE_BYTES`].
+pub fn read_text(path: &Path) -> Result<String> {
+    let name = path.display().to_string();
+    let io = |m: String| Error { location: name.clone(), kind: ErrorKind::Io(m) };
+    let file = std::fs::File::open(path).map_err(|e| io(format!("cannot open: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(|e| io(format!("cannot read: {e}")))?;
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(Error::limit(name, format!("the file is larger than {MAX_FILE_BYTES} bytes")));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| Error::invalid(name, format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))
+}
+
+/// Compact JSON with a space after `,` and `:` — one readable line per value.
+pub(crate) fn compact<T: Serialize + ?Sized>(value: &T) -> String {
+    struct Spaced;
+    impl serde_json::ser::Formatter for Spaced {
+        fn begin_array_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W, first: bool) -> std::io::Result<()> {
+            if first {
+                Ok(())
+            } else {
+                w.write_all(b", ")
+            }
+        }
+        fn begin_object_key<W: ?Sized + std::io::Write>(&mut self, w: &mut W, first: bool) -> std::io::Result<()> {
+            if first {
+                Ok(())
+            } else {
+                w.write_all(b", ")
+            }
+        }
+        fn begin_object_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+            w.write_all(b": ")
+        }
+    }
+    let mut out = Vec::new();
+    let mut ser = serde_json::Serializer::with_formatter(&mut out, Spaced);
+    // Serializing our own plain data types to memory cannot fail.
+    if value.serialize(&mut ser).is_err() {
+        return "null".to_string();
+    }
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// A JSON object written two levels deep: top-level fields on their own lines,
+/// and for object or array fields one compact line per member.
+#[derive(Default)]
+pub(crate) struct Layout {
+    fields: Vec<String>,
+}
+
+/// One member of an expanded field: `"key": value` in an object, `value` in an array.
+pub(crate) enum Member {
+    /// An object member.
+    Keyed(String, String),
+    /// An array element.
+    Item(String),
+}
+
+impl Layout {
+    /// A field written on one line.
+    pub fn field(&mut self, key: &str, value: String) {
+        self.fields.push(format!("  {}: {value}", compact(key)));
+    }
+
+    /// A field whose members each get a line (`{}` or `[]` when empty).
+    pub fn expanded(&mut self, key: &str, object: bool, members: Vec<Member>) {
+        let (open, close) = if object { ('{', '}') } else { ('[', ']') };
+        if members.is_empty() {
+            self.fields.push(format!("  {}: {open}{close}", compact(key)));
+            return;
+        }
+        let lines: Vec<String> = members
+            .into_iter()
+            .map(|m| match m {
+                Member::Keyed(k, v) => format!("    {}: {v}", compact(&k)),
+                Member::Item(v) => format!("    {v}"),
+            })
+            .collect();
+        self.fields.push(format!("  {}: {open}\n{}\n  {close}", compact(key), lines.join(",\n")));
+    }
+
+    /// The document, ending with a newline.
+    pub fn finish(self) -> String {
+        format!("{{\n{}\n}}\n", self.fields.join(",\n"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_named_keeps_document_order_and_duplicates() {
+        let n: Named<u32> = serde_json::from_str(r#"{"b": 1, "a": 2, "b": 3}"#).unwrap();
+        assert_eq!(n.0, [("b".to_string(), 1), ("a".to_string(), 2), ("b".to_string(), 3)]);
+        assert_eq!(n.duplicate(), Some((2, "b")));
+        assert_eq!(compact(&n), r#"{"b": 1, "a": 2, "b": 3}"#);
+    }
+
+    #[test]
+    fn json_errors_name_file_path_line_and_column() {
+        let e = from_json::<Named<Vec<u32>>>("{\"x\": [1, \"two\"]}", "f.json").unwrap_err();
+        assert_eq!(e.location, "f.json: x[1]");
+        assert!(e.to_string().contains("line 1 column"), "{e}");
+        let e = from_json::<Named<u32>>("{} trailing", "f.json").unwrap_err();
+        assert_eq!(e.location, "f.json");
+    }
+
+    #[test]
+    fn json_refuses_files_over_the_limit() {
+        let big = format!("[{}0]", "0,".repeat(MAX_FILE_BYTES / 2));
+        let e = from_json::<Vec<u32>>(&big, "big.json").unwrap_err();
+        assert!(matches!(e.kind, ErrorKind::Limit(_)), "{e}");
+    }
+
+    #[test]
+    fn json_deep_nesting_is_an_error_not_a_crash() {
+        let deep = format!("{}{}", "[".repeat(10_000), "]".repeat(10_000));
+        assert!(from_json::<Named<u32>>(&deep, "deep.json").is_err());
+    }
+
+    #[test]
+    fn json_layout_writes_two_levels() {
+        let mut l = Layout::default();
+        l.field("a", compact(&[1, 2]));
+        l.expanded("b", true, vec![Member::Keyed("k".into(), compact("v"))]);
+        l.expanded("c", false, vec![]);
+        assert_eq!(l.finish(), "{\n  \"a\": [1, 2],\n  \"b\": {\n    \"k\": \"v\"\n  },\n  \"c\": []\n}\n");
+    }
+}

@@ -1,0 +1,445 @@
+//! The model file: decision variables, time points, agents, named
+//! constraints, a plausibility model whose worlds are knowledge bases, the
+//! designated worlds, and formulas to check — the state `(M, W_d)` of the
+//! paper's "Background" and "Conditional Doxastic Logic on Knowledge Bases"
+//! as a JSON document (format: `docs/formats.md`).
+//!
+//! Every error names the file and the JSON path (`worlds[1].kb[0]`), and a
+//! formula or constraint that does not parse also carries the character
+//! position ([`Error::report`] adds the caret line).
+
+use super::json::{at_file, from_json, read_text, Named, ObjectOnly};
+use super::levels::{plausibility, NamedLevels};
+use crate::error::{Error, Result};
+use crate::kb::Reasoner;
+use crate::logic::{
+    is_identifier, parse_constraint, parse_formula_at, ConstraintId, ConstraintKind, Expr, Formula, Language, VarId,
+    Vocabulary,
+};
+use crate::model::{PlausibilityModel, State, MAX_WORLDS};
+use serde::de::{MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::fmt;
+use std::path::Path;
+use std::rc::Rc;
+
+/// Most formulas one model file may list.
+pub const MAX_MODEL_FORMULAS: usize = 4096;
+
+/// The JSON document of a model file, as written (names, not ids).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ModelDocument {
+    /// For people: what the model shows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Decision variable → its domain, in order.
+    #[serde(default)]
+    pub variables: Named<Vec<String>>,
+    /// Time point → its guard (a conjunction of assignments, or `true`).
+    #[serde(default)]
+    pub time_points: Named<String>,
+    /// The agents.
+    pub agents: Vec<String>,
+    /// Constraint name → the constraint, with a label for people.
+    #[serde(default)]
+    pub constraints: Named<ConstraintEntry>,
+    /// The worlds with their knowledge bases.
+    pub worlds: Vec<WorldEntry>,
+    /// Agent → classes → rank levels → world names.
+    pub plausibility: NamedLevels,
+    /// The designated worlds `W_d`.
+    pub designated: Vec<String>,
+    /// Formulas to evaluate, with optional expected truth at the state.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub formulas: Vec<FormulaEntry>,
+}
+
+/// Where a constraint comes from, as written in files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum KindName {
+    /// [`ConstraintKind::Task`]
+    Task,
+    /// [`ConstraintKind::Intent`]
+    Intent,
+    /// [`ConstraintKind::Encoding`]
+    Encoding,
+    /// [`ConstraintKind::Execution`]
+    Execution,
+}
+
+impl KindName {
+    /// The library's kind.
+    pub fn kind(self) -> ConstraintKind {
+        match self {
+            KindName::Task => ConstraintKind::Task,
+            KindName::Intent => ConstraintKind::Intent,
+            KindName::Encoding => ConstraintKind::Encoding,
+            KindName::Execution => ConstraintKind::Execution,
+        }
+    }
+
+    /// The name of a library kind (a query constraint in a KB is written as an intent).
+    pub fn of(kind: ConstraintKind) -> KindName {
+        match kind {
+            ConstraintKind::Task => KindName::Task,
+            ConstraintKind::Intent | ConstraintKind::Query => KindName::Intent,
+            ConstraintKind::Encoding => KindName::Encoding,
+            ConstraintKind::Execution => KindName::Execution,
+        }
+    }
+}
+
+/// A named constraint.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ConstraintEntry {
+    /// The constraint text, e.g. `(mug & coffee) | (glass & juice)`.
+    pub constraint: String,
+    /// A sentence for people.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// Where it comes from (default `task`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<KindName>,
+}
+
+/// A world: its name and its knowledge base.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct WorldEntry {
+    /// The world's name, unique in the file.
+    pub name: String,
+    /// The constraints of its knowledge base.
+    pub kb: Vec<KbEntry>,
+}
+
+/// A member of a knowledge base: a constraint name or text (an unnamed text
+/// is an intent), or `{"constraint": text, "kind": …}` for another kind.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum KbEntry {
+    /// A constraint name, or an unnamed constraint (kind intent).
+    Text(String),
+    /// An unnamed constraint of the given kind.
+    WithKind(KindedConstraint),
+}
+
+/// An unnamed constraint with its kind.
+#[derive(Clone, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct KindedConstraint {
+    /// The constraint text.
+    pub constraint: String,
+    /// Where it comes from.
+    pub kind: KindName,
+}
+
+impl<'de> Deserialize<'de> for KbEntry {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        struct EntryVisitor;
+        impl<'de> Visitor<'de> for EntryVisitor {
+            type Value = KbEntry;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(r#"a constraint name or text, or {"constraint": text, "kind": kind}"#)
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<KbEntry, E> {
+                Ok(KbEntry::Text(v.to_string()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<KbEntry, A::Error> {
+                KindedConstraint::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(KbEntry::WithKind)
+            }
+        }
+        deserializer.deserialize_any(EntryVisitor)
+    }
+}
+
+impl Serialize for KbEntry {
+    fn serialize<S: Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            KbEntry::Text(t) => serializer.serialize_str(t),
+            KbEntry::WithKind(k) => k.serialize(serializer),
+        }
+    }
+}
+
+/// A formula to evaluate.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct FormulaEntry {
+    /// The formula text.
+    pub formula: String,
+    /// Its expected truth at the state (all designated worlds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expect: Option<bool>,
+    /// For people: what it says.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+}
+
+/// A formula of a model file, parsed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ModelFormula {
+    /// The text as written in the file.
+    pub text: String,
+    /// The parsed formula.
+    pub formula: Formula,
+    /// Its expected truth at the state, if given.
+    pub expect: Option<bool>,
+    /// What it says, for people, if given.
+    pub description: Option<String>,
+}
+
+/// A loaded model file: the language, a reasoner over it, the state and the formulas.
+pub struct LoadedModel {
+    /// The file's description, if any.
+    pub description: Option<String>,
+    /// Vocabulary, agents and constraint table.
+    pub language: Language,
+    /// The knowledge-base reasoner for this language.
+    pub reasoner: Reasoner,
+    /// The state `(M, W_d)`.
+    pub state: State,
+    /// The formulas listed in the file, in order.
+    pub formulas: Vec<ModelFormula>,
+}
+
+impl LoadedModel {
+    /// The current state written as a model file (see [`super::write_model`]).
+    pub fn to_json(&self) -> String {
+        super::write_model(&self.language, &self.reasoner, &self.state, self.description.as_deref(), &self.formulas)
+    }
+}
+
+/// Load a model file from its text; `file` names it in errors.
+pub fn load_model(text: &str, file: &str) -> Result<LoadedModel> {
+    let ObjectOnly(doc) = from_json::<ObjectOnly<ModelDocument>>(text, file)?;
+    build(doc).map_err(|e| at_file(e, file))
+}
+
+/// Read and load a model file.
+pub fn load_model_file(path: &Path) -> Result<LoadedModel> {
+    let text = read_text(path)?;
+    load_model(&text, &path.display().to_string())
+}
+
+/// The assignments of a guard, which must be a conjunction of `v = d` (or `true`).
+pub(crate) fn guard_assignments(
+    expr: &Expr,
+    vocabulary: &Vocabulary,
+    out: &mut Vec<(VarId, u32)>,
+) -> std::result::Result<(), String> {
+    match expr {
+        Expr::True => Ok(()),
+        Expr::Assign(v, d) => {
+            if out.iter().any(|(w, _)| w == v) {
+                return Err(format!("the guard assigns {} twice", vocabulary.variable(*v).name));
+            }
+            out.push((*v, *d));
+            Ok(())
+        }
+        Expr::And(parts) => parts.iter().try_for_each(|p| guard_assignments(p, vocabulary, out)),
+        _ => Err("a guard is a conjunction of var=value assignments (or true)".to_string()),
+    }
+}
+
+fn vocabulary(doc: &ModelDocument) -> Result<Vocabulary> {
+    let mut voc = Vocabulary::new();
+    if let Some((_, name)) = doc.variables.duplicate() {
+        return Err(Error::invalid(format!("variables.{name}"), format!("variable {name} is given twice")));
+    }
+    for (name, values) in &doc.variables.0 {
+        let here = format!("variables.{name}");
+        for (i, v) in values.iter().enumerate() {
+            if !is_identifier(v) {
+                return Err(Error::invalid(
+                    format!("{here}[{i}]"),
+                    format!("value {v:?} is not an identifier (letters, digits and _, not starting with a digit, not a keyword)"),
+                ));
+            }
+            if values[..i].contains(v) {
+                return Err(Error::invalid(format!("{here}[{i}]"), format!("value {v} is given twice")));
+            }
+        }
+        let values: Vec<&str> = values.iter().map(String::as_str).collect();
+        voc.add_variable(name, &values).map_err(|e| e.within(&here))?;
+    }
+    if let Some((_, name)) = doc.time_points.duplicate() {
+        return Err(Error::invalid(format!("time_points.{name}"), format!("time point {name} is given twice")));
+    }
+    for (name, guard) in &doc.time_points.0 {
+        let here = format!("time_points.{name}");
+        let expr = parse_constraint(guard, &voc).map_err(|e| Error::parse(&here, e))?;
+        let mut assignments = Vec::new();
+        guard_assignments(&expr, &voc, &mut assignments).map_err(|m| Error::invalid(&here, m))?;
+        voc.add_time_point(name, assignments).map_err(|e| e.within(&here))?;
+    }
+    Ok(voc)
+}
+
+/// The constraint a KB entry names or writes.
+pub(crate) fn kb_member(entry: &KbEntry, language: &mut Language, here: &str) -> Result<ConstraintId> {
+    let (text, kind) = match entry {
+        KbEntry::Text(t) => (t, ConstraintKind::Intent),
+        KbEntry::WithKind(k) => (&k.constraint, k.kind.kind()),
+    };
+    if let Some(id) = language.constraint_by_name(text) {
+        return match entry {
+            KbEntry::Text(_) => Ok(id),
+            KbEntry::WithKind(_) => Err(Error::invalid(
+                here,
+                format!("{text} is a named constraint: write \"{text}\" (its kind is given in constraints)"),
+            )),
+        };
+    }
+    let voc = language.vocabulary();
+    if is_identifier(text) && voc.symbol(text).is_none() && voc.assignments_with_value(text).is_empty() {
+        let mut names: Vec<String> = (0..language.constraint_count() as u32)
+            .filter_map(|c| language.constraint(ConstraintId(c)).name.clone())
+            .collect();
+        names.truncate(12);
+        let known =
+            if names.is_empty() { "none are named".to_string() } else { format!("constraints: {}", names.join(", ")) };
+        return Err(Error::invalid(here, format!("unknown constraint name {text:?} ({known})")));
+    }
+    let expr = parse_constraint(text, voc).map_err(|e| Error::parse(here, e))?;
+    language.intern(&expr, kind).map_err(|e| e.within(here))
+}
+
+fn build(doc: ModelDocument) -> Result<LoadedModel> {
+    let voc = vocabulary(&doc)?;
+    let agents: Vec<&str> = doc.agents.iter().map(String::as_str).collect();
+    let mut language = Language::new(voc, &agents)?;
+
+    if let Some((_, name)) = doc.constraints.duplicate() {
+        return Err(Error::invalid(format!("constraints.{name}"), format!("constraint {name} is given twice")));
+    }
+    for (name, entry) in &doc.constraints.0 {
+        let here = format!("constraints.{name}");
+        let expr = parse_constraint(&entry.constraint, language.vocabulary())
+            .map_err(|e| Error::parse(format!("{here}.constraint"), e))?;
+        let kind = entry.kind.map_or(ConstraintKind::Task, KindName::kind);
+        language.add_named(name, &expr, entry.label.as_deref(), kind).map_err(|e| e.within(&here))?;
+    }
+
+    if doc.worlds.is_empty() {
+        return Err(Error::invalid("worlds", "a model needs at least one world"));
+    }
+    if doc.worlds.len() > MAX_WORLDS {
+        return Err(Error::limit("worlds", format!("{} worlds (at most {MAX_WORLDS})", doc.worlds.len())));
+    }
+    let mut reasoner = Reasoner::new(&language);
+    let mut names: Vec<String> = Vec::with_capacity(doc.worlds.len());
+    let mut kbs = Vec::with_capacity(doc.worlds.len());
+    for (i, world) in doc.worlds.iter().enumerate() {
+        let here = format!("worlds[{i}]");
+        if world.name.trim().is_empty() {
+            return Err(Error::invalid(format!("{here}.name"), "a world needs a name"));
+        }
+        if let Some(j) = names.iter().position(|n| *n == world.name) {
+            return Err(Error::invalid(
+                format!("{here}.name"),
+                format!("world {} is already worlds[{j}]: world names are unique", world.name),
+            ));
+        }
+        let mut members = Vec::with_capacity(world.kb.len());
+        for (k, entry) in world.kb.iter().enumerate() {
+            let at = format!("{here}.kb[{k}]");
+            let c = kb_member(entry, &mut language, &at)?;
+            if let Some(j) = members.iter().position(|&m| m == c) {
+                return Err(Error::invalid(at, format!("the same constraint as {here}.kb[{j}]")));
+            }
+            members.push(c);
+        }
+        names.push(world.name.clone());
+        kbs.push(reasoner.kb(members));
+    }
+
+    let order = plausibility(&doc.plausibility, &names, &language, "plausibility", "world")?;
+
+    if doc.designated.is_empty() {
+        return Err(Error::invalid("designated", "a state needs at least one designated world"));
+    }
+    let mut designated = Vec::with_capacity(doc.designated.len());
+    for (i, name) in doc.designated.iter().enumerate() {
+        let at = format!("designated[{i}]");
+        let w = names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| Error::invalid(&at, format!("unknown world {name:?} (worlds: {})", names.join(", "))))?;
+        if designated.contains(&w) {
+            return Err(Error::invalid(at, format!("world {name} is designated twice")));
+        }
+        designated.push(w);
+    }
+    let model = PlausibilityModel::new(kbs, names, order)?;
+    let state = State::new(Rc::new(model), designated)?;
+
+    if doc.formulas.len() > MAX_MODEL_FORMULAS {
+        return Err(Error::limit(
+            "formulas",
+            format!("{} formulas (at most {MAX_MODEL_FORMULAS})", doc.formulas.len()),
+        ));
+    }
+    let mut formulas = Vec::with_capacity(doc.formulas.len());
+    for (i, entry) in doc.formulas.into_iter().enumerate() {
+        let formula = parse_formula_at(&entry.formula, &mut language, &format!("formulas[{i}].formula"))?;
+        formulas.push(ModelFormula {
+            text: entry.formula,
+            formula,
+            expect: entry.expect,
+            description: entry.description,
+        });
+    }
+    Ok(LoadedModel { description: doc.description, language, reasoner, state, formulas })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CASE1: &str = include_str!("../../domains/models/breakfast_case1.json");
+
+    #[test]
+    fn model_file_case1_loads_with_its_formulas() {
+        let m = load_model(CASE1, "case1.json").unwrap();
+        assert_eq!(m.language.agents(), ["R", "H"]);
+        assert_eq!(m.state.model().names(), ["w1", "w2"]);
+        assert_eq!(m.state.designated(), [0]);
+        assert_eq!(m.formulas.len(), 4);
+        assert!(m.formulas.iter().all(|f| f.expect == Some(true)));
+    }
+
+    #[test]
+    fn model_file_keeps_the_order_of_variables_as_written() {
+        let text = CASE1.replace(
+            r#""container": ["mug", "glass"],
+    "drink": ["coffee", "juice"]"#,
+            r#""drink": ["coffee", "juice"],
+    "container": ["mug", "glass"]"#,
+        );
+        assert_ne!(text, CASE1);
+        let m = load_model(&text, "x.json").unwrap();
+        let names: Vec<&str> = m.language.vocabulary().variables().iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["drink", "container"]);
+    }
+
+    #[test]
+    fn model_file_guard_must_be_a_conjunction_of_assignments() {
+        let voc = {
+            let mut v = Vocabulary::new();
+            v.add_variable("x", &["a", "b"]).unwrap();
+            v.add_variable("y", &["c", "d"]).unwrap();
+            v
+        };
+        let guard = |t: &str| {
+            let mut out = Vec::new();
+            guard_assignments(&parse_constraint(t, &voc).unwrap(), &voc, &mut out).map(|_| out)
+        };
+        assert_eq!(guard("x=a & y=d"), Ok(vec![(VarId(0), 0), (VarId(1), 1)]));
+        assert_eq!(guard("true"), Ok(vec![]));
+        assert!(guard("x=a | y=d").is_err());
+        assert!(guard("!x=a").is_err());
+        assert!(guard("x=a & x=b").unwrap_err().contains("twice"));
+    }
+}

@@ -1,0 +1,497 @@
+//! The MCTS (paper, "Search Tree", "Tree Policy & Simulation (Default)
+//! Policy", "Back Up", "Implicit Belief Revision", "Performance
+//! Optimization"; DESIGN.md §2 "The online agent" for what the paper leaves
+//! open; `docs/algorithm.md` for our further decisions).
+
+use super::act::{Act, ActKind};
+use super::config::{ln, Goal, MctsConfig};
+use super::tree::{ActionEdge, Node, NodeId, NodeKind, Tree, View};
+use super::workspace::{StateId, Workspace};
+use crate::logic::{AgentId, Formula};
+use rand::rngs::StdRng;
+use rand::RngExt;
+
+const EPS: f64 = 1e-9;
+
+/// Why a search stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// All iterations were run.
+    Iterations,
+    /// The caller's deadline (or cancel) stopped it.
+    Deadline,
+    /// The tree reached its node limit.
+    NodeLimit,
+    /// The root has nothing left to explore (every path is terminal).
+    Exhausted,
+}
+
+/// One of the root's actions with its score and visits: why the agent chose.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RootAction {
+    /// The action (machine text, e.g. `execute e_mug`).
+    pub action: String,
+    /// Its score.
+    pub score: f64,
+    /// Its visits.
+    pub visits: u32,
+}
+
+/// The result of one search.
+pub struct SearchResult {
+    /// The chosen action, `None` to wait.
+    pub choice: Option<Act>,
+    /// The root's actions with scores and visits, in expansion order.
+    pub root_actions: Vec<(Act, f64, u32)>,
+    /// Iterations run.
+    pub iterations: u32,
+    /// Why the search stopped.
+    pub stop: StopReason,
+    /// The tree.
+    pub tree: Tree,
+}
+
+/// The MCTS over one workspace.
+pub struct Mcts<'w> {
+    ws: &'w mut Workspace,
+    config: MctsConfig,
+    rng: StdRng,
+    tree: Tree,
+    agents: Vec<AgentId>,
+    suc: Formula,
+}
+
+impl<'w> Mcts<'w> {
+    /// A search from the root state `s_ego = (M, min_a(W_d))`.
+    pub fn new(ws: &'w mut Workspace, config: MctsConfig, root: StateId, rng: StdRng) -> Self {
+        let agents: Vec<AgentId> = ws.language.agent_ids().collect();
+        let mut node = Node::new(NodeKind::RootDecision, root, None);
+        node.agent = Some(config.ego);
+        Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, suc: Formula::Suc }
+    }
+
+    /// Run the search; `stop(i)` is asked every few iterations (a deadline or a cancel).
+    pub fn run(mut self, stop: &mut dyn FnMut(u32) -> bool) -> SearchResult {
+        let mut reason = StopReason::Iterations;
+        let mut done = 0;
+        for i in 0..self.config.iterations {
+            if i % 16 == 0 && i > 0 && stop(i) {
+                reason = StopReason::Deadline;
+                break;
+            }
+            if self.tree.nodes.len() >= self.config.max_nodes {
+                reason = StopReason::NodeLimit;
+                break;
+            }
+            if !self.iterate() {
+                reason = StopReason::Exhausted;
+                done += 1;
+                break;
+            }
+            done += 1;
+        }
+        let root = &self.tree.nodes[0];
+        let root_actions: Vec<(Act, f64, u32)> = root
+            .actions
+            .iter()
+            .map(|e| (e.act.clone(), self.tree.nodes[e.subjective].score, self.tree.nodes[e.subjective].visits))
+            .collect();
+        let choice = choose(&root_actions);
+        SearchResult { choice, root_actions, iterations: done, stop: reason, tree: self.tree }
+    }
+
+    /// The termination test of the configured subroutine at a global state.
+    fn terminal(&mut self, s: StateId, horizon: u32) -> Option<f64> {
+        let ws = &mut *self.ws;
+        match self.config.goal {
+            Goal::SearchAction => {
+                if ws.holds(s, &ws.failure().clone()) {
+                    Some(0.0)
+                } else if ws.holds(s, &self.suc) || horizon >= self.config.horizon {
+                    Some(1.0)
+                } else {
+                    None
+                }
+            }
+            Goal::ExplainFailure => {
+                let f = ws.failure().clone();
+                let all = Formula::all(self.agents.iter().map(|&a| f.clone().believed_by(a)).collect());
+                ws.holds(s, &all).then_some(1.0)
+            }
+            Goal::AskIfFailure => {
+                let f = ws.failure().clone();
+                let e = self.config.ego;
+                let sure = Formula::Or(vec![f.clone().believed_by(e), f.not().believed_by(e)]);
+                ws.holds(s, &sure).then_some(1.0)
+            }
+            Goal::ExplainSuccess => {
+                let all = Formula::all(self.agents.iter().map(|&a| Formula::Suc.believed_by(a)).collect());
+                ws.holds(s, &all).then_some(1.0)
+            }
+        }
+    }
+
+    /// One iteration: select down the tree, expand one thing, back up. False if nothing is left to explore.
+    fn iterate(&mut self) -> bool {
+        let mut path = vec![0];
+        let mut node = 0;
+        let mut expanded = false;
+        loop {
+            match self.tree.nodes[node].kind {
+                NodeKind::RootDecision | NodeKind::Decision => {
+                    self.prepare(node);
+                    if let Some(act) = self.next_expandable(node) {
+                        self.expand_action(node, act);
+                        expanded = true;
+                        break;
+                    }
+                    let Some(child) = self.select_action(node) else { break };
+                    node = child;
+                }
+                NodeKind::Split => {
+                    let n = &self.tree.nodes[node];
+                    if n.terminal || n.children.is_empty() {
+                        break;
+                    }
+                    node = self.select_predict(node);
+                }
+                NodeKind::Predict => {
+                    let n = &self.tree.nodes[node];
+                    if n.terminal || n.depth >= self.config.max_depth {
+                        break;
+                    }
+                    if n.children.is_empty() {
+                        self.expand_predict(node);
+                        expanded = true;
+                        if self.tree.nodes[node].children.is_empty() {
+                            break;
+                        }
+                    }
+                    node = self.select_decision(node);
+                }
+            }
+            path.push(node);
+        }
+        for &id in path.iter().rev() {
+            self.tree.nodes[id].visits += 1;
+            self.rescore(id);
+        }
+        expanded || !self.tree.nodes[*path.last().unwrap_or(&0)].terminal || path.len() > 1
+    }
+
+    /// Compute the candidate actions of a root or decision node once.
+    fn prepare(&mut self, id: NodeId) {
+        if self.tree.nodes[id].ready {
+            return;
+        }
+        let n = &self.tree.nodes[id];
+        let (state, agent) = (n.state, n.agent.unwrap_or(self.config.ego));
+        let types = self.config.actions_of(agent);
+        let others: Vec<AgentId> = self.agents.iter().copied().filter(|&b| b != agent).collect();
+        let mut pending = self.ws.candidates(state, agent, types, &others);
+        if self.tree.nodes[id].depth >= self.config.max_depth {
+            pending.retain(|a| *a == Act::Noop);
+        }
+        let n = &mut self.tree.nodes[id];
+        n.pending = pending;
+        n.ready = true;
+    }
+
+    /// The next candidate to expand, if any: communications are skipped while
+    /// an expanded action scores strictly above their penalty.
+    fn next_expandable(&mut self, id: NodeId) -> Option<Act> {
+        let best = self.tree.nodes[id]
+            .actions
+            .iter()
+            .map(|e| self.tree.nodes[e.subjective].score)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let pending = &self.tree.nodes[id].pending;
+        let pos = pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))?;
+        Some(self.tree.nodes[id].pending.remove(pos))
+    }
+
+    fn push(&mut self, node: Node) -> NodeId {
+        self.tree.nodes.push(node);
+        self.tree.nodes.len() - 1
+    }
+
+    /// Expand one action of a root or decision node: its split node(s).
+    fn expand_action(&mut self, id: NodeId, act: Act) {
+        let n = &self.tree.nodes[id];
+        let agent = n.agent.unwrap_or(self.config.ego);
+        if n.kind == NodeKind::RootDecision {
+            let s = self.split(id, n.state, agent, &act, View::Root);
+            self.tree.nodes[id].actions.push(ActionEdge { act, subjective: s, objective: s });
+        } else {
+            let objective_state = n.state;
+            let mine = {
+                let st = self.ws.state(objective_state);
+                let order = st.model().order();
+                let a = agent.0 as usize;
+                let w = st.designated()[0];
+                order.min(a, order.cc(a, w))
+            };
+            let subjective_state = self.ws.repoint(objective_state, mine);
+            let sub = self.split(id, subjective_state, agent, &act, View::Subjective);
+            let obj = self.split(id, objective_state, agent, &act, View::Objective);
+            self.tree.nodes[id].actions.push(ActionEdge { act, subjective: sub, objective: obj });
+        }
+    }
+
+    /// A split node for `act` by `agent` applied to `state`, with its predict children scored by rollouts.
+    fn split(&mut self, parent: NodeId, state: StateId, agent: AgentId, act: &Act, view: View) -> NodeId {
+        let p = &self.tree.nodes[parent];
+        let (horizon, depth) = (p.horizon + u32::from(act.kind() == ActKind::Execution), p.depth + 1);
+        let mut node = Node::new(NodeKind::Split, state, Some(parent));
+        node.agent = Some(agent);
+        node.act = Some(act.clone());
+        node.view = Some(view);
+        node.horizon = horizon;
+        node.depth = depth;
+        node.penalty = self.config.penalties.of(act.kind());
+        match self.ws.apply(state, agent, act) {
+            Err(_) => {
+                node.terminal = true;
+                node.score = 0.0;
+                self.push(node)
+            }
+            Ok(t) => {
+                node.state = t.state;
+                if t.implicit_revision && matches!(act.kind(), ActKind::Execution | ActKind::Intent) {
+                    node.revision = true;
+                    node.terminal = true;
+                    node.score = 0.0;
+                    return self.push(node);
+                }
+                let id = self.push(node);
+                let worlds = self.ws.state(t.state).designated().to_vec();
+                for w in worlds {
+                    let g = self.ws.repoint(t.state, vec![w]);
+                    let mut pn = Node::new(NodeKind::Predict, g, Some(id));
+                    pn.horizon = horizon;
+                    pn.depth = depth;
+                    pn.waiter = (*act == Act::Noop).then_some(agent);
+                    match self.terminal(g, horizon) {
+                        Some(v) => {
+                            pn.terminal = true;
+                            pn.score = v;
+                        }
+                        None => {
+                            let r = self.rollout(g, horizon, pn.waiter);
+                            pn.rollout = r;
+                            pn.score = r;
+                        }
+                    }
+                    let c = self.push(pn);
+                    self.tree.nodes[id].children.push(c);
+                }
+                self.rescore(id);
+                id
+            }
+        }
+    }
+
+    /// Create the decision nodes of a predict node: one per agent who may act here.
+    fn expand_predict(&mut self, id: NodeId) {
+        let n = &self.tree.nodes[id];
+        let (state, waiter, horizon, depth) = (n.state, n.waiter, n.horizon, n.depth);
+        for &a in &self.agents.clone() {
+            if Some(a) == waiter || !self.config.actions_of(a).any_action() {
+                continue;
+            }
+            let mut d = Node::new(NodeKind::Decision, state, Some(id));
+            d.agent = Some(a);
+            d.horizon = horizon;
+            d.depth = depth;
+            let c = self.push(d);
+            self.tree.nodes[id].children.push(c);
+        }
+    }
+
+    fn ucb(&self, exploit: f64, visits: u32, parent_visits: u32) -> f64 {
+        if visits == 0 {
+            return f64::INFINITY;
+        }
+        exploit + self.config.exploration * (ln(parent_visits.max(1) as f64) / visits as f64).sqrt()
+    }
+
+    /// Tree policy at a root or decision node: UCB1 on the subjective score,
+    /// then the less visited of the two views.
+    fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
+        let n = &self.tree.nodes[id];
+        let mut best: Option<(f64, usize)> = None;
+        for (i, e) in n.actions.iter().enumerate() {
+            let (s, o) = (&self.tree.nodes[e.subjective], &self.tree.nodes[e.objective]);
+            let visits = if e.subjective == e.objective { s.visits } else { s.visits + o.visits };
+            let u = self.ucb(s.score, visits, n.visits);
+            if best.is_none_or(|(b, _)| u > b) {
+                best = Some((u, i));
+            }
+        }
+        let e = &n.actions[best?.1];
+        let (s, o) = (&self.tree.nodes[e.subjective], &self.tree.nodes[e.objective]);
+        Some(if o.visits < s.visits { e.objective } else { e.subjective })
+    }
+
+    /// Tree policy at a split node: UCB1 on the negated score (the worst case first).
+    fn select_predict(&mut self, id: NodeId) -> NodeId {
+        let n = &self.tree.nodes[id];
+        let mut best = (f64::NEG_INFINITY, n.children[0]);
+        for &c in &n.children {
+            let u = self.ucb(-self.tree.nodes[c].score, self.tree.nodes[c].visits, n.visits);
+            if u > best.0 {
+                best = (u, c);
+            }
+        }
+        best.1
+    }
+
+    /// Tree policy at a predict node: UCB1 on the decision child's score.
+    fn select_decision(&mut self, id: NodeId) -> NodeId {
+        let n = &self.tree.nodes[id];
+        let mut best = (f64::NEG_INFINITY, n.children[0]);
+        for &c in &n.children {
+            let u = self.ucb(self.tree.nodes[c].score, self.tree.nodes[c].visits, n.visits);
+            if u > best.0 {
+                best = (u, c);
+            }
+        }
+        best.1
+    }
+
+    /// Back up: recompute a node's score from its children's current scores.
+    fn rescore(&mut self, id: NodeId) {
+        let n = &self.tree.nodes[id];
+        if n.terminal {
+            return;
+        }
+        match n.kind {
+            NodeKind::Split => {
+                let min = n.children.iter().map(|&c| self.tree.nodes[c].score).fold(f64::INFINITY, f64::min);
+                let score = if min.is_finite() { min * n.penalty } else { 0.0 };
+                self.tree.nodes[id].score = score;
+            }
+            NodeKind::RootDecision => {
+                let max = n.actions.iter().map(|e| self.tree.nodes[e.subjective].score).fold(0.0, f64::max);
+                self.tree.nodes[id].score = max;
+            }
+            NodeKind::Decision => {
+                let (e, p_noop) = self.expectation(id);
+                let n = &mut self.tree.nodes[id];
+                n.score = e;
+                n.p_noop = p_noop;
+            }
+            NodeKind::Predict => {
+                let ready =
+                    !n.children.is_empty() && n.children.iter().all(|&c| !self.tree.nodes[c].actions.is_empty());
+                if !ready {
+                    self.tree.nodes[id].score = n.rollout;
+                    return;
+                }
+                let mut all_wait = 1.0;
+                let mut act_sum = 0.0;
+                let mut e_sum = 0.0;
+                for &c in &n.children {
+                    let d = &self.tree.nodes[c];
+                    all_wait *= d.p_noop;
+                    act_sum += 1.0 - d.p_noop;
+                    e_sum += d.score;
+                }
+                let score = if act_sum <= EPS { 0.0 } else { (1.0 - all_wait) * e_sum / act_sum };
+                self.tree.nodes[id].score = score.clamp(0.0, 1.0);
+            }
+        }
+    }
+
+    /// A decision node's expected utility `E_a` and `P_a(noop)` over its best actions.
+    fn expectation(&self, id: NodeId) -> (f64, f64) {
+        let n = &self.tree.nodes[id];
+        let scored: Vec<(&Act, f64, f64)> = n
+            .actions
+            .iter()
+            .map(|e| {
+                let oc = if e.act == Act::Noop { 0.0 } else { self.tree.nodes[e.objective].score };
+                (&e.act, self.tree.nodes[e.subjective].score, oc)
+            })
+            .collect();
+        let max = scored.iter().map(|s| s.1).fold(0.0, f64::max);
+        if max <= EPS {
+            return (0.0, 1.0);
+        }
+        let perfect = scored.iter().any(|(a, sc, _)| a.kind() == ActKind::Execution && *sc >= 1.0 - EPS);
+        let best: Vec<&(&Act, f64, f64)> =
+            scored.iter().filter(|(a, sc, _)| *sc >= max - EPS && !(perfect && **a == Act::Noop)).collect();
+        let total: f64 = best.iter().map(|b| b.1).sum();
+        let e = best.iter().map(|b| b.1 / total * b.2).sum();
+        let p_noop = best.iter().filter(|b| *b.0 == Act::Noop).map(|b| b.1 / total).sum();
+        (e, p_noop)
+    }
+
+    /// Simulation policy: agents in random order execute a random time point
+    /// they believe feasible; 0 when nobody can act. The agent who just
+    /// waited does not move first.
+    fn rollout(&mut self, start: StateId, horizon: u32, waiter: Option<AgentId>) -> f64 {
+        let mut s = start;
+        let mut h = horizon;
+        let mut first = true;
+        let movers: Vec<AgentId> =
+            self.agents.iter().copied().filter(|&a| self.config.actions_of(a).execution).collect();
+        let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
+        for _ in 0..limit {
+            if let Some(v) = self.terminal(s, h) {
+                return v;
+            }
+            let mut order = movers.clone();
+            if first {
+                order.retain(|&a| Some(a) != waiter);
+            }
+            first = false;
+            // Fisher–Yates with the seeded generator.
+            for i in (1..order.len()).rev() {
+                let j = self.rng.random_range(0..=i);
+                order.swap(i, j);
+            }
+            let mut moved = false;
+            for a in order {
+                let options = self.ws.executable(s, a);
+                if options.is_empty() {
+                    continue;
+                }
+                let e = options[self.rng.random_range(0..options.len())];
+                match self.ws.apply(s, a, &Act::Execute(e)) {
+                    Ok(t) => {
+                        s = t.state;
+                        h += 1;
+                        moved = true;
+                        break;
+                    }
+                    Err(_) => continue,
+                }
+            }
+            if !moved {
+                return 0.0;
+            }
+        }
+        self.terminal(s, h).unwrap_or(0.0)
+    }
+}
+
+/// The root's choice: the action with the highest score if it is positive,
+/// a non-noop on a tie; otherwise wait (`None`).
+fn choose(actions: &[(Act, f64, u32)]) -> Option<Act> {
+    let max = actions.iter().map(|a| a.1).fold(0.0, f64::max);
+    if max <= EPS {
+        return None;
+    }
+    let tied: Vec<&(Act, f64, u32)> = actions.iter().filter(|a| a.1 >= max - EPS).collect();
+    let pick = tied
+        .iter()
+        .filter(|a| a.0 != Act::Noop)
+        .max_by(|a, b| a.2.cmp(&b.2).then(std::cmp::Ordering::Greater))
+        .or_else(|| tied.first())?;
+    match pick.0 {
+        Act::Noop => None,
+        ref a => Some(a.clone()),
+    }
+}

@@ -1,0 +1,273 @@
+//! The search tree (paper, "Search Tree"): root decision, split, predict and
+//! decision nodes, subjective and objective edges, and its introspection as
+//! serialisable data with a DOT export.
+
+use super::act::Act;
+use super::workspace::StateId;
+use crate::logic::{AgentId, Language};
+
+/// Index of a node in the tree.
+pub type NodeId = usize;
+
+/// The paper's node types.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeKind {
+    /// The root: the ego's best action (bold circle).
+    RootDecision,
+    /// The state after an action, split into global states (diamond).
+    Split,
+    /// What may happen from a global state (square).
+    Predict,
+    /// One agent's choice (circle).
+    Decision,
+}
+
+/// How a split node hangs below its decision node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum View {
+    /// Below the root, where the two views coincide.
+    Root,
+    /// The acting agent's own view (a perspective shift; thick edge).
+    Subjective,
+    /// The parent predict node's view (thin edge).
+    Objective,
+}
+
+/// One action of a root or decision node with its split children.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActionEdge {
+    /// The action.
+    pub act: Act,
+    /// The split node from the agent's view.
+    pub subjective: NodeId,
+    /// The split node from the parent's view (equal to `subjective` at the root).
+    pub objective: NodeId,
+}
+
+/// A node of the search tree.
+#[derive(Clone, Debug)]
+pub struct Node {
+    /// Node type.
+    pub kind: NodeKind,
+    /// Root/decision: the deciding agent; split: the actor.
+    pub agent: Option<AgentId>,
+    /// Split: the action that led here.
+    pub act: Option<Act>,
+    /// Split: subjective or objective.
+    pub view: Option<View>,
+    /// The node's state.
+    pub state: StateId,
+    /// Parent node.
+    pub parent: Option<NodeId>,
+    /// Split: predict children; predict: decision children.
+    pub children: Vec<NodeId>,
+    /// Root/decision: expanded actions.
+    pub actions: Vec<ActionEdge>,
+    /// Root/decision: candidate actions not yet expanded (front first).
+    pub pending: Vec<Act>,
+    /// Root/decision: were the candidates computed?
+    pub ready: bool,
+    /// Utility score in [0, 1].
+    pub score: f64,
+    /// Predict: the rollout score kept until every decision child has an action.
+    pub rollout: f64,
+    /// Decision: probability of noop.
+    pub p_noop: f64,
+    /// Visits.
+    pub visits: u32,
+    /// Execution actions from the root.
+    pub horizon: u32,
+    /// Actions from the root.
+    pub depth: u32,
+    /// Terminal (score fixed).
+    pub terminal: bool,
+    /// Predict: the agent who just waited (it does not decide here).
+    pub waiter: Option<AgentId>,
+    /// Split: the action's penalty.
+    pub penalty: f64,
+    /// Split: the action caused implicit belief revision (score 0).
+    pub revision: bool,
+}
+
+impl Node {
+    /// A fresh node.
+    pub fn new(kind: NodeKind, state: StateId, parent: Option<NodeId>) -> Self {
+        Node {
+            kind,
+            agent: None,
+            act: None,
+            view: None,
+            state,
+            parent,
+            children: Vec::new(),
+            actions: Vec::new(),
+            pending: Vec::new(),
+            ready: false,
+            score: 0.0,
+            rollout: 0.0,
+            p_noop: 1.0,
+            visits: 0,
+            horizon: 0,
+            depth: 0,
+            terminal: false,
+            waiter: None,
+            penalty: 1.0,
+            revision: false,
+        }
+    }
+}
+
+/// A node as data for pictures (`epike tree`, the page).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct NodeView {
+    /// Node index.
+    pub id: NodeId,
+    /// Parent index.
+    pub parent: Option<NodeId>,
+    /// Node type.
+    pub kind: NodeKind,
+    /// Deciding agent or actor.
+    pub agent: Option<String>,
+    /// The action leading to a split node.
+    pub action: Option<String>,
+    /// Edge from the parent: root, subjective or objective.
+    pub view: Option<View>,
+    /// The chain of perspective shifts from the root ("R", "H", …).
+    pub perspective: Vec<String>,
+    /// Score.
+    pub score: f64,
+    /// Visits.
+    pub visits: u32,
+    /// Terminal?
+    pub terminal: bool,
+    /// Implicit belief revision at this split?
+    pub revision: bool,
+    /// Handle to the node's state.
+    pub state: StateId,
+    /// Children, most visited first.
+    pub children: Vec<NodeId>,
+}
+
+/// A search tree.
+#[derive(Clone, Debug, Default)]
+pub struct Tree {
+    /// The nodes; 0 is the root.
+    pub nodes: Vec<Node>,
+}
+
+impl Tree {
+    /// All children of a node (split/predict children, or the split nodes of its actions).
+    pub fn children_of(&self, id: NodeId) -> Vec<NodeId> {
+        let n = &self.nodes[id];
+        let mut out = n.children.clone();
+        for a in &n.actions {
+            out.push(a.subjective);
+            if a.objective != a.subjective {
+                out.push(a.objective);
+            }
+        }
+        out
+    }
+
+    /// The perspective chain of a node: the root's agent, then every agent
+    /// whose subjective edge lies on the path.
+    pub fn perspective(&self, id: NodeId) -> Vec<AgentId> {
+        let mut chain = Vec::new();
+        let mut at = Some(id);
+        while let Some(i) = at {
+            let n = &self.nodes[i];
+            if n.view == Some(View::Subjective) {
+                if let Some(a) = n.agent {
+                    chain.push(a);
+                }
+            }
+            if n.kind == NodeKind::RootDecision {
+                if let Some(a) = n.agent {
+                    chain.push(a);
+                }
+            }
+            at = n.parent;
+        }
+        chain.reverse();
+        chain
+    }
+
+    /// The tree as data, limited to `max_nodes` nodes with at least `min_visits`
+    /// visits, most visited children first (breadth-first from the root).
+    pub fn view(&self, language: &Language, max_nodes: usize, min_visits: u32) -> Vec<NodeView> {
+        let mut out = Vec::new();
+        let mut queue = std::collections::VecDeque::from([0usize]);
+        while let Some(id) = queue.pop_front() {
+            if out.len() >= max_nodes || id >= self.nodes.len() {
+                break;
+            }
+            let n = &self.nodes[id];
+            let mut children: Vec<NodeId> = self
+                .children_of(id)
+                .into_iter()
+                .filter(|&c| self.nodes[c].visits >= min_visits.max(if c == 0 { 0 } else { 1 }))
+                .collect();
+            children.sort_by(|&a, &b| self.nodes[b].visits.cmp(&self.nodes[a].visits).then(a.cmp(&b)));
+            queue.extend(children.iter().copied());
+            out.push(NodeView {
+                id,
+                parent: n.parent,
+                kind: n.kind,
+                agent: n.agent.map(|a| language.agent_name(a).to_string()),
+                action: n.act.as_ref().map(|a| a.text(language)),
+                view: n.view,
+                perspective: self.perspective(id).into_iter().map(|a| language.agent_name(a).to_string()).collect(),
+                score: n.score,
+                visits: n.visits,
+                terminal: n.terminal,
+                revision: n.revision,
+                state: n.state,
+                children,
+            });
+        }
+        let kept: std::collections::HashSet<NodeId> = out.iter().map(|v| v.id).collect();
+        for v in &mut out {
+            v.children.retain(|c| kept.contains(c));
+        }
+        out
+    }
+}
+
+/// DOT of a tree view with the paper's shapes: root bold circle, split
+/// diamond, predict square, decision circle; thick edges are subjective.
+pub fn tree_dot(nodes: &[NodeView]) -> String {
+    let mut s = String::from("digraph search_tree {\n  node [fontname=\"Helvetica\", fontsize=10];\n");
+    for n in nodes {
+        let (shape, style) = match n.kind {
+            NodeKind::RootDecision => ("circle", "bold"),
+            NodeKind::Split => ("diamond", "solid"),
+            NodeKind::Predict => ("square", "solid"),
+            NodeKind::Decision => ("circle", "solid"),
+        };
+        let mut label = String::new();
+        if let Some(a) = &n.action {
+            label.push_str(a);
+            label.push('\n');
+        } else if let Some(a) = &n.agent {
+            label.push_str(a);
+            label.push('\n');
+        }
+        label.push_str(&format!("{:.3} / {}", n.score, n.visits));
+        s.push_str(&format!(
+            "  n{} [shape={shape}, style={style}, label=\"{}\"];\n",
+            n.id,
+            crate::view::dot_escape(&label)
+        ));
+    }
+    for n in nodes {
+        for &c in &n.children {
+            let child = nodes.iter().find(|m| m.id == c);
+            let thick = matches!(child.and_then(|m| m.view), Some(View::Subjective));
+            s.push_str(&format!("  n{} -> n{}{};\n", n.id, c, if thick { " [penwidth=3]" } else { "" }));
+        }
+    }
+    s.push_str("}\n");
+    s
+}

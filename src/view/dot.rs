@@ -1,0 +1,163 @@
+//! Graphviz DOT for a [`ModelGraph`]: world boxes listing their knowledge
+//! bases, designated worlds bold, one colour per agent, `dir=both` for
+//! equally plausible worlds (the legend of the paper's Figure 1,
+//! "Background"). Every user string is escaped for DOT's quoted strings.
+
+use super::model_graph::{EdgeKind, ModelGraph};
+use std::fmt::Write;
+
+/// One colour per agent (there are at most [`crate::logic::MAX_AGENTS`] agents).
+const AGENT_COLOURS: [&str; 8] =
+    ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
+
+/// The colour of agent `a` in pictures.
+pub fn agent_colour(a: usize) -> &'static str {
+    AGENT_COLOURS[a % AGENT_COLOURS.len()]
+}
+
+/// `s` escaped for the inside of a DOT quoted string: `"` and `\` get a
+/// backslash, a newline becomes `\n`, other control characters a space.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => {}
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+impl ModelGraph {
+    /// The picture as a Graphviz `digraph` (render with `dot -Tsvg`).
+    pub fn to_dot(&self) -> String {
+        let mut out = String::new();
+        // Writing to a String cannot fail.
+        let _ = self.write_dot(&mut out);
+        out
+    }
+
+    fn write_dot(&self, out: &mut String) -> std::fmt::Result {
+        writeln!(out, "digraph model {{")?;
+        writeln!(out, "  rankdir=LR;")?;
+        writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
+        writeln!(out, "  edge [fontname=\"Helvetica\"];")?;
+        for w in &self.worlds {
+            let mut label = escape(&w.name);
+            label.push_str("\\n");
+            let mut tooltip = Vec::new();
+            let mut hidden = 0;
+            if w.constraints.is_empty() {
+                label.push_str("{}\\l");
+            }
+            for c in &w.constraints {
+                if c.kind == "encoding" && !c.differs {
+                    hidden += 1;
+                    continue;
+                }
+                let mark = if c.differs { "* " } else { "" };
+                let line = match &c.name {
+                    Some(n) => format!("{mark}{n} = {}", c.text),
+                    None => format!("{mark}{}", c.text),
+                };
+                label.push_str(&escape(&line));
+                label.push_str("\\l");
+                if let (Some(n), Some(l)) = (&c.name, &c.label) {
+                    tooltip.push(format!("{n}: {l}"));
+                }
+            }
+            if hidden > 0 {
+                label.push_str(&format!("+ {hidden} encoding constraint{}\\l", if hidden == 1 { "" } else { "s" }));
+            }
+            if !w.consistent {
+                label.push_str("(inconsistent)\\l");
+            }
+            let mut attrs = format!("label=\"{label}\"");
+            if !tooltip.is_empty() {
+                attrs.push_str(&format!(", tooltip=\"{}\"", escape(&tooltip.join("\n"))));
+            }
+            if w.designated {
+                attrs.push_str(", style=bold, penwidth=2");
+            }
+            writeln!(out, "  w{} [{attrs}];", w.index)?;
+        }
+        for e in &self.edges {
+            let name = self.agents.get(e.agent).map_or("?", String::as_str);
+            let colour = agent_colour(e.agent);
+            let dir = if e.kind == EdgeKind::EquallyPlausible { ", dir=both" } else { "" };
+            writeln!(
+                out,
+                "  w{} -> w{} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\"{dir}];",
+                e.from,
+                e.to,
+                escape(name)
+            )?;
+        }
+        let legend: String = self.legend.iter().map(|l| format!("{}\\l", escape(l))).collect();
+        writeln!(out, "  labelloc=b;")?;
+        writeln!(out, "  labeljust=l;")?;
+        writeln!(out, "  fontsize=10;")?;
+        writeln!(out, "  label=\"{legend}\";")?;
+        writeln!(out, "}}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::load_model;
+
+    const FIGURE1: &str = include_str!("../../domains/models/figure1.json");
+
+    #[test]
+    fn dot_escape_quotes_backslashes_and_newlines() {
+        assert_eq!(escape(r#"a "b" \c"#), r#"a \"b\" \\c"#);
+        assert_eq!(escape("x\ny\r\tz"), "x\\ny z");
+        assert_eq!(escape("<b>{|}</b>"), "<b>{|}</b>");
+    }
+
+    #[test]
+    fn dot_figure1_has_bold_designated_world_and_coloured_arrow() {
+        let mut m = load_model(FIGURE1, "figure1.json").unwrap();
+        let dot = ModelGraph::new(&m.language, &mut m.reasoner, &m.state).to_dot();
+        assert!(dot.starts_with("digraph model {\n"));
+        assert!(dot.trim_end().ends_with('}'));
+        assert!(
+            dot.contains(r#"w0 [label="w1\n* P = p=yes\l", tooltip="P: p holds.", style=bold, penwidth=2];"#),
+            "{dot}"
+        );
+        assert!(dot.contains(r#"w1 [label="w2\n{}\l"];"#), "{dot}");
+        assert!(
+            dot.contains(&format!(r#"w0 -> w1 [label="b", color="{0}", fontcolor="{0}"];"#, agent_colour(1))),
+            "{dot}"
+        );
+        assert!(!dot.contains("dir=both"));
+    }
+
+    #[test]
+    fn dot_escapes_hostile_world_names() {
+        let text = FIGURE1.replace(r#""w2""#, r#""w\"2\\\n""#);
+        let mut m = load_model(&text, "hostile.json").unwrap();
+        let dot = ModelGraph::new(&m.language, &mut m.reasoner, &m.state).to_dot();
+        assert!(dot.contains(r#"w1 [label="w\"2\\\n\n{}\l"];"#), "{dot}");
+        // Every quote inside a label is escaped: unescaped quotes pair up on each line.
+        for line in dot.lines() {
+            let mut quotes = 0;
+            let mut chars = line.chars();
+            while let Some(c) = chars.next() {
+                match c {
+                    '\\' => {
+                        chars.next();
+                    }
+                    '"' => quotes += 1,
+                    _ => {}
+                }
+            }
+            assert_eq!(quotes % 2, 0, "{line}");
+        }
+    }
+}

@@ -1,0 +1,240 @@
+//! The picture of a state `(M, W_d)` as plain data, following the legend of
+//! the paper's Figure 1 ("Background"): worlds are boxes listing their
+//! knowledge bases, designated worlds are bold; for agent `a`, a single
+//! arrow from `w` to `v` means `v <_a w` (v strictly more plausible), a
+//! double-headed arrow means `w ≃_a v`, and no arrow means the worlds are in
+//! different classes of `a`.
+//!
+//! To keep the picture readable, implied arrows are left out: self loops
+//! (plausibility is reflexive), strict arrows except between adjacent rank
+//! levels of a class (transitivity), and equi-plausibility arrows except
+//! between consecutive worlds of a level. [`ModelGraph::legend`] says so.
+
+use crate::kb::Reasoner;
+use crate::logic::{ConstraintId, ConstraintKind, Language};
+use crate::model::State;
+use serde::Serialize;
+
+/// The picture of a state: worlds, per-agent orders and arrows, legend.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ModelGraph {
+    /// Agent names; edges refer to agents by index into this list.
+    pub agents: Vec<String>,
+    /// The worlds, in the model's order.
+    pub worlds: Vec<WorldNode>,
+    /// Per agent: classes → rank levels (most plausible first) → world indices.
+    pub orders: Vec<Vec<Vec<Vec<usize>>>>,
+    /// The arrows to draw.
+    pub edges: Vec<PlausibilityEdge>,
+    /// How to read the picture, one sentence per line.
+    pub legend: Vec<String>,
+}
+
+/// One world: a box listing its knowledge base.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct WorldNode {
+    /// Index of the world in the model.
+    pub index: usize,
+    /// The world's name.
+    pub name: String,
+    /// Is it designated (drawn bold)?
+    pub designated: bool,
+    /// Is its knowledge base consistent (`¬entailed(false)`)?
+    pub consistent: bool,
+    /// The constraints of its knowledge base, in constraint-table order.
+    pub constraints: Vec<KbConstraint>,
+}
+
+/// A constraint in a world's knowledge base.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct KbConstraint {
+    /// Its name, e.g. `C1`, if it has one.
+    pub name: Option<String>,
+    /// Its sentence for people, if it has one.
+    pub label: Option<String>,
+    /// The constraint as written in formulas (`var=value` atoms).
+    pub text: String,
+    /// Where it comes from: `task`, `intent`, `encoding`, `execution` or `query`.
+    pub kind: &'static str,
+    /// True when some world's knowledge base does not contain it.
+    pub differs: bool,
+}
+
+/// What an arrow between two worlds says for one agent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EdgeKind {
+    /// Single arrow `from → to`: `to` is strictly more plausible than `from`.
+    MorePlausible,
+    /// Double-headed arrow: `from` and `to` are equally plausible.
+    EquallyPlausible,
+}
+
+/// One arrow for one agent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct PlausibilityEdge {
+    /// Index of the agent in [`ModelGraph::agents`].
+    pub agent: usize,
+    /// The world the arrow starts at.
+    pub from: usize,
+    /// The world the arrow points to.
+    pub to: usize,
+    /// What it says.
+    pub kind: EdgeKind,
+}
+
+/// The name of a constraint kind in pictures and files.
+pub fn kind_name(kind: ConstraintKind) -> &'static str {
+    match kind {
+        ConstraintKind::Task => "task",
+        ConstraintKind::Intent => "intent",
+        ConstraintKind::Encoding => "encoding",
+        ConstraintKind::Execution => "execution",
+        ConstraintKind::Query => "query",
+    }
+}
+
+impl ModelGraph {
+    /// The picture of `state` (asks the reasoner whether each world is consistent).
+    pub fn new(language: &Language, reasoner: &mut Reasoner, state: &State) -> ModelGraph {
+        let model = state.model();
+        let n = model.len();
+        let common: Vec<ConstraintId> = reasoner
+            .constraints(model.kb(0))
+            .iter()
+            .copied()
+            .filter(|&c| (1..n).all(|w| reasoner.contains(model.kb(w), c)))
+            .collect();
+        let worlds = (0..n)
+            .map(|w| {
+                let kb = model.kb(w);
+                let constraints = reasoner
+                    .constraints(kb)
+                    .iter()
+                    .map(|&c| {
+                        let info = language.constraint(c);
+                        KbConstraint {
+                            name: info.name.clone(),
+                            label: info.label.clone(),
+                            text: info.expr.display(language.vocabulary()).to_string(),
+                            kind: kind_name(info.kind),
+                            differs: !common.contains(&c),
+                        }
+                    })
+                    .collect();
+                WorldNode {
+                    index: w,
+                    name: model.name(w).to_string(),
+                    designated: state.designated().contains(&w),
+                    consistent: reasoner.consistent(language, kb),
+                    constraints,
+                }
+            })
+            .collect();
+        let order = model.order();
+        let mut orders = Vec::with_capacity(model.agents());
+        let mut edges = Vec::new();
+        for a in 0..model.agents() {
+            let mut classes: Vec<Vec<Vec<usize>>> = vec![Vec::new(); order.class_count(a)];
+            for w in 0..n {
+                let (k, r) = (order.class(a, w) as usize, order.rank(a, w) as usize);
+                let levels = &mut classes[k];
+                if levels.len() <= r {
+                    levels.resize(r + 1, Vec::new());
+                }
+                levels[r].push(w);
+            }
+            for levels in &classes {
+                for (r, level) in levels.iter().enumerate() {
+                    for pair in level.windows(2) {
+                        edges.push(PlausibilityEdge {
+                            agent: a,
+                            from: pair[0],
+                            to: pair[1],
+                            kind: EdgeKind::EquallyPlausible,
+                        });
+                    }
+                    if r > 0 {
+                        for &from in level {
+                            for &to in &levels[r - 1] {
+                                edges.push(PlausibilityEdge { agent: a, from, to, kind: EdgeKind::MorePlausible });
+                            }
+                        }
+                    }
+                }
+            }
+            orders.push(classes);
+        }
+        ModelGraph {
+            agents: language.agents().to_vec(),
+            worlds,
+            orders,
+            edges,
+            legend: vec![
+                "Each box is a world listing its knowledge base; designated worlds are bold.".to_string(),
+                "A single arrow from w to v labelled a: agent a finds v strictly more plausible than w.".to_string(),
+                "A double-headed arrow labelled a: agent a finds both worlds equally plausible.".to_string(),
+                "No arrow for a: the worlds are in different classes of a (a tells them apart).".to_string(),
+                "Implied and not drawn: self loops (every world is plausible to itself), and arrows that follow by transitivity.".to_string(),
+                "Constraints marked * are not in every world's knowledge base.".to_string(),
+            ],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::load_model;
+
+    const FIGURE1: &str = include_str!("../../domains/models/figure1.json");
+    const CASE2: &str = include_str!("../../domains/models/breakfast_case2.json");
+
+    #[test]
+    fn model_graph_figure1_follows_the_legend() {
+        let mut m = load_model(FIGURE1, "figure1.json").unwrap();
+        let g = ModelGraph::new(&m.language, &mut m.reasoner, &m.state);
+        assert_eq!(g.agents, ["a", "b"]);
+        // a tells the worlds apart: no arrow; b finds w2 strictly more plausible: w1 → w2.
+        assert_eq!(g.edges, [PlausibilityEdge { agent: 1, from: 0, to: 1, kind: EdgeKind::MorePlausible }]);
+        assert_eq!(g.orders[0], vec![vec![vec![0]], vec![vec![1]]]);
+        assert_eq!(g.orders[1], vec![vec![vec![1], vec![0]]]);
+        assert!(g.worlds[0].designated && !g.worlds[1].designated);
+        assert_eq!(g.worlds[0].constraints.len(), 1);
+        let p = &g.worlds[0].constraints[0];
+        assert_eq!((p.name.as_deref(), p.text.as_str(), p.kind, p.differs), (Some("P"), "p=yes", "task", true));
+        assert!(g.worlds.iter().all(|w| w.consistent));
+        assert!(g.legend.iter().any(|l| l.contains("self loops")));
+    }
+
+    #[test]
+    fn model_graph_case2_equiplausible_for_r_and_shared_c1() {
+        let mut m = load_model(CASE2, "case2.json").unwrap();
+        let g = ModelGraph::new(&m.language, &mut m.reasoner, &m.state);
+        assert_eq!(g.edges, [PlausibilityEdge { agent: 0, from: 0, to: 1, kind: EdgeKind::EquallyPlausible }]);
+        let differs: Vec<(&str, bool)> = g.worlds[0].constraints.iter().map(|c| (c.text.as_str(), c.differs)).collect();
+        assert_eq!(differs.len(), 2);
+        assert!(differs.contains(&("drink=coffee", true)));
+        assert!(differs.iter().any(|&(t, d)| t.contains('|') && !d));
+        let json = serde_json::to_string(&g).unwrap();
+        assert!(json.contains(r#""kind":"equally_plausible""#), "{json}");
+    }
+
+    #[test]
+    fn model_graph_strict_arrows_only_between_adjacent_levels() {
+        let text = FIGURE1
+            .replace(r#"{"name": "w2", "kb": []}"#, r#"{"name": "w2", "kb": []}, {"name": "w3", "kb": []}"#)
+            .replace(r#""a": [[["w1"]], [["w2"]]]"#, r#""a": [[["w1"]], [["w2", "w3"]]]"#)
+            .replace(r#""b": [[["w2"], ["w1"]]]"#, r#""b": [[["w3"], ["w2"], ["w1"]]]"#);
+        let mut m = load_model(&text, "three.json").unwrap();
+        // Contraction is not applied on load, so the three worlds stay.
+        assert_eq!(m.state.model().len(), 3);
+        let g = ModelGraph::new(&m.language, &mut m.reasoner, &m.state);
+        let b: Vec<(usize, usize, EdgeKind)> =
+            g.edges.iter().filter(|e| e.agent == 1).map(|e| (e.from, e.to, e.kind)).collect();
+        assert_eq!(b, [(1, 2, EdgeKind::MorePlausible), (0, 1, EdgeKind::MorePlausible)]);
+        let a: Vec<(usize, usize, EdgeKind)> =
+            g.edges.iter().filter(|e| e.agent == 0).map(|e| (e.from, e.to, e.kind)).collect();
+        assert_eq!(a, [(1, 2, EdgeKind::EquallyPlausible)]);
+    }
+}

@@ -97,7 +97,7 @@ impl<'w> Mcts<'w> {
             .iter()
             .map(|e| (e.act.clone(), self.tree.nodes[e.subjective].score, self.tree.nodes[e.subjective].visits))
             .collect();
-        let choice = choose(&root_actions);
+        let choice = choose(&root_actions, &mut self.rng);
         SearchResult { choice, root_actions, iterations: done, stop: reason, tree: self.tree }
     }
 
@@ -478,20 +478,16 @@ impl<'w> Mcts<'w> {
 }
 
 /// The root's choice: the action with the highest score if it is positive,
-/// a non-noop on a tie; otherwise wait (`None`).
-fn choose(actions: &[(Act, f64, u32)]) -> Option<Act> {
+/// a non-noop on a tie (uniformly at random among tied non-noops, with the
+/// search's seeded generator); otherwise wait (`None`).
+fn choose(actions: &[(Act, f64, u32)], rng: &mut StdRng) -> Option<Act> {
     let max = actions.iter().map(|a| a.1).fold(0.0, f64::max);
     if max <= EPS {
         return None;
     }
-    let tied: Vec<&(Act, f64, u32)> = actions.iter().filter(|a| a.1 >= max - EPS).collect();
-    let pick = tied
-        .iter()
-        .filter(|a| a.0 != Act::Noop)
-        .max_by(|a, b| a.2.cmp(&b.2).then(std::cmp::Ordering::Greater))
-        .or_else(|| tied.first())?;
-    match pick.0 {
-        Act::Noop => None,
-        ref a => Some(a.clone()),
+    let tied: Vec<&Act> = actions.iter().filter(|a| a.1 >= max - EPS && a.0 != Act::Noop).map(|a| &a.0).collect();
+    if tied.is_empty() {
+        return None; // only noop is best: wait
     }
+    Some(tied[rng.random_range(0..tied.len())].clone())
 }

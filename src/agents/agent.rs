@@ -17,6 +17,8 @@ pub enum AgentKind {
     Epike,
     /// The Pike baseline.
     Pike,
+    /// A person playing through the page: tracked like EPike, decides nothing itself.
+    Human,
 }
 
 impl AgentKind {
@@ -25,6 +27,7 @@ impl AgentKind {
         match s.trim().to_ascii_lowercase().as_str() {
             "epike" => Some(AgentKind::Epike),
             "pike" => Some(AgentKind::Pike),
+            "human" | "me" => Some(AgentKind::Human),
             _ => None,
         }
     }
@@ -63,7 +66,7 @@ impl TeamAgent {
     /// An agent starting from the global pointed model `(M, {w*})`.
     pub fn new(ws: &mut Workspace, kind: AgentKind, me: AgentId, truth: &State) -> Result<Self> {
         let state = match kind {
-            AgentKind::Epike => ws.intern(&truth.local(me)),
+            AgentKind::Epike | AgentKind::Human => ws.intern(&truth.local(me)),
             AgentKind::Pike => {
                 // Common knowledge of the ego's most plausible KBs: one class, all equally plausible.
                 let own = truth.perspective(me);
@@ -77,7 +80,7 @@ impl TeamAgent {
     /// Observe an action taken by `actor` (Algorithm 1, line 3: `s ← s ⊗ act'`).
     pub fn observe(&mut self, ws: &mut Workspace, actor: AgentId, act: &Act) -> Result<()> {
         match self.kind {
-            AgentKind::Epike => {
+            AgentKind::Epike | AgentKind::Human => {
                 let t = ws.apply(self.state, actor, act).map_err(|m| Error::invalid("", m))?;
                 self.state = t.state;
             }
@@ -123,12 +126,15 @@ impl TeamAgent {
         };
         let mut decision = Decision { agent: a, act: None, goal, root: vec![], iterations: 0, stop: None, tree: None };
         let Some(goal) = goal else { return decision };
+        if self.kind == AgentKind::Human {
+            return decision; // a person decides through the page
+        }
         if self.kind == AgentKind::Pike && goal != Goal::SearchAction {
             return decision; // Pike never explains or asks.
         }
         let mut config = match self.kind {
             AgentKind::Epike => MctsConfig::epike(goal, a),
-            AgentKind::Pike => MctsConfig::pike(goal, a),
+            AgentKind::Pike | AgentKind::Human => MctsConfig::pike(goal, a),
         };
         config.iterations = iterations;
         let root = {

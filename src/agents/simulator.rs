@@ -49,6 +49,30 @@ impl Default for RunOptions {
     }
 }
 
+/// What a call to [`Simulation::advance`] did.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "status")]
+pub enum Advance {
+    /// An agent acted (the step is the last one in the record).
+    Acted,
+    /// No automated agent acts: a person may act now (or wait, which ends the run).
+    HumanTurn {
+        /// The people in the team.
+        agents: Vec<String>,
+    },
+    /// An agent asked a person a question: answer it with [`Simulation::answer`].
+    NeedsAnswer {
+        /// Who asks.
+        from: String,
+        /// Who is asked.
+        to: String,
+        /// The question, in words.
+        question: String,
+    },
+    /// The run has ended.
+    Done,
+}
+
 /// One agent's decision, as data.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct DecisionRecord {
@@ -141,6 +165,7 @@ pub struct Simulation {
     pub record: RunRecord,
     trees: Vec<(usize, Tree)>,
     done: bool,
+    pending: Option<(AgentId, Act, Vec<usize>)>,
 }
 
 impl Simulation {
@@ -187,6 +212,7 @@ impl Simulation {
             record,
             trees: vec![],
             done: false,
+            pending: None,
         })
     }
 
@@ -215,6 +241,9 @@ impl Simulation {
             std::iter::once(self.ego).chain((0..n as u8).map(AgentId).filter(|&a| a != self.ego)).collect();
         let mut asked = Vec::new();
         for a in order {
+            if self.agents[a.0 as usize].kind == AgentKind::Human {
+                continue;
+            }
             let index = self.record.decisions.len();
             let keep = self.record.options.keep_tree == Some(index);
             let rng = self.rng(a);
@@ -277,10 +306,17 @@ impl Simulation {
     /// Apply an action by `actor` to every agent and the truth (a question is
     /// answered first by the asked agent; the answer is what everyone observes).
     pub fn apply(&mut self, actor: AgentId, act: Act, decisions: Vec<usize>) -> Result<()> {
+        self.apply_answered(actor, act, decisions, None)
+    }
+
+    fn apply_answered(&mut self, actor: AgentId, act: Act, decisions: Vec<usize>, given: Option<u8>) -> Result<()> {
         let before = self.beliefs();
         let mut observed = vec![(actor, act.clone())];
         if let Act::Ask { to, formula } = &act {
-            let answer = self.agents[to.0 as usize].answer(&mut self.ws, formula);
+            let answer = match given {
+                Some(a) => a.min(2),
+                None => self.agents[to.0 as usize].answer(&mut self.ws, formula),
+            };
             observed = vec![(*to, Act::Answer { formula: formula.clone(), answer })];
         }
         let mut words = vec![act_words(&self.ws.language, &self.text, actor, &act)];
@@ -352,6 +388,116 @@ impl Simulation {
                 Ok(false)
             }
         }
+    }
+
+    /// One step for a page where people may play: automated agents decide
+    /// (ego first); a question to a person waits for [`Simulation::answer`];
+    /// when nobody automated acts and the team has people, it is their turn.
+    pub fn advance(&mut self, stop: &mut dyn FnMut(u32) -> bool) -> Result<Advance> {
+        if self.done {
+            return Ok(Advance::Done);
+        }
+        if let Some((from, Act::Ask { to, formula }, _)) = &self.pending {
+            return Ok(Advance::NeedsAnswer {
+                from: self.text.agent(*from).to_string(),
+                to: self.text.agent(*to).to_string(),
+                question: act_words(
+                    &self.ws.language,
+                    &self.text,
+                    *from,
+                    &Act::Ask { to: *to, formula: formula.clone() },
+                ),
+            });
+        }
+        if self.record.steps.len() as u32 >= self.record.options.max_steps {
+            self.record.step_cap_hit = true;
+            self.finish();
+            return Ok(Advance::Done);
+        }
+        match self.decide(stop) {
+            Some((a, act, asked)) => {
+                if let Act::Ask { to, .. } = &act {
+                    if self.agents[to.0 as usize].kind == AgentKind::Human {
+                        self.pending = Some((a, act, asked));
+                        return self.advance(stop);
+                    }
+                }
+                self.apply(a, act, asked)?;
+                Ok(Advance::Acted)
+            }
+            None => {
+                let people: Vec<String> = self
+                    .agents
+                    .iter()
+                    .filter(|x| x.kind == AgentKind::Human)
+                    .map(|x| self.text.agent(x.me).to_string())
+                    .collect();
+                if people.is_empty() {
+                    self.finish();
+                    Ok(Advance::Done)
+                } else {
+                    Ok(Advance::HumanTurn { agents: people })
+                }
+            }
+        }
+    }
+
+    /// A person's answer (0 yes, 1 no, 2 unsure) to the pending question.
+    pub fn answer(&mut self, answer: u8) -> Result<()> {
+        let Some((from, act, asked)) = self.pending.take() else {
+            return Err(Error::invalid("answer", "no question is waiting for an answer"));
+        };
+        self.apply_answered(from, act, asked, Some(answer))
+    }
+
+    /// The actions a person playing agent `a` may take now: everything EPike
+    /// would consider from `a`'s own state (executions it believes feasible,
+    /// intents, explanations, questions), noop excluded.
+    pub fn human_options(&mut self, a: AgentId) -> Vec<Act> {
+        let Some(agent) = self.agents.get(a.0 as usize) else { return vec![] };
+        let own = agent.state;
+        let believed = {
+            let s = self.ws.state(own).believed_by(a);
+            self.ws.intern(&s)
+        };
+        let others: Vec<AgentId> = self.ws.language.agent_ids().filter(|&b| b != a).collect();
+        let mut types = crate::search::ActionTypes::ALL;
+        types.noop = false;
+        self.ws.candidates(believed, a, types, &others)
+    }
+
+    /// A person playing agent `a` takes `act` (one of [`Simulation::human_options`]);
+    /// `None` waits: if every automated agent waits too, the run ends.
+    pub fn human_act(&mut self, a: AgentId, act: Option<Act>) -> Result<()> {
+        if self.done {
+            return Err(Error::invalid("action", "the run has ended"));
+        }
+        if self.agents.get(a.0 as usize).map(|x| x.kind) != Some(AgentKind::Human) {
+            return Err(Error::invalid("agent", "this agent is not played by a person"));
+        }
+        match act {
+            None => {
+                self.finish();
+                Ok(())
+            }
+            Some(act) => {
+                if !self.human_options(a).contains(&act) {
+                    return Err(Error::invalid("action", "this action is not possible for the agent now"));
+                }
+                if let Act::Ask { to, .. } = &act {
+                    if self.agents[to.0 as usize].kind == AgentKind::Human {
+                        self.pending = Some((a, act, vec![]));
+                        return Ok(());
+                    }
+                }
+                self.apply(a, act, vec![])
+            }
+        }
+    }
+
+    /// The state of agent `a` (its own beliefs).
+    pub fn agent_state(&self, a: AgentId) -> Option<StateId> {
+        self.agents.get(a.0 as usize).map(|x| x.state)
     }
 
     /// Run to the end.

@@ -2,11 +2,15 @@
 # build.sh — build and test pipeline for epike (Epistemic Pike).
 #
 #   ./build.sh setup         install what is missing (wasm target, rustfmt,
-#                            clippy, wasm-bindgen-cli pinned to Cargo.lock)
+#                            clippy, wasm-bindgen-cli pinned to Cargo.lock,
+#                            npm ci in web/, Debian's chromium)
 #   ./build.sh test          setup + fmt, clippy (native and wasm32), native
 #                            tests, wasm32 release build, wasm32 tests (Node),
-#                            web bundle
-#   ./build.sh web           build web/pkg (wasm-bindgen --target web)
+#                            web bundle, browser tests (headless Chromium)
+#   ./build.sh web           build the page: web/pkg (wasm-bindgen --target
+#                            web), web/vendor (Graphviz), web/domains (copy)
+#   ./build.sh browser-test  only the browser tests (after ./build.sh web);
+#                            screenshots in target/screenshots/
 #   ./build.sh serve [PORT]  web + serve web/ on http://127.0.0.1:PORT/
 #   ./build.sh bench [ARGS]  cargo run --release -- bench [ARGS]
 #   ./build.sh help          this text
@@ -22,7 +26,10 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 WASM_TARGET=wasm32-unknown-unknown
 TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
 WASM_RELEASE="$TARGET_DIR/$WASM_TARGET/release/epike.wasm"
-WEB_PKG="$ROOT/web/pkg"
+WEB="$ROOT/web"
+WEB_PKG="$WEB/pkg"
+CHROMIUM=/usr/bin/chromium
+SCREENSHOTS="$TARGET_DIR/screenshots"
 
 # ---------------------------------------------------------------- helpers --
 
@@ -100,18 +107,61 @@ setup_rust() {
     done
 }
 
+# apt-get install, running `apt-get update` first only when the package is
+# unknown to apt's lists, and once more if the install fails (stale lists).
+apt_install() {
+    [[ "$(id -u)" == 0 ]] && command -v apt-get >/dev/null 2>&1 || return 1
+    export DEBIAN_FRONTEND=noninteractive
+    local pkg
+    for pkg in "$@"; do
+        if ! apt-cache show "$pkg" >/dev/null 2>&1; then
+            info "apt-get update (apt does not know $pkg)"
+            apt-get update -qq
+            break
+        fi
+    done
+    apt-get install -y -qq --no-install-recommends "$@" && return 0
+    info "apt-get install failed; apt-get update and retry"
+    apt-get update -qq && apt-get install -y -qq --no-install-recommends "$@"
+}
+
 setup_node() {
-    # wasm-bindgen-test-runner runs the wasm32 tests in Node.
-    if command -v node >/dev/null 2>&1; then
+    # wasm-bindgen-test-runner runs the wasm32 tests in Node; npm installs
+    # the page's packages (web/package-lock.json).
+    if ! command -v node >/dev/null 2>&1; then
+        info "node not found: apt-get install nodejs"
+        apt_install nodejs || die "node not found (needed by wasm-bindgen-test-runner); install Node.js"
+    fi
+    if ! command -v npm >/dev/null 2>&1; then
+        info "npm not found: apt-get install npm"
+        apt_install npm || die "npm not found (needed for web/package-lock.json); install npm"
+    fi
+}
+
+# web/node_modules from web/package-lock.json with `npm ci`, when it is
+# missing or was installed from another lockfile (a stamp records which).
+setup_web_packages() {
+    local stamp="$WEB/node_modules/.epike-lock.sha256" want
+    want="$(cat "$WEB/package.json" "$WEB/package-lock.json" | sha256sum | cut -d' ' -f1)"
+    if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
         return 0
     fi
-    if [[ "$(id -u)" == 0 ]] && command -v apt-get >/dev/null 2>&1; then
-        info "node not found: apt-get install nodejs"
-        apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs
-    else
-        die "node not found (needed by wasm-bindgen-test-runner); install Node.js"
-    fi
+    info "npm ci in web/ (node_modules missing or stale)"
+    local t0=$SECONDS
+    (cd "$WEB" && npm ci --no-audit --no-fund) || die "npm ci failed in web/"
+    printf '%s\n' "$want" >"$stamp"
+    info "npm ci done in $((SECONDS - t0))s"
+}
+
+# Debian's Chromium for the browser tests (playwright-core drives it; it
+# never downloads a browser of its own).
+setup_chromium() {
+    [[ -x "$CHROMIUM" ]] && return 0
+    info "$CHROMIUM not found: apt-get install chromium"
+    local t0=$SECONDS
+    apt_install chromium || die "cannot install chromium (need root and apt-get); the browser tests need $CHROMIUM"
+    [[ -x "$CHROMIUM" ]] || die "chromium installed but $CHROMIUM is missing"
+    info "chromium installed in $((SECONDS - t0))s"
 }
 
 setup_wasm_bindgen_cli() {
@@ -146,31 +196,81 @@ cmd_setup() {
     setup_rust
     setup_node
     setup_wasm_bindgen_cli
-    info "toolchain: $(rustc --version); $(wasm-bindgen --version); node $(node --version)"
+    setup_web_packages
+    # `web` and `serve` do not need a browser: only setup and test install it.
+    [[ "${1:-}" == "--no-browser" ]] || setup_chromium
+    info "toolchain: $(rustc --version); $(wasm-bindgen --version); node $(node --version); npm $(npm --version)"
+    if [[ -x "$CHROMIUM" ]]; then info "browser: $("$CHROMIUM" --version 2>/dev/null)"; fi
     info "setup done in $((SECONDS - t0))s"
 }
 
-# ------------------------------------------------------- web (hook/step) --
+# ---------------------------------------------------------------- web --
 
-# Builds the page's wasm bundle into web/pkg (loaded by web/index.html).
-# Hook: an optional wasm-opt pass (npm `binaryen`, not Debian's) goes here.
+# Builds the page into web/ (served as is by any static file server):
+#   web/pkg      the wasm bundle (wasm-bindgen --target web), loaded by worker.js
+#   web/vendor   Graphviz for the browser, copied from web/node_modules
+#   web/domains  a copy of domains/ (the examples the page fetches), rebuilt
+#                every time so it never drifts from the source
+# All three are build output (.gitignore). Hook: an optional wasm-opt pass
+# (npm `binaryen`, not Debian's) would go after wasm-bindgen.
 web_build() {
+    local t0=$SECONDS t
     cargo build --lib --target "$WASM_TARGET" --release || return
     [[ -f "$WASM_RELEASE" ]] || die "missing $WASM_RELEASE"
+    info "cargo build (wasm32 release): $((SECONDS - t0))s"
+    t=$SECONDS
     wasm-bindgen --target web --out-dir "$WEB_PKG" "$WASM_RELEASE" || return
-    info "web bundle: $(du -h "$WEB_PKG/epike_bg.wasm" | cut -f1) web/pkg/epike_bg.wasm"
+    info "wasm-bindgen: $((SECONDS - t))s"
+    t=$SECONDS
+    web_vendor || return
+    web_domains || return
+    info "vendor + domains copy: $((SECONDS - t))s"
+    local wasm="$WEB_PKG/epike_bg.wasm"
+    info "web bundle: $(stat -c %s "$wasm") bytes ($(gzip -9c "$wasm" | wc -c) gzipped) web/pkg/epike_bg.wasm; web built in $((SECONDS - t0))s"
 }
 
-# Hook: browser tests of web/ (headless Chromium, see shared/TOOLCHAIN.md).
-# Not written yet; add the step to TEST_STEPS below once it exists.
+# The layout library's browser build (ES module with Graphviz's wasm inside).
+web_vendor() {
+    local src="$WEB/node_modules/@viz-js/viz"
+    [[ -f "$src/dist/viz.js" ]] || die "missing $src/dist/viz.js: run ./build.sh setup (npm ci in web/)"
+    mkdir -p "$WEB/vendor"
+    cp "$src/dist/viz.js" "$WEB/vendor/viz.js"
+    cp "$src/package.json" "$WEB/vendor/viz.package.json"
+}
+
+web_domains() {
+    [[ -d "$ROOT/domains" ]] || die "missing domains/"
+    rm -rf "$WEB/domains"
+    cp -R "$ROOT/domains" "$WEB/domains"
+}
+
+# The browser tests (tests/browser/*.test.mjs, node's test runner): serve
+# web/ on loopback, drive Debian's Chromium with playwright-core, save
+# screenshots to target/screenshots/.
 browser_tests() {
-    info "no browser tests yet"
+    local f missing=()
+    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js domains/models/index.json; do
+        [[ -e "$WEB/$f" ]] || missing+=("web/$f")
+    done
+    (( ${#missing[@]} == 0 )) || die "not built: ${missing[*]}; run ./build.sh web first"
+    [[ -d "$WEB/node_modules/playwright-core" ]] || die "web/node_modules lacks playwright-core: run ./build.sh setup"
+    [[ -x "$CHROMIUM" ]] || die "$CHROMIUM missing: run ./build.sh setup"
+    mkdir -p "$SCREENSHOTS"
+    EPIKE_SCREENSHOTS="$SCREENSHOTS" node --test --test-reporter=spec "$ROOT/tests/browser/"
+    info "screenshots: $(find "$SCREENSHOTS" -name '*.png' | wc -l) in ${SCREENSHOTS#"$ROOT/"}/"
 }
 
 cmd_web() {
-    cmd_setup
-    banner "web: wasm-bindgen --target web -> web/pkg"
+    cmd_setup --no-browser
+    banner "web: web/pkg (wasm-bindgen --target web), web/vendor, web/domains"
     web_build
+}
+
+cmd_browser_test() {
+    banner "browser tests (headless Chromium)"
+    local t0=$SECONDS
+    browser_tests
+    info "browser tests done in $((SECONDS - t0))s"
 }
 
 cmd_serve() {
@@ -196,7 +296,7 @@ TEST_STEPS=(
     # with wasm-bindgen-test-runner 0.2.130); they run natively above.
     "test (wasm32, Node)|cargo test --target $WASM_TARGET --tests"
     "web bundle|web_build"
-    # "browser tests|browser_tests"    # hook: enable once written
+    "browser tests|browser_tests"
 )
 
 cmd_test() {
@@ -232,7 +332,8 @@ cmd_test() {
         done_steps+=("$name ($((SECONDS - t0))s)")
     done
 
-    # Sum libtest / wasm-bindgen-test-runner result lines over all test runs.
+    # Sum libtest / wasm-bindgen-test-runner result lines over all test runs,
+    # and the summary of node's test runner (browser tests: "ℹ pass N").
     local passed failed ignored
     read -r passed failed ignored < <(awk '
         /^test result: / {
@@ -242,6 +343,9 @@ cmd_test() {
                 if ($(i+1) ~ /^ignored/) g += $i
             }
         }
+        /^ℹ pass [0-9]+$/    { p += $3 }
+        /^ℹ fail [0-9]+$/    { f += $3 }
+        /^ℹ skipped [0-9]+$/ { g += $3 }
         END { printf "%d %d %d\n", p, f, g }
     ' "$log")
 
@@ -272,6 +376,7 @@ main() {
         setup) cmd_setup ;;
         test)  cmd_test ;;
         web)   cmd_web ;;
+        browser-test) cmd_browser_test ;;
         serve) cmd_serve "$@" ;;
         bench) cmd_bench "$@" ;;
         help|-h|--help) usage ;;

@@ -204,6 +204,9 @@ struct EvaluationData {
     text: String,
     /// As the core prints it.
     display: String,
+    /// What its truth at the view's designated worlds says about the state:
+    /// `B[R] B[H] φ` for the perspective `["R", "H"]`.
+    reading: String,
     perspective: Vec<String>,
     /// The truth at every world.
     worlds: Vec<WorldTruth>,
@@ -224,12 +227,22 @@ fn perspective_names(value: &JsValue) -> Result<Vec<String>, Error> {
         .map_err(|e| Error::invalid("perspective", format!("a perspective is a list of agent names ({e})")))
 }
 
-/// The state seen along `chain`, and the worlds its last agent considers.
-fn view_state(m: &LoadedModel, chain: &[String]) -> Result<(State, Vec<usize>), Error> {
+/// A view: the state seen along a perspective chain.
+struct View {
+    /// The chain's agents.
+    agents: Vec<AgentId>,
+    /// The state with the view's designated worlds.
+    state: State,
+    /// The worlds the chain's last agent cannot rule out.
+    considered: Vec<usize>,
+}
+
+fn view_state(m: &LoadedModel, chain: &[String]) -> Result<View, Error> {
     let mut state = m.state.clone();
     let mut considered: Vec<usize> = (0..state.model().len()).collect();
+    let mut agents = Vec::with_capacity(chain.len());
     for (i, name) in chain.iter().enumerate() {
-        let Some(a): Option<AgentId> = m.language.agent(name) else {
+        let Some(a) = m.language.agent(name) else {
             return Err(Error::invalid(
                 format!("perspective[{i}]"),
                 format!("unknown agent {name:?} (agents: {})", m.language.agents().join(", ")),
@@ -237,12 +250,13 @@ fn view_state(m: &LoadedModel, chain: &[String]) -> Result<(State, Vec<usize>), 
         };
         considered = state.local(a).designated().to_vec();
         state = state.perspective(a);
+        agents.push(a);
     }
-    Ok((state, considered))
+    Ok(View { agents, state, considered })
 }
 
 fn view(m: &mut LoadedModel, chain: Vec<String>) -> Result<ViewData, Error> {
-    let (state, considered) = view_state(m, &chain)?;
+    let View { state, considered, .. } = view_state(m, &chain)?;
     let mut graph = ModelGraph::new(&m.language, &mut m.reasoner, &state);
     let dot = graph.to_dot();
     let legend = std::mem::take(&mut graph.legend);
@@ -307,16 +321,17 @@ fn load(text: &str, file: &str) -> Result<LoadedData, Error> {
 
 /// Evaluate a formula typed by a person on an open model.
 ///
-/// Returns `{ok, text, display, perspective, worlds: [{index, name, holds}],
-/// matching, designated, holds}`: the truth at every world, and `holds` at
+/// Returns `{ok, text, display, reading, perspective, worlds: [{index, name,
+/// holds}], matching, designated, holds}`: the truth at every world, and `holds` at
 /// the designated worlds of the perspective's view (see the module doc), or
 /// `{ok: false, error}` with `position` and `caret` for a parse error.
 #[wasm_bindgen]
 pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
     reply(perspective_names(&perspective).and_then(|chain| {
         with_model(handle, |m| {
-            let (state, _) = view_state(m, &chain)?;
+            let View { agents, state, .. } = view_state(m, &chain)?;
             let parsed = parse_formula_at(&formula, &mut m.language, "formula")?;
+            let reading = agents.iter().rev().fold(parsed.clone(), |f, &a| f.believed_by(a));
             let model = m.state.model();
             let ext = Truth::new(model).extension(&m.language, &mut m.reasoner, &parsed);
             let worlds = (0..model.len()).map(|w| WorldTruth {
@@ -327,6 +342,7 @@ pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
             let worlds: Vec<WorldTruth> = worlds.collect();
             Ok(EvaluationData {
                 display: parsed.display(&m.language).to_string(),
+                reading: reading.display(&m.language).to_string(),
                 text: formula.clone(),
                 perspective: chain,
                 matching: worlds.iter().filter(|w| w.holds).map(|w| w.index).collect(),

@@ -16,13 +16,15 @@ pub fn agent_colour(a: usize) -> &'static str {
 }
 
 /// `s` escaped for the inside of a DOT quoted string: `"` and `\` get a
-/// backslash, a newline becomes `\n`, other control characters a space.
+/// backslash, `&` becomes `&amp;` (Graphviz decodes entities in labels), a
+/// newline becomes `\n`, other control characters a space.
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
             '"' => out.push_str("\\\""),
             '\\' => out.push_str("\\\\"),
+            '&' => out.push_str("&amp;"),
             '\n' => out.push_str("\\n"),
             '\r' => {}
             c if c.is_control() => out.push(' '),

@@ -1,0 +1,121 @@
+// Shared by the browser tests: serve web/ on a free loopback port with
+// Python's http.server (what people use, see ./build.sh serve) and drive
+// Debian's Chromium headless through playwright-core with a fresh profile
+// (../shared/TOOLCHAIN.md). Everything started here is stopped by `stop()`,
+// and by the process exit handler if a test crashes.
+
+import { spawn } from "node:child_process";
+import { mkdtemp, mkdir, rm } from "node:fs/promises";
+import { existsSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import { createRequire } from "node:module";
+
+export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), "../..");
+export const WEB = join(ROOT, "web");
+export const SCREENSHOTS = process.env.EPIKE_SCREENSHOTS || join(ROOT, "target", "screenshots");
+export const CHROMIUM = process.env.EPIKE_CHROMIUM || "/usr/bin/chromium";
+
+// playwright-core is a dev dependency of web/package.json.
+const require = createRequire(join(WEB, "package.json"));
+
+/** The flags of ../shared/TOOLCHAIN.md (playwright adds --headless and the profile). */
+export const CHROMIUM_ARGS = [
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+  "--disable-dev-shm-usage",
+];
+
+const cleanups = new Set();
+process.on("exit", () => {
+  for (const f of cleanups) {
+    try {
+      f();
+    } catch {
+      /* exiting anyway */
+    }
+  }
+});
+
+/** What must exist before the page can be served (built by ./build.sh web). */
+export function missingBuild() {
+  const need = ["pkg/epike.js", "pkg/epike_bg.wasm", "vendor/viz.js", "domains/models/index.json", "node_modules/playwright-core"];
+  return need.filter((p) => !existsSync(join(WEB, p)));
+}
+
+/** Serve `dir` on 127.0.0.1 at a free port: {url, stop(), log()}. */
+export async function serve(dir = WEB) {
+  const child = spawn("python3", ["-u", "-m", "http.server", "0", "--bind", "127.0.0.1", "--directory", dir], {
+    stdio: ["ignore", "pipe", "pipe"],
+  });
+  let log = "";
+  child.stderr.on("data", (d) => (log += d));
+  const kill = () => {
+    if (child.exitCode === null && child.signalCode === null) child.kill("SIGTERM");
+  };
+  cleanups.add(kill);
+  const url = await new Promise((resolveUrl, reject) => {
+    let out = "";
+    const timer = setTimeout(() => reject(new Error(`http.server did not start: ${out}${log}`)), 15000);
+    child.stdout.on("data", (d) => {
+      out += d;
+      const m = /port (\d+)/.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolveUrl(`http://127.0.0.1:${m[1]}/`);
+      }
+    });
+    child.on("exit", (code) => {
+      clearTimeout(timer);
+      reject(new Error(`http.server exited (${code}): ${out}${log}`));
+    });
+  });
+  return {
+    url,
+    log: () => log,
+    stop: async () => {
+      cleanups.delete(kill);
+      if (child.exitCode !== null || child.signalCode !== null) return;
+      const exited = new Promise((r) => child.once("exit", r));
+      child.kill("SIGTERM");
+      await exited;
+    },
+  };
+}
+
+/** Chromium with a fresh profile: {context, stop()}. */
+export async function launch() {
+  const { chromium } = require("playwright-core");
+  const profile = await mkdtemp(join(tmpdir(), "epike-chromium-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1400, height: 900 },
+    acceptDownloads: true,
+  });
+  const removeNow = () => rmSync(profile, { recursive: true, force: true });
+  cleanups.add(removeNow);
+  return {
+    context,
+    stop: async () => {
+      cleanups.delete(removeNow);
+      await context.close().catch(() => {});
+      await rm(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/** Save a full-page screenshot as target/screenshots/<name>.png; returns the path. */
+export async function screenshot(page, name) {
+  await mkdir(SCREENSHOTS, { recursive: true });
+  const path = join(SCREENSHOTS, `${name}.png`);
+  await page.screenshot({ path, fullPage: true });
+  return path;
+}

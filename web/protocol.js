@@ -1,0 +1,83 @@
+// The message protocol between the page and its Web Workers, worker side.
+//
+// Page -> worker:  {id, method, args}            (args: an array of plain data)
+// Worker -> page:  {ready: true, info}           once, when the worker can answer
+//                  {ready: false, error}         once, when it cannot start
+//                  {id, progress: {...}}         any number of times while `id` runs
+//                  {id, ok: true, result}        the answer
+//                  {id, ok: false, error}        or the error: {message, location?, kind, caret?, fatal?}
+//
+// Cancelling is terminating the worker and starting a new one (see
+// worker-client.js): a long computation never has to poll for a flag, and a
+// wasm trap (a Rust panic) is handled the same way (`fatal: true`).
+//
+// `serve(methods, init)` runs in the worker: `init()` may return a promise
+// (loading wasm); each method gets `(args, ctx)` where `ctx.progress(p)`
+// posts a progress message for the running call. A method may return
+// `{ok: false, error}` (the bindings' convention for errors as data) or any
+// other value (passed on as the result); a thrown exception is an error too.
+
+export function serve(methods, init) {
+  const queue = [];
+  let ready = false;
+
+  function errorOf(e, fatal) {
+    const message = e && e.message ? e.message : String(e);
+    const kind = e && typeof e.kind === "string" ? e.kind : "internal";
+    return { message, location: "", kind, fatal };
+  }
+
+  async function answer(msg) {
+    const { id, method, args } = msg || {};
+    if (typeof id !== "number") return;
+    const fn = Object.prototype.hasOwnProperty.call(methods, method) ? methods[method] : null;
+    if (!fn) {
+      postMessage({ id, ok: false, error: { message: `unknown method ${String(method)}`, location: "", kind: "invalid" } });
+      return;
+    }
+    const ctx = { progress: (p) => postMessage({ id, progress: p }) };
+    try {
+      const r = await fn(Array.isArray(args) ? args : [], ctx);
+      if (r && typeof r === "object" && r.ok === false && r.error) {
+        postMessage({ id, ok: false, error: r.error });
+      } else {
+        postMessage({ id, ok: true, result: r });
+      }
+    } catch (e) {
+      // A RuntimeError is a wasm trap (a Rust panic): this instance is
+      // unusable, so the page restarts the worker.
+      const fatal = typeof WebAssembly !== "undefined" && e instanceof WebAssembly.RuntimeError;
+      postMessage({ id, ok: false, error: errorOf(e, fatal) });
+    }
+  }
+
+  self.onmessage = (event) => {
+    if (ready) answer(event.data);
+    else queue.push(event.data);
+  };
+
+  Promise.resolve()
+    .then(init)
+    .then((info) => {
+      ready = true;
+      postMessage({ ready: true, info: info ?? null });
+      for (const m of queue.splice(0)) answer(m);
+    })
+    .catch((e) => postMessage({ ready: false, error: errorOf(e, true) }));
+}
+
+// A stand-in for a long computation, to exercise progress and cancel before
+// the search exists: blocks the worker for `ms` milliseconds, posting
+// progress `steps` times.
+export function busy([ms = 1000, steps = 10] = [], ctx) {
+  const total = Math.max(1, Math.min(1000, steps | 0));
+  const slice = Math.max(0, Math.min(600000, Number(ms) || 0)) / total;
+  for (let i = 0; i < total; i++) {
+    const until = performance.now() + slice;
+    while (performance.now() < until) {
+      /* busy on purpose: nothing else can run in this worker */
+    }
+    ctx.progress({ done: i + 1, total });
+  }
+  return { done: total };
+}

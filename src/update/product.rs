@@ -47,12 +47,9 @@ impl State {
                     pairs.push((w, s));
                 }
             }
-        }
-        if pairs.len() > MAX_WORLDS {
-            return Err(Error::limit(
-                "",
-                format!("the update would have {} worlds (at most {MAX_WORLDS})", pairs.len()),
-            ));
+            if pairs.len() > MAX_WORLDS {
+                return Err(Error::limit("", format!("the update would have more than {MAX_WORLDS} worlds")));
+            }
         }
         let designated: Vec<usize> = pairs
             .iter()

@@ -1,6 +1,7 @@
-//! The `epike` binary: exit codes 0 (ok), 1 (a formula false or an
-//! expectation failed) and 2 (bad input, with the location on stderr), the
-//! key lines of each command's output, and `--help` everywhere.
+//! The `epike` binary: exit codes 0 (ok), 1 (a formula or check false, an
+//! expectation failed, a run not successful) and 2 (bad input, with the
+//! location on stderr), the key lines of each command's output, and `--help`
+//! everywhere. Commands run in the package root, so registry ids resolve.
 #![cfg(not(target_arch = "wasm32"))]
 
 use std::io::Write;
@@ -15,6 +16,7 @@ fn models(name: &str) -> String {
 fn epike(args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_epike"))
         .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -214,11 +216,11 @@ fn cli_update_bad_action_file_exits_2_naming_the_path() {
 
 #[test]
 fn cli_bench_reports_rates() {
-    let o = epike(&["bench", "--rounds", "20"], None);
+    let o = epike(&["bench", "--only", "kb", "--rounds", "20"], None);
     let out = stdout(&o);
     assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
     for key in [
-        "bench: domains/models/breakfast_case1.json (built in), 20 rounds, seed 1",
+        "KB queries: domains/models/breakfast_case1.json (built in), 20 rounds, seed 1",
         "queries: ",
         "SAT calls: ",
         "cache hit rate: ",
@@ -226,7 +228,8 @@ fn cli_bench_reports_rates() {
     ] {
         assert!(out.contains(key), "{key} missing in {out}");
     }
-    let o = epike(&["bench", &models("figure1.json"), "--rounds=5", "--seed", "7"], None);
+    assert!(!out.contains("Decisions:") && !out.contains("Sweep:"), "{out}");
+    let o = epike(&["bench", &models("figure1.json"), "--only=kb", "--rounds=5", "--seed", "7"], None);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = epike(&["bench", "--rounds", "zero"], None);
     assert_eq!(o.status.code(), Some(2));
@@ -235,9 +238,18 @@ fn cli_bench_reports_rates() {
 
 #[test]
 fn cli_help_everywhere_and_usage_errors_exit_2() {
-    for args in
-        [&["--help"][..], &["-h"], &[], &["eval", "--help"], &["show", "-h"], &["update", "--help"], &["bench", "-h"]]
-    {
+    for args in [
+        &["--help"][..],
+        &["-h"],
+        &[],
+        &["eval", "--help"],
+        &["show", "-h"],
+        &["update", "--help"],
+        &["bench", "-h"],
+        &["check", "--help"],
+        &["run", "--help"],
+        &["tree", "-h"],
+    ] {
         let o = epike(args, None);
         assert_eq!(o.status.code(), Some(0), "{args:?}");
         assert!(stdout(&o).contains("Usage:"), "{args:?}: {}", stdout(&o));
@@ -248,6 +260,12 @@ fn cli_help_everywhere_and_usage_errors_exit_2() {
         &["eval", "--bogus", "x.json"],
         &["update", "a.json"],
         &["show", "a.json", "b.json"],
+        &["check"],
+        &["check", "--all", "breakfast/case1"],
+        &["run"],
+        &["tree", "breakfast/case1"],
+        &["bench", "--only", "everything"],
+        &["bench", "--iterations", "0"],
     ] {
         let o = epike(args, None);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
@@ -255,4 +273,313 @@ fn cli_help_everywhere_and_usage_errors_exit_2() {
     }
     let o = epike(&["--version"], None);
     assert_eq!(stdout(&o), format!("epike {}\n", env!("CARGO_PKG_VERSION")));
+}
+
+fn cases(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("domains").join(name).display().to_string()
+}
+
+fn json_of(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}{}", stdout(o), stderr(o)))
+}
+
+#[test]
+fn cli_show_case1_is_the_papers_figure_two_worlds_h_prefers_no_c1() {
+    let o = epike(&["show", "breakfast/case1", "--json"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json_of(&o);
+    assert_eq!(j["id"], "breakfast/case1");
+    let worlds = j["model"]["worlds"].as_array().expect("worlds");
+    assert_eq!(worlds.len(), 2, "{j}");
+    let has_c1 =
+        |w: &serde_json::Value| w["constraints"].as_array().expect("constraints").iter().any(|c| c["name"] == "C1");
+    assert!(worlds[0]["designated"].as_bool().unwrap() && has_c1(&worlds[0]));
+    assert!(!worlds[1]["designated"].as_bool().unwrap() && !has_c1(&worlds[1]));
+    // H: one class, the world without C1 first; R tells them apart.
+    assert_eq!(j["model"]["agents"], serde_json::json!(["R", "H"]));
+    assert_eq!(j["model"]["orders"][1], serde_json::json!([[[1], [0]]]));
+    assert_eq!(j["model"]["orders"][0], serde_json::json!([[[0]], [[1]]]));
+    assert_eq!(j["true_world"], "w1");
+    assert_eq!(
+        j["perspectives"][1],
+        serde_json::json!({"agent": "H", "most_plausible": ["w2"], "considers": ["w1", "w2"]})
+    );
+    assert_eq!(
+        j["feasible_subplans"],
+        serde_json::json!([["container=mug", "drink=coffee"], ["container=glass", "drink=juice"]])
+    );
+    assert_eq!(j["encoding"]["guards"], 4);
+    assert_eq!(j["encoding"]["nogoods"], 0);
+
+    let o = epike(&["show", &cases("breakfast/case1.json"), "--dot"], None);
+    let dot = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dot.starts_with("digraph model {"), "{dot}");
+    assert!(dot.contains("w0 -> w1 [label=\"H\""), "{dot}");
+    assert!(!dot.contains("label=\"R\""), "{dot}");
+    assert!(dot.contains("style=bold"), "{dot}");
+
+    let o = epike(&["show", "breakfast/case1"], None);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for key in [
+        "Plan library",
+        "e_mug     owner R · guard container=mug · \"pick up the mug\"",
+        "orderings: none",
+        "encoding (in every world's KB): 4 constraints — 4 guards e -> guard(e), 0 ordering nogoods",
+        "Feasible subplans of the true world's KB (w1): 2 of 4",
+        "  * w1  {C1} + 4 encoding constraints\n    w2  {} + 4 encoding constraints\n",
+        "  H: {w2 < w1}",
+        "H (Human): believes w2",
+    ] {
+        assert!(out.contains(key), "{key:?} missing in {out}");
+    }
+}
+
+#[test]
+fn cli_show_case_with_orderings_lists_them() {
+    let o = epike(&["show", "breakfast/case1_container_first", "--json"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json_of(&o);
+    assert_eq!(j["orderings"].as_array().unwrap().len(), 4, "{j}");
+    assert_eq!(
+        j["orderings"][0],
+        serde_json::json!({"before": "e_mug", "after": "e_coffee", "guard": "container=mug & drink=coffee"})
+    );
+    // The orderings have no cycle, so no nogoods.
+    assert_eq!(j["encoding"]["nogoods"], 0, "{j}");
+    let o = epike(&["show", "breakfast/case1_container_first"], None);
+    assert!(stdout(&o).contains("    e_mug before e_coffee when container=mug & drink=coffee\n"), "{}", stdout(&o));
+}
+
+#[test]
+fn cli_unknown_case_id_suggests_close_ids() {
+    let o = epike(&["show", "breakfast/cas1"], None);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("breakfast/cas1: no such file, and no case with this id in domains/index.json"), "{err}");
+    assert!(err.contains("did you mean breakfast/case1"), "{err}");
+    let o = epike(&["run", "breakfast/case1", "--index", "/nonexistent/index.json"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no case registry at /nonexistent/index.json"), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_check_breakfast_cases_pass() {
+    let mut files: Vec<String> = std::fs::read_dir(cases("breakfast"))
+        .expect("domains/breakfast")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .map(|p| p.display().to_string())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 8);
+    let args: Vec<&str> = std::iter::once("check").chain(files.iter().map(String::as_str)).collect();
+    let o = epike(&args, None);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
+    assert!(out.contains("breakfast/case1 ("), "{out}");
+    assert!(out.contains("  ok      B[H] in(C1)  — The human does not believe C1."), "{out}");
+    assert!(out.contains(&format!("result: ok — {} cases, ", files.len())), "{out}");
+    assert!(!out.contains("FAILED"), "{out}");
+
+    let o = epike(&["check", "--all", "--json"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json_of(&o);
+    assert_eq!(j["ok"], true);
+    assert_eq!(j["failed"], 0);
+}
+
+#[test]
+fn cli_check_failed_and_broken_cases() {
+    let text = include_str!("../domains/breakfast/case1.json");
+    let wrong = text.replacen(
+        r#""formula": "B[H] in(C1)",
+      "expect": false"#,
+        r#""formula": "B[H] in(C1)",
+      "expect": true"#,
+        1,
+    );
+    assert_ne!(wrong, text, "the check to flip is in case1.json");
+    let wrong = temp_file("case1-wrong.json", &wrong);
+    let o = epike(&["check", wrong.to_str().unwrap(), "breakfast/case2"], None);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}{}", stderr(&o));
+    assert!(out.contains("  FAILED  B[H] in(C1): expected true, but it is false"), "{out}");
+    assert!(out.contains("breakfast/case2 ("), "{out}");
+
+    let broken = temp_file("case1-broken.json", &text.replace(r#""knowers": ["#, r#""knowerz": ["#));
+    let o = epike(&["check", broken.to_str().unwrap(), "breakfast/case1"], None);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stderr(&o).contains(&format!("{}: beliefs[0]", broken.display())), "{}", stderr(&o));
+    assert!(stdout(&o).contains("breakfast/case1 ("), "{}", stdout(&o));
+
+    let o = epike(&["check", &models("breakfast_case1.json")], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a case file"), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_eval_on_a_case() {
+    let o = epike(&["eval", "breakfast/case1", "B[H] in(C1)", "B[R] B[H] !in(C1)"], None);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}{}", stderr(&o));
+    assert!(out.starts_with("case: breakfast/case1 ("), "{out}");
+    assert!(out.contains("[1] B[H] in(C1)\n    at worlds: w1 false, w2 false\n    at w* (w1): false"), "{out}");
+    assert!(out.contains("[2] B[R] B[H] !in(C1)\n    at worlds: w1 true, w2 true\n    at w* (w1): true"), "{out}");
+    // Without formulas: the case's checks, with their expectations.
+    let o = epike(&["eval", &cases("breakfast/case1.json")], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+    assert!(stdout(&o).contains("expectations: 8 held, 0 failed"), "{}", stdout(&o));
+}
+
+#[test]
+fn cli_run_prints_a_transcript_and_is_reproducible() {
+    let o = epike(&["run", "breakfast/case1", "--team", "epike,epike", "--seed", "1", "--iterations", "300"], None);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
+    assert!(out.contains("Team: R (Robot) EPike, H (Human) EPike · 300 iterations per decision · seed 1"), "{out}");
+    assert!(out.contains("\n1. "), "{out}");
+    assert!(out.contains("Outcome: Success."), "{out}");
+    assert!(out.contains("#0 Robot: SearchAction → "), "{out}");
+
+    let args = ["run", "breakfast/case1_container_first", "--seed", "3", "--iterations", "300", "--json"];
+    let (a, b) = (epike(&args, None), epike(&args, None));
+    assert_eq!(a.status.code(), b.status.code());
+    assert_eq!(stdout(&a), stdout(&b));
+    let j = json_of(&a);
+    assert_eq!(j["team"], serde_json::json!(["epike", "epike"]));
+    assert_eq!(j["options"]["seed"], 3);
+    let d0 = &j["decisions"][0];
+    assert!(!d0["root"].as_array().expect("root actions").is_empty(), "{d0}");
+    assert!(d0["root"][0]["score"].is_number() && d0["root"][0]["visits"].is_number(), "{d0}");
+    assert!(j["transcript"].as_array().unwrap().last().unwrap().as_str().unwrap().starts_with("Outcome:"));
+}
+
+#[test]
+fn cli_run_pike_team_fails_on_case3_with_exit_1() {
+    let o = epike(&["run", "breakfast/case3", "--team", "pike,pike", "--iterations", "100"], None);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("Outcome: Failure."), "{}", stdout(&o));
+}
+
+#[test]
+fn cli_run_bad_options_exit_2_with_a_message() {
+    for (args, message) in [
+        (&["--team", "epike"][..], "--team names 1 agent but case breakfast/case1 has 2 (R, H)"),
+        (&["--team", "epike,robot"], "--team: \"robot\" is not an agent kind (use epike or pike)"),
+        (&["--team", "epike,pike,pike"], "--team names 3 agents"),
+        (&["--seed", "x"], "--seed takes a whole number from 0 to 18446744073709551615"),
+        (&["--iterations", "0"], "--iterations takes a whole number from 1 to 1000000"),
+        (&["--max-steps", "100000"], "--max-steps takes a whole number from 1 to 1000"),
+        (&["--timeout-ms", "-5"], "--timeout-ms takes a whole number"),
+    ] {
+        let all: Vec<&str> = ["run", "breakfast/case1"].into_iter().chain(args.iter().copied()).collect();
+        let o = epike(&all, None);
+        assert_eq!(o.status.code(), Some(2), "{all:?}");
+        assert!(stderr(&o).contains(message), "{all:?}: {}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+    }
+    let o = epike(&["run", &models("breakfast_case1.json")], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a case file"), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_run_with_a_deadline_stops_searches() {
+    let args =
+        ["run", "breakfast/case1", "--iterations", "1000000", "--timeout-ms", "30", "--max-steps", "3", "--json"];
+    let o = epike(&args, None);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    let j = json_of(&o);
+    let d0 = &j["decisions"][0];
+    assert_eq!(d0["stop"], "deadline", "{d0}");
+    assert!(d0["iterations"].as_u64().unwrap() < 1_000_000, "{d0}");
+}
+
+#[test]
+fn cli_tree_json_dot_and_text() {
+    let base = ["tree", "breakfast/case1", "--step", "0", "--seed", "1", "--iterations", "200"];
+    let args: Vec<&str> = base.iter().copied().chain(["--json", "--max-nodes", "50"]).collect();
+    let o = epike(&args, None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json_of(&o);
+    let nodes = j["nodes"].as_array().expect("nodes");
+    assert!(!nodes.is_empty() && nodes.len() <= 50, "{j}");
+    assert_eq!(nodes[0]["kind"], "root_decision");
+    assert_eq!(nodes[0]["perspective"], serde_json::json!(["R"]));
+    assert!(nodes.iter().any(|n| n["kind"] == "split"), "{j}");
+    assert_eq!(j["decision"]["index"], 0);
+    assert!(!j["decision"]["root"].as_array().unwrap().is_empty());
+    assert!(j["tree_nodes"].as_u64().unwrap() >= nodes.len() as u64);
+    // Same seed, same tree.
+    assert_eq!(stdout(&epike(&args, None)), stdout(&o));
+
+    let args: Vec<&str> = base.iter().copied().chain(["--dot"]).collect();
+    let o = epike(&args, None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).starts_with("digraph search_tree {"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("shape=circle, style=bold"), "{}", stdout(&o));
+
+    let o = epike(&base, None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("#0 root decision R"), "{}", stdout(&o));
+
+    let o = epike(&["tree", "breakfast/case1", "--step", "99", "--iterations", "100"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--step 99 is out of range: this run made "), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_bench_tiny_runs_every_part_and_writes_the_trace() {
+    let trace = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{}-trace.txt", std::process::id()));
+    let args = [
+        "bench",
+        "--iterations",
+        "20",
+        "--seeds",
+        "2",
+        "--sweep-seeds",
+        "2",
+        "--rounds",
+        "5",
+        "--cases",
+        "breakfast/case1",
+        "--trace",
+        trace.to_str().unwrap(),
+    ];
+    let o = epike(&args, None);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
+    for key in [
+        "KB queries: ",
+        "Decisions: ",
+        "breakfast/case1     20",
+        "totals: 2 decisions",
+        "Sweep: 2 seeds × 1 cases",
+        "peak memory (VmHWM): ",
+        "KB query trace: ",
+    ] {
+        assert!(out.contains(key), "{key:?} missing in {out}");
+    }
+    let text = std::fs::read_to_string(&trace).expect("trace written");
+    assert!(text.starts_with("# epike KB query trace, format 1"), "{text}");
+    assert!(text.contains("\nsection 2 decision breakfast/case1 iterations=20 seed=0\n"), "{text}");
+    assert!(text.contains("\nvar container mug glass\n"), "{text}");
+    assert!(text.contains("\nconstraint c0 task C1 container=mug & drink=coffee | container=glass & drink=juice\n"));
+    assert!(text.lines().any(|l| l.starts_with("query kb=") && l.contains(" answer=")), "{text}");
+
+    let mut json_args = args[..11].to_vec();
+    json_args.extend(["--only", "decisions,sweep", "--json"]);
+    let o = epike(&json_args, None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json_of(&o);
+    assert!(j.get("kb").is_none());
+    assert_eq!(j["decisions"]["rows"][0]["case"], "breakfast/case1");
+    assert_eq!(
+        j["sweep"]["rows"][0]["epike"]["success"].as_u64().unwrap()
+            + j["sweep"]["rows"][0]["epike"]["failure"].as_u64().unwrap()
+            + j["sweep"]["rows"][0]["epike"]["hang"].as_u64().unwrap(),
+        2
+    );
 }

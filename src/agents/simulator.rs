@@ -164,6 +164,7 @@ pub struct Simulation {
     /// The record so far.
     pub record: RunRecord,
     trees: Vec<(usize, Tree)>,
+    keep_all_trees: bool,
     done: bool,
     pending: Option<(AgentId, Act, Vec<usize>)>,
 }
@@ -211,6 +212,7 @@ impl Simulation {
             decisions: vec![],
             record,
             trees: vec![],
+            keep_all_trees: false,
             done: false,
             pending: None,
         })
@@ -219,6 +221,12 @@ impl Simulation {
     /// Has the run ended?
     pub fn is_done(&self) -> bool {
         self.done
+    }
+
+    /// Keep the search tree of every decision from now on (the page shows any
+    /// of them); not part of the options, so it does not change the record.
+    pub fn keep_all_trees(&mut self, keep: bool) {
+        self.keep_all_trees = keep;
     }
 
     /// The kept search tree of decision `index`, if any.
@@ -245,9 +253,9 @@ impl Simulation {
                 continue;
             }
             let index = self.record.decisions.len();
-            let keep = self.record.options.keep_tree == Some(index);
+            let keep = self.keep_all_trees || self.record.options.keep_tree == Some(index);
             let rng = self.rng(a);
-            let d = self.agents[a.0 as usize].decide(&mut self.ws, self.record.options.iterations, rng, keep, stop);
+            let mut d = self.agents[a.0 as usize].decide(&mut self.ws, self.record.options.iterations, rng, keep, stop);
             self.record.decisions.push(DecisionRecord {
                 index,
                 agent: self.text.agent(a).to_string(),
@@ -259,7 +267,8 @@ impl Simulation {
             });
             asked.push(index);
             let act = d.act.clone();
-            if let Some(t) = d.tree.clone() {
+            // Kept once, here (not also in `self.decisions`).
+            if let Some(t) = d.tree.take() {
                 self.trees.push((index, t));
             }
             self.decisions.push((d, self.record.steps.len() as u32));

@@ -1,25 +1,30 @@
-//! `epike eval MODEL.json [FORMULA…]`: the truth of each formula at every
-//! world and at the state (all designated worlds), with the file's
-//! expectations checked.
+//! `epike eval CASE|MODEL [FORMULA…]`: the truth of each formula at every
+//! world and at the state (all designated worlds; for a case, the true world
+//! `w*`), with the file's expectations (a case's checks) checked.
 
 use super::args::Args;
-use super::{load, usage, Env, Failure, Outcome, EXIT_FALSE, EXIT_OK};
-use epike::files::ModelFormula;
+use super::source::{index_path, load_any, Loaded};
+use super::{usage, Env, Failure, Outcome, EXIT_FALSE, EXIT_OK};
+use epike::files::{LoadedModel, ModelFormula};
 use epike::logic::parse_formula_at;
 use epike::model::Truth;
 use std::fmt::Write;
 
 const HELP: &str = "\
-epike eval — evaluate formulas on a model file
+epike eval — evaluate formulas on a case or a model file
 
-Usage: epike eval MODEL.json [FORMULA...]
+Usage: epike eval CASE|MODEL [FORMULA...] [--index PATH]
 
-Prints, for each formula (the file's \"formulas\" when none are given), its
-truth at every world and at the state: true when it holds at every designated
-world. Formulas in the file may have \"expect\": true/false, which is checked.
+Prints, for each formula, its truth at every world and at the state: true
+when it holds at every designated world. For a model file the formulas are
+the file's \"formulas\" when none are given; they may have \"expect\":
+true/false, which is checked. For a case (a case file or a registry id such
+as breakfast/case1) the state is the initial model pointed at the true world
+w*, and the formulas are the case's checks when none are given.
 
-Example:
+Examples:
   epike eval domains/models/breakfast_case1.json 'B[R] B[H] sat(mug & juice)'
+  epike eval breakfast/case1 'B[H] in(C1)' 'B[R] B[H] !in(C1)'
 
 Exit codes: 0 every formula true at the state (or as expected); 1 a formula
 false at the state, or an expectation failed; 2 bad input.
@@ -27,14 +32,38 @@ false at the state, or an expectation failed; 2 bad input.
 
 /// Run `epike eval` with the arguments after the command name.
 pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
-    let a = usage(Args::parse(args, &[], &[]), "eval")?;
+    let a = usage(Args::parse(args, &[], &["--index"]), "eval")?;
     if a.help {
         return Ok(Outcome::ok(HELP.to_string()));
     }
     let Some((path, texts)) = a.positional.split_first() else {
-        return Err(Failure::Usage("eval needs a model file".into(), "eval"));
+        return Err(Failure::Usage("eval needs a case or a model file".into(), "eval"));
     };
-    let mut m = load(path, env)?;
+    let (mut m, title, state_name) = match load_any(path, env, &index_path(&a))? {
+        Loaded::Model(m, name) => (*m, format!("model: {name}"), "the state"),
+        Loaded::Case(case, file) => {
+            let case = *case;
+            let title = format!("case: {} ({file})", case.id);
+            let formulas = case
+                .checks
+                .iter()
+                .map(|c| ModelFormula {
+                    text: c.text.clone(),
+                    formula: c.formula.clone(),
+                    expect: Some(c.expect),
+                    description: c.why.clone(),
+                })
+                .collect();
+            let m = LoadedModel {
+                description: Some(case.name.clone()),
+                language: case.language,
+                reasoner: case.reasoner,
+                state: case.initial,
+                formulas,
+            };
+            (m, title, "w*")
+        }
+    };
     let formulas: Vec<ModelFormula> = if texts.is_empty() {
         m.formulas.clone()
     } else {
@@ -57,13 +86,13 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
             }
         })
         .collect();
-    let _ = writeln!(out, "model: {}", if path == "-" { "<stdin>" } else { path });
+    let _ = writeln!(out, "{title}");
     if let Some(d) = &m.description {
         let _ = writeln!(out, "  {d}");
     }
     let _ = writeln!(out, "worlds: {}", names.join(", "));
     if formulas.is_empty() {
-        let _ = writeln!(out, "\nno formulas: give some after the model file, or list them under \"formulas\" in it");
+        let _ = writeln!(out, "\nno formulas: give some after the file, or list them in it (\"formulas\", \"checks\")");
         return Ok(Outcome::ok(out));
     }
     let designated: Vec<&str> = m.state.designated().iter().map(|&w| model.name(w)).collect();
@@ -97,7 +126,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         if at_state {
             true_at_state += 1;
         }
-        let _ = writeln!(out, "    at the state ({}): {at_state}{check}", designated.join(", "));
+        let _ = writeln!(out, "    at {state_name} ({}): {at_state}{check}", designated.join(", "));
     }
     let ok = failed == 0 && false_unchecked == 0;
     let _ = writeln!(
@@ -107,5 +136,5 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         formulas.len(),
         if formulas.len() == 1 { "" } else { "s" },
     );
-    Ok(Outcome { stdout: out, code: if ok { EXIT_OK } else { EXIT_FALSE } })
+    Ok(Outcome::with_code(out, if ok { EXIT_OK } else { EXIT_FALSE }))
 }

@@ -1,12 +1,16 @@
 //! The commands of the `epike` binary (not part of the library): `eval`,
-//! `show`, `update` and `bench`, with their help texts and exit codes
-//! (`docs/formats.md`, "Command line"). Commands return their output as a
-//! string; `main.rs` prints it, owns the clock and sets the exit code.
+//! `show`, `update`, `check`, `run`, `tree` and `bench`, with their help
+//! texts and exit codes (`docs/cli.md`). Commands return their output as
+//! strings; `main.rs` prints them, owns the clock and sets the exit code.
 
 mod args;
 mod bench;
+mod check;
 mod eval;
+mod run;
 mod show;
+mod source;
+mod tree;
 mod update;
 
 use epike::error::{Error, ErrorKind};
@@ -26,13 +30,19 @@ pub const EXIT_BAD_INPUT: u8 = 2;
 pub struct Outcome {
     /// Text for stdout.
     pub stdout: String,
+    /// Text for stderr (reports about some of many inputs; usually empty).
+    pub stderr: String,
     /// The exit code.
     pub code: u8,
 }
 
 impl Outcome {
     fn ok(stdout: String) -> Outcome {
-        Outcome { stdout, code: EXIT_OK }
+        Outcome { stdout, stderr: String::new(), code: EXIT_OK }
+    }
+
+    fn with_code(stdout: String, code: u8) -> Outcome {
+        Outcome { stdout, stderr: String::new(), code }
     }
 }
 
@@ -65,29 +75,43 @@ impl Failure {
 pub struct Env<'a> {
     /// Standard input (for the file name `-`).
     pub stdin: &'a mut dyn Read,
-    /// A monotonic clock (only `bench` reads it).
+    /// A monotonic clock (read by `bench` and by the `--timeout-ms` deadlines).
     pub now: &'a dyn Fn() -> Duration,
+    /// The peak resident memory of the process, if the platform tells it (`bench`).
+    pub peak_memory: &'a dyn Fn() -> Option<String>,
+    /// The machine, for benchmark reports: processors and CPU model.
+    pub machine: &'a dyn Fn() -> String,
 }
 
 const USAGE: &str = "\
 epike — Epistemic Pike (Zhang & Williams, ICAPS 2023): nested beliefs about plans
 
 Usage:
-  epike eval MODEL.json [FORMULA...]          truth of formulas at every world and at the state
-  epike show MODEL.json [--json | --dot]      print a model as text, model-file JSON or Graphviz DOT
-  epike update MODEL.json ACTION.json [--json | --dot]
+  epike show CASE|MODEL [--json | --dot]      a case (plan library, feasible subplans, initial model,
+                                              perspectives) or a model, as text, JSON or Graphviz DOT
+  epike check CASE... | --all                 run the cases' checks
+  epike eval CASE|MODEL [FORMULA...]          truth of formulas at every world and at w* / the state
+  epike run CASE [--team epike,pike] [--iterations N] [--seed S] [--max-steps K]
+            [--timeout-ms T] [--json]         run a team on a case: the transcript and the outcome
+  epike tree CASE --step K [--team ...] [--seed S] [--iterations N] [--max-nodes N]
+            [--min-visits V] [--json | --dot] the search tree of decision K of a run
+  epike update MODEL ACTION.json [--json | --dot]
                                               apply the actions of ACTION.json and print the new model
-  epike bench [MODEL.json] [--rounds N] [--seed S]
-                                              benchmark knowledge-base queries on a model
+  epike bench [MODEL] [--only kb,decisions,sweep] [--cases IDS] [--iterations N,...]
+            [--seeds N] [--sweep-seeds N] [--rounds N] [--trace FILE] [--json]
+                                              time KB queries, decisions and a whole sweep
   epike --help | -h                           this text (and `epike COMMAND --help`)
   epike --version                             the version
 
-A file name `-` reads standard input. File formats and the formula syntax:
-docs/formats.md; example files: domains/models/.
+CASE is a case file (domains/README.md) or a registry id such as
+breakfast/case1, looked up in domains/index.json under the current directory
+(--index PATH for another registry). MODEL is a model file; `-` reads
+standard input. Formats and the formula syntax: docs/formats.md; the
+commands: docs/cli.md; example files: domains/.
 
-Exit codes: 0 ok; 1 a formula is false at the designated worlds or an
-expectation failed; 2 bad input or usage (the error is on stderr, naming the
-file and the JSON path or the character position).
+Exit codes: 0 ok; 1 a formula or check is false, an expectation failed, or a
+run ended in failure or a hang; 2 bad input or usage (the error is on stderr,
+naming the file and the JSON path or the character position).
 ";
 
 /// Run the command line `args` (without the program name).
@@ -100,9 +124,15 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         "-V" | "--version" => Ok(Outcome::ok(format!("epike {}\n", env!("CARGO_PKG_VERSION")))),
         "eval" => eval::run(rest, env),
         "show" => show::run(rest, env),
+        "check" => check::run(rest, env),
+        "run" => run::run(rest, env),
+        "tree" => tree::run(rest, env),
         "update" => update::run(rest, env),
         "bench" => bench::run(rest, env),
-        other => Err(Failure::Usage(format!("unknown command {other:?} (commands: eval, show, update, bench)"), "")),
+        other => Err(Failure::Usage(
+            format!("unknown command {other:?} (commands: show, check, eval, run, tree, update, bench)"),
+            "",
+        )),
     }
 }
 

@@ -6,4 +6,4 @@ mod encoding;
 pub(crate) mod hash;
 mod reasoner;
 
-pub use reasoner::{KbId, Query, Reasoner, ReasonerStats, MAX_KBS};
+pub use reasoner::{KbId, Query, Reasoner, ReasonerStats, TraceEntry, TracedQuery, MAX_KBS};

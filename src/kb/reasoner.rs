@@ -44,6 +44,27 @@ pub struct ReasonerStats {
     pub clauses: usize,
 }
 
+/// A query in the trace: one of [`Query`], or the uncached satisfiability
+/// test under extra assignments used to enumerate subplans.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TracedQuery {
+    /// A cached query.
+    Query(Query),
+    /// `KB ∧ ⋀ assignments` satisfiable? ([`Reasoner::satisfiable_with`]).
+    SatisfiableWith(Vec<(VarId, u32)>),
+}
+
+/// One query the reasoner answered itself (a cache miss), in the order answered.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TraceEntry {
+    /// The knowledge base.
+    pub kb: KbId,
+    /// The query.
+    pub query: TracedQuery,
+    /// The answer.
+    pub answer: bool,
+}
+
 /// One solver for all knowledge bases of a task, with their query cache.
 pub struct Reasoner {
     solver: Solver<'static>,
@@ -54,6 +75,7 @@ pub struct Reasoner {
     edits: FastMap<(KbId, ConstraintId, bool), KbId>,
     assumptions: Vec<Lit>,
     stats: ReasonerStats,
+    trace: Option<Vec<TraceEntry>>,
 }
 
 impl Reasoner {
@@ -70,6 +92,7 @@ impl Reasoner {
             edits: FastMap::default(),
             assumptions: Vec::new(),
             stats: ReasonerStats::default(),
+            trace: None,
         };
         r.kb(std::iter::empty());
         r
@@ -156,7 +179,11 @@ impl Reasoner {
         }
         let extra: Vec<Lit> = assignments.iter().map(|&(v, d)| self.encoding.value_lit(v, d)).collect();
         self.stats.queries += 1;
-        self.solve(language, kb, Some(&extra))
+        let answer = self.solve(language, kb, Some(&extra));
+        if let Some(t) = &mut self.trace {
+            t.push(TraceEntry { kb, query: TracedQuery::SatisfiableWith(assignments.to_vec()), answer });
+        }
+        answer
     }
 
     /// Answer a query, from the cache when possible.
@@ -168,7 +195,31 @@ impl Reasoner {
         }
         let answer = self.compute(language, kb, query);
         self.cache.insert((kb, query), answer);
+        if let Some(t) = &mut self.trace {
+            t.push(TraceEntry { kb, query: TracedQuery::Query(query), answer });
+        }
         answer
+    }
+
+    /// Start recording every query answered without the cache (a cache miss,
+    /// and every [`Reasoner::satisfiable_with`]), in the order answered: a
+    /// query's sub-queries (the consistency test before any other query, the
+    /// `Executed` queries of `Success`) come before it. Off by default; when
+    /// off it costs one branch per cache miss.
+    pub fn enable_trace(&mut self) {
+        if self.trace.is_none() {
+            self.trace = Some(Vec::new());
+        }
+    }
+
+    /// The queries recorded since [`Reasoner::enable_trace`] (empty when the trace is off).
+    pub fn trace(&self) -> &[TraceEntry] {
+        self.trace.as_deref().unwrap_or(&[])
+    }
+
+    /// Take the recorded queries, leaving the trace on and empty.
+    pub fn take_trace(&mut self) -> Vec<TraceEntry> {
+        self.trace.as_mut().map(std::mem::take).unwrap_or_default()
     }
 
     fn compute(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
@@ -229,5 +280,47 @@ impl Reasoner {
     /// Counters so far.
     pub fn stats(&self) -> ReasonerStats {
         ReasonerStats { kbs: self.kbs.len(), clauses: self.encoding.clauses, ..self.stats }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::{ConstraintKind, Expr, Vocabulary};
+
+    #[test]
+    fn trace_records_cache_misses_in_order_and_is_off_by_default() {
+        let mut voc = Vocabulary::new();
+        let x = voc.add_variable("x", &["a", "b"]).unwrap();
+        let mut lang = Language::new(voc, &["A"]).unwrap();
+        let a = lang.intern(&Expr::Assign(x, 0), ConstraintKind::Task).unwrap();
+        let b = lang.intern(&Expr::Assign(x, 1), ConstraintKind::Task).unwrap();
+        let mut r = Reasoner::new(&lang);
+        let kb = r.kb([a]);
+        assert!(r.entails(&lang, kb, a));
+        assert!(r.trace().is_empty());
+        r.enable_trace();
+        assert!(!r.satisfiable(&lang, kb, b));
+        assert!(!r.satisfiable(&lang, kb, b)); // a cache hit: not recorded
+        assert!(r.satisfiable_with(&lang, kb, &[(x, 0)]));
+        let sat = |q| TracedQuery::Query(q);
+        assert_eq!(
+            r.take_trace(),
+            [
+                TraceEntry { kb, query: sat(Query::Satisfiable(b)), answer: false },
+                TraceEntry { kb, query: TracedQuery::SatisfiableWith(vec![(x, 0)]), answer: true },
+            ]
+        );
+        let kb2 = r.kb([a, b]);
+        assert!(!r.consistent(&lang, kb2));
+        assert!(r.entails(&lang, kb2, b));
+        // The consistency test comes first; an inconsistent KB entails everything.
+        assert_eq!(
+            r.trace(),
+            [
+                TraceEntry { kb: kb2, query: sat(Query::Consistent), answer: false },
+                TraceEntry { kb: kb2, query: sat(Query::Entails(b)), answer: true },
+            ]
+        );
     }
 }

@@ -72,7 +72,10 @@ impl<'w> Mcts<'w> {
     }
 
     /// Run the search; `stop(i)` is asked every few iterations (a deadline or a cancel).
+    /// `stop(0)` is called once as the search begins, its answer ignored, so that a
+    /// caller can start a per-decision clock.
     pub fn run(mut self, stop: &mut dyn FnMut(u32) -> bool) -> SearchResult {
+        let _ = stop(0);
         let mut reason = StopReason::Iterations;
         let mut done = 0;
         for i in 0..self.config.iterations {

@@ -8,4 +8,4 @@ mod model_text;
 
 pub use dot::{agent_colour, escape as dot_escape};
 pub use model_graph::{kind_name, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode};
-pub use model_text::model_text;
+pub use model_text::{model_text, worlds_text};

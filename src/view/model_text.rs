@@ -2,7 +2,7 @@
 //! constraints, the worlds with their knowledge bases, and each agent's
 //! plausibility order as classes of rank levels (paper, "Background").
 
-use super::model_graph::ModelGraph;
+use super::model_graph::{KbConstraint, ModelGraph};
 use crate::logic::{ConstraintId, Expr, Language};
 use std::fmt::Write;
 
@@ -43,13 +43,33 @@ fn write_text(language: &Language, graph: &ModelGraph, out: &mut String) -> std:
             }
         }
     }
+    write_worlds(graph, out)
+}
+
+/// The worlds and plausibility orders of `graph` as text (the second half of [`model_text`]).
+pub fn worlds_text(graph: &ModelGraph) -> String {
+    let mut out = String::new();
+    // Writing to a String cannot fail.
+    let _ = write_worlds(graph, &mut out);
+    out
+}
+
+fn write_worlds(graph: &ModelGraph, out: &mut String) -> std::fmt::Result {
     writeln!(out, "worlds (* designated):")?;
     let width = graph.worlds.iter().map(|w| w.name.chars().count()).max().unwrap_or(0);
     for w in &graph.worlds {
-        let kb: Vec<&str> = w.constraints.iter().map(|c| c.name.as_deref().unwrap_or(&c.text)).collect();
+        // Encoding constraints in every world are counted, not listed (as in the DOT picture).
+        let shown = |c: &&KbConstraint| c.kind != "encoding" || c.differs;
+        let kb: Vec<&str> = w.constraints.iter().filter(shown).map(|c| c.name.as_deref().unwrap_or(&c.text)).collect();
+        let hidden = w.constraints.len() - kb.len();
+        let more = match hidden {
+            0 => String::new(),
+            1 => " + 1 encoding constraint".to_string(),
+            n => format!(" + {n} encoding constraints"),
+        };
         let mark = if w.designated { "*" } else { " " };
         let bad = if w.consistent { "" } else { "  (inconsistent)" };
-        writeln!(out, "  {mark} {:width$}  {{{}}}{bad}", w.name, kb.join(", "))?;
+        writeln!(out, "  {mark} {:width$}  {{{}}}{more}{bad}", w.name, kb.join(", "))?;
     }
     writeln!(out, "plausibility (classes in braces, most plausible first; '<' strictly more plausible, '=' equally):")?;
     for (a, classes) in graph.orders.iter().enumerate() {

@@ -1,14 +1,12 @@
-//! `epike bench [MODEL.json]`: a short benchmark of knowledge-base queries on
-//! a model — formulas evaluated over many fresh combinations of KBs, and
-//! chains of updates by the paper's communication actions — reporting
-//! queries per second, SAT calls, the cache hit rate and the wall time. The
-//! clock is `main.rs`'s, passed in through [`Env`]; the workload is
-//! deterministic given the seed.
+//! The knowledge-base part of `epike bench`: formulas evaluated over many
+//! fresh combinations of KBs on a model, and chains of updates by the
+//! paper's communication actions — queries per second, SAT calls, the cache
+//! hit rate and the wall time. The workload is deterministic given the seed.
 
-use super::args::Args;
-use super::{load, usage, Env, Failure, Outcome};
+use super::trace::Trace;
+use crate::cli::Env;
 use epike::error::{Error, ErrorKind, Result};
-use epike::files::{load_model, LoadedModel};
+use epike::files::LoadedModel;
 use epike::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, TimePointId, VarId};
 use epike::model::{PlausibilityModel, State, Truth};
 use epike::update::{actions, ActionModel};
@@ -17,26 +15,10 @@ use rand::{RngExt, SeedableRng};
 use std::fmt::Write;
 use std::rc::Rc;
 
-const HELP: &str = "\
-epike bench — benchmark knowledge-base queries on a model
-
-Usage: epike bench [MODEL.json] [--rounds N] [--seed S]
-
-Without a model file, the built-in copy of domains/models/breakfast_case1.json.
-Each round (default 1000) gives every world a fresh random knowledge base
-(a subset of the named constraints, the assignments var=value and the time
-points) and evaluates a set of formulas on it (the file's formulas and
-B[a] sat(c), B[a] entailed(c), B[a] B[b] in(c) for those constraints), then
-applies a chain of up to 3 random actions (intents, explanations,
-questions, noops) to the model's state and evaluates the file's formulas after
-each. Reports queries per second, SAT calls, the cache hit rate and the wall
-time. --seed (default 1) makes the workload reproducible.
-
-Exit codes: 0 ok; 2 bad input.
-";
-
-const DEFAULT_MODEL: &str = include_str!("../../domains/models/breakfast_case1.json");
-const DEFAULT_NAME: &str = "domains/models/breakfast_case1.json (built in)";
+/// The model benchmarked when none is given.
+pub const DEFAULT_MODEL: &str = include_str!("../../../domains/models/breakfast_case1.json");
+/// Its name in reports.
+pub const DEFAULT_NAME: &str = "domains/models/breakfast_case1.json (built in)";
 
 /// Largest pool of constraints that fresh KBs are drawn from.
 const MAX_POOL: usize = 24;
@@ -176,38 +158,93 @@ fn workload(m: &mut LoadedModel, rounds: u64, seed: u64) -> Result<Work> {
     Ok(work)
 }
 
-/// Run `epike bench` with the arguments after the command name.
-pub fn run(args: &[String], env: &mut Env<'_>) -> std::result::Result<Outcome, Failure> {
-    let a = usage(Args::parse(args, &[], &["--rounds", "--seed"]), "bench")?;
-    if a.help {
-        return Ok(Outcome::ok(HELP.to_string()));
+/// What the KB benchmark measured.
+#[derive(serde::Serialize)]
+pub struct KbReport {
+    /// The model.
+    pub model: String,
+    /// Rounds run.
+    pub rounds: u64,
+    /// The seed.
+    pub seed: u64,
+    /// Formulas evaluated per fresh model.
+    pub formulas: usize,
+    /// Fresh models.
+    pub models: u64,
+    /// Formula evaluations in all.
+    pub evaluations: u64,
+    /// Updates applied.
+    pub updates: u64,
+    /// Updates not applicable.
+    pub not_applicable: u64,
+    /// Reasoner queries.
+    pub queries: u64,
+    /// SAT calls.
+    pub sat_calls: u64,
+    /// Queries answered from the cache.
+    pub cache_hits: u64,
+    /// Distinct KBs.
+    pub kbs: usize,
+    /// Clauses in the solver.
+    pub clauses: usize,
+    /// Wall time.
+    pub seconds: f64,
+}
+
+/// Run the KB benchmark on `m`, recording its queries in `trace` if given.
+pub fn bench_kb(
+    m: &mut LoadedModel,
+    name: &str,
+    rounds: u64,
+    seed: u64,
+    env: &Env<'_>,
+    trace: Option<&mut Trace>,
+) -> Result<KbReport> {
+    if trace.is_some() {
+        m.reasoner.enable_trace();
     }
-    let rounds = a.number("--rounds", 1000, 1, 10_000_000).map_err(|m| Failure::Usage(m, "bench"))?;
-    let seed = a.number("--seed", 1, 0, u64::MAX).map_err(|m| Failure::Usage(m, "bench"))?;
-    let (mut m, name) = match a.positional.as_slice() {
-        [] => (load_model(DEFAULT_MODEL, DEFAULT_NAME)?, DEFAULT_NAME.to_string()),
-        [path] => (load(path, env)?, path.clone()),
-        _ => return Err(Failure::Usage("bench takes at most one model file".into(), "bench")),
-    };
     let start = (env.now)();
-    let work = workload(&mut m, rounds, seed)?;
+    let work = workload(m, rounds, seed)?;
     let seconds = ((env.now)() - start).as_secs_f64();
+    if let Some(t) = trace {
+        let entries = m.reasoner.take_trace();
+        t.section(&format!("kb {name} rounds={rounds} seed={seed}"), &m.language, &m.reasoner, &entries);
+    }
     let stats = m.reasoner.stats();
-    let rate = |n: u64| if seconds > 0.0 { format!("{:.0}/s", n as f64 / seconds) } else { "n/a".to_string() };
+    Ok(KbReport {
+        model: name.to_string(),
+        rounds,
+        seed,
+        formulas: work.formulas,
+        models: work.models,
+        evaluations: work.evaluations,
+        updates: work.updates,
+        not_applicable: work.not_applicable,
+        queries: stats.queries,
+        sat_calls: stats.sat_calls,
+        cache_hits: stats.cache_hits,
+        kbs: stats.kbs,
+        clauses: stats.clauses,
+        seconds,
+    })
+}
+
+/// The KB benchmark's report as text.
+pub fn kb_text(r: &KbReport) -> String {
+    let rate = |n: u64| if r.seconds > 0.0 { format!("{:.0}/s", n as f64 / r.seconds) } else { "n/a".to_string() };
     let percent = |n: u64, of: u64| if of > 0 { 100.0 * n as f64 / of as f64 } else { 0.0 };
     let mut out = String::new();
-    let _ = writeln!(out, "bench: {name}, {rounds} rounds, seed {seed}");
+    let _ = writeln!(out, "KB queries: {}, {} rounds, seed {}", r.model, r.rounds, r.seed);
     let _ = writeln!(
         out,
         "  fresh KB combinations: {} models x {} formulas; {} formula evaluations in all",
-        work.models, work.formulas, work.evaluations
+        r.models, r.formulas, r.evaluations
     );
-    let _ = writeln!(out, "  updates: {} applied, {} not applicable", work.updates, work.not_applicable);
-    let _ = writeln!(out, "  queries: {} ({})", stats.queries, rate(stats.queries));
-    let _ =
-        writeln!(out, "  SAT calls: {} ({:.2}% of queries)", stats.sat_calls, percent(stats.sat_calls, stats.queries));
-    let _ = writeln!(out, "  cache hit rate: {:.2}%", percent(stats.cache_hits, stats.queries));
-    let _ = writeln!(out, "  knowledge bases: {}, clauses: {}", stats.kbs, stats.clauses);
-    let _ = writeln!(out, "  wall time: {seconds:.3} s");
-    Ok(Outcome::ok(out))
+    let _ = writeln!(out, "  updates: {} applied, {} not applicable", r.updates, r.not_applicable);
+    let _ = writeln!(out, "  queries: {} ({})", r.queries, rate(r.queries));
+    let _ = writeln!(out, "  SAT calls: {} ({:.2}% of queries)", r.sat_calls, percent(r.sat_calls, r.queries));
+    let _ = writeln!(out, "  cache hit rate: {:.2}%", percent(r.cache_hits, r.queries));
+    let _ = writeln!(out, "  knowledge bases: {}, clauses: {}", r.kbs, r.clauses);
+    let _ = writeln!(out, "  wall time: {:.3} s", r.seconds);
+    out
 }

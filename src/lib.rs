@@ -5,12 +5,12 @@
 //! Beliefs about Plans" (ICAPS 2023).
 #![warn(missing_docs)]
 
+pub mod agents;
+pub mod cases;
 pub mod error;
 pub mod files;
 pub mod kb;
 pub mod logic;
-pub mod agents;
-pub mod cases;
 pub mod model;
 pub mod plan;
 pub mod search;

@@ -100,7 +100,11 @@ impl Workspace {
 
     /// Intern a state (contracted first); equal states get the same id.
     pub fn intern(&mut self, state: &State) -> StateId {
-        let state = state.contracted();
+        self.intern_canonical(state.contracted())
+    }
+
+    /// Intern a state that is already contracted (its model is canonical).
+    fn intern_canonical(&mut self, state: State) -> StateId {
         let h = state.canonical_hash();
         if let Some(ids) = self.state_index.get(&h) {
             for &id in ids {
@@ -141,10 +145,12 @@ impl Workspace {
         &self.states[id.0 as usize]
     }
 
-    /// The same model as `id`, pointed at other worlds.
+    /// The same model as `id`, pointed at other worlds. Contraction does not
+    /// depend on the designated worlds, so the repointed state is canonical
+    /// as it is and is interned without contracting again.
     pub fn repoint(&mut self, id: StateId, designated: Vec<usize>) -> StateId {
         match self.states[id.0 as usize].pointed_at(designated) {
-            Ok(s) => self.intern(&s),
+            Ok(s) => self.intern_canonical(s),
             Err(_) => id,
         }
     }

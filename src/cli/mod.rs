@@ -7,6 +7,7 @@ mod args;
 mod bench;
 mod check;
 mod eval;
+mod experiment;
 mod run;
 mod show;
 mod source;
@@ -100,6 +101,8 @@ Usage:
   epike bench [MODEL] [--only kb,decisions,sweep] [--cases IDS] [--iterations N,...]
             [--seeds N] [--sweep-seeds N] [--rounds N] [--trace FILE] [--json]
                                               time KB queries, decisions and a whole sweep
+  epike experiment success|runtime [--quick] [--out DIR] [--threads N] [--fresh]
+                                              the paper's experiments: CSV, SVG plots, tables
   epike --help | -h                           this text (and `epike COMMAND --help`)
   epike --version                             the version
 
@@ -129,8 +132,9 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         "tree" => tree::run(rest, env),
         "update" => update::run(rest, env),
         "bench" => bench::run(rest, env),
+        "experiment" => experiment::run(rest, env),
         other => Err(Failure::Usage(
-            format!("unknown command {other:?} (commands: show, check, eval, run, tree, update, bench)"),
+            format!("unknown command {other:?} (commands: show, check, eval, run, tree, update, bench, experiment)"),
             "",
         )),
     }

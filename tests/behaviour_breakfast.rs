@@ -340,7 +340,6 @@ fn a_case_without_a_feasible_plan_ends_without_panic_or_endless_loop() {
 /// of an outcome (e.g. case1_container_first, seed 0: "agent 0: action not
 /// applicable: no designated event's precondition holds at a designated world").
 #[test]
-#[ignore = "reported: an observation an agent's model rules out aborts the run (mixed teams)"]
 fn mixed_team_runs_end_with_an_outcome() {
     for seed in 0..20 {
         let r = run_team(load("breakfast/case1_container_first"), &[E, P], options(seed));

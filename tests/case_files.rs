@@ -596,7 +596,6 @@ fn ordering_cycles_beyond_the_limit_are_an_error_not_a_hang() {
 /// and is refused as "too tangled". Pruning the search to nodes that can
 /// reach the start (patch in the report) makes it load at once.
 #[test]
-#[ignore = "reported: acyclic dense orderings are refused by the cycle search's step limit"]
 fn a_long_chain_with_every_transitive_ordering_loads() {
     for n in [22, 30] {
         let case = load_case(&dense_orderings(n, true), "chain.json", "chain").unwrap_or_else(|e| panic!("{n}: {e}"));

@@ -2,7 +2,7 @@
 //! the Pike baseline (paper, "Experiment Results": a naive EPike that assumes
 //! what it believes is believed by all; DESIGN.md §2 "Pike").
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::logic::{AgentId, ConstraintKind, Expr, Formula};
 use crate::model::{Plausibility, PlausibilityModel, State};
 use crate::search::{Act, Goal, Mcts, MctsConfig, RootAction, StateId, StopReason, Tree, Workspace};
@@ -78,15 +78,24 @@ impl TeamAgent {
     }
 
     /// Observe an action taken by `actor` (Algorithm 1, line 3: `s ← s ⊗ act'`).
-    pub fn observe(&mut self, ws: &mut Workspace, actor: AgentId, act: &Act) -> Result<()> {
+    /// Returns true when the agent's model did not expect the action (see
+    /// [`Workspace::observe`]); an explanation or answer the model rules out
+    /// leaves the state as it was.
+    pub fn observe(&mut self, ws: &mut Workspace, actor: AgentId, act: &Act) -> Result<bool> {
         match self.kind {
-            AgentKind::Epike | AgentKind::Human => {
-                let t = ws.apply(self.state, actor, act).map_err(|m| Error::invalid("", m))?;
-                self.state = t.state;
+            AgentKind::Epike | AgentKind::Human => match ws.observe(self.state, actor, act) {
+                Ok((t, surprised)) => {
+                    self.state = t.state;
+                    Ok(surprised)
+                }
+                Err(_) if !matches!(act, Act::Execute(_) | Act::Intent(_)) => Ok(true),
+                Err(e) => Err(e),
+            },
+            AgentKind::Pike => {
+                self.state = pike_observe(ws, self.state, act)?;
+                Ok(false)
             }
-            AgentKind::Pike => self.state = pike_observe(ws, self.state, act)?,
         }
-        Ok(())
     }
 
     /// Answer a question about `φ` from the agent's own state: 0 yes (`B φ`), 1 no (`B ¬φ`), 2 unsure.

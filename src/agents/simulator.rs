@@ -333,11 +333,32 @@ impl Simulation {
             if *a != act {
                 words.push(act_words(&self.ws.language, &self.text, *who, a));
             }
+            let mut surprised = Vec::new();
             for agent in &mut self.agents {
-                agent.observe(&mut self.ws, *who, a).map_err(|e| e.within(&format!("agent {}", agent.me.0)))?;
+                let name = self.text.agent(agent.me).to_string();
+                if agent.observe(&mut self.ws, *who, a).map_err(|e| e.within(&name))? {
+                    surprised.push(name);
+                }
             }
-            let t = self.ws.apply(self.truth, *who, a).map_err(|m| Error::invalid("truth", m))?;
-            self.truth = t.state;
+            match self.ws.observe(self.truth, *who, a) {
+                Ok((t, unexpected)) => {
+                    self.truth = t.state;
+                    if unexpected {
+                        surprised.push("the true model".to_string());
+                    }
+                }
+                Err(_) if !matches!(a, Act::Execute(_) | Act::Intent(_)) => {
+                    surprised.push("the true model".to_string())
+                }
+                Err(e) => return Err(e.within("truth")),
+            }
+            if !surprised.is_empty() {
+                words.push(format!(
+                    "(Unexpected for {}: {} acted against the beliefs it was thought to hold.)",
+                    surprised.join(", "),
+                    self.text.agent(*who)
+                ));
+            }
         }
         let after = self.beliefs();
         let mut changes = Vec::new();

@@ -26,10 +26,27 @@ pub fn elementary_cycles(nodes: usize, edges: &[(usize, usize)]) -> Result<Vec<V
     // For each start s, search paths s -> … -> s through nodes > s only,
     // so every cycle is found once, from its least node.
     let mut on_path = vec![false; nodes];
+    let mut in_edges: Vec<Vec<usize>> = vec![Vec::new(); nodes];
+    for (i, &(_, b)) in edges.iter().enumerate() {
+        in_edges[b].push(i);
+    }
     let mut path = Vec::new();
     let mut steps = 0;
     for s in 0..nodes {
-        search(s, s, edges, &out_edges, &mut on_path, &mut path, &mut out, &mut steps)?;
+        // Only nodes above s that can reach s back lie on a cycle through s:
+        // the search never walks into a dead end (acyclic parts cost nothing).
+        let mut back = vec![false; nodes];
+        let mut stack = vec![s];
+        while let Some(v) = stack.pop() {
+            for &i in &in_edges[v] {
+                let u = edges[i].0;
+                if u > s && !back[u] {
+                    back[u] = true;
+                    stack.push(u);
+                }
+            }
+        }
+        search(s, s, edges, &out_edges, &back, &mut on_path, &mut path, &mut out, &mut steps)?;
     }
     Ok(out)
 }
@@ -40,6 +57,7 @@ fn search(
     at: usize,
     edges: &[(usize, usize)],
     out_edges: &[Vec<usize>],
+    back: &[bool],
     on_path: &mut [bool],
     path: &mut Vec<usize>,
     out: &mut Vec<Vec<usize>>,
@@ -62,9 +80,9 @@ fn search(
                     format!("the ordering constraints have more than {MAX_CYCLES} elementary cycles"),
                 ));
             }
-        } else if next > start && !on_path[next] {
+        } else if next > start && back[next] && !on_path[next] {
             path.push(i);
-            search(start, next, edges, out_edges, on_path, path, out, steps)?;
+            search(start, next, edges, out_edges, back, on_path, path, out, steps)?;
             path.pop();
         }
     }

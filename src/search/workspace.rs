@@ -203,6 +203,27 @@ impl Workspace {
         t
     }
 
+    /// `s ⊗ act` for an action that was really taken: when the model says the
+    /// actor would not have taken it (no designated event applies), the
+    /// physical effect is applied without the actor's epistemic precondition
+    /// (`actions::without_actor_beliefs`); the flag says so. Not cached.
+    pub fn observe(&mut self, id: StateId, actor: AgentId, act: &Act) -> Result<(Transition, bool)> {
+        match self.apply(id, actor, act) {
+            Ok(t) => Ok((t, false)),
+            Err(first) => {
+                let model = self.action_model(actor, act)?;
+                let bare = crate::update::actions::without_actor_beliefs(&model, actor)?;
+                let before = self.states[id.0 as usize].clone();
+                match before.product_traced(&self.language, &mut self.reasoner, &bare) {
+                    Ok((product, _)) => {
+                        Ok((Transition { state: self.intern(&product), implicit_revision: true }, true))
+                    }
+                    Err(_) => Err(crate::error::Error::invalid("", first)),
+                }
+            }
+        }
+    }
+
     fn compute(&mut self, id: StateId, actor: AgentId, act: &Act) -> Result<Transition> {
         let model = self.action_model(actor, act)?;
         let before = self.states[id.0 as usize].clone();

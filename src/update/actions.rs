@@ -150,3 +150,28 @@ pub fn noop(language: &Language, agent: AgentId) -> ActionModel {
     let event = Event { name: "noop".into(), precondition: Formula::True, postcondition: vec![] };
     ActionModel::public(ActionKind::Noop { agent }, language.agents().len(), event)
 }
+
+/// The same action without the actor's epistemic precondition: every
+/// conjunct `B_actor …` of an event's precondition is dropped. This is what
+/// an observer applies when an action happened that its model said the actor
+/// would not take (e.g. a Pike teammate acting on beliefs an explanation
+/// should have changed): the physical effect is certain, the inference about
+/// the actor's beliefs is not.
+pub fn without_actor_beliefs(model: &ActionModel, actor: AgentId) -> Result<ActionModel> {
+    fn strip(f: &Formula, actor: AgentId) -> Formula {
+        match f {
+            Formula::Believes { agent, .. } if *agent == actor => Formula::True,
+            Formula::And(parts) => Formula::all(
+                parts
+                    .iter()
+                    .filter(|p| !matches!(p, Formula::Believes { agent, .. } if *agent == actor))
+                    .cloned()
+                    .collect(),
+            ),
+            other => other.clone(),
+        }
+    }
+    let events =
+        model.events().iter().map(|e| Event { precondition: strip(&e.precondition, actor), ..e.clone() }).collect();
+    ActionModel::new(model.kind().clone(), events, model.order().clone(), model.designated().to_vec())
+}

@@ -280,8 +280,8 @@ impl Simulation {
         None
     }
 
-    /// The belief facts of every agent at the true world, in words.
-    fn beliefs(&mut self) -> Vec<(usize, String)> {
+    /// The task and intent constraints of the truth's worlds, as `in(c)` topics.
+    fn topics(&mut self) -> Vec<Formula> {
         let mut topics: Vec<Formula> = Vec::new();
         let truth = self.ws.state(self.truth).clone();
         for &kb in truth.model().kbs() {
@@ -292,10 +292,15 @@ impl Simulation {
                 }
             }
         }
+        topics
+    }
+
+    /// The belief facts of every agent at the true world about `topics`, in words.
+    fn beliefs(&mut self, topics: &[Formula]) -> Vec<(usize, String)> {
         let mut out = Vec::new();
         let failure = self.ws.failure().clone();
         for a in self.ws.language.agent_ids() {
-            for t in &topics {
+            for t in topics {
                 for phi in [t.clone(), t.clone().not()] {
                     if self.ws.holds(self.truth, &phi.clone().believed_by(a)) {
                         out.push((a.0 as usize, formula_words(&self.ws.language, &self.text, &phi)));
@@ -319,7 +324,8 @@ impl Simulation {
     }
 
     fn apply_answered(&mut self, actor: AgentId, act: Act, decisions: Vec<usize>, given: Option<u8>) -> Result<()> {
-        let before = self.beliefs();
+        let mut topics = self.topics();
+        let before = self.beliefs(&topics);
         let mut observed = vec![(actor, act.clone())];
         if let Act::Ask { to, formula } = &act {
             let answer = match given {
@@ -360,7 +366,13 @@ impl Simulation {
                 ));
             }
         }
-        let after = self.beliefs();
+        // Topics of before and after, so a constraint that leaves every world is not news.
+        for t in self.topics() {
+            if !topics.contains(&t) {
+                topics.push(t);
+            }
+        }
+        let after = self.beliefs(&topics);
         let mut changes = Vec::new();
         for (a, b) in &after {
             if !before.contains(&(*a, b.clone())) {

@@ -456,7 +456,12 @@ fn from_beliefs(
                 }
             }
         };
-        pieces.push(piece.local_model(agents).map_err(|e| e.within(&here))?);
+        let kind = match b {
+            BeliefEntry::Shared { .. } => "shared",
+            BeliefEntry::Private { .. } => "private",
+            BeliefEntry::Choice { .. } => "choice",
+        };
+        pieces.push(piece.local_model(agents).map_err(|e| e.within(&format!("{here}.{kind}")))?);
     }
     for (i, (c, at)) in described.iter().enumerate() {
         if described[..i].iter().any(|(d, _)| d == c) {

@@ -83,36 +83,29 @@ impl Workspace {
         out
     }
 
-    /// Variables none of whose values is entailed at `s`.
-    fn open_variables(&mut self, s: StateId) -> Vec<VarId> {
+    /// Intent constraints `v = d` that agent `a` may announce at `s`: every
+    /// value of every variable, except the values that `a` believes every
+    /// agent already sees as settled (`B_a ⋀_j B_j entailed(v = d)`). A value
+    /// forced by `a`'s private knowledge stays a candidate: announcing it is
+    /// what a partner who does not see it needs.
+    fn intent_constraints(&mut self, s: StateId, a: AgentId) -> Vec<ConstraintId> {
         let vars = self.language.vocabulary().variables().len();
+        let agents: Vec<AgentId> = self.language.agent_ids().collect();
         let mut out = Vec::new();
         for v in 0..vars as u32 {
             let values = self.language.vocabulary().variables()[v as usize].values.len() as u32;
+            let mut ids = Vec::new();
             let mut settled = false;
             for d in 0..values {
                 let Ok(c) = self.language.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent) else { continue };
-                if self.holds(s, &Formula::Entailed(c)) {
+                let all = Formula::all(agents.iter().map(|&j| Formula::Entailed(c).believed_by(j)).collect());
+                if self.believes(s, a, all) {
                     settled = true;
-                    break;
                 }
+                ids.push(c);
             }
             if !settled {
-                out.push(VarId(v));
-            }
-        }
-        out
-    }
-
-    /// Intent constraints `v = d` for the open variables.
-    fn intent_constraints(&mut self, s: StateId) -> Vec<ConstraintId> {
-        let mut out = Vec::new();
-        for v in self.open_variables(s) {
-            let values = self.language.vocabulary().variable(v).values.len() as u32;
-            for d in 0..values {
-                if let Ok(c) = self.language.intern(&Expr::Assign(v, d), ConstraintKind::Intent) {
-                    out.push(c);
-                }
+                out.extend(ids);
             }
         }
         out
@@ -152,7 +145,7 @@ impl Workspace {
         }
         if types.question {
             let mut topics: Vec<ConstraintId> = constraints.clone();
-            for c in self.intent_constraints(s) {
+            for c in self.intent_constraints(s, a) {
                 if !topics.contains(&c) {
                     topics.push(c);
                 }
@@ -190,7 +183,7 @@ impl Workspace {
             }
         }
         if types.intent {
-            for c in self.intent_constraints(s) {
+            for c in self.intent_constraints(s, a) {
                 if self.believes(s, a, Formula::Sat(c)) {
                     out.push(Act::Intent(c));
                 }

@@ -583,3 +583,35 @@ fn cli_bench_tiny_runs_every_part_and_writes_the_trace() {
         2
     );
 }
+
+#[test]
+fn cli_experiment_quick_writes_csv_plots_and_tables() {
+    let out = std::env::temp_dir().join(format!("epike-experiment-{}", std::process::id()));
+    let dir = out.to_str().unwrap();
+    let o = epike(&["experiment", "success", "--quick", "--fresh", "--out", dir, "--threads", "2"], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("| breakfast/case1 |"), "{text}");
+    assert!(text.contains("Random tasks"), "{text}");
+    let csv = std::fs::read_to_string(out.join("success.csv")).unwrap();
+    let rows = csv.lines().count() - 1;
+    assert!(rows > 50, "{rows} rows");
+    for svg in ["success_handcrafted.svg", "success_random.svg"] {
+        let s = std::fs::read_to_string(out.join(svg)).unwrap();
+        assert!(s.starts_with("<svg") && s.contains("EPike"), "{svg}");
+    }
+    // Resuming runs nothing new and gives the same tables.
+    let again = epike(&["experiment", "success", "--quick", "--out", dir], None);
+    assert!(stderr(&again).contains(&format!("({rows} already in")), "{}", stderr(&again));
+    let first: Vec<&str> = text.lines().filter(|l| l.starts_with('|')).collect();
+    let second = stdout(&again);
+    let second: Vec<&str> = second.lines().filter(|l| l.starts_with('|')).collect();
+    assert_eq!(first, second);
+    let o = epike(&["experiment", "runtime", "--quick", "--fresh", "--out", dir], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("| Diff | EPike ms/callback | Pike ms/callback |"));
+    assert!(std::fs::read_to_string(out.join("runtime.svg")).unwrap().contains("Runtime vs Diff"));
+    let bad = epike(&["experiment", "sideways"], None);
+    assert_eq!(bad.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&out);
+}

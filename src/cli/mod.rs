@@ -7,6 +7,7 @@ mod args;
 mod bench;
 mod check;
 mod eval;
+#[cfg(not(target_arch = "wasm32"))]
 mod experiment;
 mod run;
 mod show;
@@ -132,6 +133,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         "tree" => tree::run(rest, env),
         "update" => update::run(rest, env),
         "bench" => bench::run(rest, env),
+        #[cfg(not(target_arch = "wasm32"))]
         "experiment" => experiment::run(rest, env),
         other => Err(Failure::Usage(
             format!("unknown command {other:?} (commands: show, check, eval, run, tree, update, bench, experiment)"),

@@ -208,7 +208,7 @@ cmd_setup() {
 
 # Builds the page into web/ (served as is by any static file server):
 #   web/pkg      the wasm bundle (wasm-bindgen --target web), loaded by worker.js
-#   web/vendor   Graphviz for the browser, copied from web/node_modules
+#   web/vendor   Graphviz and d3-hierarchy for the browser, from web/node_modules
 #   web/domains  a copy of domains/ (the examples the page fetches), rebuilt
 #                every time so it never drifts from the source
 # All three are build output (.gitignore). Hook: an optional wasm-opt pass
@@ -229,13 +229,18 @@ web_build() {
     info "web bundle: $(stat -c %s "$wasm") bytes ($(gzip -9c "$wasm" | wc -c) gzipped) web/pkg/epike_bg.wasm; web built in $((SECONDS - t0))s"
 }
 
-# The layout library's browser build (ES module with Graphviz's wasm inside).
+# The layout libraries' browser builds (ES modules): Graphviz (its wasm
+# inside) for the belief models, d3-hierarchy's tidy tree for search trees.
 web_vendor() {
     local src="$WEB/node_modules/@viz-js/viz"
     [[ -f "$src/dist/viz.js" ]] || die "missing $src/dist/viz.js: run ./build.sh setup (npm ci in web/)"
     mkdir -p "$WEB/vendor"
     cp "$src/dist/viz.js" "$WEB/vendor/viz.js"
     cp "$src/package.json" "$WEB/vendor/viz.package.json"
+    src="$WEB/node_modules/d3-hierarchy"
+    [[ -f "$src/dist/d3-hierarchy.mjs" ]] || die "missing $src/dist/d3-hierarchy.mjs: run ./build.sh setup (npm ci in web/)"
+    cp "$src/dist/d3-hierarchy.mjs" "$WEB/vendor/d3-hierarchy.mjs"
+    cp "$src/package.json" "$WEB/vendor/d3-hierarchy.package.json"
 }
 
 web_domains() {
@@ -249,7 +254,7 @@ web_domains() {
 # screenshots to target/screenshots/.
 browser_tests() {
     local f missing=()
-    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js domains/models/index.json; do
+    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js vendor/d3-hierarchy.mjs domains/index.json domains/models/index.json; do
         [[ -e "$WEB/$f" ]] || missing+=("web/$f")
     done
     (( ${#missing[@]} == 0 )) || die "not built: ${missing[*]}; run ./build.sh web first"

@@ -11,32 +11,71 @@
 //!   `{ok: false, error: {message, location, kind, caret?, position?}}`:
 //!   errors are data, never exceptions; nothing here unwraps or indexes
 //!   unchecked, so no panic crosses the boundary on bad input;
-//! - loaded models live in a per-thread registry and are named by a handle
-//!   (a number); [`drop_model`] frees one.
+//! - open models and runs live in per-thread registries and are named by a
+//!   handle (a number); [`drop_model`] and [`close_run`] free one.
+//!
+//! **Models.** A model is a state `(M, W_d)` to look at and ask about: a
+//! model file ([`load_model`]), or a state of a run opened with
+//! [`run_state`] (the real situation at some step, an agent's own state, or
+//! the state of a node of a search tree). A run's state is copied into a
+//! model of its own (written as a model file and loaded again), so that
+//! formulas typed by people never touch the run's language: runs stay
+//! reproducible whatever is asked of them.
 //!
 //! A *perspective* is a chain of agent names, e.g. `["R", "H"]` for "R thinks
-//! H thinks…": starting from the file's designated worlds, each agent `a` of
+//! H thinks…": starting from the model's designated worlds, each agent `a` of
 //! the chain in turn replaces them by `min_a(cc_a(W_d))`
 //! ([`State::perspective`]). The truth of `φ` at the designated worlds of the
 //! view is the truth of `B[R] B[H] φ` at the state. `[]` (or `undefined`) is
 //! the outside view.
 //!
+//! **Runs.** [`open_run`] sets up a team on a case (`epike`, `pike` or `me`
+//! per agent); [`run_advance`] takes a step (or runs to the end), and stops
+//! where a person must act ([`run_act`]) or answer ([`run_answer`]). Every
+//! call that changes a run is recorded as an *event*; the events and the seed
+//! reproduce the run exactly ([`open_run`] with `events` replays them), which
+//! is how the page recovers from a cancelled search and follows a link.
+//! A `progress` argument, when a function, is called as
+//! `progress(iterations, total, steps, decision)` every 16 iterations of a
+//! search and once (with 0) as a search begins; a truthy answer stops that
+//! search early (a deadline; the run is then no longer reproducible).
+//!
 //! Build the page bundle with `./build.sh web` (runs
 //! `wasm-bindgen --target web --out-dir web/pkg ...`); test these bindings
 //! with `cargo test --target wasm32-unknown-unknown` (runs in Node).
 
+use crate::agents::{act_words, constraint_words, Advance, AgentKind, RunOptions, Simulation, MAX_STEPS};
+use crate::cases::{
+    load_case, Case, CaseIndex, CaseText, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN,
+    MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
+};
 use crate::error::{Error, ErrorKind};
-use crate::files::{load_model as load_model_file_text, LoadedModel};
-use crate::logic::{parse_formula_at, AgentId};
+use crate::files::{load_model as load_model_file_text, write_model, LoadedModel};
+use crate::logic::{parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Language};
 use crate::model::{State, Truth};
-use crate::view::{agent_colour, ModelGraph};
-use serde::Serialize;
+use crate::plan::feasible_subplans;
+use crate::search::{tree_dot, Act, ActKind, NodeView, StateId, Tree, MAX_ITERATIONS};
+use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph};
+use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::fmt::Write;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 /// Most models one registry keeps open at once (the page drops the old one).
 pub const MAX_OPEN_MODELS: usize = 64;
+/// Most runs open at once.
+pub const MAX_OPEN_RUNS: usize = 16;
+/// Most events a run may record (a run has at most [`MAX_STEPS`] steps).
+pub const MAX_EVENTS: usize = 4 * MAX_STEPS as usize + 16;
+/// Search-tree nodes kept over all the decisions of a run; past it, later
+/// decisions keep no tree (the page says so).
+pub const MAX_KEPT_TREE_NODES: usize = 3_000_000;
+/// Most nodes one tree view returns.
+pub const MAX_TREE_VIEW_NODES: usize = 20_000;
+/// Most feasible subplans listed for one world.
+pub const MAX_LISTED_SUBPLANS: usize = 200;
 
 /// Runs once when the module is instantiated: routes Rust panics to
 /// `console.error` with their message instead of a bare `unreachable`.
@@ -53,11 +92,42 @@ pub fn version() -> String {
 
 // ------------------------------------------------------------ registry --
 
-/// The open models of this thread (the worker), by handle.
+/// People's words for a run's state, carried into the model opened from it.
+#[derive(Clone, Default)]
+struct Words {
+    /// Constraint as written (`drink=coffee`) → words ("the drink is coffee").
+    constraints: HashMap<String, String>,
+    /// Agent names for people, by agent index.
+    agents: Vec<String>,
+    /// Variable labels, by variable index.
+    variables: Vec<String>,
+    /// Value names, by variable and value index.
+    values: Vec<Vec<String>>,
+}
+
+/// An open model: a model file, or a copy of a run's state.
+struct Opened {
+    model: LoadedModel,
+    /// For a run's state: people's words (the picture uses them).
+    words: Option<Words>,
+    /// The true world, when this model is the real situation's.
+    true_world: Option<usize>,
+}
+
+/// The open models and runs of this thread (the worker), by handle.
 #[derive(Default)]
 struct Registry {
     next: u32,
-    models: BTreeMap<u32, LoadedModel>,
+    models: BTreeMap<u32, Opened>,
+    runs: BTreeMap<u32, RunEntry>,
+}
+
+impl Registry {
+    fn handle(&mut self) -> u32 {
+        let h = self.next;
+        self.next = self.next.wrapping_add(1);
+        h
+    }
 }
 
 thread_local! {
@@ -65,7 +135,7 @@ thread_local! {
 }
 
 /// Run `f` on the model with this handle, or return the unknown-handle error.
-fn with_model<T>(handle: u32, f: impl FnOnce(&mut LoadedModel) -> Result<T, Error>) -> Result<T, Error> {
+fn with_model<T>(handle: u32, f: impl FnOnce(&mut Opened) -> Result<T, Error>) -> Result<T, Error> {
     REGISTRY.with(|r| {
         let mut r = r.borrow_mut();
         match r.models.get_mut(&handle) {
@@ -73,6 +143,34 @@ fn with_model<T>(handle: u32, f: impl FnOnce(&mut LoadedModel) -> Result<T, Erro
             None => Err(Error::invalid("handle", format!("no open model with handle {handle}"))),
         }
     })
+}
+
+/// Keep a model open; its handle.
+fn keep_model(opened: Opened) -> Result<u32, Error> {
+    REGISTRY.with(|r| {
+        let mut r = r.borrow_mut();
+        let open = r.models.len();
+        if open >= MAX_OPEN_MODELS {
+            return Err(Error::limit(
+                "",
+                format!("{open} models are open (at most {MAX_OPEN_MODELS}): drop one first"),
+            ));
+        }
+        let h = r.handle();
+        r.models.insert(h, opened);
+        Ok(h)
+    })
+}
+
+/// Take a run out of the registry for `f` (so that a long search does not
+/// hold the registry), and put it back afterwards.
+fn with_run<T>(handle: u32, f: impl FnOnce(&mut RunEntry) -> Result<T, Error>) -> Result<T, Error> {
+    let Some(mut run) = REGISTRY.with(|r| r.borrow_mut().runs.remove(&handle)) else {
+        return Err(Error::invalid("handle", format!("no open run with handle {handle}")));
+    };
+    let out = f(&mut run);
+    REGISTRY.with(|r| r.borrow_mut().runs.insert(handle, run));
+    out
 }
 
 // -------------------------------------------------------- values out --
@@ -143,6 +241,12 @@ fn reply<T: Serialize>(result: Result<T, Error>) -> JsValue {
     }
 }
 
+/// A JSON-shaped argument as a Rust value; `what` names it in the error.
+fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, Error> {
+    serde_wasm_bindgen::from_value(value)
+        .map_err(|e| Error::invalid(what, e.to_string().trim_start_matches("Error: ").to_string()))
+}
+
 // ------------------------------------------------------------ views --
 
 /// One of the file's formulas, with its truth at the state.
@@ -168,8 +272,13 @@ struct ViewData {
     /// The worlds the last agent of the chain cannot rule out
     /// (`cc_a` of the previous view's designated worlds); all for the outside view.
     considered: Vec<usize>,
-    /// The picture as data (`crate::view::ModelGraph`).
+    /// The true world, when the model is the real situation's (or shares its worlds).
+    true_world: Option<usize>,
+    /// The picture as data (`crate::view::ModelGraph`), with people's words
+    /// for each constraint (`words`) when the model comes from a case.
     graph: ModelGraph,
+    /// People's words of each world's constraints, in the order of `graph`.
+    words: Vec<Vec<String>>,
     /// The picture as Graphviz DOT, with its legend (for export).
     dot: String,
     /// The same without the legend, for the page (which draws its own).
@@ -178,7 +287,10 @@ struct ViewData {
 
 #[derive(Serialize)]
 struct AgentData {
+    /// The agent's name in formulas (`R`).
     name: String,
+    /// The agent's name for people (`Robot`); the same as `name` for model files.
+    label: String,
     colour: &'static str,
 }
 
@@ -255,46 +367,185 @@ fn view_state(m: &LoadedModel, chain: &[String]) -> Result<View, Error> {
     Ok(View { agents, state, considered })
 }
 
-fn view(m: &mut LoadedModel, chain: Vec<String>) -> Result<ViewData, Error> {
-    let View { state, considered, .. } = view_state(m, &chain)?;
-    let mut graph = ModelGraph::new(&m.language, &mut m.reasoner, &state);
-    let dot = graph.to_dot();
-    let legend = std::mem::take(&mut graph.legend);
-    let picture_dot = graph.to_dot();
-    graph.legend = legend;
-    Ok(ViewData { perspective: chain, designated: state.designated().to_vec(), considered, graph, dot, picture_dot })
+/// The words of each world's constraints (the formula text when there are none).
+fn world_words(graph: &ModelGraph, words: Option<&Words>) -> Vec<Vec<String>> {
+    graph
+        .worlds
+        .iter()
+        .map(|w| {
+            w.constraints
+                .iter()
+                .map(|c| {
+                    if let Some(l) = &c.label {
+                        return l.clone();
+                    }
+                    words.and_then(|x| x.constraints.get(&c.text)).cloned().unwrap_or_else(|| c.text.clone())
+                })
+                .collect()
+        })
+        .collect()
 }
 
-// -------------------------------------------------------- functions --
-
-/// Parse a model file (`docs/formats.md`) and keep it open.
-///
-/// `file` names it in error locations (default `model.json`). Returns
-/// `{ok, handle, description, agents: [{name, colour}], formulas: [{text,
-/// display, description, expect, holds}], view}` where `view` is the outside
-/// view (as [`model_view`]), or `{ok: false, error}` naming the JSON path.
-#[wasm_bindgen]
-pub fn load_model(text: String, file: Option<String>) -> JsValue {
-    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "model.json".to_string());
-    reply(load(&text, &file))
+fn view(o: &mut Opened, chain: Vec<String>) -> Result<ViewData, Error> {
+    let View { state, considered, .. } = view_state(&o.model, &chain)?;
+    let mut graph = ModelGraph::new(&o.model.language, &mut o.model.reasoner, &state);
+    let words = world_words(&graph, o.words.as_ref());
+    let (dot, picture_dot) = match &o.words {
+        None => {
+            let dot = graph.to_dot();
+            let legend = std::mem::take(&mut graph.legend);
+            let picture_dot = graph.to_dot();
+            graph.legend = legend;
+            (dot, picture_dot)
+        }
+        Some(_) => (words_dot(&graph, &words, o.true_world, true), words_dot(&graph, &words, o.true_world, false)),
+    };
+    Ok(ViewData {
+        perspective: chain,
+        designated: state.designated().to_vec(),
+        considered,
+        true_world: o.true_world,
+        graph,
+        words,
+        dot,
+        picture_dot,
+    })
 }
 
-fn load(text: &str, file: &str) -> Result<LoadedData, Error> {
-    let open = REGISTRY.with(|r| r.borrow().models.len());
-    if open >= MAX_OPEN_MODELS {
-        return Err(Error::limit("", format!("{open} models are open (at most {MAX_OPEN_MODELS}): drop one first")));
+/// Text for a Graphviz HTML-like label: `&<>"'` as entities, control characters as spaces.
+fn html_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
     }
-    let mut m = load_model_file_text(text, file)?;
-    let agents = m
-        .language
+    out
+}
+
+/// `s` broken into lines of at most about `width` characters, at spaces.
+fn wrap(s: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in s.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// Background of a constraint that is not in every world's knowledge base.
+const DIFFERS_BG: &str = "#fff0b3";
+/// Width of a constraint's lines in a world's box, in characters.
+const WORDS_WIDTH: usize = 40;
+
+/// The picture of a case's state as Graphviz DOT: each world a box (an
+/// HTML-like table) listing its constraints in the case's words, the ones
+/// that differ between worlds marked `*` on a yellow ground, designated
+/// worlds bold, the true world named; arrows as in `src/view/dot.rs`.
+fn words_dot(graph: &ModelGraph, words: &[Vec<String>], true_world: Option<usize>, legend: bool) -> String {
+    let mut out = String::from("digraph model {\n  rankdir=LR;\n  node [shape=plain, fontname=\"Helvetica\", fontsize=12];\n  edge [fontname=\"Helvetica\", fontsize=11];\n");
+    for w in &graph.worlds {
+        let mut rows = String::new();
+        let mut head = format!("<B>{}</B>", html_text(&w.name));
+        if Some(w.index) == true_world {
+            head.push_str("<BR/><FONT POINT-SIZE=\"10\" COLOR=\"#1e7b34\">the true world</FONT>");
+        }
+        let _ = write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{head}</TD></TR>");
+        let mut hidden = 0;
+        let mut shown = 0;
+        for (i, c) in w.constraints.iter().enumerate() {
+            if c.kind == "encoding" && !c.differs {
+                hidden += 1;
+                continue;
+            }
+            shown += 1;
+            let said = words.get(w.index).and_then(|ws| ws.get(i)).cloned().unwrap_or_else(|| c.text.clone());
+            let text = match &c.name {
+                Some(n) => format!("{n}: {said}"),
+                None => said,
+            };
+            let text = if c.differs { format!("* {text}") } else { text };
+            let lines: Vec<String> = wrap(&text, WORDS_WIDTH).iter().map(|l| html_text(l)).collect();
+            let bg = if c.differs { format!(" BGCOLOR=\"{DIFFERS_BG}\"") } else { String::new() };
+            let _ = write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\"{bg}>{}</TD></TR>", lines.join("<BR/>"));
+        }
+        if shown == 0 {
+            rows.push_str("<TR><TD ALIGN=\"LEFT\"><I>no constraints</I></TD></TR>");
+        }
+        if hidden > 0 {
+            let s = if hidden == 1 { "" } else { "s" };
+            let _ = write!(
+                rows,
+                "<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#666666\" POINT-SIZE=\"10\">+ {hidden} plan constraint{s}</FONT></TD></TR>"
+            );
+        }
+        if !w.consistent {
+            rows.push_str("<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#a12a2a\">inconsistent: the plan has failed here</FONT></TD></TR>");
+        }
+        let border = if w.designated { 3 } else { 1 };
+        let _ = writeln!(
+            out,
+            "  w{} [label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
+            w.index
+        );
+    }
+    for e in &graph.edges {
+        let name = graph.agents.get(e.agent).map_or("?", String::as_str);
+        let colour = agent_colour(e.agent);
+        let dir = if e.kind == EdgeKind::EquallyPlausible { ", dir=both" } else { "" };
+        let _ = writeln!(
+            out,
+            "  w{} -> w{} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\", penwidth=1.5{dir}];",
+            e.from,
+            e.to,
+            dot_escape(name)
+        );
+    }
+    if legend {
+        let lines: String = graph.legend.iter().map(|l| format!("{}\\l", dot_escape(l))).collect();
+        let _ = writeln!(
+            out,
+            "  labelloc=b;\n  labeljust=l;\n  fontsize=10;\n  fontname=\"Helvetica\";\n  label=\"{lines}\";"
+        );
+    }
+    out.push_str("}\n");
+    out
+}
+
+fn agents_data(language: &Language, words: Option<&Words>) -> Vec<AgentData> {
+    language
         .agents()
         .iter()
         .enumerate()
-        .map(|(a, n)| AgentData { name: n.clone(), colour: agent_colour(a) })
-        .collect();
-    let mut formulas = Vec::with_capacity(m.formulas.len());
+        .map(|(a, n)| AgentData {
+            name: n.clone(),
+            label: words.and_then(|w| w.agents.get(a)).cloned().unwrap_or_else(|| n.clone()),
+            colour: agent_colour(a),
+        })
+        .collect()
+}
+
+/// Open a model and describe it (`{handle, description, agents, formulas, view}`).
+fn open_model(mut o: Opened, chain: Vec<String>) -> Result<LoadedData, Error> {
+    let agents = agents_data(&o.model.language, o.words.as_ref());
+    let mut formulas = Vec::with_capacity(o.model.formulas.len());
     {
-        let LoadedModel { language, reasoner, state, formulas: file_formulas, .. } = &mut m;
+        let LoadedModel { language, reasoner, state, formulas: file_formulas, .. } = &mut o.model;
         let mut truth = Truth::new(state.model());
         for f in file_formulas.iter() {
             let ext = truth.extension(language, reasoner, &f.formula);
@@ -307,16 +558,27 @@ fn load(text: &str, file: &str) -> Result<LoadedData, Error> {
             });
         }
     }
-    let view = view(&mut m, Vec::new())?;
-    let description = m.description.clone();
-    let handle = REGISTRY.with(|r| {
-        let mut r = r.borrow_mut();
-        let handle = r.next;
-        r.next = r.next.wrapping_add(1);
-        r.models.insert(handle, m);
-        handle
-    });
+    let view = view(&mut o, chain)?;
+    let description = o.model.description.clone();
+    let handle = keep_model(o)?;
     Ok(LoadedData { handle, description, agents, formulas, view })
+}
+
+// -------------------------------------------------- model functions --
+
+/// Parse a model file (`docs/formats.md`) and keep it open.
+///
+/// `file` names it in error locations (default `model.json`). Returns
+/// `{ok, handle, description, agents: [{name, label, colour}], formulas: [{text,
+/// display, description, expect, holds}], view}` where `view` is the outside
+/// view (as [`model_view`]), or `{ok: false, error}` naming the JSON path.
+#[wasm_bindgen]
+pub fn load_model(text: String, file: Option<String>) -> JsValue {
+    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "model.json".to_string());
+    reply(
+        load_model_file_text(&text, &file)
+            .and_then(|model| open_model(Opened { model, words: None, true_world: None }, Vec::new())),
+    )
 }
 
 /// Evaluate a formula typed by a person on an open model.
@@ -328,7 +590,8 @@ fn load(text: &str, file: &str) -> Result<LoadedData, Error> {
 #[wasm_bindgen]
 pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
     reply(perspective_names(&perspective).and_then(|chain| {
-        with_model(handle, |m| {
+        with_model(handle, |o| {
+            let m = &mut o.model;
             let View { agents, state, .. } = view_state(m, &chain)?;
             let parsed = parse_formula_at(&formula, &mut m.language, "formula")?;
             let reading = agents.iter().rev().fold(parsed.clone(), |f, &a| f.believed_by(a));
@@ -355,8 +618,8 @@ pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
 }
 
 /// The picture of an open model from a perspective (`undefined` or `[]`: the
-/// outside view): `{ok, perspective, designated, considered, graph, dot,
-/// picture_dot}` (`picture_dot`: the DOT without its legend).
+/// outside view): `{ok, perspective, designated, considered, true_world,
+/// graph, words, dot, picture_dot}` (`picture_dot`: the DOT without its legend).
 #[wasm_bindgen]
 pub fn model_view(handle: u32, perspective: JsValue) -> JsValue {
     reply(perspective_names(&perspective).and_then(|chain| with_model(handle, |m| view(m, chain))))
@@ -372,6 +635,62 @@ pub fn model_dot(handle: u32, perspective: JsValue) -> String {
         .unwrap_or_default()
 }
 
+/// The open model as a model file (`docs/formats.md`), e.g. to download a
+/// run's state; `""` for an unknown handle.
+#[wasm_bindgen]
+pub fn model_file(handle: u32) -> String {
+    with_model(handle, |o| Ok(o.model.to_json())).unwrap_or_default()
+}
+
+#[derive(Serialize)]
+struct SubplansData {
+    world: usize,
+    name: String,
+    /// The decision variables, for people.
+    variables: Vec<String>,
+    /// The feasible subplans (at most [`MAX_LISTED_SUBPLANS`]): one value name per variable.
+    plans: Vec<Vec<String>>,
+    /// How many there are in all.
+    count: usize,
+}
+
+/// The feasible subplans of one world's knowledge base (paper, "Task
+/// Representation & Encoding"): `{ok, world, name, variables, plans, count}`.
+#[wasm_bindgen]
+pub fn world_subplans(handle: u32, world: u32) -> JsValue {
+    reply(with_model(handle, |o| {
+        let m = &mut o.model;
+        let w = world as usize;
+        if w >= m.state.model().len() {
+            return Err(Error::invalid("world", format!("no world {w} (the model has {})", m.state.model().len())));
+        }
+        let kb = m.state.model().kb(w);
+        let plans = feasible_subplans(&m.language, &mut m.reasoner, kb)?;
+        let vars = m.language.vocabulary().variables();
+        let words = o.words.as_ref();
+        let variables = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| words.and_then(|x| x.variables.get(i)).cloned().unwrap_or_else(|| v.name.clone()))
+            .collect();
+        let name_of = |v: usize, d: u32| -> String {
+            words
+                .and_then(|x| x.values.get(v))
+                .and_then(|vs| vs.get(d as usize))
+                .cloned()
+                .or_else(|| vars.get(v).and_then(|x| x.values.get(d as usize)).cloned())
+                .unwrap_or_default()
+        };
+        let count = plans.len();
+        let plans = plans
+            .iter()
+            .take(MAX_LISTED_SUBPLANS)
+            .map(|p| p.iter().enumerate().map(|(v, &d)| name_of(v, d)).collect())
+            .collect();
+        Ok(SubplansData { world: w, name: m.state.model().name(w).to_string(), variables, plans, count })
+    }))
+}
+
 /// Close an open model; false when the handle was not open.
 #[wasm_bindgen]
 pub fn drop_model(handle: u32) -> bool {
@@ -382,4 +701,969 @@ pub fn drop_model(handle: u32) -> bool {
 #[wasm_bindgen]
 pub fn open_models() -> usize {
     REGISTRY.with(|r| r.borrow().models.len())
+}
+
+// ------------------------------------------------------------ cases --
+
+#[derive(Serialize)]
+struct CaseAgent {
+    /// Name in formulas (`R`).
+    name: String,
+    /// Name for people (`Robot`).
+    label: String,
+    colour: &'static str,
+}
+
+#[derive(Serialize)]
+struct CaseCheck {
+    formula: String,
+    expect: bool,
+    actual: bool,
+    why: Option<String>,
+}
+
+#[derive(Serialize)]
+struct CaseInfo {
+    id: String,
+    name: String,
+    family: String,
+    description: Vec<String>,
+    expected_behaviour: Option<String>,
+    agents: Vec<CaseAgent>,
+    /// The ego's name in formulas.
+    ego: String,
+    /// Named constraints: `{name, label, text}`.
+    constraints: Vec<NamedConstraint>,
+    checks: Vec<CaseCheck>,
+}
+
+#[derive(Serialize)]
+struct NamedConstraint {
+    name: String,
+    label: Option<String>,
+    text: String,
+}
+
+fn case_info_of(case: &mut Case) -> CaseInfo {
+    let results = case.run_checks();
+    let checks = case
+        .checks
+        .iter()
+        .zip(results)
+        .map(|(c, r)| CaseCheck { formula: c.text.clone(), expect: c.expect, actual: r.actual, why: c.why.clone() })
+        .collect();
+    let language = &case.language;
+    let constraints = (0..language.constraint_count() as u32)
+        .map(ConstraintId)
+        .filter_map(|c| {
+            let info = language.constraint(c);
+            let name = info.name.clone()?;
+            Some(NamedConstraint {
+                name,
+                label: info.label.clone(),
+                text: info.expr.display(language.vocabulary()).to_string(),
+            })
+        })
+        .collect();
+    CaseInfo {
+        id: case.id.clone(),
+        name: case.name.clone(),
+        family: case.family.clone(),
+        description: case.description.clone(),
+        expected_behaviour: case.expected_behaviour.clone(),
+        agents: language
+            .agents()
+            .iter()
+            .enumerate()
+            .map(|(a, n)| CaseAgent {
+                name: n.clone(),
+                label: case.text.agents.get(a).cloned().unwrap_or_else(|| n.clone()),
+                colour: agent_colour(a),
+            })
+            .collect(),
+        ego: language.agent_name(case.ego).to_string(),
+        constraints,
+        checks,
+    }
+}
+
+/// Check a case registry (`domains/index.json`): `{ok, families: [{id, name,
+/// description}], cases: [{id, family, file}]}`, or the error naming the field.
+#[wasm_bindgen]
+pub fn case_index(text: String, file: Option<String>) -> JsValue {
+    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "index.json".to_string());
+    reply(CaseIndex::parse(&text, &file))
+}
+
+/// Load a case file (`domains/README.md`) and describe it, without keeping
+/// it: `{ok, id, name, family, description, expected_behaviour, agents:
+/// [{name, label, colour}], ego, constraints, checks: [{formula, expect,
+/// actual, why}]}`, or `{ok: false, error}` naming the file and JSON path.
+#[wasm_bindgen]
+pub fn case_info(text: String, file: Option<String>, id: Option<String>) -> JsValue {
+    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "case.json".to_string());
+    let id = id.filter(|f| !f.is_empty()).unwrap_or_else(|| file.trim_end_matches(".json").to_string());
+    reply(load_case(&text, &file, &id).map(|mut c| case_info_of(&mut c)))
+}
+
+/// The parameters of a random task as the page sends them (`docs/generator.md`).
+#[derive(Deserialize)]
+struct RandomTaskConfig {
+    variables: u32,
+    domain: u32,
+    orderings: u32,
+    constraints: u32,
+    diff: u32,
+    #[serde(default)]
+    seed: Option<SeedValue>,
+}
+
+#[derive(Serialize)]
+struct GeneratedCase {
+    /// The case id, e.g. `random/v3-d2-o4-c3-diff1-s0`.
+    id: String,
+    name: String,
+    /// The case file (open it with [`open_run`]).
+    text: String,
+    /// The most orderings these dimensions allow.
+    max_orderings: u32,
+}
+
+#[derive(Serialize)]
+struct RandomLimits {
+    variables: [u32; 2],
+    domain: [u32; 2],
+    constraints: [u32; 2],
+    diff: [u32; 2],
+    /// The generator's defaults.
+    defaults: RandomTask,
+}
+
+/// The ranges of the random task generator's parameters and its defaults:
+/// `{ok, variables: [min, max], domain, constraints, diff, defaults}`
+/// (orderings: 0 to (variables − 1) · domain²).
+#[wasm_bindgen]
+pub fn random_limits() -> JsValue {
+    reply(Ok(RandomLimits {
+        variables: [MIN_RANDOM_VARIABLES, MAX_RANDOM_VARIABLES],
+        domain: [MIN_RANDOM_DOMAIN, MAX_RANDOM_DOMAIN],
+        constraints: [0, MAX_RANDOM_CONSTRAINTS],
+        diff: [0, MAX_RANDOM_DIFF],
+        defaults: RandomTask::default(),
+    }))
+}
+
+/// Generate a random sequential task (`{variables, domain, orderings,
+/// constraints, diff, seed}`, seed a number or decimal string): `{ok, id,
+/// name, text, max_orderings}`, the same text for the same parameters, or
+/// the error naming the parameter.
+#[wasm_bindgen]
+pub fn generate_case(params: JsValue) -> JsValue {
+    reply(from_js::<RandomTaskConfig>(params, "random task").and_then(|p| {
+        let seed = match p.seed {
+            None => 0,
+            Some(SeedValue::Number(n)) => n,
+            Some(SeedValue::Text(t)) => t
+                .trim()
+                .parse::<u64>()
+                .map_err(|_| Error::invalid("seed", format!("{t:?} is not a whole number from 0 to 2^64 − 1")))?,
+        };
+        let task = RandomTask {
+            variables: p.variables,
+            domain: p.domain,
+            orderings: p.orderings,
+            constraints: p.constraints,
+            diff: p.diff,
+            seed,
+        };
+        let text = task.generate()?;
+        Ok(GeneratedCase { id: task.id(), name: task.name(), text, max_orderings: task.max_orderings() })
+    }))
+}
+
+// ------------------------------------------------------------- runs --
+
+/// What changed a run, in order: the run is these events replayed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case", deny_unknown_fields)]
+enum Event {
+    /// [`run_advance`] once; `steps`: the steps after it.
+    Advance { steps: usize },
+    /// A person playing `agent` took `action` (`None`: waited).
+    Act { agent: String, action: Option<String>, steps: usize },
+    /// A person answered the waiting question (0 yes, 1 no, 2 unsure).
+    Answer { answer: u8, steps: usize },
+}
+
+impl Event {
+    fn steps(&self) -> usize {
+        match self {
+            Event::Advance { steps } | Event::Act { steps, .. } | Event::Answer { steps, .. } => *steps,
+        }
+    }
+}
+
+/// The states after each step.
+#[derive(Clone)]
+struct Snapshot {
+    truth: StateId,
+    agents: Vec<StateId>,
+    /// Decisions recorded when the snapshot was taken.
+    decisions: usize,
+}
+
+/// What a person may do now.
+#[derive(Clone, Serialize)]
+struct ActionChoice {
+    /// Machine text, e.g. `execute e_mug` (pass it to [`run_act`]).
+    action: String,
+    /// The line for people.
+    words: String,
+    /// `execution`, `explanation`, `question` or `intent`.
+    kind: ActKind,
+    #[serde(skip)]
+    act: Act,
+}
+
+#[derive(Clone, Serialize)]
+struct Person {
+    /// Name in formulas.
+    agent: String,
+    /// Name for people.
+    label: String,
+    options: Vec<ActionChoice>,
+}
+
+/// Where a run stands.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+enum Status {
+    /// Nothing has been asked yet.
+    Ready,
+    /// Someone acted (or a person did): ask again.
+    Acted,
+    /// A person's turn: `people` says what they may do.
+    HumanTurn,
+    /// A question waits for a person's answer.
+    NeedsAnswer { from: String, to: String, question: String },
+    /// The run has ended.
+    Done,
+}
+
+struct RunEntry {
+    text: String,
+    file: String,
+    case: CaseInfo,
+    team: Vec<AgentKind>,
+    sim: Simulation,
+    status: Status,
+    events: Vec<Event>,
+    snapshots: Vec<Snapshot>,
+    people: Vec<Person>,
+    kept_nodes: usize,
+}
+
+/// The options of a run as the page sends them.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RunConfig {
+    /// One of `epike`, `pike`, `me` per agent, in the case's order.
+    team: Vec<String>,
+    #[serde(default)]
+    iterations: Option<u32>,
+    /// A number or a decimal string (seeds go up to 2^64 − 1).
+    #[serde(default)]
+    seed: Option<SeedValue>,
+    #[serde(default)]
+    max_steps: Option<u32>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum SeedValue {
+    Number(u64),
+    Text(String),
+}
+
+fn run_options(c: &RunConfig) -> Result<RunOptions, Error> {
+    let d = RunOptions::default();
+    let seed = match &c.seed {
+        None => d.seed,
+        Some(SeedValue::Number(n)) => *n,
+        Some(SeedValue::Text(t)) => t
+            .trim()
+            .parse::<u64>()
+            .map_err(|_| Error::invalid("seed", format!("{t:?} is not a whole number from 0 to 2^64 − 1")))?,
+    };
+    let iterations = c.iterations.unwrap_or(d.iterations);
+    if iterations == 0 || iterations > MAX_ITERATIONS {
+        return Err(Error::invalid("iterations", format!("between 1 and {MAX_ITERATIONS}, not {iterations}")));
+    }
+    let max_steps = c.max_steps.unwrap_or(d.max_steps);
+    if max_steps == 0 || max_steps > MAX_STEPS {
+        return Err(Error::invalid("max_steps", format!("between 1 and {MAX_STEPS}, not {max_steps}")));
+    }
+    Ok(RunOptions { iterations, seed, max_steps, keep_tree: None })
+}
+
+fn team_of(c: &RunConfig, agents: &[String]) -> Result<Vec<AgentKind>, Error> {
+    if c.team.len() != agents.len() {
+        return Err(Error::invalid(
+            "team",
+            format!("the case has {} agents ({}); the team names {}", agents.len(), agents.join(", "), c.team.len()),
+        ));
+    }
+    c.team
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            AgentKind::parse(k)
+                .ok_or_else(|| Error::invalid(format!("team[{i}]"), format!("{k:?} is not epike, pike or me")))
+        })
+        .collect()
+}
+
+/// How a constraint reads for people in a run's state.
+fn people_words(language: &Language, text: &CaseText, c: ConstraintId) -> String {
+    let info = language.constraint(c);
+    if info.kind == ConstraintKind::Execution {
+        fn time(e: &Expr) -> Option<crate::logic::TimePointId> {
+            match e {
+                Expr::Time(t) => Some(*t),
+                Expr::And(parts) => parts.iter().find_map(time),
+                _ => None,
+            }
+        }
+        if let Some(t) = time(&info.expr) {
+            if let Some(label) = text.time_points.get(t.0 as usize) {
+                return format!("done: {label}");
+            }
+        }
+    }
+    if info.kind == ConstraintKind::Encoding {
+        return info.expr.display(language.vocabulary()).to_string();
+    }
+    constraint_words(language, text, c)
+}
+
+fn words_for(sim: &Simulation, state: &State) -> Words {
+    let language = &sim.ws.language;
+    let mut constraints = HashMap::new();
+    for &kb in state.model().kbs() {
+        for &c in sim.ws.reasoner.constraints(kb) {
+            let text = language.constraint(c).expr.display(language.vocabulary()).to_string();
+            constraints.entry(text).or_insert_with(|| people_words(language, &sim.text, c));
+        }
+    }
+    Words {
+        constraints,
+        agents: sim.text.agents.clone(),
+        variables: sim.text.variables.clone(),
+        values: sim.text.values.clone(),
+    }
+}
+
+/// The progress callback as a `stop` closure for the searches.
+fn stop_fn<'a>(progress: &'a JsValue, total: u32, steps: usize, decision: usize) -> impl FnMut(u32) -> bool + 'a {
+    let f = progress.is_function().then(|| progress.unchecked_ref::<ProgressCallback>());
+    move |done| match f {
+        Some(f) => {
+            f.call4(&JsValue::NULL, done, total, steps as u32, decision as u32).map(|v| v.is_truthy()).unwrap_or(false)
+        }
+        None => false,
+    }
+}
+
+#[wasm_bindgen]
+extern "C" {
+    /// A JavaScript function (the page's progress callback).
+    #[wasm_bindgen(typescript_type = "Function")]
+    type ProgressCallback;
+
+    #[wasm_bindgen(method, catch, js_name = call)]
+    fn call4(this: &ProgressCallback, this_arg: &JsValue, a: u32, b: u32, c: u32, d: u32) -> Result<JsValue, JsValue>;
+}
+
+impl RunEntry {
+    fn new(text: String, file: String, id: String, config: &RunConfig) -> Result<RunEntry, Error> {
+        let mut case = load_case(&text, &file, &id)?;
+        let info = case_info_of(&mut case);
+        let team = team_of(config, case.language.agents())?;
+        let options = run_options(config)?;
+        let mut sim = Simulation::new(case, &team, options)?;
+        sim.keep_all_trees(true);
+        let mut run = RunEntry {
+            text,
+            file,
+            case: info,
+            team,
+            sim,
+            status: Status::Ready,
+            events: Vec::new(),
+            snapshots: Vec::new(),
+            people: Vec::new(),
+            kept_nodes: 0,
+        };
+        run.sync();
+        Ok(run)
+    }
+
+    fn steps(&self) -> usize {
+        self.sim.record.steps.len()
+    }
+
+    /// Snapshot every new step; stop keeping trees past the budget.
+    fn sync(&mut self) {
+        while self.snapshots.len() <= self.steps() {
+            let agents = (0..self.team.len()).filter_map(|a| self.sim.agent_state(AgentId(a as u8))).collect();
+            self.snapshots.push(Snapshot { truth: self.sim.truth, agents, decisions: self.sim.record.decisions.len() });
+        }
+        self.kept_nodes =
+            (0..self.sim.record.decisions.len()).filter_map(|i| self.sim.tree(i)).map(|t| t.nodes.len()).sum();
+        if self.kept_nodes > MAX_KEPT_TREE_NODES {
+            self.sim.keep_all_trees(false);
+        }
+    }
+
+    fn record_event(&mut self, event: Event) -> Result<(), Error> {
+        if self.events.len() >= MAX_EVENTS {
+            return Err(Error::limit("events", format!("a run records at most {MAX_EVENTS} events")));
+        }
+        self.events.push(event);
+        Ok(())
+    }
+
+    fn agent(&self, name: &str) -> Result<AgentId, Error> {
+        self.sim.ws.language.agent(name).ok_or_else(|| Error::invalid("agent", format!("unknown agent {name:?}")))
+    }
+
+    /// One call of [`Simulation::advance`].
+    fn advance(&mut self, progress: &JsValue) -> Result<(), Error> {
+        if matches!(self.status, Status::HumanTurn) {
+            return Err(Error::invalid("advance", "it is a person's turn: take an action or wait"));
+        }
+        let total = self.sim.record.options.iterations;
+        let (steps, decision) = (self.steps(), self.sim.record.decisions.len());
+        let mut stop = stop_fn(progress, total, steps, decision);
+        let r = self.sim.advance(&mut stop)?;
+        self.people.clear();
+        self.status = match r {
+            Advance::Acted => Status::Acted,
+            Advance::Done => Status::Done,
+            Advance::NeedsAnswer { from, to, question } => Status::NeedsAnswer { from, to, question },
+            Advance::HumanTurn { .. } => {
+                self.people = self.options();
+                Status::HumanTurn
+            }
+        };
+        self.record_event(Event::Advance { steps: self.steps() })?;
+        self.sync();
+        Ok(())
+    }
+
+    /// The actions of every person in the team, now.
+    fn options(&mut self) -> Vec<Person> {
+        let mut out = Vec::new();
+        for (i, &k) in self.team.iter().enumerate() {
+            if k != AgentKind::Human {
+                continue;
+            }
+            let a = AgentId(i as u8);
+            let acts = self.sim.human_options(a);
+            let language = &self.sim.ws.language;
+            let options = acts
+                .into_iter()
+                .map(|act| ActionChoice {
+                    action: act.text(language),
+                    words: act_words(language, &self.sim.text, a, &act),
+                    kind: act.kind(),
+                    act,
+                })
+                .collect();
+            out.push(Person {
+                agent: language.agent_name(a).to_string(),
+                label: self.sim.text.agent(a).to_string(),
+                options,
+            });
+        }
+        out
+    }
+
+    /// A person's action (one of [`Person::options`]), or `None` to wait.
+    fn act(&mut self, agent: &str, action: Option<String>) -> Result<(), Error> {
+        if !matches!(self.status, Status::HumanTurn) {
+            return Err(Error::invalid("action", "it is not a person's turn now"));
+        }
+        let a = self.agent(agent)?;
+        let act = match &action {
+            None => None,
+            Some(text) => {
+                let person = self.people.iter().find(|p| p.agent == agent);
+                let choice = person.and_then(|p| p.options.iter().find(|o| &o.action == text));
+                match choice {
+                    Some(c) => Some(c.act.clone()),
+                    None => {
+                        return Err(Error::invalid("action", format!("{text:?} is not among {agent}'s actions now")))
+                    }
+                }
+            }
+        };
+        self.sim.human_act(a, act)?;
+        self.people.clear();
+        self.status = if self.sim.is_done() { Status::Done } else { Status::Acted };
+        self.record_event(Event::Act { agent: agent.to_string(), action, steps: self.steps() })?;
+        self.sync();
+        Ok(())
+    }
+
+    fn answer(&mut self, answer: u8) -> Result<(), Error> {
+        if !matches!(self.status, Status::NeedsAnswer { .. }) {
+            return Err(Error::invalid("answer", "no question is waiting for an answer"));
+        }
+        if answer > 2 {
+            return Err(Error::invalid("answer", "0 (yes), 1 (no) or 2 (I don't know)"));
+        }
+        self.sim.answer(answer)?;
+        self.status = if self.sim.is_done() { Status::Done } else { Status::Acted };
+        self.record_event(Event::Answer { answer, steps: self.steps() })?;
+        self.sync();
+        Ok(())
+    }
+
+    /// Replay recorded events (the same seed gives the same run); with
+    /// `until`, stop right after the event that took the run to `until` steps.
+    fn replay(&mut self, events: &[Event], until: Option<usize>, progress: &JsValue) -> Result<(), Error> {
+        if until == Some(0) {
+            return Ok(());
+        }
+        for (i, e) in events.iter().enumerate() {
+            match e {
+                Event::Advance { .. } => self.advance(progress)?,
+                Event::Act { agent, action, .. } => self.act(agent, action.clone())?,
+                Event::Answer { answer, .. } => self.answer(*answer)?,
+            }
+            if self.steps() != e.steps() {
+                return Err(Error::invalid(
+                    format!("events[{i}]"),
+                    format!(
+                        "the replay differs from the record: {} steps instead of {} (a time limit makes runs unrepeatable)",
+                        self.steps(),
+                        e.steps()
+                    ),
+                ));
+            }
+            if until == Some(self.steps()) {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// The decisions asked for at each position p (0: the start; p: after
+    /// step p), i.e. before step p + 1 or, at the end, after the last step.
+    fn positions(&self) -> Vec<Vec<usize>> {
+        let n = self.snapshots.len();
+        (0..n)
+            .map(|p| {
+                let from = self.snapshots[p].decisions;
+                let to = self.snapshots.get(p + 1).map_or(self.sim.record.decisions.len(), |s| s.decisions);
+                (from..to).collect()
+            })
+            .collect()
+    }
+}
+
+#[derive(Serialize)]
+struct RunData<'a> {
+    handle: u32,
+    case: &'a CaseInfo,
+    /// The team, by agent: `epike`, `pike` or `human`.
+    team: &'a [AgentKind],
+    /// The seed as a decimal string (exact beyond 2^53).
+    seed: String,
+    iterations: u32,
+    max_steps: u32,
+    steps: usize,
+    done: bool,
+    #[serde(flatten)]
+    status: &'a Status,
+    /// The run record, as `epike run --json` prints it.
+    record_json: String,
+    /// The events so far (give them to [`open_run`] to replay the run).
+    events: &'a [Event],
+    /// Per position p (0 = the start, p = after step p): the decisions asked for there.
+    positions: Vec<Vec<usize>>,
+    /// At a person's turn: what each person may do.
+    people: &'a [Person],
+    /// The decisions whose search tree is kept.
+    trees: Vec<usize>,
+}
+
+fn run_data(handle: u32, run: &RunEntry) -> RunData<'_> {
+    let o = &run.sim.record.options;
+    RunData {
+        handle,
+        case: &run.case,
+        team: &run.team,
+        seed: o.seed.to_string(),
+        iterations: o.iterations,
+        max_steps: o.max_steps,
+        steps: run.steps(),
+        done: run.sim.is_done(),
+        status: &run.status,
+        record_json: serde_json::to_string_pretty(&run.sim.record).unwrap_or_default(),
+        events: &run.events,
+        positions: run.positions(),
+        people: &run.people,
+        trees: (0..run.sim.record.decisions.len()).filter(|&i| run.sim.tree(i).is_some()).collect(),
+    }
+}
+
+fn reply_run(handle: u32, result: Result<(), Error>) -> JsValue {
+    let data =
+        result.and_then(|()| with_run(handle, |run| Ok(to_js(&Success { ok: true, value: &run_data(handle, run) }))));
+    match data {
+        Ok(v) => v,
+        Err(e) => to_js(&Failure { ok: false, error: &ErrorData::from(&e) }),
+    }
+}
+
+/// Set up a team on a case and keep the run open.
+///
+/// `text` is the case file (`domains/README.md`), `file` names it in errors,
+/// `id` identifies the case (`breakfast/case1`). `config` is `{team:
+/// ["epike"|"pike"|"me", …], iterations?, seed? (number or decimal string),
+/// max_steps?}`. `events`, when given, are the events of an earlier run with
+/// the same case and config, replayed now (see the module doc); `progress`
+/// is called during their searches. Returns the run's data (as
+/// [`run_data`]) or `{ok: false, error}`.
+#[wasm_bindgen]
+pub fn open_run(
+    text: String,
+    file: Option<String>,
+    id: Option<String>,
+    config: JsValue,
+    events: JsValue,
+    progress: JsValue,
+) -> JsValue {
+    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "case.json".to_string());
+    let id = id.filter(|f| !f.is_empty()).unwrap_or_else(|| file.trim_end_matches(".json").to_string());
+    let opened = (|| {
+        let open = REGISTRY.with(|r| r.borrow().runs.len());
+        if open >= MAX_OPEN_RUNS {
+            return Err(Error::limit("", format!("{open} runs are open (at most {MAX_OPEN_RUNS}): close one first")));
+        }
+        let config: RunConfig = from_js(config, "config")?;
+        let events: Vec<Event> =
+            if events.is_undefined() || events.is_null() { Vec::new() } else { from_js(events, "events")? };
+        if events.len() > MAX_EVENTS {
+            return Err(Error::limit("events", format!("at most {MAX_EVENTS} events")));
+        }
+        let mut run = RunEntry::new(text, file, id, &config)?;
+        run.replay(&events, None, &progress)?;
+        Ok(REGISTRY.with(|r| {
+            let mut r = r.borrow_mut();
+            let h = r.handle();
+            r.runs.insert(h, run);
+            h
+        }))
+    })();
+    match opened {
+        Ok(h) => reply_run(h, Ok(())),
+        Err(e) => reply::<()>(Err(e)),
+    }
+}
+
+/// The run's data: `{ok, handle, case, team, seed, iterations, max_steps,
+/// steps, done, status: "ready"|"acted"|"human_turn"|"needs_answer"|"done",
+/// (from, to, question: for needs_answer), record_json, events, positions,
+/// people: [{agent, label, options: [{action, words, kind}]}], trees}`.
+#[wasm_bindgen]
+pub fn run_data_of(handle: u32) -> JsValue {
+    reply_run(handle, Ok(()))
+}
+
+/// Ask the team: one step (`to_end` false), or steps until the run ends or
+/// a person must act or answer (`to_end` true). Returns the run's data.
+#[wasm_bindgen]
+pub fn run_advance(handle: u32, to_end: bool, progress: JsValue) -> JsValue {
+    let r = with_run(handle, |run| loop {
+        if run.sim.is_done() {
+            run.status = Status::Done;
+            return Ok(());
+        }
+        run.advance(&progress)?;
+        if !to_end || !matches!(run.status, Status::Acted) {
+            return Ok(());
+        }
+    });
+    reply_run(handle, r)
+}
+
+/// A person's action at their turn: `action` is one of the `people[].options[].action`
+/// texts, or `null` to wait (which ends the run if nobody else acts).
+#[wasm_bindgen]
+pub fn run_act(handle: u32, agent: String, action: Option<String>) -> JsValue {
+    let r = with_run(handle, |run| run.act(&agent, action));
+    reply_run(handle, r)
+}
+
+/// A person's answer to the waiting question: 0 yes, 1 no, 2 I don't know.
+#[wasm_bindgen]
+pub fn run_answer(handle: u32, answer: u8) -> JsValue {
+    let r = with_run(handle, |run| run.answer(answer));
+    reply_run(handle, r)
+}
+
+/// Go back to step `steps` for good: the run is replayed up to it and the
+/// later steps are dropped (to take another way from there).
+#[wasm_bindgen]
+pub fn run_truncate(handle: u32, steps: u32, progress: JsValue) -> JsValue {
+    let r = with_run(handle, |run| {
+        let steps = steps as usize;
+        if steps >= run.steps() {
+            return Ok(());
+        }
+        let config = RunConfig {
+            team: run.team.iter().map(|k| format!("{k:?}").to_lowercase()).collect(),
+            iterations: Some(run.sim.record.options.iterations),
+            seed: Some(SeedValue::Number(run.sim.record.options.seed)),
+            max_steps: Some(run.sim.record.options.max_steps),
+        };
+        let mut fresh = RunEntry::new(run.text.clone(), run.file.clone(), run.case.id.clone(), &config)?;
+        let events = run.events.clone();
+        fresh.replay(&events, Some(steps), &progress)?;
+        *run = fresh;
+        Ok(())
+    });
+    reply_run(handle, r)
+}
+
+/// The run record as JSON text, exactly as `epike run CASE --json` prints it.
+#[wasm_bindgen]
+pub fn run_record_json(handle: u32) -> String {
+    with_run(handle, |run| Ok(serde_json::to_string_pretty(&run.sim.record).unwrap_or_default())).unwrap_or_default()
+}
+
+/// Close a run; false when the handle was not open.
+#[wasm_bindgen]
+pub fn close_run(handle: u32) -> bool {
+    REGISTRY.with(|r| r.borrow_mut().runs.remove(&handle).is_some())
+}
+
+/// How many runs are open.
+#[wasm_bindgen]
+pub fn open_runs() -> usize {
+    REGISTRY.with(|r| r.borrow().runs.len())
+}
+
+/// Which state of a run to look at.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StateSpec {
+    /// After this many steps (default: the last).
+    #[serde(default)]
+    step: Option<usize>,
+    /// `truth` (the real situation), `agent` (that agent's own state) or
+    /// `node` (a node of a decision's search tree).
+    of: String,
+    #[serde(default)]
+    agent: Option<String>,
+    #[serde(default)]
+    decision: Option<usize>,
+    #[serde(default)]
+    node: Option<usize>,
+}
+
+#[derive(Serialize)]
+struct RunStateData {
+    #[serde(flatten)]
+    model: LoadedData,
+    of: String,
+    step: usize,
+    /// The perspective the state is already in (a tree node's chain, names).
+    chain: Vec<String>,
+    /// The same, for people ("Robot", "Human").
+    chain_labels: Vec<String>,
+    /// For an agent's state: the perspective that shows what it believes.
+    suggested_perspective: Vec<String>,
+    /// For a node: its kind, action, score and visits.
+    node: Option<TreeNodeData>,
+}
+
+fn find_tree(run: &RunEntry, decision: usize) -> Result<&Tree, Error> {
+    if decision >= run.sim.record.decisions.len() {
+        return Err(Error::invalid("decision", format!("no decision {decision} in this run")));
+    }
+    run.sim.tree(decision).ok_or_else(|| {
+        let d = &run.sim.record.decisions[decision];
+        if d.subroutine.is_none() || d.iterations == 0 {
+            Error::invalid("decision", format!("decision {decision} needed no search, so it has no tree"))
+        } else {
+            Error::limit(
+                "decision",
+                format!(
+                    "the tree of decision {decision} was not kept (more than {MAX_KEPT_TREE_NODES} nodes kept already)"
+                ),
+            )
+        }
+    })
+}
+
+/// Open a state of a run as a model of its own (see the module doc):
+/// `spec` is `{of: "truth"|"agent"|"node", step?, agent?, decision?, node?}`.
+/// Returns what [`load_model`] returns, plus `{of, step, chain,
+/// chain_labels, suggested_perspective, node}`; the model's words are the
+/// case's, and for the real situation (and agents' states that share its
+/// worlds) `view.true_world` is marked. Drop the model when done.
+#[wasm_bindgen]
+pub fn run_state(handle: u32, spec: JsValue) -> JsValue {
+    reply(from_js::<StateSpec>(spec, "state").and_then(|spec| {
+        let (opened, of, step, chain, chain_labels, suggested, node) = with_run(handle, |run| {
+            let last = run.snapshots.len().saturating_sub(1);
+            let step = spec.step.unwrap_or(last);
+            let Some(snap) = run.snapshots.get(step).cloned() else {
+                return Err(Error::invalid("step", format!("no step {step}: the run has {last} steps")));
+            };
+            let truth = run.sim.ws.state(snap.truth).clone();
+            let true_world = truth.designated().first().copied();
+            let (state, chain, suggested, node, tw) = match spec.of.as_str() {
+                "truth" => (truth.clone(), vec![], vec![], None, true_world),
+                "agent" => {
+                    let name = spec.agent.clone().unwrap_or_default();
+                    let a = run.agent(&name)?;
+                    let Some(&id) = snap.agents.get(a.0 as usize) else {
+                        return Err(Error::invalid("agent", format!("no state for agent {name}")));
+                    };
+                    let s = run.sim.ws.state(id).clone();
+                    let same = s.model().kbs() == truth.model().kbs() && s.model().order() == truth.model().order();
+                    (s, vec![], vec![name], None, if same { true_world } else { None })
+                }
+                "node" => {
+                    let d = spec.decision.ok_or_else(|| Error::invalid("decision", "which decision's tree?"))?;
+                    let n = spec.node.ok_or_else(|| Error::invalid("node", "which node?"))?;
+                    let tree = find_tree(run, d)?;
+                    if n >= tree.nodes.len() {
+                        return Err(Error::invalid("node", format!("no node {n} (the tree has {})", tree.nodes.len())));
+                    }
+                    let s = run.sim.ws.state(tree.nodes[n].state).clone();
+                    let data = node_data(run, tree, n);
+                    let chain = data.chain.clone();
+                    (s, chain, vec![], Some(data), None)
+                }
+                other => return Err(Error::invalid("of", format!("{other:?} is not truth, agent or node"))),
+            };
+            let words = words_for(&run.sim, &state);
+            let file = write_model(&run.sim.ws.language, &run.sim.ws.reasoner, &state, Some(&run.case.name), &[]);
+            let model = load_model_file_text(&file, "state.json")?;
+            let labels = chain.iter().map(|n| label_of(run, n)).collect();
+            Ok((
+                Opened { model, words: Some(words), true_world: tw },
+                spec.of.clone(),
+                step,
+                chain,
+                labels,
+                suggested,
+                node,
+            ))
+        })?;
+        let model = open_model(opened, Vec::new())?;
+        Ok(RunStateData { model, of, step, chain, chain_labels, suggested_perspective: suggested, node })
+    }))
+}
+
+fn label_of(run: &RunEntry, name: &str) -> String {
+    run.sim.ws.language.agent(name).map(|a| run.sim.text.agent(a).to_string()).unwrap_or_else(|| name.to_string())
+}
+
+/// A node of a search tree as the page shows it.
+#[derive(Serialize)]
+struct TreeNodeData {
+    #[serde(flatten)]
+    view: NodeView,
+    /// The action in the case's words (split nodes).
+    words: Option<String>,
+    /// The perspective chain without repeats (`R R H` is `R H`: an agent
+    /// believes what it believes it believes).
+    chain: Vec<String>,
+    /// The same for people: "Robot thinks Human thinks".
+    chain_words: String,
+    /// Actions from the root.
+    depth: u32,
+    /// All children in the tree (the view may show fewer).
+    child_count: usize,
+}
+
+fn node_data(run: &RunEntry, tree: &Tree, id: usize) -> TreeNodeData {
+    let language = &run.sim.ws.language;
+    let n = &tree.nodes[id];
+    let view = NodeView {
+        id,
+        parent: n.parent,
+        kind: n.kind,
+        agent: n.agent.map(|a| language.agent_name(a).to_string()),
+        action: n.act.as_ref().map(|a| a.text(language)),
+        view: n.view,
+        perspective: tree.perspective(id).into_iter().map(|a| language.agent_name(a).to_string()).collect(),
+        score: n.score,
+        visits: n.visits,
+        terminal: n.terminal,
+        revision: n.revision,
+        state: n.state,
+        children: vec![],
+    };
+    decorate_node(run, tree, view)
+}
+
+fn decorate_node(run: &RunEntry, tree: &Tree, view: NodeView) -> TreeNodeData {
+    let n = &tree.nodes[view.id];
+    let words = match (&n.act, n.agent) {
+        (Some(act), Some(a)) => Some(act_words(&run.sim.ws.language, &run.sim.text, a, act)),
+        _ => None,
+    };
+    let mut chain = view.perspective.clone();
+    chain.dedup();
+    let chain_words = chain.iter().map(|a| format!("{} thinks", label_of(run, a))).collect::<Vec<_>>().join(" ");
+    TreeNodeData { depth: n.depth, child_count: tree.children_of(view.id).len(), words, chain, chain_words, view }
+}
+
+#[derive(Serialize)]
+struct TreeData {
+    decision: usize,
+    /// The decision as recorded (agent, subroutine, action, root actions, iterations, stop).
+    record: serde_json::Value,
+    /// Nodes in the whole tree.
+    total_nodes: usize,
+    /// The nodes shown: breadth-first from the root, most visited children first.
+    nodes: Vec<TreeNodeData>,
+}
+
+/// The search tree of a decision as data: `{ok, decision, record, total_nodes,
+/// nodes: [{id, parent, kind, agent, action, words, view, perspective,
+/// chain_words, score, visits, terminal, revision, state, children, depth,
+/// child_count}]}` with at most `max_nodes` nodes of at least `min_visits`
+/// visits (breadth-first, most visited children first).
+#[wasm_bindgen]
+pub fn run_tree(handle: u32, decision: u32, max_nodes: u32, min_visits: u32) -> JsValue {
+    reply(with_run(handle, |run| {
+        let d = decision as usize;
+        let tree = find_tree(run, d)?;
+        let max = (max_nodes as usize).clamp(1, MAX_TREE_VIEW_NODES);
+        let views = tree.view(&run.sim.ws.language, max, min_visits);
+        let nodes = views.into_iter().map(|v| decorate_node(run, tree, v)).collect();
+        let record = serde_json::to_value(&run.sim.record.decisions[d]).unwrap_or_default();
+        Ok(TreeData { decision: d, record, total_nodes: tree.nodes.len(), nodes })
+    }))
+}
+
+/// The search tree of a decision as Graphviz DOT (the paper's node shapes;
+/// as `epike tree` draws it), at most `max_nodes` nodes; `""` when there is none.
+#[wasm_bindgen]
+pub fn run_tree_dot(handle: u32, decision: u32, max_nodes: u32, min_visits: u32) -> String {
+    with_run(handle, |run| {
+        let tree = find_tree(run, decision as usize)?;
+        let max = (max_nodes as usize).clamp(1, MAX_TREE_VIEW_NODES);
+        Ok(tree_dot(&tree.view(&run.sim.ws.language, max, min_visits)))
+    })
+    .unwrap_or_default()
 }

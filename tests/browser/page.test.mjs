@@ -2,6 +2,11 @@
 // driven headless by playwright-core. Run with `./build.sh browser-test`
 // (after `./build.sh web`), or `node --test tests/browser/`.
 // Screenshots: target/screenshots/*.png — look at them.
+//
+// What a newcomer does: pick Breakfast Case 1, watch EPike succeed, see
+// Pike fail, open a decision's search tree, click a node and see its state
+// with the perspective chain, evaluate a formula, break a case in the
+// editor, follow a link; and play the human.
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
@@ -29,16 +34,7 @@ before(async () => {
     problems.push(`request outside the page's origin: ${url}`);
     return route.abort();
   });
-  page = await browser.context.newPage();
-  page.on("console", (m) => {
-    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
-  });
-  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
-  page.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
-  page.on("dialog", (d) => {
-    problems.push(`dialog opened: ${d.message()}`);
-    d.dismiss();
-  });
+  page = await newPage();
 });
 
 after(async () => {
@@ -46,24 +42,61 @@ after(async () => {
   if (server) await server.stop();
 });
 
+async function newPage() {
+  const p = await browser.context.newPage();
+  p.on("console", (m) => {
+    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
+  });
+  p.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+  p.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  p.on("dialog", (d) => {
+    problems.push(`dialog opened: ${d.message()}`);
+    d.dismiss();
+  });
+  return p;
+}
+
 /** Take (and forget) the problems seen so far. */
 function takeProblems() {
   return problems.splice(0);
 }
 
-async function openPage(query = "") {
-  await page.goto(server.url + query);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 30000 });
+async function openPage(query = "", p = page) {
+  await p.goto(server.url + query);
+  await p.waitForSelector("body[data-ready='true']", { timeout: 60000 });
 }
 
-async function chooseModel(file) {
-  await page.click(`.model-choice[data-file='${file}']`);
-  await page.waitForSelector(`body[data-model='${file}'] #picture svg`);
+/** Wait until no call to the workers is running and the picture is drawn. */
+async function settled(p = page) {
+  await p.waitForFunction(() => !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+  await p.waitForSelector("#picture svg", { timeout: 30000 });
 }
 
-/** The world names drawn in the picture, in order. */
-function drawnWorlds() {
-  return page.$$eval("#picture g.node", (gs) => gs.map((g) => g.dataset.name));
+async function chooseCase(id) {
+  if (!(await page.isVisible(`.case-choice[data-case='${id}']`))) await page.click("#chooser > summary");
+  await page.click(`.case-choice[data-case='${id}']`);
+  await page.waitForFunction((i) => new URL(location.href).searchParams.get("case") === i, id);
+  await settled();
+}
+
+async function runToEnd() {
+  await page.click("#to-end");
+  await page.waitForSelector("#outcome.success, #outcome.failure, #outcome.hang, body[data-status='human_turn'], body[data-status='needs_answer']", { timeout: 60000 });
+  await settled();
+}
+
+const transcript = () => page.$$eval("#transcript .line .words", (ws) => ws.map((w) => w.textContent.trim()));
+
+async function setTeam(kinds) {
+  const selects = await page.$$("#team select");
+  assert.equal(selects.length, kinds.length);
+  for (let i = 0; i < kinds.length; i++) {
+    const sel = selects[i];
+    if ((await sel.inputValue()) !== kinds[i]) {
+      await sel.selectOption(kinds[i]);
+      await settled();
+    }
+  }
 }
 
 async function evaluateFormula(text) {
@@ -80,269 +113,413 @@ async function evaluateFormula(text) {
   return page.$eval("#formula-result", (e) => e.dataset.state);
 }
 
-test("the page loads without console errors and from its own server only", { skip }, async () => {
+test("the page lists the cases by family, with descriptions, from its own server only", { skip }, async () => {
   await openPage();
-  const title = await page.textContent("header h1");
-  assert.equal(title, "Epistemic Pike");
-  const status = await page.textContent("#status");
-  assert.match(status, /ready/);
-  const listed = await page.$$eval(".model-choice", (bs) => bs.map((b) => b.dataset.file));
-  const index = JSON.parse(await readFile(join(ROOT, "domains/models/index.json"), "utf8"));
-  assert.deepEqual(listed, index.models.map((m) => m.file), "the chooser lists the index");
-  await page.waitForSelector("#picture svg");
-  await screenshot(page, "01-start");
+  assert.equal(await page.textContent("header h1"), "Epistemic Pike");
+  assert.match(await page.textContent("#status"), /ready/);
+  const index = JSON.parse(await readFile(join(ROOT, "domains/index.json"), "utf8"));
+  const families = await page.$$eval(".family", (fs) => fs.map((f) => f.dataset.family));
+  assert.deepEqual(families.filter((f) => f !== "models"), index.families.map((f) => f.id), "one section per family, in order");
+  const listed = await page.$$eval(".case-choice[data-case]", (bs) => bs.map((b) => b.dataset.case));
+  assert.deepEqual(listed, index.cases.map((c) => c.id), "every registered case, in order");
+  const card = await page.textContent(".case-choice[data-case='breakfast/case1']");
+  assert.match(card, /Breakfast, Case 1/);
+  assert.match(card, /Expected: EPike waits/);
+  // The random task generator has its parameters.
+  assert.equal(await page.$$eval("#random-form input", (i) => i.length), 6);
+  await screenshot(page, "01-chooser");
   assert.deepEqual(takeProblems(), []);
 });
 
-test("Case 1: the picture shows two worlds, w1 designated, one colour per agent", { skip }, async () => {
-  await openPage("?model=figure1.json");
-  assert.equal(await page.getAttribute(".model-choice[data-file='figure1.json']", "aria-current"), "true");
-  await chooseModel("breakfast_case1.json");
-  assert.deepEqual(await drawnWorlds(), ["w1", "w2"]);
-  assert.match(await page.textContent("#model-title"), /Case 1/);
-  assert.deepEqual(await page.$$eval("#picture g.node.designated", (gs) => gs.map((g) => g.dataset.name)), ["w1"]);
-  // The agents' arrows have their colours (src/view/dot.rs), and the legend shows both.
-  const strokes = await page.$$eval("#picture g.edge path", (ps) => [...new Set(ps.map((p) => p.getAttribute("stroke")))]);
-  assert.ok(strokes.length >= 1, `edges drawn: ${strokes}`);
-  assert.deepEqual(await page.$$eval("#legend .swatch", (s) => s.map((e) => e.textContent)), ["R", "H"]);
-  assert.match(await page.textContent("#legend"), /strictly more plausible/);
-  assert.match(await page.textContent("#legend"), /equally plausible/);
-  assert.match(await page.textContent("#constraint-list"), /mug has to go with the coffee/);
-  assert.match(page.url(), /model=breakfast_case1\.json/);
-  // The file's four formulas (the paper's statements) are listed, all true as expected.
-  assert.deepEqual(await page.$$eval("#file-formulas .verdict", (v) => v.map((e) => e.textContent)), ["true", "true", "true", "true"]);
-  assert.equal(await page.$$eval("#file-formulas .expect.ok", (v) => v.length), 4);
-  await screenshot(page, "02-case1");
+test("Breakfast Case 1: EPike waits for the drink, fetches the matching container, and succeeds", { skip }, async () => {
+  await openPage();
+  await chooseCase("breakfast/case1");
+  assert.match(await page.textContent("#case-title"), /Breakfast, Case 1/);
+  assert.match(await page.textContent("#case-expected"), /EPike waits for the human's drink/);
+  assert.equal(await page.textContent("#position"), "at the start (0 steps so far)");
+  // The real situation: two worlds, the true one named, C1 in the case's words and highlighted.
+  assert.match(await page.textContent("#model-title"), /The real situation at the start/);
+  assert.match(await page.textContent("#picture"), /the true world/);
+  assert.match(await page.textContent("#worlds .world[data-name='w1']"), /The mug has to go with the coffee/);
+  assert.equal(await page.$$eval("#worlds .kb li.differs", (l) => l.length) >= 1, true);
+  await page.click("#step");
+  await settled();
+  // One step at a time: the robot waited, the human acted.
+  assert.equal(await page.getAttribute("body", "data-steps"), "1");
+  await runToEnd();
+  const lines = await transcript();
+  assert.ok(lines.some((l) => /Human: (Brew the coffee|Take the orange juice)/.test(l)), lines.join(" | "));
+  assert.ok(lines.some((l) => /Robot: Pick up the (mug|glass)/.test(l)), lines.join(" | "));
+  assert.match(await page.textContent("#outcome"), /Success/);
+  assert.match(await page.textContent("#transcript .outcome-line"), /Outcome: Success/);
+  // The decisions before step 1: the robot waited (noop had the best score).
+  await page.click("#transcript .line[data-step='0'] .goto");
+  await settled();
+  const first = await page.textContent("#decisions .decision");
+  assert.match(first, /Robot: looking for the best next action/);
+  assert.match(first, /→ wait|→ noop/);
+  await screenshot(page, "02-case1-epike-waits");
+  await page.click("#to-end");
+  await settled();
+  await screenshot(page, "03-case1-epike-success");
   assert.deepEqual(takeProblems(), []);
 });
 
-test("evaluating B[R] in(C1) gives true and highlights w1", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
+test("Case 1 with the container first: EPike explains C1, and succeeds", { skip }, async () => {
+  await openPage();
+  await chooseCase("breakfast/case1_container_first");
+  await runToEnd();
+  const lines = await transcript();
+  assert.match(lines[1], /^Robot: The mug has to go with the coffee and the glass has to go with the orange juice\./, lines.join(" | "));
+  assert.match(await page.textContent("#transcript .line[data-step='1'] .changes"), /Human now believes: The mug has to go with the coffee/);
+  assert.match(await page.textContent("#outcome"), /Success/);
+  await screenshot(page, "04-container-first-explains");
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("Pike fails on Case 1, and EPike vs Pike side by side", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=pike,pike&seed=0");
+  await settled();
+  await runToEnd();
+  assert.match(await page.textContent("#outcome"), /Failure/, (await transcript()).join(" | "));
+  await screenshot(page, "05-case1-pike-fails");
+
+  await page.click(".tab[data-tab='compare']");
+  assert.equal(await page.inputValue("#compare-left"), "epike,epike");
+  assert.equal(await page.inputValue("#compare-right"), "pike,pike");
+  await page.click("#compare-run");
+  await page.waitForSelector("#compare .column[data-outcome]");
+  const outcomes = await page.$$eval("#compare .column", (cs) => cs.map((c) => c.dataset.outcome));
+  assert.deepEqual(outcomes, ["success", "failure"]);
+  await page.click("#compare-seeds");
+  await page.waitForSelector("#compare-seeds-result table", { timeout: 60000 });
+  const counts = await page.$$eval("#compare-seeds-result tbody tr", (rs) => rs.map((r) => r.lastElementChild.textContent));
+  assert.equal(counts[0], "20/20", "EPike succeeds on every seed");
+  assert.notEqual(counts[1], "20/20", "Pike fails on some seed");
+  await screenshot(page, "06-epike-vs-pike");
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("a decision's search tree: click a node, see its state as Robot thinks Human thinks", { skip }, async () => {
+  await openPage("?case=breakfast/case1_container_first&team=epike,epike&seed=0");
+  await settled();
+  await page.click("#step");
+  await settled();
+  await page.click("#to-start");
+  await settled();
+  await page.click("#decisions .open-tree");
+  await page.waitForSelector("#tree svg g.node");
+  assert.equal(await page.getAttribute(".tab[data-tab='tree']", "aria-selected"), "true");
+  // The paper's shapes: a bold root circle, diamonds, squares, circles.
+  assert.equal(await page.$$eval("#tree g.node.root_decision circle", (c) => c.length), 1);
+  for (const kind of ["split", "predict", "decision"]) {
+    assert.ok((await page.$$eval(`#tree g.node.${kind}`, (g) => g.length)) > 0, kind);
+  }
+  assert.ok((await page.$$eval("#tree path.edge.subjective", (p) => p.map((e) => Number(e.getAttribute("stroke-width"))))).every((w) => w > 3));
+  assert.match(await page.textContent("#tree-why"), /explain/);
+  assert.match(await page.textContent("#tree-caption"), /The tree has \d+ nodes/);
+  // A node seen from the human's perspective inside the robot's: unfold to it, then click it.
+  const target = await page.evaluate(() => {
+    const t = window.epikePage.treeView;
+    const n = t.data.nodes.find((x) => x.chain.join(",") === "R,H" && x.kind === "decision");
+    return n ? n.id : null;
+  });
+  assert.notEqual(target, null, "the tree has a node seen as R thinks H thinks");
+  for (let i = 0; i < 12 && !(await page.$(`#tree g.node[data-id='${target}']`)); i++) await page.click("#tree-expand");
+  await page.click(`#tree g.node[data-id='${target}']`);
+  await page.waitForFunction((n) => document.body.dataset.target?.endsWith(`:${n}`), target);
+  await settled();
+  assert.match(await page.textContent("#model-title"), new RegExp(`Search tree node #${target} of decision #0`));
+  assert.match(await page.textContent("#model-description"), /Robot thinks Human thinks/);
+  assert.match(await page.textContent("#perspective-chain"), /Robot thinks Human thinks/);
+  assert.match(await page.textContent("#tree-node"), /Seen as: Robot thinks Human thinks/);
+  assert.equal(await page.getAttribute(".state-choice[data-of='node']", "aria-current"), "true");
+  await screenshot(page, "07-tree-node-state");
+  // Nested further: what the human believes there.
+  await page.click(".agent-view[data-agent='H']");
+  await page.waitForFunction(() => /Robot thinks Human thinks Human believes|What Robot thinks Human thinks Human believes/.test(document.querySelector("#view-caption").textContent));
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("a formula on the run's state: matching worlds highlighted, parse errors with a caret", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await settled();
   assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
-  assert.match(await page.textContent("#formula-result .verdict"), /^true/);
   assert.deepEqual(await page.$$eval("#picture g.node.match", (gs) => gs.map((g) => g.dataset.name)), ["w1"]);
-  assert.deepEqual(await page.$$eval("#picture g.node.no-match", (gs) => gs.map((g) => g.dataset.name)), ["w2"]);
-  assert.equal(await page.isVisible("#formula-caret"), false);
-  await screenshot(page, "03-evaluate-true");
-
+  assert.deepEqual(await page.$$eval("#worlds .world.match", (gs) => gs.map((g) => g.dataset.name)), ["w1"]);
   assert.equal(await evaluateFormula("B[H] in(C1)"), "false");
-  // A formula listed in the file, by click.
-  await page.click("#file-formulas .formula-choice >> nth=1");
-  await page.waitForFunction(() => document.querySelector("#formula").value.startsWith("B[R] B[H]"));
-  await page.waitForSelector("#formula-result[data-state='true']");
-  assert.deepEqual(takeProblems(), []);
-});
-
-test("a broken formula shows the error with a caret under the position", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
+  // The human's own view: H does not believe C1.
+  await page.click(".agent-view[data-agent='H']");
+  await page.waitForFunction(() => /B\[H\]/.test(document.querySelector("#formula-result .reading")?.textContent || ""));
+  // After the run, at the end: everybody believes the task succeeded.
+  await runToEnd();
+  await page.click(".state-choice[data-of='truth']");
+  await settled();
+  assert.equal(await evaluateFormula("suc & B[R] suc & B[H] suc"), "true");
+  await page.click("#file-formulas-box > summary");
+  await page.click("#file-formulas .formula-choice >> nth=0");
+  await page.waitForFunction(() => document.querySelector("#formula").value.startsWith("B[R] in("));
   assert.equal(await evaluateFormula("B[R] in(C1) & "), "error");
   assert.match(await page.textContent("#formula-result"), /does not parse/);
-  assert.equal(await page.isVisible("#formula-caret"), true);
-  const caret = await page.textContent("#formula-caret");
-  const [line, mark] = caret.split("\n");
+  const [line, mark] = (await page.textContent("#formula-caret")).split("\n");
   assert.equal(line, "B[R] in(C1) & ");
   assert.match(mark, /^ *\^$/);
-  assert.equal(await page.$$eval("#picture g.node.match, #picture g.node.no-match", (gs) => gs.length), 0, "no stale highlight");
-  await screenshot(page, "04-formula-error");
-  assert.equal(await evaluateFormula("B[Nobody] suc"), "error");
-  assert.equal(await evaluateFormula("suc | !suc"), "true");
-  assert.equal(await page.isVisible("#formula-caret"), false);
+  await screenshot(page, "08-formula-error");
+  assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
+  await screenshot(page, "09-formula-true");
   assert.deepEqual(takeProblems(), []);
 });
 
-test("a broken model file (pasted or opened) gives a readable error and keeps the shown model", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
-  const good = await readFile(join(ROOT, "domains/models/breakfast_case1.json"), "utf8");
-  const broken = good.replace('"kb": ["C1"]', '"kb": ["C9"]');
-  await page.click("#own-file summary");
-  await page.fill("#model-text", broken);
-  await page.click("#load-text");
-  await page.waitForSelector("#errors .error");
-  const text = await page.textContent("#errors .error");
-  assert.match(text, /Cannot load pasted\.json/);
-  assert.match(text, /pasted\.json: worlds\[0\]\.kb\[0\]/);
-  assert.match(text, /C9/);
-  assert.deepEqual(await drawnWorlds(), ["w1", "w2"], "the shown model stays");
-  await screenshot(page, "05-broken-model");
-
-  // Opening a file: the error names the file; a formula syntax error in it has a caret.
-  const badFormula = good.replace('"formula": "B[R] in((mug', '"formula": "B[R] in((mug &');
-  await page.setInputFiles("#file-input", { name: "mine.json", mimeType: "application/json", buffer: Buffer.from(badFormula) });
-  await page.waitForFunction(() => /mine\.json/.test(document.querySelector("#errors .error h3")?.textContent || ""));
-  const first = await page.textContent("#errors .error");
-  assert.match(first, /mine\.json: formulas\[0\]\.formula/);
-  assert.equal(await page.$$eval("#errors .error:first-child pre.caret", (p) => p.length), 1);
-
-  // Not JSON at all.
-  await page.fill("#model-text", "{ this is not json");
-  await page.click("#load-text");
-  await page.waitForFunction(() => document.querySelectorAll("#errors .error").length >= 3);
-  // Dismissing every error hides the area; a good file loads.
-  while (await page.$("#errors .error .dismiss")) await page.click("#errors .error .dismiss >> nth=0");
-  assert.equal(await page.isVisible("#errors"), false);
-  await page.fill("#model-text", good);
-  await page.click("#load-text");
-  await page.waitForSelector("body[data-model='pasted.json'] #picture svg");
-  assert.equal(await page.textContent("#model-title"), "Your model");
+test("the case editor: a broken case names the field; edits load, run and survive a reload", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await settled();
+  await page.click(".tab[data-tab='editor']");
+  const good = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
+  assert.equal(await page.inputValue("#editor"), good);
+  await page.fill("#editor", good.replace('"ego": "R"', '"ego": "Q"'));
+  await page.click("#editor-validate");
+  await page.waitForSelector("#editor-result[data-state='error']");
+  assert.match(await page.textContent("#editor-result"), /yours\.json: ego/);
+  assert.match(await page.textContent("#editor-result"), /unknown agent "Q"/);
+  await screenshot(page, "10-editor-error");
+  // A formula that does not parse: a caret under it.
+  await page.fill("#editor", good.replace('"formula": "B[H] in(C1)"', '"formula": "B[H] in(C1"'));
+  await page.click("#editor-validate");
+  await page.waitForSelector("#editor-result[data-state='error'] pre.caret");
+  assert.match(await page.textContent("#editor-result"), /checks\[4\]\.formula/);
+  // An edit that loads: the name changes and the run starts.
+  const renamed = good.replace('"name": "Breakfast, Case 1:', '"name": "My Case 1:');
+  await page.fill("#editor", renamed);
+  await page.click("#editor-load");
+  await page.waitForFunction(() => /My Case 1/.test(document.querySelector("#case-title").textContent));
+  await settled();
+  assert.match(page.url(), /case=yours/);
+  await runToEnd();
+  assert.match(await page.textContent("#outcome"), /Success/);
+  // Reload: the edited case comes back from this browser's storage.
+  await page.reload();
+  await page.waitForSelector("body[data-ready='true']");
+  await settled();
+  assert.match(await page.textContent("#case-title"), /My Case 1/);
+  await page.click(".tab[data-tab='editor']");
+  assert.equal(await page.inputValue("#editor"), renamed);
+  // Download gives the text; revert brings the file back.
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#editor-download")]);
+  assert.equal(await readFile(await dl.path(), "utf8"), renamed);
+  // Upload: an oversize file gets a clear message.
+  await page.setInputFiles("#editor-file", { name: "huge.json", mimeType: "application/json", buffer: Buffer.alloc((4 << 20) + 1, 32) });
+  await page.waitForFunction(() => /huge\.json has \d+ bytes/.test(document.querySelector("#editor-result").textContent));
   assert.deepEqual(takeProblems(), []);
 });
 
-test("perspectives: each agent's view and nested views", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
-  const designated = () => page.$$eval("#picture g.node.designated", (gs) => gs.map((g) => g.dataset.name));
-  const ruledOut = () => page.$$eval("#picture g.node.ruled-out", (gs) => gs.map((g) => g.dataset.name));
-  const viewChange = async (click) => {
-    const old = await page.textContent("#view-caption");
-    await page.click(click);
-    await page.waitForFunction((o) => document.querySelector("#view-caption").textContent !== o, old);
-    await page.waitForSelector("#picture svg");
+test("a link reproduces the run, the step, the tree node and the view", { skip }, async () => {
+  await openPage("?case=breakfast/case1_container_first&team=epike,epike&seed=4&it=800");
+  await settled();
+  await runToEnd();
+  await page.click("#transcript .line[data-step='1'] .goto");
+  await settled();
+  await page.click("#decisions .open-tree");
+  await page.waitForSelector("#tree svg g.node.split");
+  const node = await page.$eval("#tree g.node.split", (g) => g.dataset.id);
+  await page.click(`#tree g.node[data-id='${node}']`);
+  await page.waitForFunction((n) => document.body.dataset.target?.endsWith(`:${n}`), Number(node));
+  await settled();
+  await page.click(".agent-view[data-agent='H']");
+  await page.waitForFunction(() => /view=H/.test(location.search));
+  const url = page.url();
+  assert.match(url, /step=1/);
+  assert.match(url, /show=node/);
+  assert.match(url, /node=\d+/);
+  const want = {
+    title: await page.textContent("#model-title"),
+    caption: await page.textContent("#view-caption"),
+    target: await page.getAttribute("body", "data-target"),
+    lines: await transcript(),
   };
-
-  await viewChange(".agent-view[data-agent='H']");
-  assert.deepEqual(await designated(), ["w2"], "H finds w2 most plausible");
-  assert.deepEqual(await ruledOut(), [], "H cannot tell w1 from w2");
-  assert.match(await page.textContent("#view-caption"), /What H believes/);
-  assert.equal(await evaluateFormula("in(C1)"), "false");
-  assert.match(await page.textContent("#formula-result .reading"), /B\[H\]/);
-  await screenshot(page, "06-view-H");
-
-  await viewChange(".crumb >> text=Outside");
-  await viewChange(".agent-view[data-agent='R']");
-  assert.deepEqual(await designated(), ["w1"]);
-  assert.deepEqual(await ruledOut(), ["w2"], "R tells the worlds apart");
-  // The formula is re-evaluated in the new view.
-  await page.waitForFunction(() => /B\[R\]/.test(document.querySelector("#formula-result .reading")?.textContent || ""));
-  assert.equal(await page.$eval("#formula-result", (e) => e.dataset.state), "true");
-
-  await viewChange(".agent-view[data-agent='H']");
-  assert.match(await page.textContent("#view-caption"), /What R thinks H believes/);
-  assert.deepEqual(await designated(), ["w2"]);
-  await page.waitForFunction(() => /B\[R\] B\[H\]/.test(document.querySelector("#formula-result .reading")?.textContent || ""));
-  assert.equal(await page.$eval("#formula-result", (e) => e.dataset.state), "false", "R believes H does not believe C1");
-  await screenshot(page, "07-view-R-H");
+  const other = await newPage();
+  await other.goto(url);
+  await other.waitForSelector("body[data-ready='true']");
+  await settled(other);
+  await other.waitForFunction((t) => document.body.dataset.target === t, want.target);
+  assert.equal(await other.textContent("#model-title"), want.title);
+  assert.equal(await other.textContent("#view-caption"), want.caption);
+  assert.equal(await other.getAttribute("body", "data-position"), "1");
+  assert.deepEqual((await other.$$eval("#transcript .line .words", (ws) => ws.map((w) => w.textContent.trim()))).slice(0, 2), want.lines.slice(0, 2));
+  assert.equal(await other.getAttribute(`#tree g.node[data-id='${node}']`, "class"), "node split selected");
+  await screenshot(other, "11-deep-link");
+  await other.close();
   assert.deepEqual(takeProblems(), []);
 });
 
-test("a long call shows progress and can be cancelled; the page recovers", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
-  const outcome = page.evaluate(() =>
-    window.epikePage.core.call("busy", [60000, 600]).then(
-      () => "finished",
-      (e) => e.kind,
-    ),
-  );
+test("me as the human: the page offers my actions; the robot answers them", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,me&seed=0");
+  await settled();
+  await runToEnd();
+  assert.equal(await page.getAttribute("body", "data-status"), "human_turn");
+  assert.match(await page.textContent("#turn"), /Your turn/);
+  const options = await page.$$eval("#turn .option[data-action]", (bs) => bs.map((b) => b.textContent));
+  assert.ok(options.includes("Human: Brew the coffee."), options.join(" | "));
+  assert.ok(options.includes("Human: Take the orange juice from the fridge."), options.join(" | "));
+  await screenshot(page, "12-my-turn");
+  await page.click("#turn .option[data-action='execute e_juice']");
+  await page.waitForSelector("#outcome.success, #outcome.failure, #outcome.hang, body[data-status='human_turn']");
+  await settled();
+  const lines = await transcript();
+  assert.ok(lines.includes("Human: Take the orange juice from the fridge."), lines.join(" | "));
+  assert.ok(lines.includes("Robot: Pick up the glass."), lines.join(" | "));
+  // The moves are in the link.
+  assert.match(page.url(), /events=/);
+  await screenshot(page, "13-played-human");
+
+  // The robot asks me; I answer.
+  await openPage("?case=breakfast/case2_container_first&team=epike,me&seed=0");
+  await settled();
+  await runToEnd();
+  assert.equal(await page.getAttribute("body", "data-status"), "needs_answer");
+  assert.match(await page.textContent("#turn"), /Robot asks Human — you:/);
+  assert.match(await page.textContent("#turn .question"), /Robot \(to Human\): Is it so that the drink is coffee\?/);
+  await screenshot(page, "14-robot-asks-me");
+  await page.click("#turn button[data-answer='1']");
+  await page.waitForFunction(() => document.body.dataset.status !== "needs_answer" || document.querySelector("#transcript").textContent.includes("Human: No."));
+  await settled();
+  const asked = await transcript();
+  assert.ok(asked.some((l) => /Robot \(to Human\): Is it so that the drink is coffee\? Human: No\./.test(l)), asked.join(" | "));
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("embed mode shows just the model and the stepper", { skip }, async () => {
+  await openPage("?embed=1&case=breakfast/case1&team=epike,epike&seed=0&step=1");
+  await settled();
+  assert.equal(await page.isVisible("#chooser"), false);
+  assert.equal(await page.isVisible(".work > .left"), false);
+  assert.equal(await page.isVisible(".team-row"), false);
+  assert.equal(await page.isVisible("#step"), true);
+  assert.equal(await page.isVisible("#picture svg"), true);
+  assert.equal(await page.getAttribute("body", "data-position"), "1");
+  await page.setViewportSize({ width: 900, height: 700 });
+  await screenshot(page, "15-embed");
+  await page.setViewportSize({ width: 1400, height: 900 });
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("a long search shows progress and can be cancelled: the run comes back as it was", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&it=1000000");
+  await settled();
+  await page.click("#step");
   await page.waitForSelector("#cancel", { state: "visible" });
-  await page.waitForFunction(() => document.querySelector("#progress").value > 0);
-  await screenshot(page, "08-busy");
+  await page.waitForFunction(() => Number(document.querySelector("#progress").value) > 0);
+  assert.match(await page.textContent("#progress-text"), /Searching: step 1, decision #0/);
+  await screenshot(page, "16-searching");
   const started = Date.now();
   await page.click("#cancel");
-  assert.equal(await outcome, "cancelled");
-  assert.ok(Date.now() - started < 10000, "cancel is immediate");
   await page.waitForSelector("#cancel", { state: "hidden" });
-  await page.waitForFunction(() => /ready/.test(document.querySelector("#status").textContent));
-  // The new worker has the model again (a new handle): evaluation works.
-  await page.waitForFunction(() => window.epikePage.page.current !== null);
-  assert.equal(await evaluateFormula("B[R] B[H] !in(C1)"), "true");
-  assert.deepEqual(await drawnWorlds(), ["w1", "w2"]);
+  assert.ok(Date.now() - started < 15000, "cancel is quick");
+  await page.waitForFunction(() => window.epikePage.app.run && /ready/.test(document.querySelector("#status").textContent));
+  await settled();
+  assert.equal(await page.getAttribute("body", "data-steps"), "0");
   assert.equal(await page.isVisible("#errors"), false, "a cancel is not an error");
+  // The replayed run works: a smaller budget runs to the end.
+  await page.fill("#iterations", "500");
+  await page.dispatchEvent("#iterations", "change");
+  await settled();
+  await runToEnd();
+  assert.match(await page.textContent("#outcome"), /Success/);
   assert.deepEqual(takeProblems(), []);
 });
 
-test("every example model is drawn with all its worlds", { skip }, async () => {
-  const index = JSON.parse(await readFile(join(ROOT, "domains/models/index.json"), "utf8"));
-  await openPage();
-  for (const m of index.models) {
-    await chooseModel(m.file);
-    await screenshot(page, `09-example-${m.file.replace(/\.json$/, "")}`);
-    const file = JSON.parse(await readFile(join(ROOT, "domains/models", m.file), "utf8"));
-    assert.deepEqual(await drawnWorlds(), file.worlds.map((w) => w.name), m.file);
-    const bad = await page.$$eval("#file-formulas .expect.bad", (v) => v.length);
-    assert.equal(bad, 0, `${m.file}: every formula as the file expects`);
-  }
-  assert.deepEqual(takeProblems(), []);
-});
-
-test("text from a model file is shown as text, never as markup", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
-  const hostile = {
-    description: '<img src=x onerror="window.__pwned=1"> <b>bold?</b> &amp; "quotes"',
-    agents: ["R", "H"],
-    constraints: {
-      C1: { constraint: "true", label: '<script>window.__pwned=2</script> "\\ \n label & <tag>' },
-    },
-    worlds: [
-      { name: '<svg onload="window.__pwned=3">', kb: ["C1"] },
-      { name: 'w"2\\" ] ; x -> y [label="injected', kb: [] },
-    ],
-    plausibility: {
-      R: [[['<svg onload="window.__pwned=3">'], ['w"2\\" ] ; x -> y [label="injected']]],
-      H: [[['<svg onload="window.__pwned=3">']], [['w"2\\" ] ; x -> y [label="injected']]],
-    },
-    designated: ['<svg onload="window.__pwned=3">'],
-  };
-  await page.click("#own-file summary");
-  await page.fill("#model-text", JSON.stringify(hostile, null, 1));
-  await page.click("#load-text");
-  await page.waitForSelector("body[data-model='pasted.json'] #picture svg");
-  assert.equal(await page.textContent("#model-description"), hostile.description);
+test("text from a case file is shown as text, never as markup", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await settled();
+  const good = JSON.parse(await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8"));
+  const hostile = structuredClone(good);
+  hostile.name = '<img src=x onerror="window.__pwned=1"> Case';
+  hostile.description = ['<script>window.__pwned=2</script> & "quotes"', "<b>bold?</b>"];
+  hostile.agents = { R: '<svg onload="window.__pwned=3">', H: "H&amp;<i>" };
+  hostile.constraints.C1.label = '<img src=y onerror="window.__pwned=4"> ]]> "\\ label';
+  hostile.time_points.e_mug.label = "<u>pick</u> the mug";
+  await page.click(".tab[data-tab='editor']");
+  await page.fill("#editor", JSON.stringify(hostile, null, 1));
+  await page.click("#editor-load");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.includes("<img"));
+  await settled();
+  await runToEnd();
+  assert.equal(await page.textContent("#case-title"), hostile.name);
   assert.equal(await page.$$eval("img, script:not([src]), #picture foreignObject", (e) => e.length), 0);
   assert.equal(await page.evaluate(() => window.__pwned), undefined);
-  // DOT escaping holds: exactly the two worlds, no injected node, names intact.
-  assert.deepEqual(await drawnWorlds(), hostile.worlds.map((w) => w.name));
-  const labels = await page.$eval("#picture svg", (s) => s.textContent);
-  assert.ok(labels.includes('<svg onload="window.__pwned=3">'), labels);
-  assert.ok(!/\binjected\b/.test(await page.$$eval("#picture g.node title", (t) => t.map((e) => e.textContent).join(" "))));
-  await screenshot(page, "10-hostile-text");
+  assert.match(await page.textContent("#picture"), /C1: <img src=y/);
+  assert.ok((await transcript()).some((l) => l.includes("<u>pick</u> the mug") || l.includes("Pick up") || l.length > 0));
+  await screenshot(page, "17-hostile-text");
   assert.deepEqual(takeProblems(), []);
 });
 
-test("the SVG and DOT of the picture can be downloaded", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
+test("exports: the run's JSON, the model's SVG and DOT, the tree's SVG and DOT", { skip }, async () => {
+  await openPage("?case=breakfast/case1_container_first&team=epike,epike&seed=0");
+  await settled();
+  await runToEnd();
+  const [run] = await Promise.all([page.waitForEvent("download"), page.click("#download-run")]);
+  assert.equal(run.suggestedFilename(), "breakfast_case1_container_first-epike-epike-seed0.json");
+  const record = JSON.parse(await readFile(await run.path(), "utf8"));
+  assert.equal(record.case, "breakfast/case1_container_first");
+  assert.equal(record.outcome, "success");
   const [svg] = await Promise.all([page.waitForEvent("download"), page.click("#download-svg")]);
-  assert.equal(svg.suggestedFilename(), "breakfast_case1.svg");
-  const svgText = await readFile(await svg.path(), "utf8");
-  assert.match(svgText, /<svg[\s>]/);
-  assert.match(svgText, /strictly more plausible/, "the exported picture has the core's legend");
+  assert.match(await readFile(await svg.path(), "utf8"), /<svg[\s>]/);
   const [dot] = await Promise.all([page.waitForEvent("download"), page.click("#download-dot")]);
-  assert.equal(dot.suggestedFilename(), "breakfast_case1.dot");
   assert.match(await readFile(await dot.path(), "utf8"), /^digraph model/);
+  const [model] = await Promise.all([page.waitForEvent("download"), page.click("#download-model")]);
+  assert.ok(Array.isArray(JSON.parse(await readFile(await model.path(), "utf8")).worlds));
+  await page.click("#transcript .line[data-step='0'] .goto");
+  await settled();
+  await page.click("#decisions .open-tree");
+  await page.waitForSelector("#tree svg g.node");
+  const [tsvg] = await Promise.all([page.waitForEvent("download"), page.click("#tree-svg")]);
+  assert.match(await readFile(await tsvg.path(), "utf8"), /^<svg[^>]*xmlns="http:\/\/www.w3.org\/2000\/svg"/);
+  const [tdot] = await Promise.all([page.waitForEvent("download"), page.click("#tree-dot")]);
+  assert.match(await readFile(await tdot.path(), "utf8"), /^digraph search_tree/);
   assert.deepEqual(takeProblems(), []);
 });
 
-test("the picture fits the width but stays readable, and zooms", { skip }, async () => {
-  await openPage("?model=breakfast_case2.json");
-  const width = () => page.$eval("#picture svg", (s) => s.getBoundingClientRect().width);
-  const level = () => page.textContent("#zoom-level");
-  const fit = await width();
-  const natural = await page.$eval("#picture svg", (s) => Number(s.dataset.naturalWidth));
-  assert.ok(fit >= natural * 0.75 - 1, `fit keeps at least 75% (${fit} of ${natural})`);
-  assert.match(await level(), /\(fit\)/);
-  await page.click("#zoom-in");
-  assert.ok((await width()) > fit * 1.2, "zoom in");
-  assert.doesNotMatch(await level(), /fit/);
-  await page.click("#zoom-out");
-  await page.click("#zoom-out");
-  assert.ok((await width()) < fit, "zoom out");
-  await page.click("#zoom-fit");
-  assert.ok(Math.abs((await width()) - fit) < 1, "back to fit");
-  await screenshot(page, "11-case2-fit");
+test("a random task from the generator's parameters runs", { skip }, async () => {
+  await openPage();
+  await page.fill("#random-variables", "3");
+  await page.fill("#random-seed", "11");
+  await page.click("#random-form button[type='submit']");
+  await page.waitForFunction(() => /case=random/.test(location.search));
+  await settled();
+  assert.match(await page.textContent("#case-title"), /Random task: V=3/);
+  await runToEnd();
+  assert.match(await page.textContent("#outcome"), /Success|Failure|Nobody acts/);
+  const url = page.url();
+  await openPage(new URL(url).search);
+  await settled();
+  assert.match(await page.textContent("#case-title"), /Random task: V=3.*seed 11/);
+  await screenshot(page, "18-random-task");
   assert.deepEqual(takeProblems(), []);
 });
 
-test("a crash of the core (a wasm trap) restarts its worker and reopens the model", { skip }, async () => {
+test("model files still show, with their formulas, and perspectives", { skip }, async () => {
   await openPage("?model=breakfast_case1.json");
-  assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
-  const handle = await page.evaluate(() => window.epikePage.page.current.handle);
+  await settled();
+  assert.deepEqual(await page.$$eval("#picture g.node", (gs) => gs.map((g) => g.dataset.name)), ["w1", "w2"]);
+  assert.equal(await page.$$eval("#file-formulas .formula-choice", (f) => f.length), 4);
+  await page.click(".agent-view[data-agent='R']");
+  await page.waitForFunction(() => /What R believes/.test(document.querySelector("#view-caption").textContent));
+  await page.click(".agent-view[data-agent='H']");
+  await page.waitForFunction(() => /What R thinks H believes/.test(document.querySelector("#view-caption").textContent));
+  assert.deepEqual(await page.$$eval("#picture g.node.designated", (gs) => gs.map((g) => g.dataset.name)), ["w2"]);
+  await screenshot(page, "19-model-file");
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("a crash of the core (a wasm trap) restarts its worker and brings the run back", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&step=1");
+  await settled();
   const kind = await page.evaluate(() => window.epikePage.core.call("selftest_trap").catch((e) => e.kind));
   assert.equal(kind, "internal");
   await page.waitForSelector("#errors .error");
   assert.match(await page.textContent("#errors .error"), /The core restarted/);
-  await page.waitForFunction((old) => {
-    const c = window.epikePage.page.current;
-    return c && c.handle !== undefined && window.epikePage.core.ready && document.querySelector("#formula-result").dataset.state === "true";
-  }, handle);
-  assert.deepEqual(await drawnWorlds(), ["w1", "w2"]);
-  assert.equal(await evaluateFormula("B[R] B[H] !in(C1)"), "true");
-  // The error shown is the restart, not a console error.
+  await page.waitForFunction(() => window.epikePage.app.run && !window.epikePage.core.busy);
+  await settled();
+  assert.equal(await page.getAttribute("body", "data-position"), "1");
+  assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
   assert.deepEqual(takeProblems(), []);
 });

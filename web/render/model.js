@@ -51,9 +51,10 @@ export function worldNodes(svg) {
 
 /**
  * Mark worlds: `designated` (the view's designated worlds), `considered`
- * (the others are faded), `matching` (null when no formula is shown).
+ * (the others are faded), `matching` (null when no formula is shown),
+ * `trueWorld` (null when the model is not the real situation's).
  */
-export function decorate(svg, { designated = [], considered = null, matching = null, names = [] }) {
+export function decorate(svg, { designated = [], considered = null, matching = null, names = [], trueWorld = null }) {
   const nodes = worldNodes(svg);
   const des = new Set(designated);
   const con = considered ? new Set(considered) : null;
@@ -63,6 +64,7 @@ export function decorate(svg, { designated = [], considered = null, matching = n
     g.classList.toggle("ruled-out", con !== null && !con.has(w));
     g.classList.toggle("match", match !== null && match.has(w));
     g.classList.toggle("no-match", match !== null && !match.has(w));
+    g.classList.toggle("true-world", trueWorld === w);
     g.dataset.world = String(w);
     if (names[w] !== undefined) g.dataset.name = names[w];
   }

@@ -1,0 +1,507 @@
+// The belief-model view: one open model (a model file, or a state of a run
+// copied into a model by the core), its picture from a perspective, the
+// worlds with their constraints in the case's words and feasible subplans
+// on demand, and the formula box. Pictures: the core's DOT, laid out by
+// Graphviz in the layout worker, sanitized (render/model.js).
+
+import { $, h, download, safeName, thinks } from "../lib/dom.js";
+import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.js";
+
+/** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
+const MAX_CHAIN = 6;
+/** Smallest scale "Fit" uses: below it the picture scrolls instead. */
+const MIN_FIT = 0.75;
+
+export class ModelView {
+  /**
+   * `core`, `layout`: WorkerClients; `showError(title, err)`; `onChange()`:
+   * called when the perspective changes (for the URL).
+   */
+  constructor({ core, layout, showError, onChange }) {
+    this.core = core;
+    this.layout = layout;
+    this.showError = showError;
+    this.onChange = onChange || (() => {});
+    this.current = null; // {handle, data, source}
+    this.perspective = [];
+    this.view = null;
+    this.svg = null;
+    this.zoom = null;
+    this.scale = 1;
+    this.formulaText = "";
+    this.evaluation = null;
+    this.formulas = [];
+    this.seq = 0;
+    this.#wire();
+  }
+
+  #wire() {
+    $("zoom-in").addEventListener("click", () => this.#zoomBy(1.25));
+    $("zoom-out").addEventListener("click", () => this.#zoomBy(1 / 1.25));
+    $("zoom-fit").addEventListener("click", () => {
+      this.zoom = null;
+      this.#applyZoom();
+    });
+    window.addEventListener("resize", () => {
+      if (this.zoom === null) this.#applyZoom();
+    });
+    $("formula-form").addEventListener("submit", (event) => {
+      event.preventDefault();
+      const text = $("formula").value;
+      if (text.trim()) this.evaluate(text);
+    });
+    $("download-svg").addEventListener("click", () => this.#exportSvg());
+    $("download-dot").addEventListener("click", () => {
+      if (this.view) download(`${this.#baseName()}.dot`, "text/vnd.graphviz", this.view.dot);
+    });
+    $("download-model").addEventListener("click", async () => {
+      if (!this.current) return;
+      try {
+        const text = await this.core.call("model_file", [this.current.handle]);
+        download(`${this.#baseName()}.json`, "application/json", text);
+      } catch (e) {
+        this.showError("Cannot export the model", e);
+      }
+    });
+  }
+
+  /** Agents of the shown model: [{name, label, colour}]. */
+  get agents() {
+    return this.current ? this.current.data.agents : [];
+  }
+
+  labelOf(name) {
+    const a = this.agents.find((x) => x.name === name);
+    return a ? a.label : name;
+  }
+
+  /**
+   * Show an opened model (the reply of load_model or run_state; this view
+   * now owns its handle). `source`: {title, description, baseLabels (the
+   * chain the state is already in, for people), name (for files)}.
+   */
+  async show(data, source, { perspective = [], keepFormula = true } = {}) {
+    const seq = ++this.seq;
+    const previous = this.current;
+    this.current = { handle: data.handle, data, source };
+    if (previous) this.core.call("drop_model", [previous.handle]).catch(() => {});
+    if (!keepFormula) {
+      this.formulaText = "";
+      $("formula-result").replaceChildren();
+      $("formula-caret").hidden = true;
+    }
+    this.evaluation = null;
+    $("model-title").textContent = source.title || "Belief model";
+    $("model-description").textContent = source.description || "";
+    for (const id of ["download-svg", "download-dot", "download-model"]) $(id).disabled = false;
+    let view = data.view;
+    this.perspective = [];
+    if (perspective.length) {
+      try {
+        view = await this.core.call("model_view", [data.handle, perspective]);
+        this.perspective = view.perspective;
+      } catch {
+        view = data.view;
+      }
+    }
+    if (seq !== this.seq) return false;
+    await this.#showView(view, seq);
+    if (this.formulaText) await this.evaluate(this.formulaText);
+    this.renderFormulas();
+    return true;
+  }
+
+  /** Forget the shown model (and drop it). */
+  clear() {
+    this.seq++;
+    if (this.current) this.core.call("drop_model", [this.current.handle]).catch(() => {});
+    this.current = null;
+    this.view = null;
+    this.svg = null;
+    $("picture").replaceChildren();
+    $("worlds").replaceChildren();
+    $("legend").replaceChildren();
+    $("perspective-chain").replaceChildren();
+    $("perspective-buttons").replaceChildren();
+    $("view-caption").textContent = "";
+  }
+
+  /** The shown model's worker died: its handle is gone. */
+  forget() {
+    this.seq++;
+    this.current = null;
+  }
+
+  async setPerspective(chain) {
+    if (!this.current) return;
+    const seq = ++this.seq;
+    try {
+      const view = await this.core.call("model_view", [this.current.handle, chain]);
+      if (seq !== this.seq) return;
+      this.perspective = view.perspective;
+      this.evaluation = null;
+      await this.#showView(view, seq);
+      if (this.formulaText) await this.evaluate(this.formulaText);
+      this.onChange();
+    } catch (e) {
+      if (seq === this.seq) this.showError("Cannot show this view", e);
+    }
+  }
+
+  // ---------------------------------------------------------------- picture --
+
+  #chainLabels() {
+    const base = (this.current && this.current.source.baseLabels) || [];
+    return [...base, ...this.perspective.map((a) => this.labelOf(a))];
+  }
+
+  #renderPerspective() {
+    const chain = this.perspective;
+    const base = (this.current.source.baseLabels || []).slice();
+    const items = [
+      h(
+        "li",
+        {},
+        h(
+          "button",
+          { type: "button", class: "crumb", "aria-current": chain.length === 0 ? "true" : null, onclick: () => this.setPerspective([]) },
+          base.length ? `${thinks(base)} …` : "Outside",
+        ),
+      ),
+    ];
+    chain.forEach((a, i) => {
+      const agent = this.agents.find((x) => x.name === a);
+      const b = h(
+        "button",
+        {
+          type: "button",
+          class: "crumb agent",
+          "aria-current": i === chain.length - 1 ? "true" : null,
+          onclick: () => this.setPerspective(chain.slice(0, i + 1)),
+        },
+        `${this.labelOf(a)} believes`,
+      );
+      if (agent) b.style.borderColor = agent.colour;
+      items.push(h("li", {}, b));
+    });
+    $("perspective-chain").replaceChildren(...items);
+
+    const buttons = [];
+    if (chain.length < MAX_CHAIN) {
+      const all = this.#chainLabels();
+      for (const a of this.agents) {
+        const b = h(
+          "button",
+          {
+            type: "button",
+            class: "agent-view",
+            dataset: { agent: a.name },
+            onclick: () => this.setPerspective([...chain, a.name]),
+            title: `Show what ${all.length ? thinks(all) + " " : ""}${a.label} believes`,
+          },
+          chain.length || base.length ? `+ what ${a.label} believes` : `${a.label}'s view`,
+        );
+        b.style.borderColor = a.colour;
+        buttons.push(b);
+      }
+    }
+    $("perspective-buttons").replaceChildren(...buttons);
+
+    const names = this.view.graph.worlds.map((w) => w.name);
+    const des = this.view.designated.map((w) => names[w]).join(", ");
+    const labels = this.#chainLabels();
+    let caption;
+    if (!labels.length) {
+      caption = `Outside view: the designated worlds (bold) are ${des}; a formula holds at the state when it holds at all of them.`;
+    } else if (!chain.length) {
+      caption = `This state is already seen as ${thinks(labels)} …: bold worlds (${des}) are the ones considered; a formula holds here when it holds at all of them.`;
+    } else {
+      const last = labels[labels.length - 1];
+      const prefix = chain.map((a) => `B[${a}] `).join("");
+      caption =
+        `What ${thinks(labels.slice(0, -1))}${labels.length > 1 ? " " : ""}${last} believes: bold worlds (${des}) are the most plausible ones for ${last}; ` +
+        `faded worlds are ones ${last} rules out. A formula φ holds at all bold worlds exactly when ${prefix}φ holds at the state shown.`;
+    }
+    $("view-caption").textContent = caption;
+  }
+
+  #renderLegend() {
+    const arrows = h("div", { class: "arrows" });
+    for (const a of this.agents) {
+      const swatch = h("span", { class: "swatch", dataset: { agent: a.name } }, a.name);
+      swatch.style.backgroundColor = a.colour;
+      swatch.title = a.label;
+      arrows.append(
+        swatch,
+        legendArrow(a.colour, false),
+        h("span", {}, `points to the world ${a.label} finds strictly more plausible`),
+        legendArrow(a.colour, true),
+        h("span", {}, `${a.label} finds both worlds equally plausible`),
+      );
+    }
+    const trueWorld = this.view.true_world !== null && this.view.true_world !== undefined;
+    $("legend").replaceChildren(
+      arrows,
+      h(
+        "ul",
+        {},
+        h("li", {}, "No arrow of an agent between two worlds: that agent tells them apart. Self-loops and arrows implied by transitivity are not drawn."),
+        h("li", {}, h("span", { class: "box bold" }), h("span", {}, "a designated world of this view"), h("span", { class: "box differs" }), h("span", {}, "* a constraint that is not in every world")),
+        trueWorld ? h("li", {}, "The true world (what is really the case) is named in its box.") : null,
+        h("li", {}, h("span", { class: "box match" }), " the formula holds there ", h("span", { class: "box no-match" }), " it does not ", h("span", { class: "box ruled-out" }), " ruled out in this view"),
+      ),
+    );
+  }
+
+  #renderWorlds() {
+    const v = this.view;
+    const designated = new Set(v.designated);
+    const considered = this.perspective.length ? new Set(v.considered) : null;
+    const cards = v.graph.worlds.map((w) => {
+      const words = (v.words && v.words[w.index]) || w.constraints.map((c) => c.label || c.text);
+      const items = [];
+      let hidden = 0;
+      w.constraints.forEach((c, j) => {
+        if (c.kind === "encoding" && !c.differs) {
+          hidden++;
+          return;
+        }
+        items.push(
+          h(
+            "li",
+            { class: c.differs ? "differs" : null, title: c.text },
+            c.name ? h("code", {}, c.name) : null,
+            c.name ? ": " : null,
+            words[j] || c.text,
+            c.differs ? h("span", { class: "mark", title: "not in every world" }, " *") : null,
+          ),
+        );
+      });
+      if (!items.length) items.push(h("li", { class: "hint" }, "no constraints"));
+      if (hidden) items.push(h("li", { class: "hint" }, `+ ${hidden} plan constraint${hidden === 1 ? "" : "s"}`));
+      const tags = [];
+      if (v.true_world === w.index) tags.push(h("span", { class: "tag true-world" }, "the true world"));
+      if (designated.has(w.index)) tags.push(h("span", { class: "tag designated" }, "designated"));
+      if (considered && !considered.has(w.index)) tags.push(h("span", { class: "tag ruled-out" }, "ruled out"));
+      if (!w.consistent) tags.push(h("span", { class: "tag inconsistent" }, "inconsistent"));
+      const plans = h("div", { class: "subplans" });
+      const button = h(
+        "button",
+        { type: "button", class: "subplans-button", dataset: { world: String(w.index) }, onclick: () => this.#subplans(w.index, plans, button) },
+        "Feasible subplans",
+      );
+      return h(
+        "article",
+        { class: "world", dataset: { world: String(w.index), name: w.name } },
+        h("h4", {}, w.name, " ", tags),
+        h("ul", { class: "kb" }, items),
+        button,
+        plans,
+      );
+    });
+    $("worlds").replaceChildren(...cards);
+  }
+
+  async #subplans(world, box, button) {
+    if (!this.current) return;
+    if (box.childElementCount) {
+      box.replaceChildren();
+      button.textContent = "Feasible subplans";
+      return;
+    }
+    try {
+      const r = await this.core.call("world_subplans", [this.current.handle, world]);
+      const head = h("tr", {}, r.variables.map((v) => h("th", {}, v)));
+      const rows = r.plans.map((p) => h("tr", {}, p.map((x) => h("td", {}, x))));
+      box.replaceChildren(
+        h(
+          "p",
+          { class: "hint" },
+          r.count === 0
+            ? "No complete choice is feasible here: the plan cannot succeed in this world."
+            : `${r.count} complete choice${r.count === 1 ? "" : "s"} of the decision variables ${r.count === 1 ? "is" : "are"} feasible here${r.plans.length < r.count ? ` (the first ${r.plans.length} shown)` : ""}:`,
+        ),
+        r.count ? h("table", { class: "plans" }, h("thead", {}, head), h("tbody", {}, rows)) : null,
+      );
+      button.textContent = "Hide subplans";
+    } catch (e) {
+      this.showError("Cannot list the subplans", e);
+    }
+  }
+
+  async #showView(view, seq) {
+    this.view = view;
+    this.#renderPerspective();
+    this.#renderLegend();
+    this.#renderWorlds();
+    let svg;
+    try {
+      const text = await this.layout.call("render_svg", [view.picture_dot]);
+      if (seq !== this.seq || this.view !== view) return;
+      svg = svgFromText(text);
+    } catch (e) {
+      if (seq === this.seq) this.showError("Cannot draw the model", e);
+      return;
+    }
+    svg.setAttribute("role", "img");
+    svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.name).join(", ")}`);
+    this.svg = svg;
+    $("picture").replaceChildren(svg);
+    fitLabels(svg);
+    this.#applyZoom();
+    this.#applyDecorations();
+    document.body.dataset.modelShown = String(Date.now());
+  }
+
+  #naturalSize(svg) {
+    if (!svg.dataset.naturalWidth) {
+      const pt = (v) => (v && v.endsWith("pt") ? parseFloat(v) * (4 / 3) : parseFloat(v));
+      const vb = svg.viewBox && svg.viewBox.baseVal;
+      svg.dataset.naturalWidth = String(pt(svg.getAttribute("width")) || (vb ? vb.width * (4 / 3) : 400));
+      svg.dataset.naturalHeight = String(pt(svg.getAttribute("height")) || (vb ? vb.height * (4 / 3) : 300));
+      svg.removeAttribute("width");
+      svg.removeAttribute("height");
+    }
+    return { width: Number(svg.dataset.naturalWidth), height: Number(svg.dataset.naturalHeight) };
+  }
+
+  #applyZoom() {
+    const svg = this.svg;
+    if (!svg) return;
+    const { width, height } = this.#naturalSize(svg);
+    let scale = this.zoom;
+    if (scale === null || scale === undefined) {
+      const room = $("picture").clientWidth - 16;
+      scale = Math.max(MIN_FIT, Math.min(1, room / width));
+    }
+    svg.style.width = `${(width * scale).toFixed(1)}px`;
+    svg.style.height = `${(height * scale).toFixed(1)}px`;
+    $("zoom-level").textContent = `${Math.round(scale * 100)}%${this.zoom === null ? " (fit)" : ""}`;
+    this.scale = scale;
+  }
+
+  #zoomBy(factor) {
+    this.zoom = Math.min(4, Math.max(0.25, (this.scale || 1) * factor));
+    this.#applyZoom();
+  }
+
+  #applyDecorations() {
+    if (!this.svg || !this.view) return;
+    const ev = this.evaluation;
+    decorate(this.svg, {
+      designated: this.view.designated,
+      considered: this.perspective.length ? this.view.considered : null,
+      matching: ev ? ev.matching : null,
+      names: this.view.graph.worlds.map((w) => w.name),
+      trueWorld: this.view.true_world,
+    });
+    const match = ev ? new Set(ev.matching) : null;
+    for (const card of document.querySelectorAll("#worlds .world")) {
+      const w = Number(card.dataset.world);
+      card.classList.toggle("match", match !== null && match.has(w));
+      card.classList.toggle("no-match", match !== null && !match.has(w));
+    }
+    $("picture").dataset.worlds = String(this.view.graph.worlds.length);
+  }
+
+  // ---------------------------------------------------------------- formulas --
+
+  /** The formulas offered under the box: [{text, description, note}] (clicking evaluates). */
+  setFormulas(list, title = "Formulas") {
+    this.formulas = list || [];
+    $("file-formulas-title").textContent = title;
+    this.renderFormulas();
+  }
+
+  renderFormulas() {
+    const list = $("file-formulas");
+    $("file-formulas-box").hidden = this.formulas.length === 0;
+    list.replaceChildren(
+      ...this.formulas.map((f) => {
+        const choose = () => {
+          $("formula").value = f.text;
+          this.evaluate(f.text);
+        };
+        return h(
+          "li",
+          {},
+          h("button", { type: "button", class: "formula-choice", title: "Evaluate this formula on the shown state", onclick: choose }, h("code", {}, f.text)),
+          f.note ? h("p", { class: "meta" }, f.note) : null,
+          f.description ? h("p", { class: "description" }, f.description) : null,
+        );
+      }),
+    );
+  }
+
+  async evaluate(text) {
+    if (!this.current) return;
+    const seq = this.seq;
+    const result = $("formula-result");
+    const caret = $("formula-caret");
+    let r;
+    try {
+      r = await this.core.call("evaluate", [this.current.handle, text, this.perspective]);
+    } catch (e) {
+      if (seq !== this.seq) return;
+      this.formulaText = "";
+      this.evaluation = null;
+      this.#applyDecorations();
+      if (e.kind === "cancelled" || e.kind === "restarted") return;
+      const d = e.data;
+      result.replaceChildren(
+        h("p", { class: "verdict error" }, d.kind === "parse" ? "The formula does not parse" : "Cannot evaluate"),
+        h("p", { class: "message" }, d.message),
+      );
+      result.dataset.state = "error";
+      if (d.caret) {
+        caret.textContent = d.caret;
+        caret.hidden = false;
+      } else {
+        caret.hidden = true;
+      }
+      return;
+    }
+    if (seq !== this.seq) return;
+    caret.hidden = true;
+    this.formulaText = text;
+    this.evaluation = r;
+    const labels = this.#chainLabels();
+    const names = r.worlds.map((w) => w.name);
+    const where = r.designated.map((w) => names[w]).join(", ");
+    const reading = labels.length ? `${r.reading} — what ${thinks(labels.slice(0, -1))}${labels.length > 1 ? " " : ""}${labels[labels.length - 1]} believes` : r.display;
+    result.replaceChildren(
+      h(
+        "p",
+        { class: `verdict ${r.holds ? "true" : "false"}` },
+        r.holds ? "true" : "false",
+        h("span", { class: "where" }, labels.length ? ` at ${where}, the bold worlds of this view` : ` at the state (designated: ${where})`),
+      ),
+      h("p", { class: "reading" }, "Read as: ", h("code", {}, reading)),
+      h(
+        "ul",
+        { class: "per-world" },
+        r.worlds.map((w) => h("li", { class: w.holds ? "true" : "false", dataset: { world: String(w.index) } }, `${w.name}: ${w.holds ? "true" : "false"}`)),
+      ),
+    );
+    result.dataset.state = r.holds ? "true" : "false";
+    this.#applyDecorations();
+  }
+
+  // ---------------------------------------------------------------- export --
+
+  #baseName() {
+    const src = this.current ? this.current.source.name || this.current.source.title || "model" : "model";
+    const p = this.perspective.length ? "-" + this.perspective.join("-") : "";
+    return safeName(String(src).replace(/\.json$/i, "") + p);
+  }
+
+  async #exportSvg() {
+    if (!this.view) return;
+    try {
+      const text = await this.layout.call("render_svg", [this.view.dot]);
+      download(`${this.#baseName()}.svg`, "image/svg+xml", text);
+    } catch (e) {
+      this.showError("Cannot export the picture", e);
+    }
+  }
+}

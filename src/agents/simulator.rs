@@ -276,7 +276,6 @@ impl Simulation {
                 return Some((a, act, asked));
             }
         }
-        self.record.transcript.push(format!("({} asked; nobody acts.)", asked.len()));
         None
     }
 
@@ -426,6 +425,7 @@ impl Simulation {
                 Ok(true)
             }
             None => {
+                self.record.transcript.push("(Nobody acts.)".to_string());
                 self.finish();
                 Ok(false)
             }
@@ -475,6 +475,7 @@ impl Simulation {
                     .map(|x| self.text.agent(x.me).to_string())
                     .collect();
                 if people.is_empty() {
+                    self.record.transcript.push("(Nobody acts.)".to_string());
                     self.finish();
                     Ok(Advance::Done)
                 } else {
@@ -519,6 +520,7 @@ impl Simulation {
         }
         match act {
             None => {
+                self.record.transcript.push(format!("({} waits too; nobody acts.)", self.text.agent(a)));
                 self.finish();
                 Ok(())
             }

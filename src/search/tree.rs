@@ -172,7 +172,9 @@ impl Tree {
     }
 
     /// The perspective chain of a node: the root's agent, then every agent
-    /// whose subjective edge lies on the path.
+    /// whose subjective edge lies on the path — an agent's subjective edge
+    /// directly inside its own perspective is no new shift ("R thinks R
+    /// thinks" is "R thinks"), so consecutive repeats are dropped.
     pub fn perspective(&self, id: NodeId) -> Vec<AgentId> {
         let mut chain = Vec::new();
         let mut at = Some(id);
@@ -191,6 +193,7 @@ impl Tree {
             at = n.parent;
         }
         chain.reverse();
+        chain.dedup();
         chain
     }
 

@@ -1595,24 +1595,7 @@ struct TreeNodeData {
 }
 
 fn node_data(run: &RunEntry, tree: &Tree, id: usize) -> TreeNodeData {
-    let language = &run.sim.ws.language;
-    let n = &tree.nodes[id];
-    let view = NodeView {
-        id,
-        parent: n.parent,
-        kind: n.kind,
-        agent: n.agent.map(|a| language.agent_name(a).to_string()),
-        action: n.act.as_ref().map(|a| a.text(language)),
-        view: n.view,
-        perspective: tree.perspective(id).into_iter().map(|a| language.agent_name(a).to_string()).collect(),
-        score: n.score,
-        visits: n.visits,
-        terminal: n.terminal,
-        revision: n.revision,
-        state: n.state,
-        children: vec![],
-    };
-    decorate_node(run, tree, view)
+    decorate_node(run, tree, tree.node_view(&run.sim.ws.language, id))
 }
 
 fn decorate_node(run: &RunEntry, tree: &Tree, view: NodeView) -> TreeNodeData {

@@ -197,6 +197,26 @@ impl Tree {
         chain
     }
 
+    /// One node as data, without its children.
+    pub fn node_view(&self, language: &Language, id: NodeId) -> NodeView {
+        let n = &self.nodes[id];
+        NodeView {
+            id,
+            parent: n.parent,
+            kind: n.kind,
+            agent: n.agent.map(|a| language.agent_name(a).to_string()),
+            action: n.act.as_ref().map(|a| a.text(language)),
+            view: n.view,
+            perspective: self.perspective(id).into_iter().map(|a| language.agent_name(a).to_string()).collect(),
+            score: n.score,
+            visits: n.visits,
+            terminal: n.terminal,
+            revision: n.revision,
+            state: n.state,
+            children: vec![],
+        }
+    }
+
     /// The tree as data, limited to `max_nodes` nodes with at least `min_visits`
     /// visits, most visited children first (breadth-first from the root).
     pub fn view(&self, language: &Language, max_nodes: usize, min_visits: u32) -> Vec<NodeView> {
@@ -206,7 +226,6 @@ impl Tree {
             if out.len() >= max_nodes || id >= self.nodes.len() {
                 break;
             }
-            let n = &self.nodes[id];
             let mut children: Vec<NodeId> = self
                 .children_of(id)
                 .into_iter()
@@ -214,21 +233,7 @@ impl Tree {
                 .collect();
             children.sort_by(|&a, &b| self.nodes[b].visits.cmp(&self.nodes[a].visits).then(a.cmp(&b)));
             queue.extend(children.iter().copied());
-            out.push(NodeView {
-                id,
-                parent: n.parent,
-                kind: n.kind,
-                agent: n.agent.map(|a| language.agent_name(a).to_string()),
-                action: n.act.as_ref().map(|a| a.text(language)),
-                view: n.view,
-                perspective: self.perspective(id).into_iter().map(|a| language.agent_name(a).to_string()).collect(),
-                score: n.score,
-                visits: n.visits,
-                terminal: n.terminal,
-                revision: n.revision,
-                state: n.state,
-                children,
-            });
+            out.push(NodeView { children, ..self.node_view(language, id) });
         }
         let kept: std::collections::HashSet<NodeId> = out.iter().map(|v| v.id).collect();
         for v in &mut out {

@@ -11,6 +11,8 @@
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord};
 use epike::cases::{load_case_file, Case, CaseIndex};
 use std::path::{Path, PathBuf};
+mod runs;
+use runs::{show, steps};
 
 const E: AgentKind = AgentKind::Epike;
 const P: AgentKind = AgentKind::Pike;
@@ -54,31 +56,6 @@ fn run_with(id: &str, team: [AgentKind; 2], seed: u64, iterations: u32) -> RunRe
 
 fn run(id: &str, team: [AgentKind; 2], seed: u64) -> RunRecord {
     run_with(id, team, seed, ITERATIONS)
-}
-
-/// The run for people: transcript, then every decision with its root scores.
-fn show(r: &RunRecord) -> String {
-    let mut out = format!("case {} team {:?} seed {}\n", r.case, r.team, r.options.seed);
-    for l in &r.transcript {
-        out.push_str(&format!("  {l}\n"));
-    }
-    for d in &r.decisions {
-        let root: Vec<String> = d.root.iter().map(|a| format!("{}={:.3}/{}", a.action, a.score, a.visits)).collect();
-        out.push_str(&format!(
-            "  decision {} {} {:?} -> {:?} [{}]\n",
-            d.index,
-            d.agent,
-            d.subroutine,
-            d.action,
-            root.join(", ")
-        ));
-    }
-    out
-}
-
-/// The steps as (agent, action).
-fn steps(r: &RunRecord) -> Vec<(&str, &str)> {
-    r.steps.iter().map(|s| (s.agent.as_str(), s.action.as_str())).collect()
 }
 
 fn is_talk(action: &str) -> bool {

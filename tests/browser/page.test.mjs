@@ -191,12 +191,97 @@ test("Pike fails on Case 1, and EPike vs Pike side by side", { skip }, async () 
   await page.waitForSelector("#compare .column[data-outcome]");
   const outcomes = await page.$$eval("#compare .column", (cs) => cs.map((c) => c.dataset.outcome));
   assert.deepEqual(outcomes, ["success", "failure"]);
-  await page.click("#compare-seeds");
-  await page.waitForSelector("#compare-seeds-result table", { timeout: 60000 });
-  const counts = await page.$$eval("#compare-seeds-result tbody tr", (rs) => rs.map((r) => r.lastElementChild.textContent));
-  assert.equal(counts[0], "20/20", "EPike succeeds on every seed");
-  assert.notEqual(counts[1], "20/20", "Pike fails on some seed");
   await screenshot(page, "06-epike-vs-pike");
+  assert.deepEqual(takeProblems(), []);
+});
+
+/** The batch chart's bars: what each says as text, and its counts. */
+const chartBars = () =>
+  page.$$eval("#compare-seeds-result svg.batch-chart g.team-bar", (gs) =>
+    gs.map((g) => ({
+      team: g.dataset.team,
+      name: g.querySelector("text.team-name").textContent,
+      summary: g.querySelector("text.summary").textContent,
+      rate: g.querySelector("text.rate").textContent,
+      inside: Object.fromEntries([...g.querySelectorAll("text.count")].map((c) => [c.classList[1], c.textContent])),
+      runs: Number(g.dataset.runs),
+    })),
+  );
+
+/** "14 success · 6 failure (… believed by every agent) · 0 hang" as numbers. */
+function counts(summary) {
+  const m = /^(\d+) success · (\d+) failure(?: \((all|none|\d+) believed by every agent\))? · (\d+) hang/.exec(summary);
+  assert.ok(m, summary);
+  const failure = Number(m[2]);
+  return { success: Number(m[1]), failure, believed: m[3] === "all" ? failure : m[3] === "none" ? 0 : Number(m[3] || 0), hang: Number(m[4]) };
+}
+
+async function runBatch(size) {
+  await page.selectOption("#compare-batch-size", String(size));
+  assert.equal(await page.textContent("#compare-seeds"), `Seeds 0–${size - 1}`);
+  await page.click("#compare-seeds");
+  await page.waitForSelector("#compare-seeds-progress[data-state='done']", { timeout: 60000 });
+  return chartBars();
+}
+
+test("a batch of seeds: a chart of success, failure and hang per team, with progress and cancel", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&it=200&tab=compare");
+  await settled();
+  assert.equal(await page.inputValue("#compare-batch-size"), "20");
+  const [epike, pike] = await runBatch(20);
+  assert.equal(epike.team, "epike,epike");
+  assert.equal(epike.name, "EPike team");
+  assert.equal(pike.team, "pike,pike");
+  assert.deepEqual(counts(epike.summary), { success: 20, failure: 0, believed: 0, hang: 0 }, epike.summary);
+  assert.equal(epike.inside.success, "20");
+  assert.equal(epike.rate, "20 of 20 succeed");
+  const p = counts(pike.summary);
+  assert.ok(p.success < 20 && p.failure > 0, pike.summary);
+  assert.equal(p.success + p.failure + p.hang, 20, pike.summary);
+  assert.equal(p.believed, 0, "Pike never makes its failure known");
+  assert.equal(await page.textContent("#compare-seeds-progress"), "Done: 20 seeds for each team.");
+  assert.match(await page.textContent("#compare-seeds-result .batch-title"), /^Seeds 0–19, 200 iterations per decision, step cap 40$/);
+  assert.match(await page.textContent("#compare-seeds-result svg.batch-chart"), /every agent believes it failed/, "the legend");
+  // The table: every seed of both teams, as the chart counts them.
+  const cells = await page.$$eval("#compare-seeds-result tbody tr", (rs) => rs.map((r) => [r.dataset.team, [...r.querySelectorAll("td")].map((td) => td.dataset.outcome)]));
+  const byTeam = (k) => cells.filter(([team]) => team === k).flatMap(([, o]) => o);
+  assert.equal(byTeam("epike,epike").filter((o) => o === "success").length, 20);
+  assert.equal(byTeam("pike,pike").filter((o) => o === "failure").length, p.failure);
+  await screenshot(page, "20-batch-chart");
+  // A failed seed of Pike opens as a run, with the batch's budget.
+  const seed = byTeam("pike,pike").indexOf("failure");
+  await page.click(`#compare-seeds-result tr[data-team='pike,pike'] td[data-seed='${seed}'] button`);
+  await page.waitForSelector("#outcome.failure", { timeout: 30000 });
+  await settled();
+  assert.equal(await page.inputValue("#seed"), String(seed));
+  const link = new URL(page.url()).searchParams;
+  assert.deepEqual([link.get("team"), link.get("it"), link.get("seed")], ["pike,pike", "200", String(seed)]);
+
+  // A long batch shows its progress and can be cancelled; the run shown comes back.
+  await page.click(".tab[data-tab='compare']");
+  assert.equal(await page.isVisible("#compare-seeds-result svg.batch-chart"), true, "the batch stays when a run is opened");
+  await page.fill("#iterations", "5000");
+  await page.dispatchEvent("#iterations", "change");
+  await settled();
+  const steps = await page.getAttribute("body", "data-steps");
+  await page.selectOption("#compare-batch-size", "50");
+  await page.click("#compare-seeds");
+  await page.waitForSelector("#compare-seeds-cancel", { state: "visible" });
+  await page.waitForFunction(() => Number(document.querySelector("#compare-seeds-result g.team-bar")?.dataset.runs) >= 2, null, { timeout: 30000 });
+  assert.match(await page.textContent("#compare-seeds-progress"), /^Seed \d+ of 50: (EPike|Pike) team running…$/);
+  await page.click("#compare-seeds-cancel");
+  await page.waitForSelector("#compare-seeds-progress[data-state='cancelled']");
+  assert.match(await page.textContent("#compare-seeds-progress"), /^Cancelled at seed \d+ of 50: \d+ seeds? finished for both teams\.$/);
+  assert.equal(await page.isVisible("#compare-seeds-cancel"), false);
+  assert.equal(await page.isEnabled("#compare-seeds"), true);
+  const partial = await chartBars();
+  assert.ok(partial.every((b) => b.runs >= 2 && b.runs < 50), JSON.stringify(partial));
+  assert.match(partial[0].summary, /\(\d+ of 50 run\)$/);
+  await page.waitForFunction(() => window.epikePage.app.run && !window.epikePage.core.busy && /ready|Batch cancelled/.test(document.querySelector("#status").textContent));
+  await settled();
+  assert.equal(await page.isVisible("#errors"), false, "a cancel is not an error");
+  assert.equal(await page.getAttribute("body", "data-steps"), steps, "the open run is replayed as it was");
+  await screenshot(page, "21-batch-cancelled");
   assert.deepEqual(takeProblems(), []);
 });
 
@@ -493,6 +578,19 @@ test("a random task from the generator's parameters runs", { skip }, async () =>
   await settled();
   assert.match(await page.textContent("#case-title"), /Random task: V=3.*seed 11/);
   await screenshot(page, "18-random-task");
+  // A batch of seeds on the random task, the same way as on a case of the registry.
+  await page.fill("#iterations", "200");
+  await page.dispatchEvent("#iterations", "change");
+  await settled();
+  await page.click(".tab[data-tab='compare']");
+  const bars = await runBatch(10);
+  assert.equal(bars.length, 2);
+  for (const b of bars) {
+    const k = counts(b.summary);
+    assert.equal(k.success + k.failure + k.hang, 10, b.summary);
+    assert.equal(b.runs, 10);
+  }
+  assert.match(await page.textContent("#compare-seeds-result .batch-title"), /^Seeds 0–9, 200 iterations per decision/);
   assert.deepEqual(takeProblems(), []);
 });
 

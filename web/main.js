@@ -14,6 +14,7 @@ import { WorkerClient } from "./worker-client.js";
 import { $, h, download, safeName, thinks, score } from "./lib/dom.js";
 import { ModelView } from "./views/model-view.js";
 import { TreeView } from "./views/tree-view.js";
+import { batchChart, seedTables } from "./views/batch-view.js";
 
 /** Largest case or model file the page sends to the core (the core's own limit, src/files). */
 const MAX_FILE_BYTES = 4 << 20;
@@ -40,6 +41,7 @@ const app = {
   position: 0, // the step shown (0: the start)
   target: { of: "truth" }, // {of: truth} | {of: agent, agent} | {of: node, decision, node}
   tab: "run",
+  batch: null, // the batch of seeds on the compare tab (runBatch)
   seq: 0, // increases with every new run: late replies of older runs are dropped
   restoring: false,
 };
@@ -85,13 +87,27 @@ Object.assign(window.epikePage, { modelView, treeView });
 // ------------------------------------------------------------ status --
 
 let busyTimer = null;
+/** What a cancel stopped, when it was not a search of the open run (shown after the replay). */
+let cancelNote = null;
+
+/** The batch of seeds while it runs (it is busy between its calls too), else null. */
+function runningBatch() {
+  return app.batch && app.batch.state === "running" ? app.batch : null;
+}
 
 function updateStatus() {
-  const busy = core.busy || layout.busy;
+  const batch = runningBatch();
+  const busy = core.busy || layout.busy || batch !== null;
   const progress = core.progress || layout.progress;
   const bar = $("progress");
   const text = $("progress-text");
-  if (progress && Number.isFinite(progress.total) && progress.total > 0) {
+  if (batch) {
+    // The bar counts the batch's runs; the text says which and how far its search is.
+    bar.max = batch.n * batch.teams.length;
+    bar.value = batch.teams.reduce((k, t) => k + t.results.length, 0);
+    const search = progress && progress.total > 0 && progress.phase !== "replay" ? ` · ${progress.done}/${progress.total} iterations` : "";
+    text.textContent = `Batch: seed ${batch.seed + 1} of ${batch.n}, ${batch.teams[batch.team].name}${search}`;
+  } else if (progress && Number.isFinite(progress.total) && progress.total > 0) {
     bar.max = progress.total;
     bar.value = progress.done ?? 0;
     const what = progress.phase === "replay" ? "Replaying" : "Searching";
@@ -102,7 +118,7 @@ function updateStatus() {
   }
   if (busy && !busyTimer) {
     busyTimer = setTimeout(() => {
-      if (core.busy || layout.busy) {
+      if (core.busy || layout.busy || runningBatch()) {
         $("status").textContent = "Working…";
         bar.hidden = false;
         text.hidden = false;
@@ -133,7 +149,8 @@ core.addEventListener("state", updateStatus);
 layout.addEventListener("state", updateStatus);
 
 $("cancel").addEventListener("click", () => {
-  if (core.busy) core.cancel();
+  if (app.batch && app.batch.state === "running") cancelBatch();
+  else if (core.busy) core.cancel();
   if (layout.busy) layout.cancel();
 });
 
@@ -142,6 +159,8 @@ $("cancel").addEventListener("click", () => {
 // same state again.
 core.addEventListener("restart", async (event) => {
   const cancelled = event.detail.reason === "cancelled";
+  const note = cancelNote;
+  cancelNote = null;
   if (!cancelled) showError("The core restarted", new Error(event.detail.reason));
   modelView.forget();
   if (app.mode === "model" && app.modelEntry) {
@@ -162,7 +181,7 @@ core.addEventListener("restart", async (event) => {
   } finally {
     app.restoring = false;
   }
-  if (cancelled) flash("Cancelled: the run is back where it was before that search.");
+  if (cancelled) flash(note || "Cancelled: the run is back where it was before that search.");
 });
 
 function flash(text) {
@@ -444,6 +463,7 @@ async function chooseCase(id, opts) {
   if (opts.maxSteps) $("max-steps").value = String(opts.maxSteps);
   $("chooser").open = false;
   markChosen();
+  forgetCompare();
   editorShowCase();
   modelView.setFormulas(
     c.info.checks.map((k) => ({
@@ -936,6 +956,8 @@ function setTab(tab) {
   for (const t of document.querySelectorAll(".tab")) t.setAttribute("aria-selected", String(t.dataset.tab === tab));
   for (const p of document.querySelectorAll(".tab-panel")) p.hidden = p.dataset.panel !== tab;
   if (tab === "tree") fillTreeSelect();
+  // The chart takes the width of the tab it is drawn in.
+  if (tab === "compare" && app.batch) renderBatch(app.batch);
   writeUrl();
 }
 
@@ -943,10 +965,10 @@ for (const t of document.querySelectorAll(".tab")) t.addEventListener("click", (
 
 // ------------------------------------------------------------ compare --
 
-async function runTeam(c, team, config) {
-  const run = await core.call("open_run", [c.text, c.file, c.id, { ...config, team }, null, timeLimit()]);
+async function runTeam(c, team, config, limit = timeLimit()) {
+  const run = await core.call("open_run", [c.text, c.file, c.id, { ...config, team }, null, limit]);
   try {
-    return await core.call("run_advance", [run.handle, true, timeLimit()]);
+    return await core.call("run_advance", [run.handle, true, limit]);
   } finally {
     core.call("close_run", [run.handle]).catch(() => {});
   }
@@ -955,6 +977,14 @@ async function runTeam(c, team, config) {
 function teamName(team) {
   const info = currentCase().info;
   return info.agents.map((a, i) => `${a.label}: ${team[i] === "epike" ? "EPike" : "Pike"}`).join(", ");
+}
+
+/** The team a compare select names: its kinds, its short name (the option's text) and its long one. */
+function chosenTeam(id) {
+  const sel = $(id);
+  const kinds = sel.value.split(",");
+  const option = sel.selectedOptions[0];
+  return { kinds, name: option ? option.textContent : teamName(kinds), long: teamName(kinds) };
 }
 
 function outcomeBadge(rec) {
@@ -989,55 +1019,133 @@ $("compare-run").addEventListener("click", async () => {
   $("compare").replaceChildren(h("p", { class: "hint" }, `Seed ${config.seed}, ${config.iterations} iterations per decision.`), h("div", { class: "columns" }, columns));
 });
 
-$("compare-seeds").addEventListener("click", async () => {
+// ---- a batch: both teams over seeds 0 .. n-1
+
+function batchSize() {
+  return clampInt($("compare-batch-size").value, 1, 1000, 20);
+}
+
+function labelBatchButton() {
+  const n = batchSize();
+  $("compare-seeds").textContent = `Seeds 0–${n - 1}`;
+  $("compare-seeds").title = `Run both teams with seeds 0 to ${n - 1}`;
+}
+$("compare-batch-size").addEventListener("change", labelBatchButton);
+labelBatchButton();
+
+/** The chart's width: the result area's, less the frame (640 while the tab is hidden). */
+function chartWidth() {
+  const w = $("compare-seeds-result").clientWidth;
+  return w > 0 ? w - 30 : 640;
+}
+
+/** The batch shown (app.batch): {caseId, n, config, limit, teams, state, seed, team}. */
+function renderBatch(batch) {
+  updateStatus();
+  const running = batch.state === "running";
+  $("compare-seeds").disabled = running;
+  $("compare-batch-size").disabled = running;
+  $("compare-seeds-cancel").hidden = !running;
+  const bar = $("compare-seeds-bar");
+  const runs = batch.teams.reduce((k, t) => k + t.results.length, 0);
+  bar.hidden = !running;
+  bar.max = batch.n * batch.teams.length;
+  bar.value = runs;
+  const finished = Math.min(...batch.teams.map((t) => t.results.length));
+  const progress = $("compare-seeds-progress");
+  progress.dataset.state = batch.state;
+  progress.textContent = {
+    running: `Seed ${batch.seed + 1} of ${batch.n}: ${batch.teams[batch.team].name} running…`,
+    done: `Done: ${batch.n} seeds for each team.`,
+    cancelled: `Cancelled at seed ${batch.seed + 1} of ${batch.n}: ${finished} seed${finished === 1 ? "" : "s"} finished for both teams.`,
+    failed: `Stopped at seed ${batch.seed + 1} of ${batch.n} by an error.`,
+  }[batch.state];
+  const c = batch.config;
+  $("compare-seeds-result").replaceChildren(
+    h("h4", { class: "batch-title", title: batch.caseName }, `Seeds 0–${batch.n - 1}, ${c.iterations} iterations per decision, step cap ${c.max_steps}${batch.limit ? `, at most ${batch.limit} ms per search` : ""}`),
+    h("div", { class: "batch-chart-frame" }, batchChart(batch.teams, batch.n, chartWidth())),
+    h("p", { class: "hint" }, "✓ success, ✗ failure (on stripes: every agent believes it failed), … hang (nobody acts). Click one to open that run."),
+    seedTables(batch.teams, batch.n, (t, seed) => openSeed(batch, t, seed)),
+  );
+}
+
+async function runBatch() {
   const c = currentCase();
-  if (!c) return;
-  const config = readConfig();
-  const teams = [$("compare-left").value.split(","), $("compare-right").value.split(",")];
-  const seq = app.seq;
-  const rows = teams.map(() => []);
+  if (!c || (app.batch && app.batch.state === "running")) return;
+  const batch = {
+    caseId: c.id,
+    caseName: c.info.name,
+    n: batchSize(),
+    config: readConfig(),
+    limit: timeLimit(),
+    teams: [chosenTeam("compare-left"), chosenTeam("compare-right")].map((t) => ({ ...t, results: [] })),
+    state: "running",
+    seed: 0,
+    team: 0,
+  };
+  app.batch = batch;
   try {
-    for (let seed = 0; seed < 20; seed++) {
-      for (let t = 0; t < teams.length; t++) {
-        const r = await runTeam(c, teams[t], { ...config, seed: String(seed) });
-        if (seq !== app.seq) return;
-        rows[t].push(r.record.outcome);
+    for (let seed = 0; seed < batch.n && batch.state === "running"; seed++) {
+      for (let t = 0; t < batch.teams.length && batch.state === "running"; t++) {
+        batch.seed = seed;
+        batch.team = t;
+        renderBatch(batch);
+        const r = await runTeam(c, batch.teams[t].kinds, { ...batch.config, seed: String(seed) }, batch.limit);
+        if (app.batch !== batch || batch.state !== "running") return;
+        batch.teams[t].results.push({ outcome: r.record.outcome, believed: r.record.all_believe_failure });
       }
     }
+    batch.state = "done";
   } catch (e) {
-    showError("Cannot compare", e);
-    return;
+    if (app.batch !== batch) return;
+    const stopped = e.kind === "cancelled" || e.kind === "restarted";
+    batch.state = stopped ? "cancelled" : "failed";
+    if (!stopped) showError("The batch stopped", e);
   }
-  const mark = { success: "✓", failure: "✗", hang: "…" };
-  const table = h(
-    "table",
-    { class: "seed-table" },
-    h("thead", {}, h("tr", {}, h("th", {}, "seed"), Array.from({ length: 20 }, (_, s) => h("th", {}, String(s))), h("th", {}, "success"))),
-    h(
-      "tbody",
-      {},
-      teams.map((team, t) =>
-        h(
-          "tr",
-          { dataset: { team: team.join(",") } },
-          h("th", {}, teamName(team)),
-          rows[t].map((o, s) =>
-            h("td", { class: o, title: `seed ${s}: ${o}` }, h("button", { type: "button", class: "seed-link", onclick: () => openSeed(team, s) }, mark[o] || o)),
-          ),
-          h("td", { class: "num" }, `${rows[t].filter((o) => o === "success").length}/20`),
-        ),
-      ),
-    ),
-  );
-  $("compare-seeds-result").replaceChildren(h("p", { class: "hint" }, "✓ success, ✗ failure, … nobody acts. Click one to open that run."), table);
-});
+  if (app.batch === batch) renderBatch(batch);
+}
 
-async function openSeed(team, seed) {
+/** Cancel the running batch: the worker is stopped (and the open run replayed). */
+function cancelBatch() {
+  const batch = app.batch;
+  if (!batch || batch.state !== "running") return;
+  batch.state = "cancelled";
+  renderBatch(batch);
+  if (core.busy) {
+    cancelNote = `Batch cancelled at seed ${batch.seed + 1} of ${batch.n}.`;
+    core.cancel();
+  }
+}
+
+/** Forget the batch and the comparison (another case was chosen). */
+function forgetCompare() {
+  if (app.batch) app.batch.state = "stopped";
+  app.batch = null;
+  $("compare-seeds").disabled = false;
+  $("compare-batch-size").disabled = false;
+  $("compare-seeds-cancel").hidden = true;
+  $("compare-seeds-bar").hidden = true;
+  $("compare-seeds-progress").textContent = "";
+  $("compare-seeds-result").replaceChildren();
+  $("compare").replaceChildren();
+  updateStatus();
+}
+
+$("compare-seeds").addEventListener("click", () => runBatch());
+$("compare-seeds-cancel").addEventListener("click", () => cancelBatch());
+
+/** Open one run of a batch, with the batch's settings. */
+async function openSeed(batch, t, seed) {
+  if (currentCase() !== app.cases.get(batch.caseId)) return;
   const info = currentCase().info;
+  const team = batch.teams[t].kinds;
   info.agents.forEach((a, i) => {
     $(`team-${a.name}`).value = team[i];
   });
   $("seed").value = String(seed);
+  $("iterations").value = String(batch.config.iterations);
+  $("max-steps").value = String(batch.config.max_steps);
+  $("time-limit").value = String(batch.limit);
   setTab("run");
   await startRun({});
   await advance(true);

@@ -4,9 +4,10 @@
 // Screenshots: target/screenshots/*.png — look at them.
 //
 // What a newcomer does: pick Breakfast Case 1, watch EPike succeed, see
-// Pike fail, open a decision's search tree, click a node and see its state
-// with the perspective chain, evaluate a formula, break a case in the
-// editor, follow a link; and play the human.
+// Pike fail, run both over 20 seeds and read the chart, open a decision's
+// search tree, click a node and see its state with the perspective chain,
+// evaluate a formula, break a case in the editor, follow a link; and play
+// the human.
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
@@ -263,7 +264,10 @@ test("a batch of seeds: a chart of success, failure and hang per team, with prog
   await page.fill("#iterations", "5000");
   await page.dispatchEvent("#iterations", "change");
   await settled();
+  await page.click("#step");
+  await settled();
   const steps = await page.getAttribute("body", "data-steps");
+  assert.equal(steps, "1");
   await page.selectOption("#compare-batch-size", "50");
   await page.click("#compare-seeds");
   await page.waitForSelector("#compare-seeds-cancel", { state: "visible" });

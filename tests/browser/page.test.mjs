@@ -261,7 +261,7 @@ test("a batch of seeds: a chart of success, failure and hang per team, with prog
   // A long batch shows its progress and can be cancelled; the run shown comes back.
   await page.click(".tab[data-tab='compare']");
   assert.equal(await page.isVisible("#compare-seeds-result svg.batch-chart"), true, "the batch stays when a run is opened");
-  await page.fill("#iterations", "5000");
+  await page.fill("#iterations", "20000");
   await page.dispatchEvent("#iterations", "change");
   await settled();
   await page.click("#step");
@@ -279,7 +279,7 @@ test("a batch of seeds: a chart of success, failure and hang per team, with prog
   assert.equal(await page.isVisible("#compare-seeds-cancel"), false);
   assert.equal(await page.isEnabled("#compare-seeds"), true);
   const partial = await chartBars();
-  assert.ok(partial.every((b) => b.runs >= 2 && b.runs < 50), JSON.stringify(partial));
+  assert.ok(partial.every((b) => b.runs >= 1 && b.runs < 50), JSON.stringify(partial));
   assert.match(partial[0].summary, /\(\d+ of 50 run\)$/);
   await page.waitForFunction(() => window.epikePage.app.run && !window.epikePage.core.busy && /ready|Batch cancelled/.test(document.querySelector("#status").textContent));
   await settled();

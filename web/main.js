@@ -562,36 +562,29 @@ async function goTo(p) {
 }
 
 /** A person's action (`action` null: wait), then the team goes on until the person's next turn. */
-async function personActs(agent, action) {
+/** A person's move (`run_act` or `run_answer`), then the automated agents' reply. */
+async function personMoves(method, args, failure) {
   const run = app.run;
   const seq = app.seq;
   try {
-    let next = await core.call("run_act", [run.handle, agent, action]);
+    let next = await core.call(method, [run.handle, ...args]);
     if (seq !== app.seq) return;
     app.run = next;
     if (!next.done) next = await core.call("run_advance", [run.handle, true, timeLimit()]);
     if (seq !== app.seq) return;
     app.run = next;
   } catch (e) {
-    if (seq === app.seq) showError("Cannot take this action", e);
+    if (seq === app.seq) showError(failure, e);
   }
   await goTo(app.run.steps);
 }
 
-async function personAnswers(answer) {
-  const run = app.run;
-  const seq = app.seq;
-  try {
-    let next = await core.call("run_answer", [run.handle, answer]);
-    if (seq !== app.seq) return;
-    app.run = next;
-    if (!next.done) next = await core.call("run_advance", [run.handle, true, timeLimit()]);
-    if (seq !== app.seq) return;
-    app.run = next;
-  } catch (e) {
-    if (seq === app.seq) showError("Cannot answer", e);
-  }
-  await goTo(app.run.steps);
+function personActs(agent, action) {
+  return personMoves("run_act", [agent, action], "Cannot take this action");
+}
+
+function personAnswers(answer) {
+  return personMoves("run_answer", [answer], "Cannot answer");
 }
 
 /** Drop the steps after the shown one, and go on from there. */

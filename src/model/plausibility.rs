@@ -161,12 +161,13 @@ impl Plausibility {
     /// `min_a(S)`: the members of `S` that no member of `S` in their class beats.
     pub fn min(&self, a: usize, set: impl IntoIterator<Item = usize>) -> Vec<usize> {
         let members: Vec<usize> = set.into_iter().collect();
-        let mut best = std::collections::HashMap::new();
+        let mut best = vec![u32::MAX; self.class_count(a)];
         for &w in &members {
-            let e = best.entry(self.class[a][w]).or_insert(u32::MAX);
-            *e = (*e).min(self.rank[a][w]);
+            let k = self.class[a][w] as usize;
+            best[k] = best[k].min(self.rank[a][w]);
         }
-        let mut out: Vec<usize> = members.into_iter().filter(|&w| best[&self.class[a][w]] == self.rank[a][w]).collect();
+        let mut out: Vec<usize> =
+            members.into_iter().filter(|&w| best[self.class[a][w] as usize] == self.rank[a][w]).collect();
         out.sort_unstable();
         out.dedup();
         out

@@ -59,16 +59,34 @@ pub struct Mcts<'w> {
     rng: StdRng,
     tree: Tree,
     agents: Vec<AgentId>,
-    suc: Formula,
+    /// The termination formula, built once (SearchAction: failure, tested before `suc`).
+    done: Formula,
+}
+
+/// The formula whose truth ends a path of the subroutine `goal` (paper, "Overall
+/// Algorithm"): SearchAction `entailed(⊥)` (utility 0; `suc` and the horizon are
+/// tested after it), ExplainFailure `⋀_i B_i entailed(⊥)`, AskIfFailure
+/// `B_a entailed(⊥) ∨ B_a ¬entailed(⊥)`, ExplainSuccess `⋀_i B_i suc` (utility 1).
+fn termination_formula(goal: Goal, ego: AgentId, agents: &[AgentId], failure: &Formula) -> Formula {
+    let everyone = |f: &Formula| Formula::all(agents.iter().map(|&a| f.clone().believed_by(a)).collect());
+    match goal {
+        Goal::SearchAction => failure.clone(),
+        Goal::ExplainFailure => everyone(failure),
+        Goal::AskIfFailure => {
+            Formula::Or(vec![failure.clone().believed_by(ego), failure.clone().not().believed_by(ego)])
+        }
+        Goal::ExplainSuccess => everyone(&Formula::Suc),
+    }
 }
 
 impl<'w> Mcts<'w> {
     /// A search from the root state `s_ego = (M, min_a(W_d))`.
     pub fn new(ws: &'w mut Workspace, config: MctsConfig, root: StateId, rng: StdRng) -> Self {
         let agents: Vec<AgentId> = ws.language.agent_ids().collect();
+        let done = termination_formula(config.goal, config.ego, &agents, ws.failure());
         let mut node = Node::new(NodeKind::RootDecision, root, None);
         node.agent = Some(config.ego);
-        Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, suc: Formula::Suc }
+        Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, done }
     }
 
     /// Run the search; `stop(i)` is asked every few iterations (a deadline or a cancel).
@@ -109,29 +127,15 @@ impl<'w> Mcts<'w> {
         let ws = &mut *self.ws;
         match self.config.goal {
             Goal::SearchAction => {
-                if ws.holds(s, &ws.failure().clone()) {
+                if ws.holds(s, &self.done) {
                     Some(0.0)
-                } else if ws.holds(s, &self.suc) || horizon >= self.config.horizon {
+                } else if ws.holds(s, &Formula::Suc) || horizon >= self.config.horizon {
                     Some(1.0)
                 } else {
                     None
                 }
             }
-            Goal::ExplainFailure => {
-                let f = ws.failure().clone();
-                let all = Formula::all(self.agents.iter().map(|&a| f.clone().believed_by(a)).collect());
-                ws.holds(s, &all).then_some(1.0)
-            }
-            Goal::AskIfFailure => {
-                let f = ws.failure().clone();
-                let e = self.config.ego;
-                let sure = Formula::Or(vec![f.clone().believed_by(e), f.not().believed_by(e)]);
-                ws.holds(s, &sure).then_some(1.0)
-            }
-            Goal::ExplainSuccess => {
-                let all = Formula::all(self.agents.iter().map(|&a| Formula::Suc.believed_by(a)).collect());
-                ws.holds(s, &all).then_some(1.0)
-            }
+            _ => ws.holds(s, &self.done).then_some(1.0),
         }
     }
 

@@ -2,12 +2,13 @@
 //! "Constraints and knowledge bases"): on random small vocabularies and random
 //! constraints, `Reasoner::consistent`, `entails`, `satisfiable`, `executed`
 //! and `success` agree with an enumeration of all assignments using
-//! `Expr::eval` on the constraints as generated (before normalisation).
+//! `Expr::eval` on the constraints as generated (before normalisation), for
+//! every query engine (`docs/algorithm.md`, "The KB query engine").
 
 mod common;
 
 use common::{random_expr, random_vocabulary, TruthTable};
-use epike::kb::{KbId, Query, Reasoner};
+use epike::kb::{Engine, KbId, Query, Reasoner, ReasonerStats};
 use epike::logic::{ConstraintId, ConstraintKind, Expr, Language, TimePointId};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -72,15 +73,56 @@ fn check_case(rng: &mut StdRng, lang: &mut Language, reasoner: &mut Reasoner, ta
     assert_eq!(reasoner.entails(lang, case.kb, f), !consistent);
 }
 
+/// The engines under test, each forced (never `Auto`).
+const ENGINES: [Engine; 3] = [Engine::Sat, Engine::Witness, Engine::Exact];
+
+/// What each engine must show over a whole test: the exact engine never calls
+/// the solver; the witness engine answers some misses without it; the SAT engine
+/// answers every miss with it.
+fn check_engine_totals(engine: Engine, total: &ReasonerStats) {
+    let settled = total.witness_answers + total.core_answers + total.syntactic_answers;
+    match engine {
+        Engine::Exact => {
+            assert_eq!(total.sat_calls, 0, "the exact engine called the solver");
+            assert!(total.exact_answers > 0);
+        }
+        Engine::Witness => {
+            assert!(total.witness_answers > 0 && total.core_answers > 0 && total.syntactic_answers > 0, "{total:?}");
+            assert!(total.sat_calls > 0 && settled > 0);
+        }
+        _ => {
+            assert_eq!(settled + total.exact_answers, 0, "the SAT engine took a shortcut: {total:?}");
+            assert!(total.sat_calls > 0);
+        }
+    }
+}
+
+fn add_stats(total: &mut ReasonerStats, s: ReasonerStats) {
+    total.sat_calls += s.sat_calls;
+    total.witness_answers += s.witness_answers;
+    total.core_answers += s.core_answers;
+    total.syntactic_answers += s.syntactic_answers;
+    total.exact_answers += s.exact_answers;
+}
+
 #[test]
 fn kb_queries_match_truth_tables() {
+    for engine in ENGINES {
+        kb_queries_match_truth_tables_with(engine);
+    }
+}
+
+fn kb_queries_match_truth_tables_with(engine: Engine) {
+    eprintln!("engine {engine}");
     let mut rng = StdRng::seed_from_u64(0x5eed_0001);
     let mut kbs_checked = 0;
+    let mut total = ReasonerStats::default();
     for _ in 0..150 {
         let voc = random_vocabulary(&mut rng);
         let mut lang = Language::new(voc, &["R", "H"]).unwrap();
         let table = TruthTable::new(lang.vocabulary());
-        let mut reasoner = Reasoner::new(&lang);
+        let mut reasoner = Reasoner::with_engine(&lang, engine).unwrap();
+        assert_eq!(reasoner.engine(), engine);
         // Several KBs on one reasoner, over constraints interned after it was made.
         let mut cases = Vec::new();
         for _ in 0..rng.random_range(2..=5) {
@@ -101,19 +143,28 @@ fn kb_queries_match_truth_tables() {
             check_case(&mut rng, &mut lang, &mut reasoner, &table, &cases[i]);
             kbs_checked += 1;
         }
+        add_stats(&mut total, reasoner.stats());
     }
     assert!(kbs_checked >= 500);
+    check_engine_totals(engine, &total);
 }
 
 #[test]
 fn kbs_built_by_edits_match_truth_tables() {
+    for engine in ENGINES {
+        kbs_built_by_edits_match_truth_tables_with(engine);
+    }
+}
+
+fn kbs_built_by_edits_match_truth_tables_with(engine: Engine) {
     // A walk of add/remove edits: each KB is the set of constraints so far.
     let mut rng = StdRng::seed_from_u64(0x5eed_0002);
+    let mut total = ReasonerStats::default();
     for _ in 0..60 {
         let voc = random_vocabulary(&mut rng);
         let mut lang = Language::new(voc, &["A"]).unwrap();
         let table = TruthTable::new(lang.vocabulary());
-        let mut reasoner = Reasoner::new(&lang);
+        let mut reasoner = Reasoner::with_engine(&lang, engine).unwrap();
         let pool: Vec<Expr> = (0..5).map(|_| random_expr(&mut rng, lang.vocabulary(), 3, false)).collect();
         let ids: Vec<ConstraintId> = pool.iter().map(|e| lang.intern(e, ConstraintKind::Task).unwrap()).collect();
         let mut kb = reasoner.empty_kb();
@@ -138,7 +189,9 @@ fn kbs_built_by_edits_match_truth_tables() {
             let exprs: Vec<Expr> = members.iter().map(|&i| pool[i].clone()).collect();
             check_case(&mut rng, &mut lang, &mut reasoner, &table, &Case { kb, exprs });
         }
+        add_stats(&mut total, reasoner.stats());
     }
+    check_engine_totals(engine, &total);
 }
 
 #[test]

@@ -20,6 +20,8 @@ pub(crate) struct Encoding {
     defined: Vec<Option<Lit>>,
     /// `¬guard(e)` per time point, defined on first use.
     not_guards: Vec<Option<Lit>>,
+    /// Solver variables of the atoms (and the truth literal): the first ones created.
+    base_vars: usize,
     /// Clauses added so far (for statistics).
     pub clauses: usize,
 }
@@ -43,8 +45,11 @@ impl Encoding {
             }
             value_lits.push(lits);
         }
-        let time_lits = vocabulary.time_points().iter().map(|_| solver.new_lit()).collect();
+        let time_lits: Vec<Lit> = vocabulary.time_points().iter().map(|_| solver.new_lit()).collect();
+        let base_vars =
+            value_lits.iter().flatten().chain(&time_lits).map(|l| l.index()).max().unwrap_or(0).max(truth.index()) + 1;
         Encoding {
+            base_vars,
             value_lits,
             time_lits,
             truth,
@@ -76,6 +81,22 @@ impl Encoding {
         let l = self.define(solver, expr);
         self.defined[i] = Some(l);
         l
+    }
+
+    /// Read the decision values and time points of a model the solver returned
+    /// (`model` lists the literal true in it for each variable it assigned).
+    pub fn read_model(&self, model: &[Lit], values: &mut Vec<u32>, times: &mut Vec<bool>) {
+        let base = self.base_vars;
+        let mut positive = vec![false; base];
+        for l in model.iter().filter(|l| l.index() < base) {
+            positive[l.index()] = l.is_positive();
+        }
+        values.clear();
+        for lits in &self.value_lits {
+            values.push(lits.iter().position(|l| positive[l.index()] == l.is_positive()).unwrap_or(0) as u32);
+        }
+        times.clear();
+        times.extend(self.time_lits.iter().map(|l| positive[l.index()] == l.is_positive()));
     }
 
     /// The literal of `¬guard(e)`.

@@ -1,10 +1,18 @@
 //! Knowledge bases and the queries on them, answered by one incremental
 //! varisat solver under assumptions and cached by (KB, query) — what the
 //! paper calls incremental checking and caching ("Performance Optimization").
+//! Before the solver, the configured [`Engine`] tries what needs no call:
+//! kept witnesses and cores, syntactic shortcuts, or exact truth tables
+//! (`docs/algorithm.md`, "The KB query engine").
 
+use super::cores::{Core, Cores};
 use super::encoding::Encoding;
+use super::engine::Engine;
+use super::exact::{self, Exact};
 use super::hash::FastMap;
-use crate::logic::{ConstraintId, Language, TimePointId, VarId};
+use super::witnesses::Witnesses;
+use crate::error::Result;
+use crate::logic::{ConstraintId, Expr, Language, TimePointId, VarId};
 use varisat::{Lit, Solver};
 
 /// Most distinct knowledge bases one reasoner keeps.
@@ -15,7 +23,7 @@ pub const MAX_KBS: usize = 1 << 22;
 pub struct KbId(pub u32);
 
 /// A question about one knowledge base.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Query {
     /// Is the KB consistent?
     Consistent,
@@ -38,6 +46,17 @@ pub struct ReasonerStats {
     pub cache_hits: u64,
     /// Calls to the SAT solver.
     pub sat_calls: u64,
+    /// Cache misses settled by a kept witness (a satisfying assignment).
+    pub witness_answers: u64,
+    /// Cache misses settled by a kept unsatisfiable core.
+    pub core_answers: u64,
+    /// Cache misses settled syntactically (a member is entailed; a time point
+    /// asserted by a member is executed).
+    pub syntactic_answers: u64,
+    /// Cache misses settled by the exact engine's truth tables.
+    pub exact_answers: u64,
+    /// Nanoseconds inside the solver, when a clock was given ([`Reasoner::set_clock`]).
+    pub solver_nanos: u64,
     /// Distinct knowledge bases.
     pub kbs: usize,
     /// Clauses in the solver.
@@ -65,13 +84,55 @@ pub struct TraceEntry {
     pub answer: bool,
 }
 
+/// The cached answers about one KB that need no constraint: consistency,
+/// success, and per time point whether it was executed.
+#[derive(Clone, Default)]
+struct KbFacts {
+    consistent: Option<bool>,
+    success: Option<bool>,
+    /// Two bits per time point: known, executed.
+    executed: Box<[u64]>,
+}
+
+impl KbFacts {
+    fn executed(&self, e: TimePointId) -> Option<bool> {
+        let i = 2 * e.0 as usize;
+        let word = *self.executed.get(i / 64)?;
+        ((word >> (i % 64)) & 1 == 1).then_some((word >> (i % 64 + 1)) & 1 == 1)
+    }
+
+    fn set_executed(&mut self, e: TimePointId, answer: bool, time_points: usize) {
+        if self.executed.is_empty() {
+            self.executed = vec![0; (2 * time_points).div_ceil(64).max(1)].into_boxed_slice();
+        }
+        let i = 2 * e.0 as usize;
+        self.executed[i / 64] |= (1 | (u64::from(answer) << 1)) << (i % 64);
+    }
+}
+
+/// A clock in nanoseconds, given by the caller to measure time inside the solver.
+pub type Clock = Box<dyn FnMut() -> u64 + Send>;
+
 /// One solver for all knowledge bases of a task, with their query cache.
 pub struct Reasoner {
     solver: Solver<'static>,
     encoding: Encoding,
+    engine: Engine,
+    witnesses: Witnesses,
+    cores: Cores,
+    exact: Option<Exact>,
+    /// Time points each constraint asserts as a top-level conjunct (computed on first use).
+    asserted: Vec<Option<Box<[TimePointId]>>>,
+    model_values: Vec<u32>,
+    /// The time point of each extra literal of the current `suc` call.
+    unexecuted_of_extra: Vec<TimePointId>,
+    model_times: Vec<bool>,
+    clock: Option<Clock>,
     kbs: Vec<Box<[ConstraintId]>>,
     kb_index: FastMap<Box<[ConstraintId]>, KbId>,
     cache: FastMap<(KbId, Query), bool>,
+    /// The answers about whole KBs (consistency, success, executed time points), by KB id.
+    facts: Vec<KbFacts>,
     edits: FastMap<(KbId, ConstraintId, bool), KbId>,
     assumptions: Vec<Lit>,
     stats: ReasonerStats,
@@ -79,23 +140,70 @@ pub struct Reasoner {
 }
 
 impl Reasoner {
-    /// A reasoner over the vocabulary of `language` (base clauses only).
+    /// A reasoner over the vocabulary of `language` (base clauses only), with
+    /// the default engine ([`Engine::Auto`]).
     pub fn new(language: &Language) -> Self {
         let mut solver = Solver::new();
         let encoding = Encoding::new(&mut solver, language.vocabulary());
         let mut r = Reasoner {
             solver,
             encoding,
+            engine: Engine::Witness,
+            witnesses: Witnesses::new(language.vocabulary()),
+            cores: Cores::default(),
+            exact: None,
+            asserted: Vec::new(),
+            model_values: Vec::new(),
+            unexecuted_of_extra: Vec::new(),
+            model_times: Vec::new(),
+            clock: None,
             kbs: Vec::new(),
             kb_index: FastMap::default(),
             cache: FastMap::default(),
+            facts: Vec::new(),
             edits: FastMap::default(),
             assumptions: Vec::new(),
             stats: ReasonerStats::default(),
             trace: None,
         };
         r.kb(std::iter::empty());
+        // Auto never fails: it falls back to the witness engine.
+        let _ = r.set_engine(language, Engine::Auto);
         r
+    }
+
+    /// A reasoner with the given engine; [`Engine::Exact`] is refused for a
+    /// task with more than [`super::EXACT_MAX_ASSIGNMENTS`] total assignments.
+    pub fn with_engine(language: &Language, engine: Engine) -> Result<Self> {
+        let mut r = Reasoner::new(language);
+        r.set_engine(language, engine)?;
+        Ok(r)
+    }
+
+    /// Change the engine; cached answers stay (every engine gives the same answers).
+    pub fn set_engine(&mut self, language: &Language, engine: Engine) -> Result<()> {
+        let voc = language.vocabulary();
+        let resolved = match engine {
+            Engine::Auto if exact::assignments(voc) <= super::EXACT_MAX_ASSIGNMENTS => Engine::Exact,
+            Engine::Auto => Engine::Witness,
+            e => e,
+        };
+        if resolved == Engine::Exact && self.exact.is_none() {
+            self.exact = Some(Exact::new(voc)?);
+        }
+        self.engine = resolved;
+        Ok(())
+    }
+
+    /// The engine in use (`Auto` resolved to the one it chose).
+    pub fn engine(&self) -> Engine {
+        self.engine
+    }
+
+    /// Give a clock (nanoseconds) to measure the time spent inside the solver
+    /// ([`ReasonerStats::solver_nanos`]); the core never reads a clock itself.
+    pub fn set_clock(&mut self, clock: Option<Clock>) {
+        self.clock = clock;
     }
 
     /// Intern the knowledge base holding exactly these constraints.
@@ -177,26 +285,106 @@ impl Reasoner {
         if !self.consistent(language, kb) {
             return false;
         }
-        let extra: Vec<Lit> = assignments.iter().map(|&(v, d)| self.encoding.value_lit(v, d)).collect();
         self.stats.queries += 1;
-        let answer = self.solve(language, kb, Some(&extra));
+        let answer = match self.engine {
+            Engine::Exact => {
+                self.stats.exact_answers += 1;
+                let ex = self.exact.as_mut().expect("exact engine without tables");
+                ex.prepare_kb(language, kb, &self.kbs[kb.0 as usize]);
+                let mut rows: Vec<u64> = ex.kb().to_vec();
+                for &(v, d) in assignments {
+                    for (x, y) in rows.iter_mut().zip(ex.value(v, d)) {
+                        *x &= y;
+                    }
+                }
+                rows.iter().any(|&x| x != 0)
+            }
+            engine => {
+                let mut m = if engine == Engine::Witness { self.witness_kb(language, kb) } else { 0 };
+                for &(v, d) in assignments {
+                    m &= self.witnesses.value(v, d);
+                }
+                if m != 0 {
+                    self.stats.witness_answers += 1;
+                    true
+                } else {
+                    let extra: Vec<Lit> = assignments.iter().map(|&(v, d)| self.encoding.value_lit(v, d)).collect();
+                    self.solve(language, kb, &extra, None)
+                }
+            }
+        };
         if let Some(t) = &mut self.trace {
             t.push(TraceEntry { kb, query: TracedQuery::SatisfiableWith(assignments.to_vec()), answer });
         }
         answer
     }
 
+    /// The cached answer, if any.
+    fn cached(&mut self, kb: KbId, query: Query) -> Option<bool> {
+        let facts = self.facts.get(kb.0 as usize);
+        match query {
+            Query::Consistent => facts.and_then(|f| f.consistent),
+            Query::Success => facts.and_then(|f| f.success),
+            Query::Executed(e) => facts.and_then(|f| f.executed(e)),
+            _ => self.cache.get(&(kb, query)).copied(),
+        }
+    }
+
+    fn remember(&mut self, kb: KbId, query: Query, answer: bool, time_points: usize) {
+        let i = kb.0 as usize;
+        if i >= self.facts.len() {
+            self.facts.resize_with(i + 1, KbFacts::default);
+        }
+        let f = &mut self.facts[i];
+        match query {
+            Query::Consistent => f.consistent = Some(answer),
+            Query::Success => f.success = Some(answer),
+            Query::Executed(e) => f.set_executed(e, answer, time_points),
+            _ => {
+                self.cache.insert((kb, query), answer);
+            }
+        }
+    }
+
     /// Answer a query, from the cache when possible.
     pub fn ask(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
         self.stats.queries += 1;
-        if let Some(&a) = self.cache.get(&(kb, query)) {
+        if let Some(a) = self.cached(kb, query) {
             self.stats.cache_hits += 1;
             return a;
         }
+        if let (Query::Executed(e), Engine::Witness | Engine::Exact) = (query, self.engine) {
+            return self.executed_row(language, kb, e);
+        }
         let answer = self.compute(language, kb, query);
-        self.cache.insert((kb, query), answer);
+        self.remember(kb, query, answer, language.vocabulary().time_points().len());
         if let Some(t) = &mut self.trace {
             t.push(TraceEntry { kb, query: TracedQuery::Query(query), answer });
+        }
+        answer
+    }
+
+    /// `KB ⊨ e` for every time point at once (the witness and exact engines),
+    /// recorded as one query each; returns the answer for `asked`.
+    fn executed_row(&mut self, language: &Language, kb: KbId, asked: TimePointId) -> bool {
+        let n = language.vocabulary().time_points().len();
+        let mut answer = false;
+        for i in 0..n {
+            let e = TimePointId(i as u32);
+            let a = match self.cached(kb, Query::Executed(e)) {
+                Some(a) => a,
+                None => {
+                    let a = self.compute(language, kb, Query::Executed(e));
+                    self.remember(kb, Query::Executed(e), a, n);
+                    if let Some(t) = &mut self.trace {
+                        t.push(TraceEntry { kb, query: TracedQuery::Query(Query::Executed(e)), answer: a });
+                    }
+                    a
+                }
+            };
+            if e == asked {
+                answer = a;
+            }
         }
         answer
     }
@@ -227,30 +415,183 @@ impl Reasoner {
         if query != Query::Consistent && !self.consistent(language, kb) {
             return matches!(query, Query::Entails(_) | Query::Executed(_));
         }
+        match self.engine {
+            Engine::Exact => self.compute_exact(language, kb, query),
+            Engine::Witness => self.compute_witness(language, kb, query),
+            Engine::Sat | Engine::Auto => self.compute_sat(language, kb, query),
+        }
+    }
+
+    /// The time points `e` of the KB's consistent successors not executed: `X` of `suc`.
+    fn unexecuted(&mut self, language: &Language, kb: KbId) -> Vec<TimePointId> {
+        let n = language.vocabulary().time_points().len();
+        (0..n).map(|i| TimePointId(i as u32)).filter(|&e| !self.executed(language, kb, e)).collect()
+    }
+
+    /// One solver call per query (the first release's engine).
+    fn compute_sat(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
         match query {
-            Query::Consistent => self.solve(language, kb, None),
+            Query::Consistent => self.solve(language, kb, &[], None),
             Query::Entails(c) => {
                 let l = self.lit(language, c);
-                !self.solve(language, kb, Some(&[!l]))
+                !self.solve(language, kb, &[!l], None)
             }
             Query::Satisfiable(c) => {
                 let l = self.lit(language, c);
-                self.solve(language, kb, Some(&[l]))
+                self.solve(language, kb, &[l], None)
             }
             Query::Executed(e) => {
                 let l = self.encoding.time_lit(e);
-                !self.solve(language, kb, Some(&[!l]))
+                !self.solve(language, kb, &[!l], None)
             }
             Query::Success => {
                 let voc = language.vocabulary();
-                let mut extra = Vec::new();
-                for i in 0..voc.time_points().len() {
-                    let e = TimePointId(i as u32);
-                    if !self.executed(language, kb, e) {
-                        extra.push(self.encoding.not_guard_lit(&mut self.solver, e, voc));
+                let extra: Vec<Lit> = self
+                    .unexecuted(language, kb)
+                    .into_iter()
+                    .map(|e| self.encoding.not_guard_lit(&mut self.solver, e, voc))
+                    .collect();
+                self.solve(language, kb, &extra, None)
+            }
+        }
+    }
+
+    /// Truth tables: no solver.
+    fn compute_exact(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
+        let unexecuted = if query == Query::Success { self.unexecuted(language, kb) } else { Vec::new() };
+        self.stats.exact_answers += 1;
+        let ex = self.exact.as_mut().expect("exact engine without tables");
+        ex.prepare_kb(language, kb, &self.kbs[kb.0 as usize]);
+        match query {
+            Query::Consistent => ex.kb().iter().any(|&x| x != 0),
+            Query::Entails(c) => {
+                ex.prepare_constraint(language, c);
+                !exact::escapes(ex.kb(), ex.constraint(c))
+            }
+            Query::Satisfiable(c) => {
+                ex.prepare_constraint(language, c);
+                exact::meets(ex.kb(), ex.constraint(c))
+            }
+            Query::Executed(e) => !exact::escapes(ex.kb(), ex.time(e)),
+            Query::Success => {
+                let mut rows: Vec<u64> = ex.kb().to_vec();
+                for e in unexecuted {
+                    for (x, y) in rows.iter_mut().zip(ex.not_guard(e)) {
+                        *x &= y;
                     }
                 }
-                self.solve(language, kb, Some(&extra))
+                rows.iter().any(|&x| x != 0)
+            }
+        }
+    }
+
+    /// The kept witnesses that satisfy the KB.
+    fn witness_kb(&mut self, language: &Language, kb: KbId) -> u128 {
+        self.witnesses.kb(language, kb, &self.kbs[kb.0 as usize])
+    }
+
+    /// Does a member of the KB assert `e` as a top-level conjunct?
+    fn asserts(&mut self, language: &Language, kb: KbId, e: TimePointId) -> bool {
+        for i in 0..self.kbs[kb.0 as usize].len() {
+            let c = self.kbs[kb.0 as usize][i];
+            let j = c.0 as usize;
+            if j >= self.asserted.len() {
+                self.asserted.resize(j + 1, None);
+            }
+            let times = self.asserted[j].get_or_insert_with(|| {
+                let expr = &language.constraint(c).expr;
+                let parts: &[Expr] = match expr {
+                    Expr::And(parts) => parts,
+                    other => std::slice::from_ref(other),
+                };
+                parts.iter().filter_map(|p| if let Expr::Time(t) = p { Some(*t) } else { None }).collect()
+            });
+            if times.contains(&e) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Witnesses, cores and syntax first; the solver for the rest.
+    fn compute_witness(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
+        let kb_mask = self.witness_kb(language, kb);
+        let settled_by_core = |r: &Self, q: Query| r.cores.settles(q, &r.kbs[kb.0 as usize], &[]);
+        match query {
+            Query::Consistent => {
+                if kb_mask != 0 {
+                    self.stats.witness_answers += 1;
+                    return true;
+                }
+                if settled_by_core(self, Query::Consistent) {
+                    self.stats.core_answers += 1;
+                    return false;
+                }
+                self.solve(language, kb, &[], Some(Query::Consistent))
+            }
+            Query::Entails(c) => {
+                if self.contains(kb, c) {
+                    self.stats.syntactic_answers += 1;
+                    return true;
+                }
+                if kb_mask & !self.witnesses.constraint(language, c) != 0 {
+                    self.stats.witness_answers += 1;
+                    return false;
+                }
+                if settled_by_core(self, query) {
+                    self.stats.core_answers += 1;
+                    return true;
+                }
+                let l = self.lit(language, c);
+                !self.solve(language, kb, &[!l], Some(query))
+            }
+            Query::Satisfiable(c) => {
+                if kb_mask & self.witnesses.constraint(language, c) != 0 {
+                    self.stats.witness_answers += 1;
+                    return true;
+                }
+                if settled_by_core(self, query) {
+                    self.stats.core_answers += 1;
+                    return false;
+                }
+                let l = self.lit(language, c);
+                self.solve(language, kb, &[l], Some(query))
+            }
+            Query::Executed(e) => {
+                if self.asserts(language, kb, e) {
+                    self.stats.syntactic_answers += 1;
+                    return true;
+                }
+                if kb_mask & !self.witnesses.time(e) != 0 {
+                    self.stats.witness_answers += 1;
+                    return false;
+                }
+                if settled_by_core(self, query) {
+                    self.stats.core_answers += 1;
+                    return true;
+                }
+                let l = self.encoding.time_lit(e);
+                !self.solve(language, kb, &[!l], Some(query))
+            }
+            Query::Success => {
+                let voc = language.vocabulary();
+                let unexecuted = self.unexecuted(language, kb);
+                let mut m = self.witness_kb(language, kb);
+                for &e in &unexecuted {
+                    m &= self.witnesses.not_guard(voc, e);
+                }
+                if m != 0 {
+                    self.stats.witness_answers += 1;
+                    return true;
+                }
+                if self.cores.settles(Query::Success, &self.kbs[kb.0 as usize], &unexecuted) {
+                    self.stats.core_answers += 1;
+                    return false;
+                }
+                let extra: Vec<Lit> =
+                    unexecuted.iter().map(|&e| self.encoding.not_guard_lit(&mut self.solver, e, voc)).collect();
+                self.unexecuted_of_extra = unexecuted;
+                self.solve(language, kb, &extra, Some(Query::Success))
             }
         }
     }
@@ -260,21 +601,88 @@ impl Reasoner {
         self.encoding.constraint_lit(&mut self.solver, c, expr)
     }
 
-    /// SAT(KB ∧ extra) with the KB's activation literals as assumptions.
-    fn solve(&mut self, language: &Language, kb: KbId, extra: Option<&[Lit]>) -> bool {
+    /// SAT(KB ∧ extra) with the KB's activation literals as assumptions. With
+    /// the witness engine, a model is kept as a witness, and an unsatisfiable
+    /// core as a core of `core_query` (of `Consistent` when it does not use `extra`).
+    fn solve(&mut self, language: &Language, kb: KbId, extra: &[Lit], core_query: Option<Query>) -> bool {
         let mut assumptions = std::mem::take(&mut self.assumptions);
         assumptions.clear();
         for i in 0..self.kbs[kb.0 as usize].len() {
             let c = self.kbs[kb.0 as usize][i];
             assumptions.push(self.lit(language, c));
         }
-        assumptions.extend_from_slice(extra.unwrap_or(&[]));
+        let members = assumptions.len();
+        assumptions.extend_from_slice(extra);
         self.solver.assume(&assumptions);
         self.stats.sat_calls += 1;
+        let started = self.clock.as_mut().map(|c| c());
         // Without proof output varisat's solve cannot fail.
         let answer = self.solver.solve().expect("varisat solve without proof output");
+        if let (Some(t0), Some(clock)) = (started, self.clock.as_mut()) {
+            self.stats.solver_nanos += clock().saturating_sub(t0);
+        }
+        if self.engine == Engine::Witness {
+            if answer {
+                self.keep_model();
+            } else if let Some(q) = core_query {
+                self.keep_core(q, kb, &assumptions, members);
+            }
+        }
         self.assumptions = assumptions;
         answer
+    }
+
+    /// Keep the solver's last model as a witness.
+    fn keep_model(&mut self) {
+        if let Some(model) = self.solver.model() {
+            self.encoding.read_model(&model, &mut self.model_values, &mut self.model_times);
+            self.witnesses.insert(&self.model_values, &self.model_times);
+        }
+    }
+
+    /// After `assumptions` (the KB's `members` activation literals, then the
+    /// query's extra literals) were refuted, keep a core for `query`. varisat's
+    /// failed core is not always a refutation on its own (seen on random
+    /// tasks), so it is checked by one more call, and all the assumptions kept
+    /// when the check fails.
+    fn keep_core(&mut self, query: Query, kb: KbId, assumptions: &[Lit], members: usize) {
+        // Which members and extra literals a set of literals stands for (a
+        // literal may stand for a member and an extra literal at once: count both).
+        let core_of = |r: &Self, lits: &[Lit]| -> (Core, bool) {
+            let mut used_extra = false;
+            let (mut cs, mut ts) = (Vec::new(), Vec::new());
+            for l in lits {
+                for (i, a) in assumptions.iter().enumerate() {
+                    if a == l {
+                        if i < members {
+                            cs.push(r.kbs[kb.0 as usize][i]);
+                        } else {
+                            used_extra = true;
+                            if query == Query::Success {
+                                ts.push(r.unexecuted_of_extra[i - members]);
+                            }
+                        }
+                    }
+                }
+            }
+            cs.sort_unstable();
+            cs.dedup();
+            ts.sort_unstable();
+            ts.dedup();
+            (Core { members: cs.into(), unexecuted: ts.into() }, used_extra)
+        };
+        let lits: Vec<Lit> = self.solver.failed_core().map(<[Lit]>::to_vec).unwrap_or_default();
+        let (mut core, mut used_extra) = core_of(self, &lits);
+        if lits.len() < assumptions.len() {
+            self.solver.assume(&lits);
+            self.stats.sat_calls += 1;
+            if self.solver.solve().expect("varisat solve without proof output") {
+                // Any total assignment is a witness for the KBs it satisfies.
+                self.keep_model();
+                (core, used_extra) = core_of(self, assumptions);
+            }
+        }
+        self.cores.keep(if used_extra { query } else { Query::Consistent }, core);
     }
 
     /// Counters so far.

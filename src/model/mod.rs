@@ -12,5 +12,5 @@ mod world_set;
 pub use plausibility::Plausibility;
 pub use plausibility_model::{PlausibilityModel, WorldId, MAX_WORLDS};
 pub use state::State;
-pub use truth::Truth;
+pub use truth::{extension_by_id, ExtensionMemo, Truth};
 pub use world_set::WorldSet;

@@ -2,42 +2,87 @@
 //! Logic on Knowledge Bases"): `in(c)`, `entailed(c)`, `sat(c)`, `suc` at a
 //! world's KB, and `(M,w) ⊨ B_a^ψ φ` iff `min_a([ψ] ∩ cc_a(w)) ⊆ [φ]`.
 //!
-//! Truth is computed as extensions `[φ]_M` over all worlds at once; each
-//! subformula's extension is memoised per model, and every KB question goes
-//! through the reasoner's cache.
+//! Truth is computed as extensions `[φ]_M` over all worlds at once. Formulas
+//! are interned in a [`FormulaTable`] and evaluated by id: each subformula's
+//! extension is memoised per (model, formula id), and every KB question goes
+//! through the reasoner's cache (`docs/algorithm.md`, "The workspace").
 
 use super::plausibility_model::PlausibilityModel;
 use super::state::State;
 use super::world_set::WorldSet;
+use crate::kb::hash::FastMap;
 use crate::kb::{Query, Reasoner};
-use crate::logic::{Formula, Language};
-use std::collections::HashMap;
+use crate::logic::{Formula, FormulaId, FormulaNode, FormulaTable, Language};
+
+/// Extensions remembered per (model slot, interned formula): the memo that
+/// [`extension_by_id`] fills, one per set of models sharing a [`FormulaTable`].
+pub type ExtensionMemo = FastMap<(u32, FormulaId), WorldSet>;
 
 /// Evaluates formulas on one model; remembers the extensions it computed.
 pub struct Truth<'m> {
     model: &'m PlausibilityModel,
-    memo: HashMap<Formula, WorldSet>,
+    table: FormulaTable,
+    memo: ExtensionMemo,
 }
 
 impl<'m> Truth<'m> {
     /// An evaluator for `model`.
     pub fn new(model: &'m PlausibilityModel) -> Self {
-        Truth { model, memo: HashMap::new() }
+        Truth { model, table: FormulaTable::new(), memo: ExtensionMemo::default() }
     }
 
     /// `[φ]_M`: the worlds where `φ` holds.
     pub fn extension(&mut self, language: &Language, reasoner: &mut Reasoner, f: &Formula) -> WorldSet {
-        if let Some(s) = self.memo.get(f) {
-            return s.clone();
-        }
-        let s = self.compute(language, reasoner, f);
-        self.memo.insert(f.clone(), s.clone());
-        s
+        self.extension_ref(language, reasoner, f).clone()
+    }
+
+    /// `[φ]_M`, borrowed from the evaluator's memo.
+    pub fn extension_ref(&mut self, language: &Language, reasoner: &mut Reasoner, f: &Formula) -> &WorldSet {
+        let id = self.table.intern(f);
+        extension_by_id(self.model, 0, &self.table, language, reasoner, &mut self.memo, id)
     }
 
     /// `(M, w) ⊨ φ`.
     pub fn holds_at(&mut self, language: &Language, reasoner: &mut Reasoner, f: &Formula, w: usize) -> bool {
-        self.extension(language, reasoner, f).contains(w)
+        self.extension_ref(language, reasoner, f).contains(w)
+    }
+}
+
+/// `[φ]_M` for the interned formula `id` on `model`, memoised in `memo` under
+/// `(slot, id)` together with the extensions of its subformulas. `slot` names
+/// the model: one memo may serve many models, each under its own slot.
+pub fn extension_by_id<'c>(
+    model: &PlausibilityModel,
+    slot: u32,
+    table: &FormulaTable,
+    language: &Language,
+    reasoner: &mut Reasoner,
+    memo: &'c mut ExtensionMemo,
+    id: FormulaId,
+) -> &'c WorldSet {
+    let eval = Eval { model, slot, table, language };
+    eval.get(reasoner, memo, id)
+}
+
+/// What one evaluation needs besides the reasoner and the memo.
+struct Eval<'a> {
+    model: &'a PlausibilityModel,
+    slot: u32,
+    table: &'a FormulaTable,
+    language: &'a Language,
+}
+
+/// Classes of an agent whose per-class scratch lives on the stack.
+const STACK_CLASSES: usize = 128;
+
+impl Eval<'_> {
+    fn get<'c>(&self, reasoner: &mut Reasoner, memo: &'c mut ExtensionMemo, id: FormulaId) -> &'c WorldSet {
+        let key = (self.slot, id);
+        if !memo.contains_key(&key) {
+            let s = self.compute(reasoner, memo, id);
+            memo.insert(key, s);
+        }
+        &memo[&key]
     }
 
     fn kb_atom(&self, reasoner: &mut Reasoner, test: impl Fn(&mut Reasoner, crate::kb::KbId) -> bool) -> WorldSet {
@@ -50,77 +95,92 @@ impl<'m> Truth<'m> {
         s
     }
 
-    fn compute(&mut self, language: &Language, reasoner: &mut Reasoner, f: &Formula) -> WorldSet {
+    fn compute(&self, reasoner: &mut Reasoner, memo: &mut ExtensionMemo, id: FormulaId) -> WorldSet {
         let n = self.model.len();
-        match f {
-            Formula::True => WorldSet::full(n),
-            Formula::False => WorldSet::empty(n),
-            Formula::In(c) => self.kb_atom(reasoner, |r, kb| r.contains(kb, *c)),
-            Formula::Entailed(c) => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Entails(*c))),
-            Formula::Sat(c) => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Satisfiable(*c))),
-            Formula::Suc => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Success)),
-            Formula::Not(g) => self.extension(language, reasoner, g).complement(),
-            Formula::And(gs) => {
+        let language = self.language;
+        match self.table.node(id) {
+            FormulaNode::True => WorldSet::full(n),
+            FormulaNode::False => WorldSet::empty(n),
+            FormulaNode::In(c) => self.kb_atom(reasoner, |r, kb| r.contains(kb, c)),
+            FormulaNode::Entailed(c) => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Entails(c))),
+            FormulaNode::Sat(c) => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Satisfiable(c))),
+            FormulaNode::Suc => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Success)),
+            FormulaNode::Not(g) => self.get(reasoner, memo, g).complement(),
+            FormulaNode::And(ops) => {
                 let mut s = WorldSet::full(n);
-                for g in gs {
-                    s = s.and(&self.extension(language, reasoner, g));
+                for &g in self.table.operands(ops) {
+                    s.and_with(self.get(reasoner, memo, g));
                 }
                 s
             }
-            Formula::Or(gs) => {
+            FormulaNode::Or(ops) => {
                 let mut s = WorldSet::empty(n);
-                for g in gs {
-                    s = s.or(&self.extension(language, reasoner, g));
+                for &g in self.table.operands(ops) {
+                    s.or_with(self.get(reasoner, memo, g));
                 }
                 s
             }
-            Formula::Implies(a, b) => {
-                let a = self.extension(language, reasoner, a);
-                a.complement().or(&self.extension(language, reasoner, b))
+            FormulaNode::Implies(a, b) => {
+                let mut s = self.get(reasoner, memo, a).complement();
+                s.or_with(self.get(reasoner, memo, b));
+                s
             }
-            Formula::Iff(a, b) => {
-                let a = self.extension(language, reasoner, a);
-                let b = self.extension(language, reasoner, b);
-                a.and(&b).or(&a.complement().and(&b.complement()))
+            FormulaNode::Iff(a, b) => {
+                let a = self.get(reasoner, memo, a).clone();
+                let b = self.get(reasoner, memo, b);
+                a.and(b).or(&a.complement().and(&b.complement()))
             }
-            Formula::Believes { agent, condition, body } => {
+            FormulaNode::Believes { agent, condition, body } => {
                 let cond = match condition {
-                    Some(c) => self.extension(language, reasoner, c),
+                    Some(c) => self.get(reasoner, memo, c).clone(),
                     None => WorldSet::full(n),
                 };
-                let body = self.extension(language, reasoner, body);
-                let order = self.model.order();
-                let a = agent.0 as usize;
-                // Per class: the least rank among [ψ]-worlds, then whether all of those are φ-worlds.
-                let classes = order.class_count(a);
-                let mut best = vec![u32::MAX; classes];
-                for w in cond.iter() {
-                    let k = order.class(a, w) as usize;
-                    best[k] = best[k].min(order.rank(a, w));
-                }
-                let mut ok = vec![true; classes];
-                for w in cond.iter() {
-                    let k = order.class(a, w) as usize;
-                    if order.rank(a, w) == best[k] && !body.contains(w) {
-                        ok[k] = false;
-                    }
-                }
-                let mut s = WorldSet::empty(n);
-                for w in 0..n {
-                    if ok[order.class(a, w) as usize] {
-                        s.insert(w);
-                    }
-                }
-                s
+                let body = self.get(reasoner, memo, body);
+                believes(self.model, agent.0 as usize, &cond, body)
             }
         }
     }
 }
 
+/// `[B_a^ψ φ]` from `[ψ]` and `[φ]`: per class of `a`, the least rank among
+/// `[ψ]`-worlds, then whether all of those are `[φ]`-worlds.
+fn believes(model: &PlausibilityModel, a: usize, cond: &WorldSet, body: &WorldSet) -> WorldSet {
+    let order = model.order();
+    let (class, rank) = (order.classes_of(a), order.ranks_of(a));
+    let classes = order.class_count(a);
+    let mut stack = [u32::MAX; STACK_CLASSES];
+    let mut heap = Vec::new();
+    let best: &mut [u32] = if classes <= STACK_CLASSES {
+        &mut stack[..classes]
+    } else {
+        heap.resize(classes, u32::MAX);
+        &mut heap
+    };
+    for w in cond.iter() {
+        let k = class[w] as usize;
+        best[k] = best[k].min(rank[w]);
+    }
+    let mut bad = WorldSet::empty(classes);
+    for w in cond.iter() {
+        let k = class[w] as usize;
+        if rank[w] == best[k] && !body.contains(w) {
+            bad.insert(k);
+        }
+    }
+    let mut s = WorldSet::empty(model.len());
+    for (w, &k) in class.iter().enumerate() {
+        if !bad.contains(k as usize) {
+            s.insert(w);
+        }
+    }
+    s
+}
+
 impl State {
     /// `s ⊨ φ`: `φ` holds at every designated world.
     pub fn satisfies(&self, language: &Language, reasoner: &mut Reasoner, f: &Formula) -> bool {
-        let ext = Truth::new(self.model()).extension(language, reasoner, f);
+        let mut truth = Truth::new(self.model());
+        let ext = truth.extension_ref(language, reasoner, f);
         self.designated().iter().all(|&w| ext.contains(w))
     }
 }

@@ -4,7 +4,8 @@
 
 use super::act::{Act, ActKind};
 use super::workspace::{StateId, Workspace};
-use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, TimePointId, VarId};
+use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, TimePointId, VarId};
+use std::rc::Rc;
 
 /// Which kinds of action an agent may take in a search.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
@@ -50,18 +51,41 @@ impl ActionTypes {
 }
 
 impl Workspace {
-    /// `B_a φ`.
-    fn believes(&mut self, s: StateId, a: AgentId, f: Formula) -> bool {
-        self.holds(s, &f.believed_by(a))
+    /// `B_a φ` for the interned `φ`.
+    fn believes_id(&mut self, s: StateId, a: AgentId, f: FormulaId) -> bool {
+        let b = self.formulas.believes(a, f);
+        self.holds_id(s, b)
+    }
+
+    /// The query constraint `e` of time point `e` (interned once).
+    fn time_constraint(&mut self, e: TimePointId) -> Option<ConstraintId> {
+        let i = e.0 as usize;
+        if self.time_constraints.len() <= i {
+            self.time_constraints.resize(i + 1, None);
+        }
+        if let Some(c) = self.time_constraints[i] {
+            return c;
+        }
+        let c = self.language.intern(&Expr::Time(e), ConstraintKind::Query).ok();
+        self.time_constraints[i] = Some(c);
+        c
     }
 
     /// Time points that `a` owns, not executed at `s`, that `a` believes feasible.
     pub fn executable(&mut self, s: StateId, a: AgentId) -> Vec<TimePointId> {
-        let mine: Vec<TimePointId> = self.library.time_points_of(a).collect();
         let mut out = Vec::new();
-        for e in mine {
-            let Ok(c) = self.language.intern(&Expr::Time(e), ConstraintKind::Query) else { continue };
-            if !self.holds(s, &Formula::Entailed(c)) && self.believes(s, a, Formula::Sat(c)) {
+        for i in 0..self.language.vocabulary().time_points().len() {
+            let e = TimePointId(i as u32);
+            if self.library.owner(e) != a {
+                continue;
+            }
+            let Some(c) = self.time_constraint(e) else { continue };
+            let entailed = self.formulas.entailed(c);
+            if self.holds_id(s, entailed) {
+                continue;
+            }
+            let sat = self.formulas.sat(c);
+            if self.believes_id(s, a, sat) {
                 out.push(e);
             }
         }
@@ -83,29 +107,52 @@ impl Workspace {
         out
     }
 
+    /// The intent constraints `v = d` of every variable (outer) and value
+    /// (inner), `None` where the language is full; interned on first use, in
+    /// the order variable by variable, value by value.
+    fn intent_table(&mut self) -> Rc<[Vec<Option<ConstraintId>>]> {
+        if let Some(t) = &self.intent_constraints {
+            return t.clone();
+        }
+        let vars = self.language.vocabulary().variables().len();
+        let mut table = Vec::with_capacity(vars);
+        for v in 0..vars as u32 {
+            let values = self.language.vocabulary().variables()[v as usize].values.len() as u32;
+            let ids = (0..values)
+                .map(|d| self.language.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent).ok())
+                .collect();
+            table.push(ids);
+        }
+        let t: Rc<[Vec<Option<ConstraintId>>]> = table.into();
+        self.intent_constraints = Some(t.clone());
+        t
+    }
+
     /// Intent constraints `v = d` that agent `a` may announce at `s`: every
     /// value of every variable, except the values that `a` believes every
     /// agent already sees as settled (`B_a ⋀_j B_j entailed(v = d)`). A value
     /// forced by `a`'s private knowledge stays a candidate: announcing it is
     /// what a partner who does not see it needs.
     fn intent_constraints(&mut self, s: StateId, a: AgentId) -> Vec<ConstraintId> {
-        let vars = self.language.vocabulary().variables().len();
-        let agents: Vec<AgentId> = self.language.agent_ids().collect();
+        let table = self.intent_table();
+        let agents = self.language.agent_ids().count();
         let mut out = Vec::new();
-        for v in 0..vars as u32 {
-            let values = self.language.vocabulary().variables()[v as usize].values.len() as u32;
-            let mut ids = Vec::new();
+        let mut parts: Vec<FormulaId> = Vec::with_capacity(agents);
+        for values in table.iter() {
             let mut settled = false;
-            for d in 0..values {
-                let Ok(c) = self.language.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent) else { continue };
-                let all = Formula::all(agents.iter().map(|&j| Formula::Entailed(c).believed_by(j)).collect());
-                if self.believes(s, a, all) {
+            for &c in values.iter().flatten() {
+                let entailed = self.formulas.entailed(c);
+                parts.clear();
+                for j in 0..agents {
+                    parts.push(self.formulas.believes(AgentId(j as u8), entailed));
+                }
+                let all = self.formulas.all(&parts);
+                if self.believes_id(s, a, all) {
                     settled = true;
                 }
-                ids.push(c);
             }
             if !settled {
-                out.extend(ids);
+                out.extend(values.iter().flatten());
             }
         }
         out
@@ -126,20 +173,28 @@ impl Workspace {
         if types.explanation {
             let everyone_else: Vec<AgentId> = self.language.agent_ids().filter(|&b| b != a).collect();
             let n = self.state(s).model().len();
+            let mut parts: Vec<FormulaId> = Vec::with_capacity(everyone_else.len());
             for &c in &constraints {
-                for phi in [Formula::In(c), Formula::In(c).not()] {
-                    if !self.believes(s, a, phi.clone()) {
+                let yes = self.formulas.in_kb(c);
+                let no = self.formulas.not(yes);
+                for (phi, negated) in [(yes, false), (no, true)] {
+                    let believed = self.formulas.believes(a, phi);
+                    if !self.holds_id(s, believed) {
                         continue;
                     }
-                    let all_know = Formula::all(everyone_else.iter().map(|&b| phi.clone().believed_by(b)).collect());
-                    if self.believes(s, a, all_know) {
+                    parts.clear();
+                    for &b in &everyone_else {
+                        parts.push(self.formulas.believes(b, phi));
+                    }
+                    let all_know = self.formulas.all(&parts);
+                    if self.believes_id(s, a, all_know) {
                         continue;
                     }
                     // Only an explanation that removes a world can change anything.
-                    if self.extension(s, &phi.clone().believed_by(a)).count() == n {
+                    if self.extension_id(s, believed).count() == n {
                         continue;
                     }
-                    out.push(Act::Explain(phi));
+                    out.push(Act::Explain(if negated { Formula::In(c).not() } else { Formula::In(c) }));
                 }
             }
         }
@@ -150,23 +205,25 @@ impl Workspace {
                     topics.push(c);
                 }
             }
-            let order = self.state(s).model().order().clone();
+            // a's most plausible worlds from each designated world: rank 0 of its class.
             let mine: Vec<usize> = {
                 let st = self.state(s);
-                let mut v: Vec<usize> =
-                    st.designated().iter().flat_map(|&w| order.min(a.0 as usize, order.cc(a.0 as usize, w))).collect();
-                v.sort_unstable();
-                v.dedup();
-                v
+                let order = st.model().order();
+                let (class, rank) = (order.classes_of(a.0 as usize), order.ranks_of(a.0 as usize));
+                (0..class.len())
+                    .filter(|&v| rank[v] == 0 && st.designated().iter().any(|&w| class[w] == class[v]))
+                    .collect()
             };
             for &b in others {
                 if b == a {
                     continue;
                 }
                 for &c in &topics {
-                    let phi = Formula::In(c);
-                    let yes = self.extension(s, &phi.clone().believed_by(b));
-                    let no = self.extension(s, &phi.clone().not().believed_by(b));
+                    let phi = self.formulas.in_kb(c);
+                    let not_phi = self.formulas.not(phi);
+                    let (yes_id, no_id) = (self.formulas.believes(b, phi), self.formulas.believes(b, not_phi));
+                    let yes = self.extension_id(s, yes_id).clone();
+                    let no = self.extension_id(s, no_id);
                     let answer = |w: usize| {
                         if yes.contains(w) {
                             0
@@ -177,14 +234,15 @@ impl Workspace {
                         }
                     };
                     if mine.iter().any(|&w| answer(w) != answer(mine[0])) {
-                        out.push(Act::Ask { to: b, formula: phi });
+                        out.push(Act::Ask { to: b, formula: Formula::In(c) });
                     }
                 }
             }
         }
         if types.intent {
             for c in self.intent_constraints(s, a) {
-                if self.believes(s, a, Formula::Sat(c)) {
+                let sat = self.formulas.sat(c);
+                if self.believes_id(s, a, sat) {
                     out.push(Act::Intent(c));
                 }
             }

@@ -1,14 +1,18 @@
 //! The shared work of a run: the task's language, reasoner and plan library,
 //! with interned states, cached transitions, cached truth and cached action
 //! models, so that thousands of search nodes share their work (paper,
-//! "Performance Optimization"; DESIGN.md §2, "canonical hash").
+//! "Performance Optimization"; `docs/algorithm.md`, "The workspace").
+//!
+//! Formulas are interned in the workspace's [`FormulaTable`]: truth is cached
+//! per (model, [`FormulaId`]) for every subformula, and actions are interned
+//! too, so a cache hit neither clones nor deep-hashes a formula.
 
 use super::act::Act;
 use crate::error::Result;
 use crate::kb::hash::FastMap;
 use crate::kb::Reasoner;
-use crate::logic::{AgentId, Formula, Language};
-use crate::model::{PlausibilityModel, State, Truth, WorldSet};
+use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language};
+use crate::model::{extension_by_id, ExtensionMemo, PlausibilityModel, State, WorldSet};
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
 use std::rc::Rc;
@@ -38,9 +42,10 @@ pub struct WorkspaceStats {
     pub updates: u64,
     /// Transitions answered from the cache.
     pub transition_hits: u64,
-    /// Formula extensions computed.
+    /// Formula extensions asked for and computed (subformulas computed on
+    /// the way are cached but not counted).
     pub extensions: u64,
-    /// Formula extensions answered from the cache.
+    /// Formula extensions asked for and answered from the cache.
     pub extension_hits: u64,
 }
 
@@ -52,15 +57,27 @@ pub struct Workspace {
     pub reasoner: Reasoner,
     /// The plan library.
     pub library: PlanLibrary,
+    /// The formulas asked about so far, interned (ids key the truth cache).
+    pub formulas: FormulaTable,
     states: Vec<State>,
     state_index: FastMap<u64, Vec<StateId>>,
     models: Vec<Rc<PlausibilityModel>>,
     model_index: FastMap<u64, Vec<usize>>,
     model_of: Vec<usize>,
-    transitions: FastMap<(StateId, AgentId, Act), std::result::Result<Transition, String>>,
-    extensions: FastMap<(usize, Formula), WorldSet>,
-    action_models: FastMap<(AgentId, Act), Rc<ActionModel>>,
+    /// Interned actions: index in `acts` by value.
+    act_index: FastMap<Act, u32>,
+    acts: Vec<Act>,
+    transitions: FastMap<(StateId, AgentId, u32), std::result::Result<Transition, String>>,
+    /// `[φ]` per (model index, formula id).
+    extensions: ExtensionMemo,
+    /// Action models per (actor, act index), with their preconditions interned.
+    action_models: FastMap<(AgentId, u32), (Rc<ActionModel>, Rc<[FormulaId]>)>,
     failure: Formula,
+    failure_id: FormulaId,
+    /// The query constraint `e` of each time point, once interned (candidates).
+    pub(super) time_constraints: Vec<Option<Option<ConstraintId>>>,
+    /// The intent constraints `v = d` of every variable and value, once interned (candidates).
+    pub(super) intent_constraints: Option<Rc<[Vec<Option<ConstraintId>>]>>,
     stats: WorkspaceStats,
 }
 
@@ -76,19 +93,27 @@ impl Workspace {
     /// A workspace over a task.
     pub fn new(mut language: Language, reasoner: Reasoner, library: PlanLibrary) -> Result<Self> {
         let failure = PlanLibrary::failure(&mut language)?;
+        let mut formulas = FormulaTable::new();
+        let failure_id = formulas.intern(&failure);
         Ok(Workspace {
             language,
             reasoner,
             library,
+            formulas,
             states: Vec::new(),
             state_index: FastMap::default(),
             models: Vec::new(),
             model_index: FastMap::default(),
             model_of: Vec::new(),
+            act_index: FastMap::default(),
+            acts: Vec::new(),
             transitions: FastMap::default(),
-            extensions: FastMap::default(),
+            extensions: ExtensionMemo::default(),
             action_models: FastMap::default(),
             failure,
+            failure_id,
+            time_constraints: Vec::new(),
+            intent_constraints: None,
             stats: WorkspaceStats::default(),
         })
     }
@@ -96,6 +121,16 @@ impl Workspace {
     /// The formula `entailed(false)`.
     pub fn failure(&self) -> &Formula {
         &self.failure
+    }
+
+    /// The id of `entailed(false)`.
+    pub fn failure_id(&self) -> FormulaId {
+        self.failure_id
+    }
+
+    /// The id of `f` in the workspace's formula table.
+    pub fn intern_formula(&mut self, f: &Formula) -> FormulaId {
+        self.formulas.intern(f)
     }
 
     /// Intern a state (contracted first); equal states get the same id.
@@ -157,48 +192,100 @@ impl Workspace {
 
     /// `[φ]` on the model of state `id` (cached per model).
     pub fn extension(&mut self, id: StateId, f: &Formula) -> WorldSet {
+        let f = self.formulas.intern(f);
+        self.extension_id(id, f).clone()
+    }
+
+    /// `[φ]` for the interned formula `f` on the model of state `id`, borrowed
+    /// from the cache (computed with its subformulas on a miss).
+    pub fn extension_id(&mut self, id: StateId, f: FormulaId) -> &WorldSet {
         let m = self.model_of[id.0 as usize];
-        if let Some(s) = self.extensions.get(&(m, f.clone())) {
+        let key = (m as u32, f);
+        if self.extensions.contains_key(&key) {
             self.stats.extension_hits += 1;
-            return s.clone();
+        } else {
+            self.stats.extensions += 1;
+            extension_by_id(
+                &self.models[m],
+                m as u32,
+                &self.formulas,
+                &self.language,
+                &mut self.reasoner,
+                &mut self.extensions,
+                f,
+            );
         }
-        self.stats.extensions += 1;
-        let model = self.models[m].clone();
-        let s = Truth::new(&model).extension(&self.language, &mut self.reasoner, f);
-        self.extensions.insert((m, f.clone()), s.clone());
-        s
+        &self.extensions[&key]
     }
 
     /// `s ⊨ φ`: true at every designated world.
     pub fn holds(&mut self, id: StateId, f: &Formula) -> bool {
-        let ext = self.extension(id, f);
+        let f = self.formulas.intern(f);
+        self.holds_id(id, f)
+    }
+
+    /// `s ⊨ φ` for the interned formula `f`.
+    pub fn holds_id(&mut self, id: StateId, f: FormulaId) -> bool {
+        let key = (self.model_of[id.0 as usize] as u32, f);
+        if let Some(ext) = self.extensions.get(&key) {
+            self.stats.extension_hits += 1;
+            return self.states[id.0 as usize].designated().iter().all(|&w| ext.contains(w));
+        }
+        self.extension_id(id, f);
+        let ext = &self.extensions[&key];
         self.states[id.0 as usize].designated().iter().all(|&w| ext.contains(w))
     }
 
     /// `(M, w) ⊨ φ`.
     pub fn holds_at(&mut self, id: StateId, f: &Formula, w: usize) -> bool {
-        self.extension(id, f).contains(w)
+        let f = self.formulas.intern(f);
+        self.holds_at_id(id, f, w)
+    }
+
+    /// `(M, w) ⊨ φ` for the interned formula `f`.
+    pub fn holds_at_id(&mut self, id: StateId, f: FormulaId, w: usize) -> bool {
+        self.extension_id(id, f).contains(w)
+    }
+
+    /// The index of `act` among the workspace's interned actions.
+    fn act_id(&mut self, act: &Act) -> u32 {
+        if let Some(&i) = self.act_index.get(act) {
+            return i;
+        }
+        let i = self.acts.len() as u32;
+        self.acts.push(act.clone());
+        self.act_index.insert(act.clone(), i);
+        i
     }
 
     /// The action model of `actor` taking `act` (cached).
     pub fn action_model(&mut self, actor: AgentId, act: &Act) -> Result<Rc<ActionModel>> {
-        if let Some(m) = self.action_models.get(&(actor, act.clone())) {
-            return Ok(m.clone());
+        let a = self.act_id(act);
+        Ok(self.action_model_by_index(actor, a)?.0)
+    }
+
+    /// The action model of `actor` taking the interned action `a`, with the
+    /// ids of its events' preconditions (cached).
+    fn action_model_by_index(&mut self, actor: AgentId, a: u32) -> Result<(Rc<ActionModel>, Rc<[FormulaId]>)> {
+        if let Some((m, pres)) = self.action_models.get(&(actor, a)) {
+            return Ok((m.clone(), pres.clone()));
         }
-        let m = Rc::new(act.model(actor, &mut self.language, &self.library)?);
-        self.action_models.insert((actor, act.clone()), m.clone());
-        Ok(m)
+        let m = Rc::new(self.acts[a as usize].model(actor, &mut self.language, &self.library)?);
+        let pres: Rc<[FormulaId]> = m.events().iter().map(|e| self.formulas.intern(&e.precondition)).collect();
+        self.action_models.insert((actor, a), (m.clone(), pres.clone()));
+        Ok((m, pres))
     }
 
     /// `s ⊗ act` by `actor` (cached), with the implicit-belief-revision test.
     pub fn apply(&mut self, id: StateId, actor: AgentId, act: &Act) -> std::result::Result<Transition, String> {
-        let key = (id, actor, act.clone());
+        let a = self.act_id(act);
+        let key = (id, actor, a);
         if let Some(t) = self.transitions.get(&key) {
             self.stats.transition_hits += 1;
             return t.clone();
         }
         self.stats.updates += 1;
-        let t = self.compute(id, actor, act).map_err(|e| e.to_string());
+        let t = self.compute(id, actor, a).map_err(|e| e.to_string());
         self.transitions.insert(key, t.clone());
         t
     }
@@ -224,11 +311,17 @@ impl Workspace {
         }
     }
 
-    fn compute(&mut self, id: StateId, actor: AgentId, act: &Act) -> Result<Transition> {
-        let model = self.action_model(actor, act)?;
-        let before = self.states[id.0 as usize].clone();
-        let (product, pairs) = before.product_traced(&self.language, &mut self.reasoner, &model)?;
-        let implicit_revision = revises(&before, &product, &pairs, actor);
+    fn compute(&mut self, id: StateId, actor: AgentId, a: u32) -> Result<Transition> {
+        let (model, pres) = self.action_model_by_index(actor, a)?;
+        if model.order().agents() != self.states[id.0 as usize].model().agents() {
+            // Let the product report the mismatch.
+            let before = &self.states[id.0 as usize];
+            before.product_traced(&self.language, &mut self.reasoner, &model)?;
+        }
+        let sets: Vec<WorldSet> = pres.iter().map(|&p| self.extension_id(id, p).clone()).collect();
+        let before = &self.states[id.0 as usize];
+        let (product, pairs) = before.product_given(&mut self.reasoner, &model, &sets)?;
+        let implicit_revision = revises(before, &product, &pairs, actor);
         let state = self.intern(&product);
         Ok(Transition { state, implicit_revision })
     }
@@ -241,7 +334,8 @@ impl Workspace {
 
 /// At a designated world of `before`, does some agent other than `actor`
 /// find most plausible, after the update, a world that comes from a world it
-/// did not find most plausible before?
+/// did not find most plausible before? Ranks are dense from 0 in every class,
+/// so the most plausible worlds of a class are those of rank 0.
 fn revises(before: &State, after: &State, pairs: &[(usize, usize)], actor: AgentId) -> bool {
     let (old, new) = (before.model().order(), after.model().order());
     for &p in after.designated() {
@@ -250,8 +344,14 @@ fn revises(before: &State, after: &State, pairs: &[(usize, usize)], actor: Agent
             if a == actor.0 as usize {
                 continue;
             }
-            let was = old.min(a, old.cc(a, w));
-            if new.min(a, new.cc(a, p)).iter().any(|&q| !was.contains(&pairs[q].0)) {
+            let (old_class, old_rank) = (old.classes_of(a), old.ranks_of(a));
+            let (new_class, new_rank) = (new.classes_of(a), new.ranks_of(a));
+            let (k, was_k) = (new_class[p], old_class[w]);
+            let newly_best = (0..new_class.len()).any(|q| {
+                let from = pairs[q].0;
+                new_class[q] == k && new_rank[q] == 0 && !(old_class[from] == was_k && old_rank[from] == 0)
+            });
+            if newly_best {
                 return true;
             }
         }

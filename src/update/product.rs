@@ -11,7 +11,7 @@ use super::action_model::ActionModel;
 use crate::error::{Error, ErrorKind, Result};
 use crate::kb::Reasoner;
 use crate::logic::Language;
-use crate::model::{Plausibility, PlausibilityModel, State, Truth, MAX_WORLDS};
+use crate::model::{Plausibility, PlausibilityModel, State, Truth, WorldSet, MAX_WORLDS};
 use std::rc::Rc;
 
 impl State {
@@ -33,14 +33,32 @@ impl State {
         reasoner: &mut Reasoner,
         action: &ActionModel,
     ) -> Result<(State, Vec<(usize, usize)>)> {
+        if action.order().agents() != self.model().agents() {
+            return Err(Error::invalid("", "the action and the model have different numbers of agents"));
+        }
+        let mut truth = Truth::new(self.model());
+        let pres: Vec<_> =
+            action.events().iter().map(|e| truth.extension(language, reasoner, &e.precondition)).collect();
+        self.product_given(reasoner, action, &pres)
+    }
+
+    /// [`Self::product_traced`] with the extensions of the events' preconditions
+    /// on this state's model already computed (`pres[σ] = [pre(σ)]`), e.g. from
+    /// a cache of truth.
+    pub fn product_given(
+        &self,
+        reasoner: &mut Reasoner,
+        action: &ActionModel,
+        pres: &[WorldSet],
+    ) -> Result<(State, Vec<(usize, usize)>)> {
         let model = self.model();
         if action.order().agents() != model.agents() {
             return Err(Error::invalid("", "the action and the model have different numbers of agents"));
         }
-        let mut truth = Truth::new(model);
-        let pres: Vec<_> =
-            action.events().iter().map(|e| truth.extension(language, reasoner, &e.precondition)).collect();
-        let mut pairs = Vec::new();
+        if pres.len() != action.events().len() {
+            return Err(Error::invalid("", "one precondition extension is needed per event"));
+        }
+        let mut pairs = Vec::with_capacity(model.len());
         for w in 0..model.len() {
             for (s, pre) in pres.iter().enumerate() {
                 if pre.contains(w) {

@@ -4,7 +4,7 @@
 
 use super::act::{Act, ActKind};
 use super::workspace::{StateId, Workspace};
-use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, TimePointId, VarId};
+use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, FormulaTable, TimePointId, VarId};
 use std::rc::Rc;
 
 /// Which kinds of action an agent may take in a search.
@@ -50,11 +50,65 @@ impl ActionTypes {
     }
 }
 
+/// The formulas about one constraint `c` that the candidates test, interned
+/// once per workspace; indexed by the agent `a` who believes.
+pub(super) struct ConstraintFormulas {
+    /// `entailed(c)`
+    entailed: FormulaId,
+    /// `B_a sat(c)`
+    believes_sat: Vec<FormulaId>,
+    /// `B_a in(c)` and `B_a ¬in(c)`
+    believes_in: Vec<[FormulaId; 2]>,
+    /// `B_a ⋀_{b≠a} B_b in(c)` and `B_a ⋀_{b≠a} B_b ¬in(c)`
+    believes_all_others_know: Vec<[FormulaId; 2]>,
+    /// `B_a ⋀_j B_j entailed(c)`
+    believes_settled: Vec<FormulaId>,
+}
+
+impl ConstraintFormulas {
+    fn new(t: &mut FormulaTable, c: ConstraintId, agents: usize) -> Self {
+        let ids: Vec<AgentId> = (0..agents as u8).map(AgentId).collect();
+        let entailed = t.entailed(c);
+        let sat = t.sat(c);
+        let yes = t.in_kb(c);
+        let no = t.not(yes);
+        let everyone_entailed: Vec<FormulaId> = ids.iter().map(|&j| t.believes(j, entailed)).collect();
+        let settled = t.all(&everyone_entailed);
+        let mut f = ConstraintFormulas {
+            entailed,
+            believes_sat: Vec::with_capacity(agents),
+            believes_in: Vec::with_capacity(agents),
+            believes_all_others_know: Vec::with_capacity(agents),
+            believes_settled: Vec::with_capacity(agents),
+        };
+        for &a in &ids {
+            f.believes_sat.push(t.believes(a, sat));
+            f.believes_in.push([t.believes(a, yes), t.believes(a, no)]);
+            let mut know = [yes, no];
+            for phi in &mut know {
+                let parts: Vec<FormulaId> = ids.iter().filter(|&&b| b != a).map(|&b| t.believes(b, *phi)).collect();
+                let all = t.all(&parts);
+                *phi = t.believes(a, all);
+            }
+            f.believes_all_others_know.push(know);
+            f.believes_settled.push(t.believes(a, settled));
+        }
+        f
+    }
+}
+
 impl Workspace {
-    /// `B_a φ` for the interned `φ`.
-    fn believes_id(&mut self, s: StateId, a: AgentId, f: FormulaId) -> bool {
-        let b = self.formulas.believes(a, f);
-        self.holds_id(s, b)
+    /// The candidates' formulas about `c` (interned on first use).
+    fn about(&mut self, c: ConstraintId) -> &ConstraintFormulas {
+        let i = c.0 as usize;
+        if self.constraint_formulas.len() <= i {
+            self.constraint_formulas.resize_with(i + 1, || None);
+        }
+        if self.constraint_formulas[i].is_none() {
+            let agents = self.language.agent_ids().count();
+            self.constraint_formulas[i] = Some(ConstraintFormulas::new(&mut self.formulas, c, agents));
+        }
+        self.constraint_formulas[i].as_ref().expect("filled above")
     }
 
     /// The query constraint `e` of time point `e` (interned once).
@@ -80,12 +134,9 @@ impl Workspace {
                 continue;
             }
             let Some(c) = self.time_constraint(e) else { continue };
-            let entailed = self.formulas.entailed(c);
-            if self.holds_id(s, entailed) {
-                continue;
-            }
-            let sat = self.formulas.sat(c);
-            if self.believes_id(s, a, sat) {
+            let f = self.about(c);
+            let (entailed, believed_sat) = (f.entailed, f.believes_sat[a.0 as usize]);
+            if !self.holds_id(s, entailed) && self.holds_id(s, believed_sat) {
                 out.push(e);
             }
         }
@@ -135,20 +186,14 @@ impl Workspace {
     /// what a partner who does not see it needs.
     fn intent_constraints(&mut self, s: StateId, a: AgentId) -> Vec<ConstraintId> {
         let table = self.intent_table();
-        let agents = self.language.agent_ids().count();
         let mut out = Vec::new();
-        let mut parts: Vec<FormulaId> = Vec::with_capacity(agents);
         for values in table.iter() {
             let mut settled = false;
             for &c in values.iter().flatten() {
-                let entailed = self.formulas.entailed(c);
-                parts.clear();
-                for j in 0..agents {
-                    parts.push(self.formulas.believes(AgentId(j as u8), entailed));
-                }
-                let all = self.formulas.all(&parts);
-                if self.believes_id(s, a, all) {
+                let f = self.about(c).believes_settled[a.0 as usize];
+                if self.holds_id(s, f) {
                     settled = true;
+                    break;
                 }
             }
             if !settled {
@@ -171,23 +216,16 @@ impl Workspace {
         }
         let constraints = if types.explanation || types.question { self.explainable_constraints(s) } else { vec![] };
         if types.explanation {
-            let everyone_else: Vec<AgentId> = self.language.agent_ids().filter(|&b| b != a).collect();
             let n = self.state(s).model().len();
-            let mut parts: Vec<FormulaId> = Vec::with_capacity(everyone_else.len());
             for &c in &constraints {
-                let yes = self.formulas.in_kb(c);
-                let no = self.formulas.not(yes);
-                for (phi, negated) in [(yes, false), (no, true)] {
-                    let believed = self.formulas.believes(a, phi);
+                let f = self.about(c);
+                let (believed, all_know) = (f.believes_in[a.0 as usize], f.believes_all_others_know[a.0 as usize]);
+                for negated in [false, true] {
+                    let (believed, all_know) = (believed[negated as usize], all_know[negated as usize]);
                     if !self.holds_id(s, believed) {
                         continue;
                     }
-                    parts.clear();
-                    for &b in &everyone_else {
-                        parts.push(self.formulas.believes(b, phi));
-                    }
-                    let all_know = self.formulas.all(&parts);
-                    if self.believes_id(s, a, all_know) {
+                    if self.holds_id(s, all_know) {
                         continue;
                     }
                     // Only an explanation that removes a world can change anything.
@@ -219,9 +257,7 @@ impl Workspace {
                     continue;
                 }
                 for &c in &topics {
-                    let phi = self.formulas.in_kb(c);
-                    let not_phi = self.formulas.not(phi);
-                    let (yes_id, no_id) = (self.formulas.believes(b, phi), self.formulas.believes(b, not_phi));
+                    let [yes_id, no_id] = self.about(c).believes_in[b.0 as usize];
                     let yes = self.extension_id(s, yes_id).clone();
                     let no = self.extension_id(s, no_id);
                     let answer = |w: usize| {
@@ -241,8 +277,8 @@ impl Workspace {
         }
         if types.intent {
             for c in self.intent_constraints(s, a) {
-                let sat = self.formulas.sat(c);
-                if self.believes_id(s, a, sat) {
+                let f = self.about(c).believes_sat[a.0 as usize];
+                if self.holds_id(s, f) {
                     out.push(Act::Intent(c));
                 }
             }

@@ -78,6 +78,8 @@ pub struct Workspace {
     pub(super) time_constraints: Vec<Option<Option<ConstraintId>>>,
     /// The intent constraints `v = d` of every variable and value, once interned (candidates).
     pub(super) intent_constraints: Option<Rc<[Vec<Option<ConstraintId>>]>>,
+    /// The candidates' formulas about each constraint, once interned.
+    pub(super) constraint_formulas: Vec<Option<super::candidates::ConstraintFormulas>>,
     stats: WorkspaceStats,
 }
 
@@ -114,6 +116,7 @@ impl Workspace {
             failure_id,
             time_constraints: Vec::new(),
             intent_constraints: None,
+            constraint_formulas: Vec::new(),
             stats: WorkspaceStats::default(),
         })
     }

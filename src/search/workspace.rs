@@ -49,6 +49,9 @@ pub struct WorkspaceStats {
     pub extension_hits: u64,
 }
 
+/// An action model with the ids of its events' preconditions.
+type InternedActionModel = (Rc<ActionModel>, Rc<[FormulaId]>);
+
 /// Language, reasoner, plan library and the caches of one run.
 pub struct Workspace {
     /// The task's language.
@@ -71,7 +74,7 @@ pub struct Workspace {
     /// `[φ]` per (model index, formula id).
     extensions: ExtensionMemo,
     /// Action models per (actor, act index), with their preconditions interned.
-    action_models: FastMap<(AgentId, u32), (Rc<ActionModel>, Rc<[FormulaId]>)>,
+    action_models: FastMap<(AgentId, u32), InternedActionModel>,
     failure: Formula,
     failure_id: FormulaId,
     /// The query constraint `e` of each time point, once interned (candidates).
@@ -269,7 +272,7 @@ impl Workspace {
 
     /// The action model of `actor` taking the interned action `a`, with the
     /// ids of its events' preconditions (cached).
-    fn action_model_by_index(&mut self, actor: AgentId, a: u32) -> Result<(Rc<ActionModel>, Rc<[FormulaId]>)> {
+    fn action_model_by_index(&mut self, actor: AgentId, a: u32) -> Result<InternedActionModel> {
         if let Some((m, pres)) = self.action_models.get(&(actor, a)) {
             return Ok((m.clone(), pres.clone()));
         }

@@ -4,7 +4,8 @@
 
 use super::act::{Act, ActKind};
 use super::workspace::{StateId, Workspace};
-use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, TimePointId, VarId};
+use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, FormulaTable, TimePointId, VarId};
+use std::rc::Rc;
 
 /// Which kinds of action an agent may take in a search.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
@@ -49,19 +50,93 @@ impl ActionTypes {
     }
 }
 
+/// The formulas about one constraint `c` that the candidates test, interned
+/// once per workspace; indexed by the agent `a` who believes.
+pub(super) struct ConstraintFormulas {
+    /// `entailed(c)`
+    entailed: FormulaId,
+    /// `B_a sat(c)`
+    believes_sat: Vec<FormulaId>,
+    /// `B_a in(c)` and `B_a ¬in(c)`
+    believes_in: Vec<[FormulaId; 2]>,
+    /// `B_a ⋀_{b≠a} B_b in(c)` and `B_a ⋀_{b≠a} B_b ¬in(c)`
+    believes_all_others_know: Vec<[FormulaId; 2]>,
+    /// `B_a ⋀_j B_j entailed(c)`
+    believes_settled: Vec<FormulaId>,
+}
+
+impl ConstraintFormulas {
+    fn new(t: &mut FormulaTable, c: ConstraintId, agents: usize) -> Self {
+        let ids: Vec<AgentId> = (0..agents as u8).map(AgentId).collect();
+        let entailed = t.entailed(c);
+        let sat = t.sat(c);
+        let yes = t.in_kb(c);
+        let no = t.not(yes);
+        let everyone_entailed: Vec<FormulaId> = ids.iter().map(|&j| t.believes(j, entailed)).collect();
+        let settled = t.all(&everyone_entailed);
+        let mut f = ConstraintFormulas {
+            entailed,
+            believes_sat: Vec::with_capacity(agents),
+            believes_in: Vec::with_capacity(agents),
+            believes_all_others_know: Vec::with_capacity(agents),
+            believes_settled: Vec::with_capacity(agents),
+        };
+        for &a in &ids {
+            f.believes_sat.push(t.believes(a, sat));
+            f.believes_in.push([t.believes(a, yes), t.believes(a, no)]);
+            let mut know = [yes, no];
+            for phi in &mut know {
+                let parts: Vec<FormulaId> = ids.iter().filter(|&&b| b != a).map(|&b| t.believes(b, *phi)).collect();
+                let all = t.all(&parts);
+                *phi = t.believes(a, all);
+            }
+            f.believes_all_others_know.push(know);
+            f.believes_settled.push(t.believes(a, settled));
+        }
+        f
+    }
+}
+
 impl Workspace {
-    /// `B_a φ`.
-    fn believes(&mut self, s: StateId, a: AgentId, f: Formula) -> bool {
-        self.holds(s, &f.believed_by(a))
+    /// The candidates' formulas about `c` (interned on first use).
+    fn about(&mut self, c: ConstraintId) -> &ConstraintFormulas {
+        let i = c.0 as usize;
+        if self.constraint_formulas.len() <= i {
+            self.constraint_formulas.resize_with(i + 1, || None);
+        }
+        if self.constraint_formulas[i].is_none() {
+            let agents = self.language.agent_ids().count();
+            self.constraint_formulas[i] = Some(ConstraintFormulas::new(&mut self.formulas, c, agents));
+        }
+        self.constraint_formulas[i].as_ref().expect("filled above")
+    }
+
+    /// The query constraint `e` of time point `e` (interned once).
+    fn time_constraint(&mut self, e: TimePointId) -> Option<ConstraintId> {
+        let i = e.0 as usize;
+        if self.time_constraints.len() <= i {
+            self.time_constraints.resize(i + 1, None);
+        }
+        if let Some(c) = self.time_constraints[i] {
+            return c;
+        }
+        let c = self.language.intern(&Expr::Time(e), ConstraintKind::Query).ok();
+        self.time_constraints[i] = Some(c);
+        c
     }
 
     /// Time points that `a` owns, not executed at `s`, that `a` believes feasible.
     pub fn executable(&mut self, s: StateId, a: AgentId) -> Vec<TimePointId> {
-        let mine: Vec<TimePointId> = self.library.time_points_of(a).collect();
         let mut out = Vec::new();
-        for e in mine {
-            let Ok(c) = self.language.intern(&Expr::Time(e), ConstraintKind::Query) else { continue };
-            if !self.holds(s, &Formula::Entailed(c)) && self.believes(s, a, Formula::Sat(c)) {
+        for i in 0..self.language.vocabulary().time_points().len() {
+            let e = TimePointId(i as u32);
+            if self.library.owner(e) != a {
+                continue;
+            }
+            let Some(c) = self.time_constraint(e) else { continue };
+            let f = self.about(c);
+            let (entailed, believed_sat) = (f.entailed, f.believes_sat[a.0 as usize]);
+            if !self.holds_id(s, entailed) && self.holds_id(s, believed_sat) {
                 out.push(e);
             }
         }
@@ -83,29 +158,46 @@ impl Workspace {
         out
     }
 
+    /// The intent constraints `v = d` of every variable (outer) and value
+    /// (inner), `None` where the language is full; interned on first use, in
+    /// the order variable by variable, value by value.
+    fn intent_table(&mut self) -> Rc<[Vec<Option<ConstraintId>>]> {
+        if let Some(t) = &self.intent_constraints {
+            return t.clone();
+        }
+        let vars = self.language.vocabulary().variables().len();
+        let mut table = Vec::with_capacity(vars);
+        for v in 0..vars as u32 {
+            let values = self.language.vocabulary().variables()[v as usize].values.len() as u32;
+            let ids = (0..values)
+                .map(|d| self.language.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent).ok())
+                .collect();
+            table.push(ids);
+        }
+        let t: Rc<[Vec<Option<ConstraintId>>]> = table.into();
+        self.intent_constraints = Some(t.clone());
+        t
+    }
+
     /// Intent constraints `v = d` that agent `a` may announce at `s`: every
     /// value of every variable, except the values that `a` believes every
     /// agent already sees as settled (`B_a ⋀_j B_j entailed(v = d)`). A value
     /// forced by `a`'s private knowledge stays a candidate: announcing it is
     /// what a partner who does not see it needs.
     fn intent_constraints(&mut self, s: StateId, a: AgentId) -> Vec<ConstraintId> {
-        let vars = self.language.vocabulary().variables().len();
-        let agents: Vec<AgentId> = self.language.agent_ids().collect();
+        let table = self.intent_table();
         let mut out = Vec::new();
-        for v in 0..vars as u32 {
-            let values = self.language.vocabulary().variables()[v as usize].values.len() as u32;
-            let mut ids = Vec::new();
+        for values in table.iter() {
             let mut settled = false;
-            for d in 0..values {
-                let Ok(c) = self.language.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent) else { continue };
-                let all = Formula::all(agents.iter().map(|&j| Formula::Entailed(c).believed_by(j)).collect());
-                if self.believes(s, a, all) {
+            for &c in values.iter().flatten() {
+                let f = self.about(c).believes_settled[a.0 as usize];
+                if self.holds_id(s, f) {
                     settled = true;
+                    break;
                 }
-                ids.push(c);
             }
             if !settled {
-                out.extend(ids);
+                out.extend(values.iter().flatten());
             }
         }
         out
@@ -124,22 +216,23 @@ impl Workspace {
         }
         let constraints = if types.explanation || types.question { self.explainable_constraints(s) } else { vec![] };
         if types.explanation {
-            let everyone_else: Vec<AgentId> = self.language.agent_ids().filter(|&b| b != a).collect();
             let n = self.state(s).model().len();
             for &c in &constraints {
-                for phi in [Formula::In(c), Formula::In(c).not()] {
-                    if !self.believes(s, a, phi.clone()) {
+                let f = self.about(c);
+                let (believed, all_know) = (f.believes_in[a.0 as usize], f.believes_all_others_know[a.0 as usize]);
+                for negated in [false, true] {
+                    let (believed, all_know) = (believed[negated as usize], all_know[negated as usize]);
+                    if !self.holds_id(s, believed) {
                         continue;
                     }
-                    let all_know = Formula::all(everyone_else.iter().map(|&b| phi.clone().believed_by(b)).collect());
-                    if self.believes(s, a, all_know) {
+                    if self.holds_id(s, all_know) {
                         continue;
                     }
                     // Only an explanation that removes a world can change anything.
-                    if self.extension(s, &phi.clone().believed_by(a)).count() == n {
+                    if self.extension_id(s, believed).count() == n {
                         continue;
                     }
-                    out.push(Act::Explain(phi));
+                    out.push(Act::Explain(if negated { Formula::In(c).not() } else { Formula::In(c) }));
                 }
             }
         }
@@ -150,23 +243,23 @@ impl Workspace {
                     topics.push(c);
                 }
             }
-            let order = self.state(s).model().order().clone();
+            // a's most plausible worlds from each designated world: rank 0 of its class.
             let mine: Vec<usize> = {
                 let st = self.state(s);
-                let mut v: Vec<usize> =
-                    st.designated().iter().flat_map(|&w| order.min(a.0 as usize, order.cc(a.0 as usize, w))).collect();
-                v.sort_unstable();
-                v.dedup();
-                v
+                let order = st.model().order();
+                let (class, rank) = (order.classes_of(a.0 as usize), order.ranks_of(a.0 as usize));
+                (0..class.len())
+                    .filter(|&v| rank[v] == 0 && st.designated().iter().any(|&w| class[w] == class[v]))
+                    .collect()
             };
             for &b in others {
                 if b == a {
                     continue;
                 }
                 for &c in &topics {
-                    let phi = Formula::In(c);
-                    let yes = self.extension(s, &phi.clone().believed_by(b));
-                    let no = self.extension(s, &phi.clone().not().believed_by(b));
+                    let [yes_id, no_id] = self.about(c).believes_in[b.0 as usize];
+                    let yes = self.extension_id(s, yes_id).clone();
+                    let no = self.extension_id(s, no_id);
                     let answer = |w: usize| {
                         if yes.contains(w) {
                             0
@@ -177,14 +270,15 @@ impl Workspace {
                         }
                     };
                     if mine.iter().any(|&w| answer(w) != answer(mine[0])) {
-                        out.push(Act::Ask { to: b, formula: phi });
+                        out.push(Act::Ask { to: b, formula: Formula::In(c) });
                     }
                 }
             }
         }
         if types.intent {
             for c in self.intent_constraints(s, a) {
-                if self.believes(s, a, Formula::Sat(c)) {
+                let f = self.about(c).believes_sat[a.0 as usize];
+                if self.holds_id(s, f) {
                     out.push(Act::Intent(c));
                 }
             }

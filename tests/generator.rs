@@ -4,7 +4,9 @@
 //! cases that load, pass their checks and run.
 
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions};
-use epike::cases::{load_case, Case, RandomTask, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN, MAX_RANDOM_VARIABLES};
+use epike::cases::{
+    load_case, Case, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN, MAX_RANDOM_VARIABLES,
+};
 use epike::error::ErrorKind;
 use epike::logic::parse_formula;
 use epike::plan::feasible_subplans;
@@ -223,4 +225,89 @@ fn generator_example_of_the_docs_is_stable() {
     assert_eq!(v["beliefs"][0]["private"]["knowers"][0], "H");
     assert_eq!(v["beliefs"][1]["shared"]["constraint"], "C2");
     assert_eq!(v["beliefs"][2]["private"]["knowers"][0], "R");
+}
+
+#[test]
+fn generator_id_round_trips_through_from_id() {
+    let mut tasks = grid();
+    tasks.push(task(MAX_RANDOM_VARIABLES, MAX_RANDOM_DOMAIN, 464, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, u64::MAX));
+    tasks.push(task(8, 3, 14, 8, 3, 0));
+    for t in tasks {
+        let id = t.id();
+        assert_eq!(RandomTask::from_id(&id), Ok(t), "{id}");
+        assert_eq!(RandomTask::from_id(&id).unwrap().id(), id);
+    }
+    assert_eq!(RandomTask::from_id("random/v8-d3-o14-c8-diff3-s0").unwrap(), task(8, 3, 14, 8, 3, 0));
+}
+
+#[test]
+fn generator_from_id_names_the_bad_part_and_the_range() {
+    let cases = [
+        ("random/v99-d3-o14-c8-diff3-s0", ["\"v99\"", "variables", "between 2 and 30"]),
+        ("random/v1-d3-o14-c8-diff3-s0", ["\"v1\"", "variables", "between 2 and 30"]),
+        ("random/v8-d5-o14-c8-diff3-s0", ["\"d5\"", "domain", "between 2 and 4"]),
+        ("random/v8-d3-o64-c8-diff3-s0", ["\"o64\"", "orderings", "between 0 and 63"]),
+        ("random/v8-d3-o14-c33-diff3-s0", ["\"c33\"", "constraints", "between 0 and 32"]),
+        ("random/v8-d3-o14-c2-diff3-s0", ["\"diff3\"", "diff", "between 0 and 2"]),
+        ("random/v8-d3-o14-c8-diff7-s0", ["\"diff7\"", "diff", "between 0 and 6"]),
+        ("random/v08-d3-o14-c8-diff3-s0", ["\"v08\"", "variables", "whole number"]),
+        ("random/v8-d3-o14-c8-diff3-s+1", ["\"s+1\"", "seed", "whole number"]),
+        ("random/v8-d3-o14-c8-diff3-s18446744073709551616", ["\"s18446744073709551616\"", "seed", "whole number"]),
+        ("random/v8-d3-o-c8-diff3-s0", ["\"o\"", "orderings", "whole number"]),
+        ("random/v8-d3-o14-c8-d3-s0", ["part 5", "\"d3\"", "diff"]),
+        ("random/v8-d3-o14-c8-diff3", ["6 parts", "not 5", "random/v{V}"]),
+        ("random/v8-d3-o14-c8-diff3-s0-x", ["6 parts", "not 7", "random/v{V}"]),
+        ("breakfast/case1", ["starts with \"random/\"", "random/v{V}", "-s{seed}"]),
+    ];
+    for (id, words) in cases {
+        let e = RandomTask::from_id(id).expect_err(id);
+        assert_eq!(e.location, id);
+        assert!(matches!(e.kind, ErrorKind::Invalid(_)), "{id}: {e}");
+        for w in words {
+            assert!(e.to_string().contains(w), "{id}: {w:?} not in {e}");
+        }
+    }
+}
+
+/// Tasks at the raised limits (V up to 30, C up to 32), as in docs/generator.md, "What each costs".
+fn large() -> Vec<RandomTask> {
+    vec![
+        task(16, 3, 30, 16, 3, 0),
+        task(20, 3, 40, 20, 3, 1),
+        task(30, 4, 100, 32, 5, 0),
+        task(MAX_RANDOM_VARIABLES, MAX_RANDOM_DOMAIN, 29 * 16, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, 2),
+    ]
+}
+
+#[test]
+fn generator_at_the_new_limits_is_deterministic_loads_and_passes_its_checks() {
+    assert_eq!((MAX_RANDOM_VARIABLES, MAX_RANDOM_DOMAIN, MAX_RANDOM_CONSTRAINTS), (30, 4, 32));
+    for t in large() {
+        let text = t.generate().unwrap_or_else(|e| panic!("{t:?}: {}", e.report()));
+        assert_eq!(text, t.generate().unwrap(), "{t:?}");
+        let mut case = t.load().unwrap_or_else(|e| panic!("{t:?}: {}", e.report()));
+        assert_eq!(
+            case.initial.model().len(),
+            1 << t.diff,
+            "{t:?}: one world per combination of the private constraints"
+        );
+        assert_eq!(case.language.vocabulary().time_points().len() as u32, t.variables * t.domain);
+        assert_eq!(case.library.orderings().len() as u32, t.orderings);
+        assert_eq!(case.library.nogood_count(), 0, "{t:?}: orderings join consecutive steps only");
+        for &kb in case.initial.model().kbs() {
+            assert!(case.reasoner.consistent(&case.language, kb), "{t:?}: an inconsistent world");
+        }
+        let results = case.run_checks();
+        assert_eq!(results.len() as u32, 2 + t.constraints);
+        for r in results {
+            assert_eq!(r.actual, r.expect, "{t:?}: {}", r.formula);
+        }
+    }
+}
+
+#[test]
+fn generator_at_the_new_limits_different_seeds_differ() {
+    let texts: std::collections::BTreeSet<String> =
+        (0..4).map(|seed| task(30, 4, 100, 32, 5, seed).generate().unwrap()).collect();
+    assert_eq!(texts.len(), 4);
 }

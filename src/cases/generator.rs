@@ -22,13 +22,13 @@ use serde::Serialize;
 /// Fewest decision variables (steps) of a random task.
 pub const MIN_RANDOM_VARIABLES: u32 = 2;
 /// Most decision variables (steps) of a random task.
-pub const MAX_RANDOM_VARIABLES: u32 = 12;
+pub const MAX_RANDOM_VARIABLES: u32 = 30;
 /// Fewest values (options) per step.
 pub const MIN_RANDOM_DOMAIN: u32 = 2;
 /// Most values (options) per step.
 pub const MAX_RANDOM_DOMAIN: u32 = 4;
 /// Most constraints of a random task.
-pub const MAX_RANDOM_CONSTRAINTS: u32 = 16;
+pub const MAX_RANDOM_CONSTRAINTS: u32 = 32;
 /// Most constraints the agents may differ on (the paper uses 0–3).
 pub const MAX_RANDOM_DIFF: u32 = 6;
 /// Draws tried for one constraint before the generator gives up.
@@ -56,6 +56,13 @@ impl Default for RandomTask {
         RandomTask { variables: 3, domain: 2, orderings: 4, constraints: 3, diff: 1, seed: 0 }
     }
 }
+
+/// The parts of a random task id after `random/`, in order: prefix and parameter name.
+const ID_PARTS: [(&str, &str); 6] =
+    [("v", "variables"), ("d", "domain"), ("o", "orderings"), ("c", "constraints"), ("diff", "diff"), ("s", "seed")];
+
+/// The form of a random task id, for error messages.
+const ID_FORM: &str = "random/v{V}-d{domain}-o{O}-c{C}-diff{Diff}-s{seed}";
 
 /// The three shapes a random constraint over steps `i < j` can take.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -195,6 +202,67 @@ impl RandomTask {
             "random/v{}-d{}-o{}-c{}-diff{}-s{}",
             self.variables, self.domain, self.orderings, self.constraints, self.diff, self.seed
         )
+    }
+
+    /// Parse a case id of the form [`RandomTask::id`] writes, e.g.
+    /// `random/v8-d3-o14-c8-diff3-s0`, and check the parameters are in range.
+    ///
+    /// The error's location is the id; its message names the bad part (such
+    /// as `v99`), the parameter and the allowed range. Only the canonical
+    /// spelling is accepted (no leading zeros or signs), so
+    /// `RandomTask::from_id(&t.id()) == Ok(t)` and `from_id(id)?.id() == id`.
+    pub fn from_id(id: &str) -> Result<RandomTask> {
+        let bad = |message: String| Error::invalid(id, message);
+        let Some(rest) = id.strip_prefix("random/") else {
+            return Err(bad(format!("a random task id starts with \"random/\" (the form is {ID_FORM})")));
+        };
+        let parts: Vec<&str> = rest.split('-').collect();
+        if parts.len() != ID_PARTS.len() {
+            return Err(bad(format!(
+                "a random task id has {} parts separated by '-', not {} (the form is {ID_FORM})",
+                ID_PARTS.len(),
+                parts.len()
+            )));
+        }
+        let mut values = [0u64; 6];
+        for (k, (&part, &(prefix, name))) in parts.iter().zip(ID_PARTS.iter()).enumerate() {
+            let Some(digits) = part.strip_prefix(prefix) else {
+                return Err(bad(format!(
+                    "part {} is {part:?} but must be {prefix} followed by {name} (the form is {ID_FORM})",
+                    k + 1
+                )));
+            };
+            let canonical = !digits.is_empty()
+                && digits.bytes().all(|b| b.is_ascii_digit())
+                && (digits == "0" || !digits.starts_with('0'));
+            let max = if k == 5 { u64::MAX } else { u64::from(u32::MAX) };
+            match digits.parse::<u64>() {
+                Ok(n) if canonical && n <= max => values[k] = n,
+                _ => {
+                    return Err(bad(format!(
+                        "{part:?}: {name} must be a whole number from 0 to {max}, in digits without leading zeros, not {digits:?}"
+                    )))
+                }
+            }
+        }
+        let narrow = |k: usize| values[k] as u32;
+        let task = RandomTask {
+            variables: narrow(0),
+            domain: narrow(1),
+            orderings: narrow(2),
+            constraints: narrow(3),
+            diff: narrow(4),
+            seed: values[5],
+        };
+        task.validate().map_err(|e| {
+            let k = ID_PARTS.iter().position(|&(_, name)| name == e.location).unwrap_or(0);
+            let message = match e.kind {
+                crate::error::ErrorKind::Invalid(m) => m,
+                other => Error { location: String::new(), kind: other }.to_string(),
+            };
+            bad(format!("{:?}: {} {message}", parts[k], ID_PARTS[k].1))
+        })?;
+        Ok(task)
     }
 
     /// The case's title, stating the parameters and the seed.

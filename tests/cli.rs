@@ -249,6 +249,7 @@ fn cli_help_everywhere_and_usage_errors_exit_2() {
         &["check", "--help"],
         &["run", "--help"],
         &["tree", "-h"],
+        &["generate", "--help"],
     ] {
         let o = epike(args, None);
         assert_eq!(o.status.code(), Some(0), "{args:?}");
@@ -266,6 +267,9 @@ fn cli_help_everywhere_and_usage_errors_exit_2() {
         &["tree", "breakfast/case1"],
         &["bench", "--only", "everything"],
         &["bench", "--iterations", "0"],
+        &["generate"],
+        &["generate", "random/v3-d2-o4-c3-diff1-s0", "random/v3-d2-o4-c3-diff1-s1"],
+        &["generate", "random/v3-d2-o4-c3-diff1-s0", "--bogus"],
     ] {
         let o = epike(args, None);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
@@ -614,4 +618,123 @@ fn cli_experiment_quick_writes_csv_plots_and_tables() {
     let bad = epike(&["experiment", "sideways"], None);
     assert_eq!(bad.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+const RANDOM_ID: &str = "random/v8-d3-o14-c8-diff3-s0";
+
+#[test]
+fn cli_generate_writes_the_generators_text_to_stdout_and_to_a_file() {
+    let task = epike::cases::RandomTask::from_id(RANDOM_ID).expect("a valid id");
+    let expected = task.generate().expect("generates");
+    let o = epike(&["generate", RANDOM_ID], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o), expected);
+    let case = epike::cases::load_case(&stdout(&o), "generated.json", "generated").expect("the output loads as a case");
+    assert_eq!(case.family, "random");
+    assert_eq!(case.name, task.name());
+
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{}-generated.json", std::process::id()));
+    let _ = std::fs::remove_file(&path);
+    for flag in ["-o", "--output"] {
+        let o = epike(&["generate", RANDOM_ID, flag, path.to_str().unwrap()], None);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stdout(&o).contains(&format!("{RANDOM_ID}: wrote ")), "{}", stdout(&o));
+        assert_eq!(std::fs::read_to_string(&path).expect("-o writes the file"), expected);
+        std::fs::remove_file(&path).expect("remove");
+    }
+    // The file is a case like any other.
+    let file = temp_file("generated-check.json", &expected);
+    let o = epike(&["check", file.to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+}
+
+#[test]
+fn cli_generate_bad_ids_exit_2_naming_the_part() {
+    for (id, words) in [
+        (
+            "random/v99-d3-o14-c8-diff3-s0",
+            &["random/v99-d3-o14-c8-diff3-s0: ", "\"v99\"", "variables", "between 2 and 30"][..],
+        ),
+        ("random/v8-d9-o14-c8-diff3-s0", &["\"d9\"", "domain", "between 2 and 4"]),
+        ("random/v8-d3-o14-c8-diffx-s0", &["\"diffx\"", "diff", "whole number"]),
+        ("random/v8-d3-o14-c8", &["6 parts"]),
+        ("breakfast/case1", &["starts with \"random/\""]),
+        // In range, but four constraints do not fit two steps of two options.
+        ("random/v2-d2-o0-c4-diff0-s0", &["constraints", "fewer constraints"]),
+    ] {
+        let o = epike(&["generate", id], None);
+        assert_eq!(o.status.code(), Some(2), "{id}: {}", stdout(&o));
+        assert!(o.stdout.is_empty(), "{id}");
+        for w in words {
+            assert!(stderr(&o).contains(w), "{id}: {w:?} not in {}", stderr(&o));
+        }
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    }
+    let o = epike(&["generate", RANDOM_ID, "-o", "/nonexistent-dir/x.json"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("/nonexistent-dir/x.json: cannot write"), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_random_ids_work_where_registry_ids_do() {
+    let o = epike(&["show", RANDOM_ID, "--json"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json_of(&o);
+    assert_eq!(j["id"], RANDOM_ID);
+    assert_eq!(j["family"], "random");
+    assert_eq!(j["model"]["worlds"].as_array().expect("worlds").len(), 8);
+
+    let o = epike(&["check", RANDOM_ID, "random/v3-d2-o4-c3-diff1-s5"], None);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains(&format!("{RANDOM_ID} ({RANDOM_ID}): 10 checks")), "{}", stdout(&o));
+    assert!(stdout(&o).contains("result: ok — 2 cases"), "{}", stdout(&o));
+
+    let o = epike(&["eval", "random/v3-d2-o4-c3-diff1-s5", "B[R] in(C1) | !B[R] in(C1)"], None);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+
+    let o = epike(&["run", "random/v3-d2-o4-c2-diff0-s1", "--iterations", "100", "--json"], None);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    assert_eq!(json_of(&o)["case"], "random/v3-d2-o4-c2-diff0-s1");
+
+    let o = epike(&["tree", "random/v3-d2-o4-c2-diff0-s1", "--step", "0", "--iterations", "50", "--json"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(json_of(&o)["nodes"].as_array().is_some_and(|n| !n.is_empty()));
+
+    let o = epike(
+        &[
+            "bench",
+            "--only",
+            "decisions",
+            "--cases",
+            "random/v3-d2-o4-c2-diff1-s1",
+            "--iterations",
+            "20",
+            "--seeds",
+            "1",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(json_of(&o)["decisions"]["rows"][0]["case"], "random/v3-d2-o4-c2-diff1-s1");
+
+    // A bad random id is refused by every command, naming the part; no registry is consulted.
+    for cmd in ["show", "check", "run", "eval"] {
+        let o = epike(&[cmd, "random/v8-d3-o14-c99-diff3-s0", "--index", "/nonexistent/index.json"], None);
+        assert_eq!(o.status.code(), Some(2), "{cmd}");
+        assert!(stderr(&o).contains("\"c99\": constraints must be between 0 and 32"), "{cmd}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn cli_show_a_large_random_task_without_listing_its_subplans() {
+    let o = epike(&["show", "random/v12-d3-o20-c12-diff3-s0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("): more than 10000 of 531441 (not listed)"), "{}", stdout(&o));
+    let o = epike(&["show", "random/v12-d3-o20-c12-diff3-s0", "--json"], None);
+    let j = json_of(&o);
+    assert_eq!(j["feasible_subplans_more_than"], 10000);
+    assert_eq!(j["feasible_subplans"], serde_json::json!([]));
+    let o = epike(&["show", "breakfast/case1", "--json"], None);
+    assert_eq!(json_of(&o)["feasible_subplans_more_than"], serde_json::Value::Null);
 }

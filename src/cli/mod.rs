@@ -1,7 +1,8 @@
 //! The commands of the `epike` binary (not part of the library): `eval`,
-//! `show`, `update`, `check`, `run`, `tree` and `bench`, with their help
-//! texts and exit codes (`docs/cli.md`). Commands return their output as
-//! strings; `main.rs` prints them, owns the clock and sets the exit code.
+//! `show`, `update`, `check`, `run`, `tree`, `bench`, `generate` and
+//! `experiment`, with their help texts and exit codes (`docs/cli.md`).
+//! Commands return their output as strings; `main.rs` prints them, owns the
+//! clock and sets the exit code.
 
 mod args;
 mod bench;
@@ -9,6 +10,7 @@ mod check;
 mod eval;
 #[cfg(not(target_arch = "wasm32"))]
 mod experiment;
+mod generate;
 mod run;
 mod show;
 mod source;
@@ -102,16 +104,19 @@ Usage:
   epike bench [MODEL] [--only kb,decisions,sweep] [--cases IDS] [--iterations N,...]
             [--seeds N] [--sweep-seeds N] [--rounds N] [--trace FILE] [--json]
                                               time KB queries, decisions and a whole sweep
+  epike generate random/v8-d3-o14-c8-diff3-s0 [-o FILE]
+                                              the case file of a random sequential task
   epike experiment success|runtime [--quick] [--out DIR] [--threads N] [--fresh]
                                               the paper's experiments: CSV, SVG plots, tables
   epike --help | -h                           this text (and `epike COMMAND --help`)
   epike --version                             the version
 
-CASE is a case file (domains/README.md) or a registry id such as
+CASE is a case file (domains/README.md), a registry id such as
 breakfast/case1, looked up in domains/index.json under the current directory
-(--index PATH for another registry). MODEL is a model file; `-` reads
-standard input. Formats and the formula syntax: docs/formats.md; the
-commands: docs/cli.md; example files: domains/.
+(--index PATH for another registry), or a random task id such as
+random/v8-d3-o14-c8-diff3-s0 (docs/generator.md), generated on the spot.
+MODEL is a model file; `-` reads standard input. Formats and the formula
+syntax: docs/formats.md; the commands: docs/cli.md; example files: domains/.
 
 Exit codes: 0 ok; 1 a formula or check is false, an expectation failed, or a
 run ended in failure or a hang; 2 bad input or usage (the error is on stderr,
@@ -133,10 +138,11 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         "tree" => tree::run(rest, env),
         "update" => update::run(rest, env),
         "bench" => bench::run(rest, env),
+        "generate" => generate::run(rest, env),
         #[cfg(not(target_arch = "wasm32"))]
         "experiment" => experiment::run(rest, env),
         other => Err(Failure::Usage(
-            format!("unknown command {other:?} (commands: show, check, eval, run, tree, update, bench, experiment)"),
+            format!("unknown command {other:?} (commands: show, check, eval, run, tree, update, bench, generate, experiment)"),
             "",
         )),
     }

@@ -1,18 +1,23 @@
-//! What a CASE or MODEL argument names: a file, standard input (`-`), or a
+//! What a CASE or MODEL argument names: a file, standard input (`-`), a
 //! case id of the registry (`breakfast/case1`, looked up in
-//! `domains/index.json` under the current directory, or `--index PATH`).
+//! `domains/index.json` under the current directory, or `--index PATH`), or
+//! a random task id (`random/v8-d3-o14-c8-diff3-s0`, parsed by
+//! `RandomTask::from_id` and generated on the spot; no registry needed).
 //! Whether a file holds a case or a model is told by its fields: a case file
 //! has `ego` (and `family`, `checks`, …), a model file has neither.
 
 use super::args::Args;
 use super::{read_stdin, Env, Failure};
-use epike::cases::{load_case, Case, CaseIndex};
+use epike::cases::{load_case, Case, CaseIndex, RandomTask};
 use epike::error::{Error, ErrorKind};
 use epike::files::{load_model, read_text, LoadedModel};
 use std::path::{Path, PathBuf};
 
 /// The registry read when `--index` is not given.
 pub const DEFAULT_INDEX: &str = "domains/index.json";
+
+/// How a random task id begins (`RandomTask::id`).
+pub const RANDOM_PREFIX: &str = "random/";
 
 /// A loaded argument: a case or a model file.
 pub enum Loaded {
@@ -115,6 +120,12 @@ fn read_source(arg: &str, env: &mut Env<'_>, index: &Path) -> Result<Source, Fai
         let text = read_text(path)?;
         return Ok(Source { text, file: arg.to_string(), id: id_of_file(path, index) });
     }
+    // A random task id: generated, not looked up.
+    if arg.starts_with(RANDOM_PREFIX) {
+        let task = RandomTask::from_id(arg)?;
+        let text = task.generate().map_err(|e| Error { location: format!("{arg}: {}", e.location), kind: e.kind })?;
+        return Ok(Source { text, file: arg.to_string(), id: Some(task.id()) });
+    }
     // A registry id.
     let reg = read_index(index, Some(arg))?;
     match reg.find(arg) {
@@ -157,15 +168,21 @@ pub fn load_any(arg: &str, env: &mut Env<'_>, index: &Path) -> Result<Loaded, Fa
 /// Load a case (a case file, `-` or a registry id); a model file is refused clearly.
 pub fn load_case_arg(arg: &str, env: &mut Env<'_>, index: &Path) -> Result<(Case, String), Failure> {
     let src = read_source(arg, env, index)?;
+    refuse_model(&src)?;
+    let file = src.file.clone();
+    Ok((case_from(src)?, file))
+}
+
+/// A clear error when a source holds a model file rather than a case.
+fn refuse_model(src: &Source) -> Result<(), Failure> {
     if src.id.is_none() && !is_case_text(&src.text) && serde_json::from_str::<serde_json::Value>(&src.text).is_ok() {
         return Err(Failure::Input(Error::invalid(
-            src.file,
+            src.file.clone(),
             "this is not a case file (a case has \"ego\", \"time_points\", \"beliefs\" or \"model\", …: \
              domains/README.md); model files work with `epike show` and `epike eval`",
         )));
     }
-    let file = src.file.clone();
-    Ok((case_from(src)?, file))
+    Ok(())
 }
 
 /// A case's file read once, to be loaded many times (each load has fresh caches).
@@ -180,9 +197,11 @@ pub struct CaseSource {
 impl CaseSource {
     /// Read a case argument (a file or a registry id), checking that it loads.
     pub fn read(arg: &str, env: &mut Env<'_>, index: &Path) -> Result<CaseSource, Failure> {
-        let (case, _) = load_case_arg(arg, env, index)?;
         let src = read_source(arg, env, index)?;
-        Ok(CaseSource { text: src.text, file: src.file, id: case.id })
+        refuse_model(&src)?;
+        let (text, file) = (src.text.clone(), src.file.clone());
+        let case = case_from(src)?;
+        Ok(CaseSource { text, file, id: case.id })
     }
 
     /// Load the case afresh.

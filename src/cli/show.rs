@@ -8,9 +8,10 @@ use super::source::{index_path, load_any, Loaded};
 use super::{usage, Env, Failure, Format, Outcome};
 use epike::agents::act_words;
 use epike::cases::Case;
+use epike::error::ErrorKind;
 use epike::files::LoadedModel;
 use epike::logic::{ConstraintId, ConstraintKind, Expr, Language, TimePointId, VarId};
-use epike::plan::feasible_subplans;
+use epike::plan::{feasible_subplans, MAX_SUBPLANS};
 use epike::search::Act;
 use epike::update::{ActionKind, ActionModel};
 use epike::view::{model_text, worlds_text, ModelGraph};
@@ -101,6 +102,8 @@ struct CaseFacts {
     graph: ModelGraph,
     truth: usize,
     subplans: Vec<Vec<u32>>,
+    /// More than [`MAX_SUBPLANS`] feasible subplans: `subplans` is empty, not listed.
+    too_many: bool,
     all_subplans: Option<u128>,
     guards: usize,
     nogoods: usize,
@@ -112,7 +115,12 @@ fn facts(case: &mut Case) -> Result<CaseFacts, Failure> {
     let graph = ModelGraph::new(&case.language, &mut case.reasoner, &case.initial);
     let truth = case.initial.designated()[0];
     let kb = case.initial.model().kb(truth);
-    let subplans = feasible_subplans(&case.language, &mut case.reasoner, kb)?;
+    // A case with more than MAX_SUBPLANS of them (a large random task) is still shown, without the list.
+    let (subplans, too_many) = match feasible_subplans(&case.language, &mut case.reasoner, kb) {
+        Ok(plans) => (plans, false),
+        Err(e) if matches!(e.kind, ErrorKind::Limit(_)) => (Vec::new(), true),
+        Err(e) => return Err(e.into()),
+    };
     let all_subplans =
         case.language.vocabulary().variables().iter().try_fold(1u128, |n, v| n.checked_mul(v.values.len() as u128));
     let guards = case.language.vocabulary().time_points().iter().filter(|e| !e.guard.is_empty()).count();
@@ -121,7 +129,16 @@ fn facts(case: &mut Case) -> Result<CaseFacts, Failure> {
         .agent_ids()
         .map(|a| (case.initial.perspective(a).designated().to_vec(), case.initial.local(a).designated().to_vec()))
         .collect();
-    Ok(CaseFacts { graph, truth, subplans, all_subplans, guards, nogoods: case.library.nogood_count(), perspectives })
+    Ok(CaseFacts {
+        graph,
+        truth,
+        subplans,
+        too_many,
+        all_subplans,
+        guards,
+        nogoods: case.library.nogood_count(),
+        perspectives,
+    })
 }
 
 fn world_names(case: &Case, ws: &[usize]) -> Vec<String> {
@@ -221,8 +238,15 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
 
     let truth = case.initial.model().name(f.truth);
     let of = f.all_subplans.map_or(String::new(), |n| format!(" of {n}"));
-    writeln!(out, "\nFeasible subplans of the true world's KB ({truth}): {}{of}", f.subplans.len())?;
-    if f.subplans.is_empty() {
+    if f.too_many {
+        writeln!(
+            out,
+            "\nFeasible subplans of the true world's KB ({truth}): more than {MAX_SUBPLANS}{of} (not listed)"
+        )?;
+    } else {
+        writeln!(out, "\nFeasible subplans of the true world's KB ({truth}): {}{of}", f.subplans.len())?;
+    }
+    if f.subplans.is_empty() && !f.too_many {
         writeln!(out, "  none: the task cannot succeed")?;
     }
     for g in &f.subplans {
@@ -369,6 +393,7 @@ fn case_json(case: &Case, file: &str, f: &CaseFacts) -> Value {
         "history": history,
         "true_world": case.initial.model().name(f.truth),
         "feasible_subplans": subplans,
+        "feasible_subplans_more_than": if f.too_many { json!(MAX_SUBPLANS) } else { Value::Null },
         "model": f.graph,
         "perspectives": perspectives,
         "checks": checks,

@@ -642,6 +642,8 @@ fn cli_generate_writes_the_generators_text_to_stdout_and_to_a_file() {
         assert_eq!(std::fs::read_to_string(&path).expect("-o writes the file"), expected);
         std::fs::remove_file(&path).expect("remove");
     }
+    let o = epike(&["generate", RANDOM_ID, "-o", "-"], None);
+    assert_eq!(stdout(&o), expected, "-o - is standard output");
     // The file is a case like any other.
     let file = temp_file("generated-check.json", &expected);
     let o = epike(&["check", file.to_str().unwrap()], None);

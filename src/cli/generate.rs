@@ -20,9 +20,9 @@ Usage: epike generate random/v{{V}}-d{{domain}}-o{{O}}-c{{C}}-diff{{Diff}}-s{{se
 
 Generates the random task the id names (docs/generator.md) and writes its
 case file (JSON, family \"random\") to standard output, or to FILE with
--o FILE (--output FILE). The same id always gives the same text; every
-command that takes a CASE also takes the id itself, so writing the file is
-only needed to keep or edit it.
+-o FILE (--output FILE; -o - is standard output). The same id always gives
+the same text; every command that takes a CASE also takes the id itself, so
+writing the file is only needed to keep or edit it.
 
 Ranges: V {MIN_RANDOM_VARIABLES}–{MAX_RANDOM_VARIABLES}; domain {MIN_RANDOM_DOMAIN}–{MAX_RANDOM_DOMAIN}; \
 O 0–(V−1)·domain²; C 0–{MAX_RANDOM_CONSTRAINTS};
@@ -57,7 +57,7 @@ pub fn run(args: &[String], _env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let task = RandomTask::from_id(id)?;
     let text = task.generate().map_err(|e| Error { location: format!("{id}: {}", e.location), kind: e.kind })?;
     match output {
-        None => Ok(Outcome::ok(text)),
+        None | Some("-") => Ok(Outcome::ok(text)),
         Some(path) => {
             std::fs::write(path, &text)
                 .map_err(|e| Error { location: path.to_string(), kind: ErrorKind::Io(format!("cannot write: {e}")) })?;

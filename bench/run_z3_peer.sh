@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Time the same decisions on the project's reasoner and on z3 (bench/README.md).
 #
-#   bench/run_z3_peer.sh [-b BINARY] [-i ITERATIONS] [-s SEEDS] [-k] CASE[,CASE...]
+#   bench/run_z3_peer.sh [-b BINARY] [-i ITERATIONS] [-s SEEDS] [-z SOLVER] [-k] CASE[,CASE...]
 #
 # 1. `epike bench --only decisions --cases CASES --iterations N --seeds S --json`
 #    times the decisions without a trace (the project's figure: per row the
@@ -13,6 +13,9 @@
 # 3. bench/z3_replay.py replays the trace on z3, checks every answer, and
 #    reports the time z3 spent in `check` (process time);
 # 4. prints both side by side, with the ratio z3 / project.
+#
+# -z SOLVER is z3_replay.py's --solver (smt, the default, or e.g. QF_FD);
+# -k keeps the work directory (the trace and the JSON reports).
 #
 # The project's figure is the whole decision (search, updates, KB queries);
 # z3's is the KB queries alone, so the ratio understates z3's cost.
@@ -26,17 +29,19 @@ binary="$root/target/release/epike"
 iterations=500
 seeds=3
 keep=0
+solver=smt
 
 usage() {
-  sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
   exit 2
 }
 
-while getopts "b:i:s:kh" opt; do
+while getopts "b:i:s:z:kh" opt; do
   case "$opt" in
     b) binary="$OPTARG" ;;
     i) iterations="$OPTARG" ;;
     s) seeds="$OPTARG" ;;
+    z) solver="$OPTARG" ;;
     k) keep=1 ;;
     *) usage ;;
   esac
@@ -60,7 +65,7 @@ args=(bench --only decisions --cases "$cases" --iterations "$iterations" --seeds
 "$binary" "${args[@]}" --json >"$work/project.json"
 "$binary" "${args[@]}" --trace "$work/trace.txt" --json >"$work/traced.json"
 set +e
-python3 "$here/z3_replay.py" "$work/trace.txt" --json >"$work/z3.json"
+python3 "$here/z3_replay.py" "$work/trace.txt" --json --solver "$solver" >"$work/z3.json"
 replay=$?
 set -e
 if [ "$replay" -eq 2 ]; then

@@ -28,7 +28,18 @@ fn main() -> ExitCode {
     let now = move || start.elapsed();
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
-    let mut env = cli::Env { stdin: &mut input, now: &now, peak_memory: &peak_memory, machine: &machine };
+    let solver_clock = || -> epike::kb::Clock {
+        let origin = Instant::now();
+        Box::new(move || origin.elapsed().as_nanos() as u64)
+    };
+    let mut env = cli::Env {
+        stdin: &mut input,
+        now: &now,
+        cpu: &thread_cpu_time,
+        solver_clock: &solver_clock,
+        peak_memory: &peak_memory,
+        machine: &machine,
+    };
     match cli::run(&args, &mut env) {
         Ok(outcome) => {
             if !outcome.stderr.is_empty() {
@@ -44,6 +55,21 @@ fn main() -> ExitCode {
             ExitCode::from(cli::EXIT_BAD_INPUT)
         }
     }
+}
+
+/// This thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`, Unix only).
+#[cfg(unix)]
+fn thread_cpu_time() -> Option<std::time::Duration> {
+    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec into the valid pointer it is given.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
+    ok.then(|| std::time::Duration::new(t.tv_sec as u64, t.tv_nsec as u32))
+}
+
+/// No CPU clock here.
+#[cfg(not(unix))]
+fn thread_cpu_time() -> Option<std::time::Duration> {
+    None
 }
 
 /// The peak resident set size (`VmHWM` in `/proc/self/status`, Linux only).

@@ -81,6 +81,10 @@ pub struct Env<'a> {
     pub stdin: &'a mut dyn Read,
     /// A monotonic clock (read by `bench` and by the `--timeout-ms` deadlines).
     pub now: &'a dyn Fn() -> Duration,
+    /// This thread's CPU time, where the platform has a CPU clock (`bench`).
+    pub cpu: &'a dyn Fn() -> Option<Duration>,
+    /// A fresh nanosecond clock for the reasoner's solver timing (`bench`).
+    pub solver_clock: &'a dyn Fn() -> epike::kb::Clock,
     /// The peak resident memory of the process, if the platform tells it (`bench`).
     pub peak_memory: &'a dyn Fn() -> Option<String>,
     /// The machine, for benchmark reports: processors and CPU model.

@@ -53,10 +53,13 @@ impl Engine {
 
     /// The engine with this name.
     pub fn from_name(name: &str) -> Result<Engine> {
-        Engine::ALL.into_iter().find(|e| e.name() == name).ok_or_else(|| {
-            let names: Vec<&str> = Engine::ALL.iter().map(|e| e.name()).collect();
-            Error::invalid("engine", format!("unknown engine {name:?}; the engines are {}", names.join(", ")))
-        })
+        Engine::ALL.into_iter().find(|e| e.name() == name).ok_or_else(|| Error::invalid("engine", Engine::unknown(name)))
+    }
+
+    /// The message for a name that is no engine: it lists the engines.
+    pub fn unknown(name: &str) -> String {
+        let names: Vec<&str> = Engine::ALL.iter().map(|e| e.name()).collect();
+        format!("unknown engine {name:?}; the engines are {}", names.join(", "))
     }
 }
 

@@ -1,13 +1,16 @@
 //! The decision part of `epike bench`: the ego's first decision (an EPike
 //! team) on each case, from a freshly loaded case with cold caches, at each
-//! budget over several seeds — median, min and max wall time, with what the
-//! reasoner, the workspace and the search tree did.
+//! budget over several seeds and with each KB query engine — median, min and
+//! max wall time, CPU time, time inside the solver, with what the reasoner,
+//! the workspace and the search tree did — and, with several engines, their
+//! side-by-side ratios and whether their decisions agree.
 
 use super::trace::Trace;
 use crate::cli::Env;
 use epike::agents::{AgentKind, RunOptions, Simulation};
 use epike::cases::Case;
 use epike::error::Result;
+use epike::kb::Engine;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use std::fmt::Write;
@@ -37,6 +40,16 @@ pub struct Counters {
     pub tree_nodes: u64,
     /// MCTS iterations run.
     pub iterations: u64,
+    /// Cache misses settled by a kept witness.
+    pub witness_answers: u64,
+    /// Cache misses settled by a kept unsatisfiable core.
+    pub core_answers: u64,
+    /// Cache misses settled syntactically.
+    pub syntactic_answers: u64,
+    /// Cache misses settled by the exact engine.
+    pub exact_answers: u64,
+    /// Nanoseconds inside the SAT solver.
+    pub solver_nanos: u64,
 }
 
 impl Counters {
@@ -52,6 +65,16 @@ impl Counters {
         self.extension_hits += o.extension_hits;
         self.tree_nodes += o.tree_nodes;
         self.iterations += o.iterations;
+        self.witness_answers += o.witness_answers;
+        self.core_answers += o.core_answers;
+        self.syntactic_answers += o.syntactic_answers;
+        self.exact_answers += o.exact_answers;
+        self.solver_nanos += o.solver_nanos;
+    }
+
+    /// Cache misses answered without a solver call.
+    pub fn without_solver(&self) -> u64 {
+        self.witness_answers + self.core_answers + self.syntactic_answers + self.exact_answers
     }
 
     /// Queries answered from the cache, in percent.
@@ -79,6 +102,10 @@ pub struct DecisionRow {
     pub case: String,
     /// MCTS iterations per decision.
     pub iterations: u32,
+    /// The KB query engine (as asked; `auto` resolves per case).
+    pub engine: Engine,
+    /// The engine `auto` chose, or the engine itself.
+    pub resolved_engine: Engine,
     /// Seeds timed.
     pub seeds: u64,
     /// The subroutines that ran (normally `SearchAction`).
@@ -91,15 +118,40 @@ pub struct DecisionRow {
     pub min_ms: f64,
     /// Slowest, ms.
     pub max_ms: f64,
+    /// Median CPU time of a decision (this thread), ms; 0 where the platform has no CPU clock.
+    pub median_cpu_ms: f64,
+    /// Median time inside the SAT solver per decision, ms.
+    pub median_solver_ms: f64,
     /// Summed counters over the seeds.
     pub totals: Counters,
+}
+
+/// Two engines on the same case and budget, side by side.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct EngineComparison {
+    /// The case.
+    pub case: String,
+    /// MCTS iterations per decision.
+    pub iterations: u32,
+    /// The reference engine (the first of `--engines`).
+    pub baseline: Engine,
+    /// The engine compared with it.
+    pub engine: Engine,
+    /// Median CPU ms of the baseline over this engine's (wall ms where there is no CPU clock).
+    pub speedup: f64,
+    /// SAT calls of the baseline over this engine's (per decision).
+    pub fewer_sat_calls: f64,
+    /// Did every seed give the same decision (choice, root scores and visits) with both engines?
+    pub same_decisions: bool,
 }
 
 /// The decision benchmark.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct DecisionReport {
-    /// One row per case and budget.
+    /// One row per case, budget and engine.
     pub rows: Vec<DecisionRow>,
+    /// With several engines: each engine after the first against the first.
+    pub comparisons: Vec<EngineComparison>,
     /// Every decision's counters summed.
     pub totals: Counters,
     /// Wall time of every timed decision, s.
@@ -114,57 +166,116 @@ fn median(sorted: &[f64]) -> f64 {
     }
 }
 
-/// Time the ego's first decision of an EPike team on `load()`'s case.
+/// What one decision gave, to compare engines.
+type Fingerprint = (String, Vec<(String, u64, u32)>);
+
+/// One timed decision.
+struct Timed {
+    wall_ms: f64,
+    cpu_ms: f64,
+    counters: Counters,
+    goal: String,
+    choice: String,
+    fingerprint: Fingerprint,
+    resolved: Engine,
+}
+
+/// Time the ego's first decision of an EPike team on `load()`'s case, with
+/// each engine in turn for every seed (interleaved, so that a noisy machine
+/// affects them alike).
+#[allow(clippy::too_many_arguments)]
 pub fn bench_decisions(
     cases: &[String],
     load: &mut dyn FnMut(&str) -> std::result::Result<Case, crate::cli::Failure>,
     budgets: &[u32],
     seeds: u64,
+    engines: &[Engine],
     env: &Env<'_>,
     mut trace: Option<&mut Trace>,
 ) -> std::result::Result<DecisionReport, crate::cli::Failure> {
     let mut rows = Vec::new();
+    let mut comparisons = Vec::new();
     let mut totals = Counters::default();
     let mut decision_seconds = 0.0;
     for id in cases {
         for &iterations in budgets {
-            let mut times = Vec::new();
-            let mut row_totals = Counters::default();
-            let mut subroutines: Vec<String> = Vec::new();
-            let mut choices: Vec<(String, u64)> = Vec::new();
+            // runs[engine][seed]
+            let mut runs: Vec<Vec<Timed>> = engines.iter().map(|_| Vec::new()).collect();
             for seed in 0..seeds {
-                let mut case = load(id)?;
-                if trace.is_some() {
-                    case.reasoner.enable_trace();
-                }
-                let (ms, c, goal, choice) = one_decision(case, iterations, seed, env, trace.as_deref_mut(), id)?;
-                times.push(ms);
-                decision_seconds += ms / 1000.0;
-                row_totals.add(&c);
-                if !subroutines.contains(&goal) {
-                    subroutines.push(goal);
-                }
-                match choices.iter_mut().find(|(a, _)| *a == choice) {
-                    Some((_, n)) => *n += 1,
-                    None => choices.push((choice, 1)),
+                for (k, &engine) in engines.iter().enumerate() {
+                    let mut case = load(id)?;
+                    case.reasoner.set_engine(&case.language, engine)?;
+                    // Only the first engine's queries go into the trace (the others answer the same).
+                    if trace.is_some() && k == 0 {
+                        case.reasoner.enable_trace();
+                    }
+                    let t = if k == 0 { trace.as_deref_mut() } else { None };
+                    let timed = one_decision(case, iterations, seed, env, t, id)?;
+                    decision_seconds += timed.wall_ms / 1000.0;
+                    runs[k].push(timed);
                 }
             }
-            times.sort_by(f64::total_cmp);
-            totals.add(&row_totals);
-            rows.push(DecisionRow {
-                case: id.clone(),
-                iterations,
-                seeds,
-                subroutines,
-                choices,
-                median_ms: median(&times),
-                min_ms: times.first().copied().unwrap_or(0.0),
-                max_ms: times.last().copied().unwrap_or(0.0),
-                totals: row_totals,
-            });
+            let first = rows.len();
+            for (k, &engine) in engines.iter().enumerate() {
+                let row = summarize(id, iterations, seeds, engine, &runs[k]);
+                totals.add(&row.totals);
+                rows.push(row);
+            }
+            for k in 1..engines.len() {
+                let (base, this) = (&rows[first], &rows[first + k]);
+                let cpu = base.median_cpu_ms > 0.0 && this.median_cpu_ms > 0.0;
+                let (b, t) = if cpu { (base.median_cpu_ms, this.median_cpu_ms) } else { (base.median_ms, this.median_ms) };
+                let ratio = |x: f64, y: f64| if y > 0.0 { x / y } else { f64::INFINITY };
+                comparisons.push(EngineComparison {
+                    case: id.clone(),
+                    iterations,
+                    baseline: engines[0],
+                    engine: engines[k],
+                    speedup: ratio(b, t),
+                    fewer_sat_calls: ratio(base.totals.sat_calls as f64, this.totals.sat_calls as f64),
+                    same_decisions: runs[0].iter().zip(&runs[k]).all(|(x, y)| x.fingerprint == y.fingerprint),
+                });
+            }
         }
     }
-    Ok(DecisionReport { rows, totals, decision_seconds })
+    Ok(DecisionReport { rows, comparisons, totals, decision_seconds })
+}
+
+fn summarize(id: &str, iterations: u32, seeds: u64, engine: Engine, runs: &[Timed]) -> DecisionRow {
+    let mut totals = Counters::default();
+    let mut subroutines: Vec<String> = Vec::new();
+    let mut choices: Vec<(String, u64)> = Vec::new();
+    for r in runs {
+        totals.add(&r.counters);
+        if !subroutines.contains(&r.goal) {
+            subroutines.push(r.goal.clone());
+        }
+        match choices.iter_mut().find(|(a, _)| *a == r.choice) {
+            Some((_, n)) => *n += 1,
+            None => choices.push((r.choice.clone(), 1)),
+        }
+    }
+    let sorted = |f: &dyn Fn(&Timed) -> f64| {
+        let mut v: Vec<f64> = runs.iter().map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let wall = sorted(&|r| r.wall_ms);
+    DecisionRow {
+        case: id.to_string(),
+        iterations,
+        engine,
+        resolved_engine: runs.first().map_or(engine, |r| r.resolved),
+        seeds,
+        subroutines,
+        choices,
+        median_ms: median(&wall),
+        min_ms: wall.first().copied().unwrap_or(0.0),
+        max_ms: wall.last().copied().unwrap_or(0.0),
+        median_cpu_ms: median(&sorted(&|r| r.cpu_ms)),
+        median_solver_ms: median(&sorted(&|r| r.counters.solver_nanos as f64 / 1e6)),
+        totals,
+    }
 }
 
 fn one_decision(
@@ -174,19 +285,26 @@ fn one_decision(
     env: &Env<'_>,
     trace: Option<&mut Trace>,
     id: &str,
-) -> Result<(f64, Counters, String, String)> {
+) -> Result<Timed> {
     let ego = case.ego;
     let team = vec![AgentKind::Epike; case.language.agents().len()];
     let options = RunOptions { iterations, seed, ..RunOptions::default() };
     let mut sim = Simulation::new(case, &team, options)?;
+    sim.ws.reasoner.set_clock(Some((env.solver_clock)()));
     let r0 = sim.ws.reasoner.stats();
     let w0 = sim.ws.stats();
+    let cpu0 = (env.cpu)();
     let start = (env.now)();
     let d =
         sim.agents[ego.0 as usize].decide(&mut sim.ws, iterations, StdRng::seed_from_u64(seed), true, &mut |_| false);
-    let ms = ((env.now)() - start).as_secs_f64() * 1000.0;
+    let wall_ms = ((env.now)() - start).as_secs_f64() * 1000.0;
+    let cpu_ms = match (cpu0, (env.cpu)()) {
+        (Some(a), Some(b)) => (b - a).as_secs_f64() * 1000.0,
+        _ => 0.0,
+    };
+    sim.ws.reasoner.set_clock(None);
     let (r1, w1) = (sim.ws.reasoner.stats(), sim.ws.stats());
-    let c = Counters {
+    let counters = Counters {
         decisions: 1,
         queries: r1.queries - r0.queries,
         cache_hits: r1.cache_hits - r0.cache_hits,
@@ -198,6 +316,11 @@ fn one_decision(
         extension_hits: w1.extension_hits - w0.extension_hits,
         tree_nodes: d.tree.as_ref().map_or(0, |t| t.nodes.len() as u64),
         iterations: d.iterations as u64,
+        witness_answers: r1.witness_answers - r0.witness_answers,
+        core_answers: r1.core_answers - r0.core_answers,
+        syntactic_answers: r1.syntactic_answers - r0.syntactic_answers,
+        exact_answers: r1.exact_answers - r0.exact_answers,
+        solver_nanos: r1.solver_nanos - r0.solver_nanos,
     };
     if let Some(t) = trace {
         let entries = sim.ws.reasoner.take_trace();
@@ -209,8 +332,10 @@ fn one_decision(
         );
     }
     let goal = d.goal.map_or("none".to_string(), |g| format!("{g:?}"));
-    let choice = d.act.map_or("wait".to_string(), |a| a.text(&sim.ws.language));
-    Ok((ms, c, goal, choice))
+    let choice = d.act.as_ref().map_or("wait".to_string(), |a| a.text(&sim.ws.language));
+    let fingerprint =
+        (choice.clone(), d.root.iter().map(|r| (r.action.clone(), r.score.to_bits(), r.visits)).collect());
+    Ok(Timed { wall_ms, cpu_ms, counters, goal, choice, fingerprint, resolved: sim.ws.reasoner.engine() })
 }
 
 /// The decision benchmark as text.
@@ -223,14 +348,17 @@ pub fn decisions_text(r: &DecisionReport, seeds: u64) -> String {
     let width = r.rows.iter().map(|x| x.case.len()).max().unwrap_or(4).max(4);
     let _ = writeln!(
         out,
-        "  {:width$}  {:>5} {:>5}  {:>8} {:>8} {:>8}  {:>8} {:>6}  {:>7} {:>7} {:>8} {:>8}  {:>7}  subroutine → choices",
+        "  {:width$}  {:>5} {:>13}  {:>8} {:>8} {:>8} {:>8} {:>8}  {:>8} {:>8} {:>6}  {:>7} {:>7} {:>8} {:>8}  {:>7}  subroutine → choices",
         "case",
         "iters",
-        "run",
+        "engine",
         "median",
         "min",
         "max",
+        "cpu",
+        "solver",
         "SAT",
+        "no-SAT",
         "hit%",
         "states",
         "updates",
@@ -240,22 +368,30 @@ pub fn decisions_text(r: &DecisionReport, seeds: u64) -> String {
     );
     let _ = writeln!(
         out,
-        "  {:width$}  {:>5} {:>5}  {:>8} {:>8} {:>8}  (\"run\": iterations run; SAT to nodes: per decision, means)",
-        "", "", "", "ms", "ms", "ms"
+        "  {:width$}  {:>5} {:>13}  {:>8} {:>8} {:>8} {:>8} {:>8}  (wall; cpu, solver: medians; SAT to nodes: per decision, means)",
+        "", "", "", "ms", "ms", "ms", "ms", "ms"
     );
     for x in &r.rows {
         let t = &x.totals;
         let choices: Vec<String> = x.choices.iter().map(|(a, n)| format!("{a} ×{n}")).collect();
+        let engine = if x.engine == x.resolved_engine {
+            x.engine.name().to_string()
+        } else {
+            format!("{}→{}", x.engine.name(), x.resolved_engine.name())
+        };
         let _ = writeln!(
             out,
-            "  {:width$}  {:>5} {:>5.0}  {:>8.2} {:>8.2} {:>8.2}  {:>8.0} {:>6.1}  {:>7.0} {:>7.0} {:>8.0} {:>8.0}  {:>7.0}  {} → {}",
+            "  {:width$}  {:>5} {:>13}  {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2}  {:>8.0} {:>8.0} {:>6.1}  {:>7.0} {:>7.0} {:>8.0} {:>8.0}  {:>7.0}  {} → {}",
             x.case,
             x.iterations,
-            t.per(t.iterations),
+            engine,
             x.median_ms,
             x.min_ms,
             x.max_ms,
+            x.median_cpu_ms,
+            x.median_solver_ms,
             t.per(t.sat_calls),
+            t.per(t.without_solver()),
             t.hit_rate(),
             t.per(t.states),
             t.per(t.updates),
@@ -266,16 +402,43 @@ pub fn decisions_text(r: &DecisionReport, seeds: u64) -> String {
             choices.join(", "),
         );
     }
+    let _ = writeln!(
+        out,
+        "  (no-SAT: cache misses answered without the solver — by witnesses, cores, syntax or truth tables)"
+    );
+    if !r.comparisons.is_empty() {
+        let _ = writeln!(out, "\nEngines side by side (the first engine over each other; same seeds, interleaved):");
+        let _ = writeln!(
+            out,
+            "  {:width$}  {:>5}  {:>17}  {:>9}  {:>10}  same decisions",
+            "case", "iters", "engines", "speed-up", "fewer SAT"
+        );
+        for c in &r.comparisons {
+            let _ = writeln!(
+                out,
+                "  {:width$}  {:>5}  {:>17}  {:>8.1}×  {:>9.1}×  {}",
+                c.case,
+                c.iterations,
+                format!("{} / {}", c.baseline.name(), c.engine.name()),
+                c.speedup,
+                c.fewer_sat_calls,
+                if c.same_decisions { "yes" } else { "NO — the engines disagree" }
+            );
+        }
+    }
     let t = &r.totals;
     let _ = writeln!(
         out,
-        "  totals: {} decisions in {:.3} s; {} SAT calls, {} queries, KB cache hit rate {:.1}%; workspace: {} states, \
-         {} updates, {} transition cache hits, {} extensions, {} extension cache hits; {} tree nodes; {} iterations",
+        "  totals: {} decisions in {:.3} s; {} SAT calls ({:.3} s in the solver), {} queries, KB cache hit rate {:.1}%, \
+         {} misses answered without the solver; workspace: {} states, {} updates, {} transition cache hits, {} extensions, \
+         {} extension cache hits; {} tree nodes; {} iterations",
         t.decisions,
         r.decision_seconds,
         t.sat_calls,
+        t.solver_nanos as f64 / 1e9,
         t.queries,
         t.hit_rate(),
+        t.without_solver(),
         t.states,
         t.updates,
         t.transition_hits,

@@ -14,6 +14,7 @@ use super::source::{family_ids, index_path, CaseSource};
 use super::{load, usage, Env, Failure, Outcome};
 use epike::error::{Error, ErrorKind};
 use epike::files::load_model;
+use epike::kb::Engine;
 use epike::search::MAX_ITERATIONS;
 use serde_json::json;
 use std::fmt::Write;
@@ -92,6 +93,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
                 "--cases",
                 "--iterations",
                 "--seeds",
+                "--engines",
                 "--sweep-seeds",
                 "--sweep-iterations",
                 "--rounds",
@@ -123,6 +125,19 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let seed = a.number("--seed", 1, 0, u64::MAX).map_err(u)?;
     let budgets = list_of_numbers(&a, "--iterations", &[500, 1000], MAX_ITERATIONS)?;
     let seeds = a.number("--seeds", 10, 1, 10_000).map_err(u)?;
+    let engines: Vec<Engine> = match a.value("--engines") {
+        None => vec![Engine::Auto],
+        Some(v) => {
+            let mut out = Vec::new();
+            for name in v.split(',').map(str::trim) {
+                let e = Engine::from_name(name).map_err(|_| u(format!("--engines: {}", Engine::unknown(name))))?;
+                if !out.contains(&e) {
+                    out.push(e);
+                }
+            }
+            out
+        }
+    };
     let sweep_seeds = a.number("--sweep-seeds", 20, 1, 10_000).map_err(u)?;
     let largest = budgets.iter().copied().max().unwrap_or(1000);
     let sweep_iterations = a.number("--sweep-iterations", largest as u64, 1, MAX_ITERATIONS as u64).map_err(u)? as u32;
@@ -181,7 +196,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         None => Err(Failure::Usage(format!("unknown case {id}"), "bench")),
     };
     if parts.contains(&"decisions") {
-        let r = decisions::bench_decisions(&ids, &mut loader, &budgets, seeds, env, trace.as_mut())?;
+        let r = decisions::bench_decisions(&ids, &mut loader, &budgets, seeds, &engines, env, trace.as_mut())?;
         text.push('\n');
         text.push_str(&decisions::decisions_text(&r, seeds));
         doc.insert("decisions".into(), serde_json::to_value(&r).unwrap_or_default());

@@ -26,7 +26,8 @@ decision's search tree: the root decision (the deciding agent), split nodes
 (an action's outcome), predict nodes (a global state) and decision nodes
 (another agent's choice), each with its score, visits, whose perspective
 (the chain of perspective shifts from the root: R, then H, ...) and whether
-its edge is subjective or objective.
+its edge is subjective, objective, or both (when the acting agent's view
+is the parent's state, one split node serves as both).
 
   --step K         the decision, from 0 (required)
   --max-nodes N    show at most N nodes, breadth first, most visited
@@ -35,7 +36,8 @@ its edge is subjective or objective.
   --json           the decision (with the root's actions, scores and visits)
                    and the nodes as JSON
   --dot            Graphviz DOT: root bold circle, split diamond, predict
-                   square, decision circle; subjective edges thick
+                   square, decision circle; subjective edges thick,
+                   edges that are both thick and doubled
 
 Examples:
   epike tree breakfast/case1 --step 0 --seed 1 --dot | dot -Tsvg > tree.svg
@@ -74,6 +76,8 @@ fn outline(nodes: &[NodeView]) -> String {
             line.push_str(" (subjective)");
         } else if let Some(View::Objective) = n.view {
             line.push_str(" (objective)");
+        } else if let Some(View::Both) = n.view {
+            line.push_str(" (subjective = objective)");
         }
         line.push_str(&format!("  score {:.3} visits {}", n.score, n.visits));
         if n.terminal {

@@ -38,6 +38,16 @@ pub struct RootAction {
     pub visits: u32,
 }
 
+/// How an iteration ended.
+enum Step {
+    /// It ran to its back-up.
+    Done,
+    /// Nothing is left to explore.
+    Exhausted,
+    /// The clock stopped it before its back-up.
+    Interrupted,
+}
+
 /// The result of one search.
 pub struct SearchResult {
     /// The chosen action, `None` to wait.
@@ -50,6 +60,25 @@ pub struct SearchResult {
     pub stop: StopReason,
     /// The tree.
     pub tree: Tree,
+}
+
+/// The caller's `stop` closure as the search asks it: every iteration and
+/// inside long ones; once it has said stop, the answer stays stop.
+struct Clock<'s> {
+    stop: &'s mut dyn FnMut(u32) -> bool,
+    /// Iterations completed (what `stop` is told, at least 1).
+    done: u32,
+    fired: bool,
+}
+
+impl Clock<'_> {
+    /// Has the caller asked the search to stop?
+    fn expired(&mut self) -> bool {
+        if !self.fired {
+            self.fired = (self.stop)(self.done.max(1));
+        }
+        self.fired
+    }
 }
 
 /// The MCTS over one workspace.
@@ -89,15 +118,20 @@ impl<'w> Mcts<'w> {
         Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, done }
     }
 
-    /// Run the search; `stop(i)` is asked every few iterations (a deadline or a cancel).
-    /// `stop(0)` is called once as the search begins, its answer ignored, so that a
-    /// caller can start a per-decision clock.
+    /// Run the search. `stop(n)` is asked before every iteration and inside
+    /// long ones (before each expansion, between the predict children of a
+    /// split, between rollout steps), `n` the iterations completed so far
+    /// (at least 1); once it answers true the search ends within that call's
+    /// work, leaving out the interrupted iteration. `stop(0)` is called once
+    /// as the search begins, its answer ignored, so that a caller can start a
+    /// per-decision clock.
     pub fn run(mut self, stop: &mut dyn FnMut(u32) -> bool) -> SearchResult {
         let _ = stop(0);
+        let mut clock = Clock { stop, done: 0, fired: false };
         let mut reason = StopReason::Iterations;
-        let mut done = 0;
         for i in 0..self.config.iterations {
-            if i % 16 == 0 && i > 0 && stop(i) {
+            clock.done = i;
+            if i > 0 && clock.expired() {
                 reason = StopReason::Deadline;
                 break;
             }
@@ -105,13 +139,21 @@ impl<'w> Mcts<'w> {
                 reason = StopReason::NodeLimit;
                 break;
             }
-            if !self.iterate() {
-                reason = StopReason::Exhausted;
-                done += 1;
-                break;
+            match self.iterate(&mut clock) {
+                Step::Done => {}
+                Step::Exhausted => {
+                    reason = StopReason::Exhausted;
+                    clock.done += 1;
+                    break;
+                }
+                Step::Interrupted => {
+                    reason = StopReason::Deadline;
+                    break;
+                }
             }
-            done += 1;
+            clock.done = i + 1;
         }
+        let done = clock.done;
         let root = &self.tree.nodes[0];
         let root_actions: Vec<(Act, f64, u32)> = root
             .actions
@@ -139,8 +181,10 @@ impl<'w> Mcts<'w> {
         }
     }
 
-    /// One iteration: select down the tree, expand one thing, back up. False if nothing is left to explore.
-    fn iterate(&mut self) -> bool {
+    /// One iteration: select down the tree, expand one thing, back up.
+    /// Interrupted by the clock, it backs up nothing and leaves the tree as
+    /// it was, apart from candidate lists and decision nodes it created.
+    fn iterate(&mut self, clock: &mut Clock<'_>) -> Step {
         let mut path = vec![0];
         let mut node = 0;
         let mut expanded = false;
@@ -148,8 +192,10 @@ impl<'w> Mcts<'w> {
             match self.tree.nodes[node].kind {
                 NodeKind::RootDecision | NodeKind::Decision => {
                     self.prepare(node);
-                    if let Some(act) = self.next_expandable(node) {
-                        self.expand_action(node, act);
+                    if let Some(pos) = self.next_expandable(node) {
+                        if !self.expand_action(node, pos, clock) {
+                            return Step::Interrupted;
+                        }
                         expanded = true;
                         break;
                     }
@@ -184,7 +230,11 @@ impl<'w> Mcts<'w> {
             self.tree.nodes[id].visits += 1;
             self.rescore(id);
         }
-        expanded || !self.tree.nodes[*path.last().unwrap_or(&0)].terminal || path.len() > 1
+        if expanded || !self.tree.nodes[*path.last().unwrap_or(&0)].terminal || path.len() > 1 {
+            Step::Done
+        } else {
+            Step::Exhausted
+        }
     }
 
     /// Compute the candidate actions of a root or decision node once.
@@ -205,17 +255,17 @@ impl<'w> Mcts<'w> {
         n.ready = true;
     }
 
-    /// The next candidate to expand, if any: communications are skipped while
-    /// an expanded action scores strictly above their penalty.
-    fn next_expandable(&mut self, id: NodeId) -> Option<Act> {
+    /// The position in `pending` of the next candidate to expand, if any:
+    /// communications are skipped while an expanded action scores strictly
+    /// above their penalty.
+    fn next_expandable(&self, id: NodeId) -> Option<usize> {
         let best = self.tree.nodes[id]
             .actions
             .iter()
             .map(|e| self.tree.nodes[e.subjective].score)
             .fold(f64::NEG_INFINITY, f64::max);
         let pending = &self.tree.nodes[id].pending;
-        let pos = pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))?;
-        Some(self.tree.nodes[id].pending.remove(pos))
+        pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))
     }
 
     fn push(&mut self, node: Node) -> NodeId {
@@ -223,13 +273,19 @@ impl<'w> Mcts<'w> {
         self.tree.nodes.len() - 1
     }
 
-    /// Expand one action of a root or decision node: its split node(s).
-    fn expand_action(&mut self, id: NodeId, act: Act) {
+    /// Expand the candidate at `pos` of a root or decision node: its split
+    /// node(s). False, with the tree as it was, if the clock stopped it.
+    fn expand_action(&mut self, id: NodeId, pos: usize, clock: &mut Clock<'_>) -> bool {
+        if clock.expired() {
+            return false;
+        }
+        let before = self.tree.nodes.len();
+        let act = self.tree.nodes[id].pending[pos].clone();
         let n = &self.tree.nodes[id];
         let agent = n.agent.unwrap_or(self.config.ego);
-        if n.kind == NodeKind::RootDecision {
-            let s = self.split(id, n.state, agent, &act, View::Root);
-            self.tree.nodes[id].actions.push(ActionEdge { act, subjective: s, objective: s });
+        let edge = if n.kind == NodeKind::RootDecision {
+            let state = n.state;
+            self.split(id, state, agent, &act, View::Root, clock).map(|s| (s, s))
         } else {
             let objective_state = n.state;
             let mine = {
@@ -240,14 +296,38 @@ impl<'w> Mcts<'w> {
                 order.min(a, order.cc(a, w))
             };
             let subjective_state = self.ws.repoint(objective_state, mine);
-            let sub = self.split(id, subjective_state, agent, &act, View::Subjective);
-            let obj = self.split(id, objective_state, agent, &act, View::Objective);
-            self.tree.nodes[id].actions.push(ActionEdge { act, subjective: sub, objective: obj });
-        }
+            if subjective_state == objective_state {
+                // The agent's most plausible worlds are the parent's state: one
+                // split serves both views (`docs/algorithm.md`, "Search Tree").
+                self.split(id, objective_state, agent, &act, View::Both, clock).map(|s| (s, s))
+            } else {
+                self.split(id, subjective_state, agent, &act, View::Subjective, clock).and_then(|sub| {
+                    self.split(id, objective_state, agent, &act, View::Objective, clock).map(|obj| (sub, obj))
+                })
+            }
+        };
+        let Some((subjective, objective)) = edge else {
+            self.tree.nodes.truncate(before);
+            return false;
+        };
+        let n = &mut self.tree.nodes[id];
+        n.pending.remove(pos);
+        n.actions.push(ActionEdge { act, subjective, objective });
+        true
     }
 
-    /// A split node for `act` by `agent` applied to `state`, with its predict children scored by rollouts.
-    fn split(&mut self, parent: NodeId, state: StateId, agent: AgentId, act: &Act, view: View) -> NodeId {
+    /// A split node for `act` by `agent` applied to `state`, with its predict
+    /// children scored by rollouts; `None` if the clock stopped it (the nodes
+    /// it pushed are then left for the caller to drop).
+    fn split(
+        &mut self,
+        parent: NodeId,
+        state: StateId,
+        agent: AgentId,
+        act: &Act,
+        view: View,
+        clock: &mut Clock<'_>,
+    ) -> Option<NodeId> {
         let p = &self.tree.nodes[parent];
         let (horizon, depth) = (p.horizon + u32::from(act.kind() == ActKind::Execution), p.depth + 1);
         let mut node = Node::new(NodeKind::Split, state, Some(parent));
@@ -261,7 +341,7 @@ impl<'w> Mcts<'w> {
             Err(_) => {
                 node.terminal = true;
                 node.score = 0.0;
-                self.push(node)
+                Some(self.push(node))
             }
             Ok(t) => {
                 node.state = t.state;
@@ -269,11 +349,14 @@ impl<'w> Mcts<'w> {
                     node.revision = true;
                     node.terminal = true;
                     node.score = 0.0;
-                    return self.push(node);
+                    return Some(self.push(node));
                 }
                 let id = self.push(node);
                 let worlds = self.ws.state(t.state).designated().to_vec();
                 for w in worlds {
+                    if clock.expired() {
+                        return None;
+                    }
                     let g = self.ws.repoint(t.state, vec![w]);
                     let mut pn = Node::new(NodeKind::Predict, g, Some(id));
                     pn.horizon = horizon;
@@ -285,7 +368,7 @@ impl<'w> Mcts<'w> {
                             pn.score = v;
                         }
                         None => {
-                            let r = self.rollout(g, horizon, pn.waiter);
+                            let r = self.rollout(g, horizon, pn.waiter, clock)?;
                             pn.rollout = r;
                             pn.score = r;
                         }
@@ -294,7 +377,7 @@ impl<'w> Mcts<'w> {
                     self.tree.nodes[id].children.push(c);
                 }
                 self.rescore(id);
-                id
+                Some(id)
             }
         }
     }
@@ -316,22 +399,25 @@ impl<'w> Mcts<'w> {
         }
     }
 
-    fn ucb(&self, exploit: f64, visits: u32, parent_visits: u32) -> f64 {
+    /// UCB1 of a child with `visits` visits, given `ln_parent = ln(max(1, parent visits))`
+    /// computed once per selection.
+    fn ucb(&self, exploit: f64, visits: u32, ln_parent: f64) -> f64 {
         if visits == 0 {
             return f64::INFINITY;
         }
-        exploit + self.config.exploration * (ln(parent_visits.max(1) as f64) / visits as f64).sqrt()
+        exploit + self.config.exploration * (ln_parent / visits as f64).sqrt()
     }
 
     /// Tree policy at a root or decision node: UCB1 on the subjective score,
     /// then the less visited of the two views.
     fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
+        let l = ln(n.visits.max(1) as f64);
         let mut best: Option<(f64, usize)> = None;
         for (i, e) in n.actions.iter().enumerate() {
             let (s, o) = (&self.tree.nodes[e.subjective], &self.tree.nodes[e.objective]);
             let visits = if e.subjective == e.objective { s.visits } else { s.visits + o.visits };
-            let u = self.ucb(s.score, visits, n.visits);
+            let u = self.ucb(s.score, visits, l);
             if best.is_none_or(|(b, _)| u > b) {
                 best = Some((u, i));
             }
@@ -344,9 +430,10 @@ impl<'w> Mcts<'w> {
     /// Tree policy at a split node: UCB1 on the negated score (the worst case first).
     fn select_predict(&mut self, id: NodeId) -> NodeId {
         let n = &self.tree.nodes[id];
+        let l = ln(n.visits.max(1) as f64);
         let mut best = (f64::NEG_INFINITY, n.children[0]);
         for &c in &n.children {
-            let u = self.ucb(-self.tree.nodes[c].score, self.tree.nodes[c].visits, n.visits);
+            let u = self.ucb(-self.tree.nodes[c].score, self.tree.nodes[c].visits, l);
             if u > best.0 {
                 best = (u, c);
             }
@@ -357,9 +444,10 @@ impl<'w> Mcts<'w> {
     /// Tree policy at a predict node: UCB1 on the decision child's score.
     fn select_decision(&mut self, id: NodeId) -> NodeId {
         let n = &self.tree.nodes[id];
+        let l = ln(n.visits.max(1) as f64);
         let mut best = (f64::NEG_INFINITY, n.children[0]);
         for &c in &n.children {
-            let u = self.ucb(self.tree.nodes[c].score, self.tree.nodes[c].visits, n.visits);
+            let u = self.ucb(self.tree.nodes[c].score, self.tree.nodes[c].visits, l);
             if u > best.0 {
                 best = (u, c);
             }
@@ -438,16 +526,20 @@ impl<'w> Mcts<'w> {
     /// Simulation policy: agents in random order execute a random time point
     /// they believe feasible; 0 when nobody can act. The agent who just
     /// waited does not move first.
-    fn rollout(&mut self, start: StateId, horizon: u32, waiter: Option<AgentId>) -> f64 {
+    /// `None` if the clock stopped it.
+    fn rollout(&mut self, start: StateId, horizon: u32, waiter: Option<AgentId>, clock: &mut Clock<'_>) -> Option<f64> {
         let mut s = start;
         let mut h = horizon;
         let mut first = true;
         let movers: Vec<AgentId> =
             self.agents.iter().copied().filter(|&a| self.config.actions_of(a).execution).collect();
         let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
-        for _ in 0..limit {
+        for step in 0..limit {
             if let Some(v) = self.terminal(s, h) {
-                return v;
+                return Some(v);
+            }
+            if step > 0 && clock.expired() {
+                return None;
             }
             let mut order = movers.clone();
             if first {
@@ -477,10 +569,10 @@ impl<'w> Mcts<'w> {
                 }
             }
             if !moved {
-                return 0.0;
+                return Some(0.0);
             }
         }
-        self.terminal(s, h).unwrap_or(0.0)
+        Some(self.terminal(s, h).unwrap_or(0.0))
     }
 }
 

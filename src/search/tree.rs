@@ -33,6 +33,16 @@ pub enum View {
     Subjective,
     /// The parent predict node's view (thin edge).
     Objective,
+    /// Below a decision node, where the acting agent's view is the parent's
+    /// state: one split node is both the subjective and the objective child.
+    Both,
+}
+
+impl View {
+    /// Is this split the acting agent's own view (a perspective shift)?
+    pub fn is_subjective(self) -> bool {
+        matches!(self, View::Subjective | View::Both)
+    }
 }
 
 /// One action of a root or decision node with its split children.
@@ -42,7 +52,8 @@ pub struct ActionEdge {
     pub act: Act,
     /// The split node from the agent's view.
     pub subjective: NodeId,
-    /// The split node from the parent's view (equal to `subjective` at the root).
+    /// The split node from the parent's view (equal to `subjective` at the
+    /// root, and below it when both views are the same state).
     pub objective: NodeId,
 }
 
@@ -55,7 +66,7 @@ pub struct Node {
     pub agent: Option<AgentId>,
     /// Split: the action that led here.
     pub act: Option<Act>,
-    /// Split: subjective or objective.
+    /// Split: root, subjective, objective or both.
     pub view: Option<View>,
     /// The node's state.
     pub state: StateId,
@@ -132,7 +143,7 @@ pub struct NodeView {
     pub agent: Option<String>,
     /// The action leading to a split node.
     pub action: Option<String>,
-    /// Edge from the parent: root, subjective or objective.
+    /// Edge from the parent: root, subjective, objective or both.
     pub view: Option<View>,
     /// The chain of perspective shifts from the root ("R", "H", …).
     pub perspective: Vec<String>,
@@ -172,7 +183,7 @@ impl Tree {
     }
 
     /// The perspective chain of a node: the root's agent, then every agent
-    /// whose subjective edge lies on the path — an agent's subjective edge
+    /// whose subjective edge (or an edge that is both) lies on the path — an agent's subjective edge
     /// directly inside its own perspective is no new shift ("R thinks R
     /// thinks" is "R thinks"), so consecutive repeats are dropped.
     pub fn perspective(&self, id: NodeId) -> Vec<AgentId> {
@@ -180,7 +191,7 @@ impl Tree {
         let mut at = Some(id);
         while let Some(i) = at {
             let n = &self.nodes[i];
-            if n.view == Some(View::Subjective) {
+            if n.view.is_some_and(View::is_subjective) {
                 if let Some(a) = n.agent {
                     chain.push(a);
                 }
@@ -244,7 +255,8 @@ impl Tree {
 }
 
 /// DOT of a tree view with the paper's shapes: root bold circle, split
-/// diamond, predict square, decision circle; thick edges are subjective.
+/// diamond, predict square, decision circle; thick edges are subjective,
+/// thin ones objective, and an edge that is both is drawn thick and doubled.
 pub fn tree_dot(nodes: &[NodeView]) -> String {
     let mut s = String::from("digraph search_tree {\n  node [fontname=\"Helvetica\", fontsize=10];\n");
     for n in nodes {
@@ -272,8 +284,12 @@ pub fn tree_dot(nodes: &[NodeView]) -> String {
     for n in nodes {
         for &c in &n.children {
             let child = nodes.iter().find(|m| m.id == c);
-            let thick = matches!(child.and_then(|m| m.view), Some(View::Subjective));
-            s.push_str(&format!("  n{} -> n{}{};\n", n.id, c, if thick { " [penwidth=3]" } else { "" }));
+            let style = match child.and_then(|m| m.view) {
+                Some(View::Subjective) => " [penwidth=3]",
+                Some(View::Both) => " [penwidth=3, color=\"black:white:black\"]",
+                _ => "",
+            };
+            s.push_str(&format!("  n{} -> n{}{};\n", n.id, c, style));
         }
     }
     s.push_str("}\n");

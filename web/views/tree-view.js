@@ -2,7 +2,8 @@
 // data), laid out with d3-hierarchy's tidy tree and drawn as SVG with the
 // paper's node shapes (root decision: bold circle, split: diamond,
 // predict: square, decision: circle) and edges (thick: subjective, thin:
-// objective). Only the unfolded part is drawn, most visited children
+// objective, thick with a thin white core: both — one split node that is the
+// acting agent's view and the parent's, because they are the same state). Only the unfolded part is drawn, most visited children
 // first, so trees of thousands of nodes stay readable: clicking a node
 // shows its state and unfolds its children; clicking it again folds them.
 
@@ -208,22 +209,25 @@ export class TreeView {
     for (const link of root.links()) {
       const { source: a, target: b } = link;
       const view = b.data.view;
-      const thick = view === "subjective";
+      const thick = view === "subjective" || view === "both";
       const width = thick ? 4 : view === "objective" ? 1 : view === "root" ? 2 : 1.2;
       const x1 = a.y + dx;
       const y1 = a.x + dy;
       const x2 = b.y + dx;
       const y2 = b.x + dy;
       const mid = (x1 + x2) / 2;
+      const d = `M${x1},${y1}C${mid},${y1} ${mid},${y2} ${x2},${y2}`;
       edges.append(
         s("path", {
-          d: `M${x1},${y1}C${mid},${y1} ${mid},${y2} ${x2},${y2}`,
+          d,
           stroke: thick ? "#333" : "#888",
           "stroke-width": width,
           class: `edge ${view || "inner"}`,
           "data-to": b.data.id,
         }),
       );
+      // Both views in one edge: the thick line with a thin white core.
+      if (view === "both") edges.append(s("path", { d, stroke: "#fff", "stroke-width": 1, class: "edge-core" }));
     }
     root.each((d) => {
       const n = d.data;
@@ -283,8 +287,14 @@ export class TreeView {
   #renderLegend() {
     const item = (kind, text) =>
       h("span", { class: "item" }, s("svg", { width: 26, height: 24, viewBox: "-13 -12 26 24", "aria-hidden": "true" }, shape(kind, "#333", false)), text);
-    const edge = (w, text) =>
-      h("span", { class: "item" }, s("svg", { width: 30, height: 10, "aria-hidden": "true" }, s("line", { x1: 0, y1: 5, x2: 30, y2: 5, stroke: w > 2 ? "#333" : "#888", "stroke-width": w })), text);
+    const line = (w, colour) => s("line", { x1: 0, y1: 5, x2: 30, y2: 5, stroke: colour, "stroke-width": w });
+    const edge = (w, text, both = false) =>
+      h(
+        "span",
+        { class: "item" },
+        s("svg", { width: 30, height: 10, "aria-hidden": "true" }, line(w, w > 2 ? "#333" : "#888"), both ? line(1, "#fff") : null),
+        text,
+      );
     $("tree-legend").replaceChildren(
       item("root_decision", "root: the agent's decision"),
       item("split", "split: after an action"),
@@ -292,6 +302,7 @@ export class TreeView {
       item("decision", "decision: an agent's choice"),
       edge(4, "subjective: the acting agent's own view"),
       edge(1, "objective: the view from above"),
+      edge(4, "both: the acting agent's view is the view from above", true),
     );
   }
 
@@ -358,7 +369,7 @@ export class TreeView {
         "p",
         { class: "hint" },
         `score ${score(n.score)}, ${n.visits} visits, ${n.depth} action${n.depth === 1 ? "" : "s"} from the root` +
-          `${n.view ? `, ${n.view} edge from its parent` : ""}${n.terminal ? ", terminal" : ""}${n.revision ? ", implicit belief revision (scored 0)" : ""}.`,
+          `${n.view === "both" ? ", subjective and objective edge from its parent (the same state)" : n.view ? `, ${n.view} edge from its parent` : ""}${n.terminal ? ", terminal" : ""}${n.revision ? ", implicit belief revision (scored 0)" : ""}.`,
       ),
     );
   }

@@ -51,6 +51,10 @@ pub struct MctsConfig {
     pub iterations: u32,
     /// Most nodes in the tree; the search stops when it is reached.
     pub max_nodes: usize,
+    /// Let the tree policy pass over settled nodes, whose subtrees can no
+    /// longer change any score (`docs/algorithm.md`, "Visits that change
+    /// nothing"). Off by default: the paper's UCB1 over every child.
+    pub skip_settled: bool,
 }
 
 impl MctsConfig {
@@ -84,6 +88,7 @@ impl MctsConfig {
             max_depth: 12,
             iterations: DEFAULT_ITERATIONS,
             max_nodes: DEFAULT_MAX_NODES,
+            skip_settled: false,
         }
     }
 

@@ -187,7 +187,6 @@ impl<'w> Mcts<'w> {
     fn iterate(&mut self, clock: &mut Clock<'_>) -> Step {
         let mut path = vec![0];
         let mut node = 0;
-        let mut expanded = false;
         loop {
             match self.tree.nodes[node].kind {
                 NodeKind::RootDecision | NodeKind::Decision => {
@@ -196,7 +195,6 @@ impl<'w> Mcts<'w> {
                         if !self.expand_action(node, pos, clock) {
                             return Step::Interrupted;
                         }
-                        expanded = true;
                         break;
                     }
                     let Some(child) = self.select_action(node) else { break };
@@ -207,7 +205,8 @@ impl<'w> Mcts<'w> {
                     if n.terminal || n.children.is_empty() {
                         break;
                     }
-                    node = self.select_predict(node);
+                    let Some(child) = self.select_predict(node) else { break };
+                    node = child;
                 }
                 NodeKind::Predict => {
                     let n = &self.tree.nodes[node];
@@ -216,12 +215,12 @@ impl<'w> Mcts<'w> {
                     }
                     if n.children.is_empty() {
                         self.expand_predict(node);
-                        expanded = true;
                         if self.tree.nodes[node].children.is_empty() {
                             break;
                         }
                     }
-                    node = self.select_decision(node);
+                    let Some(child) = self.select_decision(node) else { break };
+                    node = child;
                 }
             }
             path.push(node);
@@ -229,12 +228,54 @@ impl<'w> Mcts<'w> {
         for &id in path.iter().rev() {
             self.tree.nodes[id].visits += 1;
             self.rescore(id);
+            self.settle(id);
         }
-        if expanded || !self.tree.nodes[*path.last().unwrap_or(&0)].terminal || path.len() > 1 {
-            Step::Done
+        let exhausted = if self.config.skip_settled {
+            self.tree.nodes[0].settled
         } else {
+            path.len() == 1 && self.tree.nodes[0].terminal
+        };
+        if exhausted {
             Step::Exhausted
+        } else {
+            Step::Done
         }
+    }
+
+    /// Does a view of an action matter to its root or decision node? The
+    /// subjective score always does; the objective one is the expectation's
+    /// `oc`, which is 0 for noop whatever its split holds.
+    fn view_matters(e: &ActionEdge, objective: bool) -> bool {
+        !objective || e.act != Act::Noop
+    }
+
+    /// Mark a node settled when nothing below it can change what is read of
+    /// it (`docs/algorithm.md`, "Visits that change nothing"). Called at
+    /// creation and on back-up, children first.
+    fn settle(&mut self, id: NodeId) {
+        let nodes = &self.tree.nodes;
+        let n = &nodes[id];
+        let settled = match n.kind {
+            NodeKind::Split => {
+                n.terminal
+                    || n.children.iter().all(|&c| nodes[c].settled)
+                    || n.children.iter().any(|&c| nodes[c].settled && nodes[c].score <= 0.0)
+            }
+            NodeKind::Predict => {
+                n.terminal
+                    || n.depth >= self.config.max_depth
+                    || (!n.children.is_empty() && n.children.iter().all(|&c| nodes[c].settled))
+            }
+            NodeKind::RootDecision | NodeKind::Decision => {
+                n.ready
+                    && n.pending.is_empty()
+                    && ((n.kind == NodeKind::Decision && n.actions.iter().all(|e| e.act == Act::Noop))
+                        || n.actions.iter().all(|e| {
+                            nodes[e.subjective].settled && (!Self::view_matters(e, true) || nodes[e.objective].settled)
+                        }))
+            }
+        };
+        self.tree.nodes[id].settled = settled;
     }
 
     /// Compute the candidate actions of a root or decision node once.
@@ -340,6 +381,7 @@ impl<'w> Mcts<'w> {
         match self.ws.apply(state, agent, act) {
             Err(_) => {
                 node.terminal = true;
+                node.settled = true;
                 node.score = 0.0;
                 Some(self.push(node))
             }
@@ -348,6 +390,7 @@ impl<'w> Mcts<'w> {
                 if t.implicit_revision && matches!(act.kind(), ActKind::Execution | ActKind::Intent) {
                     node.revision = true;
                     node.terminal = true;
+                    node.settled = true;
                     node.score = 0.0;
                     return Some(self.push(node));
                 }
@@ -374,9 +417,11 @@ impl<'w> Mcts<'w> {
                         }
                     }
                     let c = self.push(pn);
+                    self.settle(c);
                     self.tree.nodes[id].children.push(c);
                 }
                 self.rescore(id);
+                self.settle(id);
                 Some(id)
             }
         }
@@ -409,13 +454,24 @@ impl<'w> Mcts<'w> {
     }
 
     /// Tree policy at a root or decision node: UCB1 on the subjective score,
-    /// then the less visited of the two views.
+    /// then the less visited of the two views; with `skip_settled`, actions
+    /// and views that are settled (or do not matter, like noop's objective
+    /// view) are passed over.
     fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
+        let nodes = &self.tree.nodes;
+        let skip = self.config.skip_settled;
+        let live = |e: &ActionEdge, objective: bool| {
+            let v = if objective { e.objective } else { e.subjective };
+            !skip || (Self::view_matters(e, objective) && !nodes[v].settled)
+        };
         let l = ln(n.visits.max(1) as f64);
         let mut best: Option<(f64, usize)> = None;
         for (i, e) in n.actions.iter().enumerate() {
-            let (s, o) = (&self.tree.nodes[e.subjective], &self.tree.nodes[e.objective]);
+            if !live(e, false) && !live(e, true) {
+                continue;
+            }
+            let (s, o) = (&nodes[e.subjective], &nodes[e.objective]);
             let visits = if e.subjective == e.objective { s.visits } else { s.visits + o.visits };
             let u = self.ucb(s.score, visits, l);
             if best.is_none_or(|(b, _)| u > b) {
@@ -423,36 +479,42 @@ impl<'w> Mcts<'w> {
             }
         }
         let e = &n.actions[best?.1];
-        let (s, o) = (&self.tree.nodes[e.subjective], &self.tree.nodes[e.objective]);
-        Some(if o.visits < s.visits { e.objective } else { e.subjective })
+        let (s, o) = (&nodes[e.subjective], &nodes[e.objective]);
+        Some(match (live(e, false), live(e, true)) {
+            (true, true) if o.visits < s.visits => e.objective,
+            (true, _) => e.subjective,
+            _ => e.objective,
+        })
+    }
+
+    /// UCB1 over the children of a split or predict node (with
+    /// `skip_settled`, those not settled), on their score (`sign` -1: the
+    /// worst case first).
+    fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
+        let n = &self.tree.nodes[id];
+        let l = ln(n.visits.max(1) as f64);
+        let mut best: Option<(f64, NodeId)> = None;
+        for &c in &n.children {
+            let child = &self.tree.nodes[c];
+            if child.settled && self.config.skip_settled {
+                continue;
+            }
+            let u = self.ucb(sign * child.score, child.visits, l);
+            if best.is_none_or(|(b, _)| u > b) {
+                best = Some((u, c));
+            }
+        }
+        best.map(|b| b.1)
     }
 
     /// Tree policy at a split node: UCB1 on the negated score (the worst case first).
-    fn select_predict(&mut self, id: NodeId) -> NodeId {
-        let n = &self.tree.nodes[id];
-        let l = ln(n.visits.max(1) as f64);
-        let mut best = (f64::NEG_INFINITY, n.children[0]);
-        for &c in &n.children {
-            let u = self.ucb(-self.tree.nodes[c].score, self.tree.nodes[c].visits, l);
-            if u > best.0 {
-                best = (u, c);
-            }
-        }
-        best.1
+    fn select_predict(&self, id: NodeId) -> Option<NodeId> {
+        self.select_child(id, -1.0)
     }
 
     /// Tree policy at a predict node: UCB1 on the decision child's score.
-    fn select_decision(&mut self, id: NodeId) -> NodeId {
-        let n = &self.tree.nodes[id];
-        let l = ln(n.visits.max(1) as f64);
-        let mut best = (f64::NEG_INFINITY, n.children[0]);
-        for &c in &n.children {
-            let u = self.ucb(self.tree.nodes[c].score, self.tree.nodes[c].visits, l);
-            if u > best.0 {
-                best = (u, c);
-            }
-        }
-        best.1
+    fn select_decision(&self, id: NodeId) -> Option<NodeId> {
+        self.select_child(id, 1.0)
     }
 
     /// Back up: recompute a node's score from its children's current scores.

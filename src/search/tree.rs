@@ -100,6 +100,9 @@ pub struct Node {
     pub penalty: f64,
     /// Split: the action caused implicit belief revision (score 0).
     pub revision: bool,
+    /// Nothing below the node can change its score or what its parent reads
+    /// of it any more: the tree policy no longer descends into it.
+    pub settled: bool,
 }
 
 impl Node {
@@ -126,6 +129,7 @@ impl Node {
             waiter: None,
             penalty: 1.0,
             revision: false,
+            settled: false,
         }
     }
 }

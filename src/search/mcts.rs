@@ -187,6 +187,7 @@ impl<'w> Mcts<'w> {
     fn iterate(&mut self, clock: &mut Clock<'_>) -> Step {
         let mut path = vec![0];
         let mut node = 0;
+        let mut expanded = false;
         loop {
             match self.tree.nodes[node].kind {
                 NodeKind::RootDecision | NodeKind::Decision => {
@@ -195,6 +196,7 @@ impl<'w> Mcts<'w> {
                         if !self.expand_action(node, pos, clock) {
                             return Step::Interrupted;
                         }
+                        expanded = true;
                         break;
                     }
                     let Some(child) = self.select_action(node) else { break };
@@ -215,6 +217,7 @@ impl<'w> Mcts<'w> {
                     }
                     if n.children.is_empty() {
                         self.expand_predict(node);
+                        expanded = true;
                         if self.tree.nodes[node].children.is_empty() {
                             break;
                         }
@@ -231,7 +234,9 @@ impl<'w> Mcts<'w> {
             self.settle(id);
         }
         let exhausted = if self.config.skip_settled {
-            self.tree.nodes[0].settled
+            // Settled, or nothing to expand and no live action: every later
+            // iteration would do the same nothing.
+            self.tree.nodes[0].settled || (path.len() == 1 && !expanded)
         } else {
             path.len() == 1 && self.tree.nodes[0].terminal
         };

@@ -1,7 +1,10 @@
-//! The MCTS (paper, "Search Tree", "Tree Policy & Simulation (Default)
-//! Policy", "Back Up", "Implicit Belief Revision", "Performance
-//! Optimization"; DESIGN.md §2 "The online agent" for what the paper leaves
-//! open; `docs/algorithm.md` for our further decisions).
+//! The MCTS of "Adaptation and Communication in Human-Robot Teaming to
+//! Handle Discrepancies in Agents' Beliefs about Plans" (sections "Search
+//! Tree", "Tree Policy & Simulation (Default) Policy", "Back Up", "Implicit
+//! Belief Revision", "Performance Optimization"); `docs/algorithm.md`
+//! ("Search Tree, Tree Policy, Back Up") for what the paper leaves open and
+//! our further decisions: one split node for coinciding views, the deadline
+//! checks, settled nodes.
 
 use super::act::{Act, ActKind};
 use super::config::{ln, Goal, MctsConfig};

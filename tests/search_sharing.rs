@@ -191,3 +191,21 @@ fn with_skip_settled_no_visit_goes_into_a_node_that_can_change_nothing() {
     assert!(r.choice.is_some());
     assert_whole(&r);
 }
+
+#[test]
+fn the_pictures_draw_a_shared_split_once_as_an_edge_that_is_both() {
+    let (mut ws, root, ego) = setup("breakfast/case2_container_first");
+    let r = Mcts::new(&mut ws, config(ego, 300), root, StdRng::seed_from_u64(4)).run(&mut |_| false);
+    let nodes = r.tree.view(&ws.language, 100_000, 1);
+    let both: Vec<_> = nodes.iter().filter(|n| n.view == Some(View::Both)).collect();
+    assert!(!both.is_empty(), "the picture has edges that are both");
+    for n in &both {
+        let parents = nodes.iter().filter(|p| p.children.contains(&n.id)).count();
+        assert_eq!(parents, 1, "node {} is drawn once", n.id);
+        assert_eq!(n.perspective.last(), n.agent.as_ref(), "an edge that is both is the acting agent's view");
+    }
+    let dot = epike::search::tree_dot(&nodes);
+    assert_eq!(dot.matches("color=\"black:white:black\"").count(), both.len(), "{dot}");
+    let json = serde_json::to_value(both[0]).unwrap();
+    assert_eq!(json["view"], serde_json::json!("both"));
+}

@@ -2,8 +2,9 @@
 // data), laid out with d3-hierarchy's tidy tree and drawn as SVG with the
 // paper's node shapes (root decision: bold circle, split: diamond,
 // predict: square, decision: circle) and edges (thick: subjective, thin:
-// objective, thick with a thin white core: both — one split node that is the
-// acting agent's view and the parent's, because they are the same state). Only the unfolded part is drawn, most visited children
+// objective, thick with a thin white core: both — one split node that is
+// the acting agent's view and the parent's, as they are the same state).
+// Only the unfolded part is drawn, most visited children
 // first, so trees of thousands of nodes stay readable: clicking a node
 // shows its state and unfolds its children; clicking it again folds them.
 

@@ -53,7 +53,10 @@ impl Engine {
 
     /// The engine with this name.
     pub fn from_name(name: &str) -> Result<Engine> {
-        Engine::ALL.into_iter().find(|e| e.name() == name).ok_or_else(|| Error::invalid("engine", Engine::unknown(name)))
+        Engine::ALL
+            .into_iter()
+            .find(|e| e.name() == name)
+            .ok_or_else(|| Error::invalid("engine", Engine::unknown(name)))
     }
 
     /// The message for a name that is no engine: it lists the engines.

@@ -368,16 +368,45 @@ impl Reasoner {
     /// recorded as one query each; returns the answer for `asked`.
     fn executed_row(&mut self, language: &Language, kb: KbId, asked: TimePointId) -> bool {
         let n = language.vocabulary().time_points().len();
+        // The consistency test comes first, as for any query.
+        let consistent = self.consistent(language, kb);
+        let witness = consistent && self.engine == Engine::Witness;
+        let mut asserted = vec![false; if witness { n } else { 0 }];
+        if witness {
+            for i in 0..self.kbs[kb.0 as usize].len() {
+                let c = self.kbs[kb.0 as usize][i];
+                for &t in self.asserted_by(language, c) {
+                    asserted[t.0 as usize] = true;
+                }
+            }
+        }
         let mut answer = false;
         for i in 0..n {
             let e = TimePointId(i as u32);
-            let a = match self.cached(kb, Query::Executed(e)) {
+            let q = Query::Executed(e);
+            let a = match self.cached(kb, q) {
                 Some(a) => a,
                 None => {
-                    let a = self.compute(language, kb, Query::Executed(e));
-                    self.remember(kb, Query::Executed(e), a, n);
+                    let a = if !consistent {
+                        true
+                    } else if !witness {
+                        self.compute(language, kb, q)
+                    } else if asserted[i] {
+                        self.stats.syntactic_answers += 1;
+                        true
+                    } else if self.witness_kb(language, kb) & !self.witnesses.time(e) != 0 {
+                        self.stats.witness_answers += 1;
+                        false
+                    } else if self.cores.settles(q, &self.kbs[kb.0 as usize], &[]) {
+                        self.stats.core_answers += 1;
+                        true
+                    } else {
+                        let l = self.encoding.time_lit(e);
+                        !self.solve(language, kb, &[!l], Some(q))
+                    };
+                    self.remember(kb, q, a, n);
                     if let Some(t) = &mut self.trace {
-                        t.push(TraceEntry { kb, query: TracedQuery::Query(Query::Executed(e)), answer: a });
+                        t.push(TraceEntry { kb, query: TracedQuery::Query(q), answer: a });
                     }
                     a
                 }
@@ -490,23 +519,26 @@ impl Reasoner {
         self.witnesses.kb(language, kb, &self.kbs[kb.0 as usize])
     }
 
+    /// The time points constraint `c` asserts as top-level conjuncts (computed once).
+    fn asserted_by(&mut self, language: &Language, c: ConstraintId) -> &[TimePointId] {
+        let j = c.0 as usize;
+        if j >= self.asserted.len() {
+            self.asserted.resize(j + 1, None);
+        }
+        self.asserted[j].get_or_insert_with(|| {
+            let parts: &[Expr] = match &language.constraint(c).expr {
+                Expr::And(parts) => parts,
+                other => std::slice::from_ref(other),
+            };
+            parts.iter().filter_map(|p| if let Expr::Time(t) = p { Some(*t) } else { None }).collect()
+        })
+    }
+
     /// Does a member of the KB assert `e` as a top-level conjunct?
     fn asserts(&mut self, language: &Language, kb: KbId, e: TimePointId) -> bool {
         for i in 0..self.kbs[kb.0 as usize].len() {
             let c = self.kbs[kb.0 as usize][i];
-            let j = c.0 as usize;
-            if j >= self.asserted.len() {
-                self.asserted.resize(j + 1, None);
-            }
-            let times = self.asserted[j].get_or_insert_with(|| {
-                let expr = &language.constraint(c).expr;
-                let parts: &[Expr] = match expr {
-                    Expr::And(parts) => parts,
-                    other => std::slice::from_ref(other),
-                };
-                parts.iter().filter_map(|p| if let Expr::Time(t) = p { Some(*t) } else { None }).collect()
-            });
-            if times.contains(&e) {
+            if self.asserted_by(language, c).contains(&e) {
                 return true;
             }
         }

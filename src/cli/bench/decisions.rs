@@ -224,7 +224,8 @@ pub fn bench_decisions(
             for k in 1..engines.len() {
                 let (base, this) = (&rows[first], &rows[first + k]);
                 let cpu = base.median_cpu_ms > 0.0 && this.median_cpu_ms > 0.0;
-                let (b, t) = if cpu { (base.median_cpu_ms, this.median_cpu_ms) } else { (base.median_ms, this.median_ms) };
+                let (b, t) =
+                    if cpu { (base.median_cpu_ms, this.median_cpu_ms) } else { (base.median_ms, this.median_ms) };
                 let ratio = |x: f64, y: f64| if y > 0.0 { x / y } else { f64::INFINITY };
                 comparisons.push(EngineComparison {
                     case: id.clone(),

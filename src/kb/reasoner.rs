@@ -387,6 +387,10 @@ impl Reasoner {
             let a = match self.cached(kb, q) {
                 Some(a) => a,
                 None => {
+                    // Answered now although not asked yet: counted as asked (and as a cache hit when it is).
+                    if e != asked {
+                        self.stats.queries += 1;
+                    }
                     let a = if !consistent {
                         true
                     } else if !witness {

@@ -10,7 +10,7 @@ use super::encoding::Encoding;
 use super::engine::Engine;
 use super::exact::{self, Exact};
 use super::hash::FastMap;
-use super::witnesses::Witnesses;
+use super::witnesses::{Force, Witnesses};
 use crate::error::Result;
 use crate::logic::{ConstraintId, Expr, Language, TimePointId, VarId};
 use varisat::{Lit, Solver};
@@ -84,17 +84,36 @@ pub struct TraceEntry {
     pub answer: bool,
 }
 
-/// The cached answers about one KB that need no constraint: consistency,
-/// success, and per time point whether it was executed.
+/// The cached answers about one KB: consistency, success, per time point
+/// whether it was executed, and `entailed(c)` / `sat(c)` per constraint.
+/// Kept next to each other per KB (no global hash table to grow and miss in).
 #[derive(Clone, Default)]
 struct KbFacts {
     consistent: Option<bool>,
     success: Option<bool>,
     /// Two bits per time point: known, executed.
     executed: Box<[u64]>,
+    /// `(c << 1 | sat, answer)`, sorted by the key.
+    answers: Vec<(u32, bool)>,
 }
 
 impl KbFacts {
+    fn key(c: ConstraintId, sat: bool) -> u32 {
+        (c.0 << 1) | u32::from(sat)
+    }
+
+    fn answer(&self, c: ConstraintId, sat: bool) -> Option<bool> {
+        let k = Self::key(c, sat);
+        self.answers.binary_search_by_key(&k, |p| p.0).ok().map(|i| self.answers[i].1)
+    }
+
+    fn set_answer(&mut self, c: ConstraintId, sat: bool, answer: bool) {
+        let k = Self::key(c, sat);
+        if let Err(i) = self.answers.binary_search_by_key(&k, |p| p.0) {
+            self.answers.insert(i, (k, answer));
+        }
+    }
+
     fn executed(&self, e: TimePointId) -> Option<bool> {
         let i = 2 * e.0 as usize;
         let word = *self.executed.get(i / 64)?;
@@ -110,6 +129,24 @@ impl KbFacts {
     }
 }
 
+/// The literals of a conjunction of literals (`v = d`, `e`, `!e`), to force
+/// into a witness; `None` for any other constraint.
+fn literals_of(expr: &Expr) -> Option<Vec<Force>> {
+    let one = |e: &Expr| match e {
+        Expr::Assign(v, d) => Some(Force::Value(*v, *d)),
+        Expr::Time(t) => Some(Force::Time(*t, true)),
+        Expr::Not(inner) => match **inner {
+            Expr::Time(t) => Some(Force::Time(t, false)),
+            _ => None,
+        },
+        _ => None,
+    };
+    match expr {
+        Expr::And(parts) => parts.iter().map(one).collect(),
+        other => one(other).map(|f| vec![f]),
+    }
+}
+
 /// A clock in nanoseconds, given by the caller to measure time inside the solver.
 pub type Clock = Box<dyn FnMut() -> u64 + Send>;
 
@@ -121,6 +158,8 @@ pub struct Reasoner {
     witnesses: Witnesses,
     cores: Cores,
     exact: Option<Exact>,
+    /// Per constraint: is it a time point atom, and which (computed on first use)?
+    time_atoms: Vec<Option<Option<TimePointId>>>,
     /// Time points each constraint asserts as a top-level conjunct (computed on first use).
     asserted: Vec<Option<Box<[TimePointId]>>>,
     model_values: Vec<u32>,
@@ -130,8 +169,7 @@ pub struct Reasoner {
     clock: Option<Clock>,
     kbs: Vec<Box<[ConstraintId]>>,
     kb_index: FastMap<Box<[ConstraintId]>, KbId>,
-    cache: FastMap<(KbId, Query), bool>,
-    /// The answers about whole KBs (consistency, success, executed time points), by KB id.
+    /// The cached answers, by KB id.
     facts: Vec<KbFacts>,
     edits: FastMap<(KbId, ConstraintId, bool), KbId>,
     assumptions: Vec<Lit>,
@@ -153,13 +191,13 @@ impl Reasoner {
             cores: Cores::default(),
             exact: None,
             asserted: Vec::new(),
+            time_atoms: Vec::new(),
             model_values: Vec::new(),
             unexecuted_of_extra: Vec::new(),
             model_times: Vec::new(),
             clock: None,
             kbs: Vec::new(),
             kb_index: FastMap::default(),
-            cache: FastMap::default(),
             facts: Vec::new(),
             edits: FastMap::default(),
             assumptions: Vec::new(),
@@ -326,7 +364,8 @@ impl Reasoner {
             Query::Consistent => facts.and_then(|f| f.consistent),
             Query::Success => facts.and_then(|f| f.success),
             Query::Executed(e) => facts.and_then(|f| f.executed(e)),
-            _ => self.cache.get(&(kb, query)).copied(),
+            Query::Entails(c) => facts.and_then(|f| f.answer(c, false)),
+            Query::Satisfiable(c) => facts.and_then(|f| f.answer(c, true)),
         }
     }
 
@@ -340,14 +379,33 @@ impl Reasoner {
             Query::Consistent => f.consistent = Some(answer),
             Query::Success => f.success = Some(answer),
             Query::Executed(e) => f.set_executed(e, answer, time_points),
-            _ => {
-                self.cache.insert((kb, query), answer);
-            }
+            Query::Entails(c) => f.set_answer(c, false, answer),
+            Query::Satisfiable(c) => f.set_answer(c, true, answer),
         }
     }
 
-    /// Answer a query, from the cache when possible.
+    /// The time point `e` when constraint `c` is the atom `e` itself (computed once).
+    fn time_atom(&mut self, language: &Language, c: ConstraintId) -> Option<TimePointId> {
+        let i = c.0 as usize;
+        if i >= self.time_atoms.len() {
+            self.time_atoms.resize(i + 1, None);
+        }
+        *self.time_atoms[i].get_or_insert_with(|| match language.constraint(c).expr {
+            Expr::Time(e) => Some(e),
+            _ => None,
+        })
+    }
+
+    /// Answer a query, from the cache when possible. `entailed(e)` for a time
+    /// point `e` is the query `KB ⊨ e` and is answered (and cached) as `Executed(e)`.
     pub fn ask(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
+        let query = match query {
+            Query::Entails(c) if self.engine != Engine::Sat => match self.time_atom(language, c) {
+                Some(e) => Query::Executed(e),
+                None => query,
+            },
+            q => q,
+        };
         self.stats.queries += 1;
         if let Some(a) = self.cached(kb, query) {
             self.stats.cache_hits += 1;
@@ -391,6 +449,7 @@ impl Reasoner {
                     if e != asked {
                         self.stats.queries += 1;
                     }
+                    let kb_m = if witness { self.witness_kb(language, kb) } else { 0 };
                     let a = if !consistent {
                         true
                     } else if !witness {
@@ -398,12 +457,22 @@ impl Reasoner {
                     } else if asserted[i] {
                         self.stats.syntactic_answers += 1;
                         true
-                    } else if self.witness_kb(language, kb) & !self.witnesses.time(e) != 0 {
+                    } else if kb_m & !self.witnesses.time(e) != 0 {
                         self.stats.witness_answers += 1;
                         false
                     } else if self.cores.settles(q, &self.kbs[kb.0 as usize], &[]) {
                         self.stats.core_answers += 1;
                         true
+                    } else if self.witnesses.repair(
+                        language,
+                        kb_m,
+                        &self.kbs[kb.0 as usize],
+                        &[Force::Time(e, false)],
+                        &Expr::Time(e),
+                        true,
+                    ) {
+                        self.stats.witness_answers += 1;
+                        false
                     } else {
                         let l = self.encoding.time_lit(e);
                         !self.solve(language, kb, &[!l], Some(q))
@@ -589,6 +658,13 @@ impl Reasoner {
                 if settled_by_core(self, query) {
                     self.stats.core_answers += 1;
                     return false;
+                }
+                let expr = &language.constraint(c).expr;
+                if let Some(force) = literals_of(expr) {
+                    if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, false) {
+                        self.stats.witness_answers += 1;
+                        return true;
+                    }
                 }
                 let l = self.lit(language, c);
                 self.solve(language, kb, &[l], Some(query))

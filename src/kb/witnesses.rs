@@ -38,7 +38,21 @@ pub(crate) struct Witnesses {
     constraints: Vec<Stamped>,
     not_guards: Vec<Stamped>,
     kbs: Vec<Stamped>,
+    /// The assignment in each slot: values, then time points.
+    rows: Vec<(Vec<u32>, Vec<bool>)>,
 }
+
+/// A literal to force when repairing a witness: `v = d`, or `e` true or false.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Force {
+    /// Set `v = d`.
+    Value(VarId, u32),
+    /// Set time point `e` to the flag.
+    Time(TimePointId, bool),
+}
+
+/// How many kept witnesses a repair tries.
+const REPAIR_TRIES: usize = 4;
 
 impl Witnesses {
     /// An empty ring over a vocabulary.
@@ -52,6 +66,7 @@ impl Witnesses {
             constraints: Vec::new(),
             not_guards: vec![Stamped::default(); vocabulary.time_points().len()],
             kbs: Vec::new(),
+            rows: Vec::new(),
         }
     }
 
@@ -89,6 +104,54 @@ impl Witnesses {
         }
         self.filled |= bit;
         self.epoch += 1;
+        if self.rows.len() <= slot {
+            self.rows.resize(slot + 1, (Vec::new(), Vec::new()));
+        }
+        self.rows[slot] = (values.to_vec(), times.to_vec());
+    }
+
+    /// Look for a model of `KB ∧ goal` near the kept models of the KB (`kb_mask`):
+    /// force the literals `force` into one of them (a time point forced true
+    /// also gets its guard) and check every member and `goal` on the result.
+    /// A model found is kept; the solver is not involved.
+    pub fn repair(
+        &mut self,
+        language: &Language,
+        kb_mask: Slots,
+        members: &[ConstraintId],
+        force: &[Force],
+        goal: &Expr,
+        negated: bool,
+    ) -> bool {
+        let voc = language.vocabulary();
+        let mut mask = kb_mask;
+        let mut tried = 0;
+        while mask != 0 && tried < REPAIR_TRIES {
+            let slot = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            tried += 1;
+            let (mut values, mut times) = self.rows[slot].clone();
+            for f in force {
+                match *f {
+                    Force::Value(v, d) => values[v.0 as usize] = d,
+                    Force::Time(e, t) => {
+                        times[e.0 as usize] = t;
+                        if t {
+                            for &(v, d) in &voc.time_point(e).guard {
+                                values[v.0 as usize] = d;
+                            }
+                        }
+                    }
+                }
+            }
+            if goal.eval(&values, &times) != negated
+                && members.iter().all(|&c| language.constraint(c).expr.eval(&values, &times))
+            {
+                self.insert(&values, &times);
+                return true;
+            }
+        }
+        false
     }
 
     /// The slots where `v = d`.

@@ -16,7 +16,40 @@ use crate::logic::{Formula, FormulaId, FormulaNode, FormulaTable, Language};
 
 /// Extensions remembered per (model slot, interned formula): the memo that
 /// [`extension_by_id`] fills, one per set of models sharing a [`FormulaTable`].
-pub type ExtensionMemo = FastMap<(u32, FormulaId), WorldSet>;
+/// One small table per model slot, so that a model's extensions sit together
+/// (a single table over every model and formula misses the processor's caches).
+#[derive(Default)]
+pub struct ExtensionMemo {
+    per_model: Vec<FastMap<FormulaId, WorldSet>>,
+}
+
+impl ExtensionMemo {
+    /// Is the extension of `(slot, formula)` remembered?
+    pub fn contains_key(&self, key: &(u32, FormulaId)) -> bool {
+        self.get(key).is_some()
+    }
+
+    /// The remembered extension of `(slot, formula)`.
+    pub fn get(&self, key: &(u32, FormulaId)) -> Option<&WorldSet> {
+        self.per_model.get(key.0 as usize).and_then(|m| m.get(&key.1))
+    }
+
+    /// Remember the extension of `(slot, formula)`.
+    pub fn insert(&mut self, key: (u32, FormulaId), set: WorldSet) {
+        let i = key.0 as usize;
+        if i >= self.per_model.len() {
+            self.per_model.resize_with(i + 1, FastMap::default);
+        }
+        self.per_model[i].insert(key.1, set);
+    }
+}
+
+impl std::ops::Index<&(u32, FormulaId)> for ExtensionMemo {
+    type Output = WorldSet;
+    fn index(&self, key: &(u32, FormulaId)) -> &WorldSet {
+        self.get(key).expect("an extension that was remembered")
+    }
+}
 
 /// Evaluates formulas on one model; remembers the extensions it computed.
 pub struct Truth<'m> {

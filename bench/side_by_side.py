@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Two epike binaries on the same decisions, side by side, in one run.
+
+Runs `epike bench --only decisions --cases CASE --iterations N --seeds S --json`
+with each binary in turn, alternating, R times per case, and reports per case
+the median CPU time per decision of each binary (the children's user + system
+time from getrusage, so that a shared, noisy machine disturbs it less than wall
+time), their ratio, and the SAT calls per decision. Random task ids are
+generated into case files first with the new binary (`epike generate`), so that
+a baseline built before random ids existed reads the same cases.
+
+    python3 bench/side_by_side.py --baseline /path/to/old/epike \
+        random/v8-d3-o14-c8-diff3-s0 random/v8-d2-o14-c8-diff1-s0
+
+Build a baseline from a tag with:
+
+    git worktree add /tmp/epike-baseline 1687e1c
+    (cd /tmp/epike-baseline && cargo build --release)
+    python3 bench/side_by_side.py --baseline /tmp/epike-baseline/target/release/epike CASES...
+"""
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+
+
+def cpu_of_children():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run(binary, case, iterations, seeds):
+    """One bench run: (CPU seconds per decision, SAT calls per decision, choices)."""
+    before = cpu_of_children()
+    out = subprocess.run(
+        [binary, "bench", "--only", "decisions", "--cases", case, "--iterations", str(iterations),
+         "--seeds", str(seeds), "--json"],
+        check=True, capture_output=True, text=True).stdout
+    cpu = cpu_of_children() - before
+    row = json.loads(out)["decisions"]["rows"][0]
+    return cpu / seeds, row["totals"]["sat_calls"] / seeds, row["choices"]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("cases", nargs="+", help="registry ids, random task ids or case files")
+    p.add_argument("--baseline", required=True, help="the old binary")
+    p.add_argument("--binary", default="target/release/epike", help="the new binary (default %(default)s)")
+    p.add_argument("--iterations", type=int, default=500)
+    p.add_argument("--seeds", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=3, help="alternating runs per case and binary")
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args()
+    work = tempfile.mkdtemp(prefix="epike-side-")
+    rows = []
+    for case in a.cases:
+        path = case
+        if case.startswith("random/"):
+            path = os.path.join(work, case.replace("/", "_") + ".json")
+            subprocess.run([a.binary, "generate", case, "-o", path], check=True)
+        old, new = [], []
+        for _ in range(a.repeats):
+            old.append(run(a.baseline, path, a.iterations, a.seeds))
+            new.append(run(a.binary, path, a.iterations, a.seeds))
+        o = statistics.median(x[0] for x in old)
+        n = statistics.median(x[0] for x in new)
+        rows.append({
+            "case": case,
+            "baseline_cpu_ms": 1000 * o,
+            "new_cpu_ms": 1000 * n,
+            "speedup": o / n if n > 0 else float("inf"),
+            "baseline_sat_calls": old[0][1],
+            "new_sat_calls": new[0][1],
+            "fewer_sat_calls": old[0][1] / new[0][1] if new[0][1] else float("inf"),
+        })
+        print(f"{case}: {1000 * o:.1f} ms → {1000 * n:.1f} ms ({rows[-1]['speedup']:.1f}×), "
+              f"SAT calls {old[0][1]:.0f} → {new[0][1]:.0f}", file=sys.stderr)
+    if a.json:
+        print(json.dumps(rows, indent=2))
+        return
+    print(f"CPU time per decision (median of {a.repeats} alternating runs × {a.seeds} seeds, "
+          f"{a.iterations} iterations); SAT calls per decision")
+    print(f"{'case':40} {'baseline ms':>12} {'new ms':>9} {'speed-up':>9} {'SAT old':>9} {'SAT new':>8} {'fewer':>7}")
+    for r in rows:
+        print(f"{r['case']:40} {r['baseline_cpu_ms']:12.1f} {r['new_cpu_ms']:9.1f} {r['speedup']:8.1f}× "
+              f"{r['baseline_sat_calls']:9.0f} {r['new_sat_calls']:8.0f} {r['fewer_sat_calls']:6.1f}×")
+    sp = [r["speedup"] for r in rows]
+    print(f"speed-up: median {statistics.median(sp):.1f}×, min {min(sp):.1f}×, "
+          f"geometric mean {statistics.geometric_mean(sp):.1f}×")
+
+
+if __name__ == "__main__":
+    main()

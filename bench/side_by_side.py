@@ -35,7 +35,8 @@ def cpu_of_children():
 
 
 def run(binary, case, iterations, seeds):
-    """One bench run: (CPU seconds per decision, SAT calls per decision, choices)."""
+    """One bench run: (CPU seconds per decision of the whole process, SAT calls
+    per decision, the bench's own median wall ms of a decision)."""
     before = cpu_of_children()
     out = subprocess.run(
         [binary, "bench", "--only", "decisions", "--cases", case, "--iterations", str(iterations),
@@ -43,7 +44,7 @@ def run(binary, case, iterations, seeds):
         check=True, capture_output=True, text=True).stdout
     cpu = cpu_of_children() - before
     row = json.loads(out)["decisions"]["rows"][0]
-    return cpu / seeds, row["totals"]["sat_calls"] / seeds, row["choices"]
+    return cpu / seeds, row["totals"]["sat_calls"] / seeds, row["median_ms"]
 
 
 def main():
@@ -69,11 +70,16 @@ def main():
             new.append(run(a.binary, path, a.iterations, a.seeds))
         o = statistics.median(x[0] for x in old)
         n = statistics.median(x[0] for x in new)
+        ow = statistics.median(x[2] for x in old)
+        nw = statistics.median(x[2] for x in new)
         rows.append({
             "case": case,
             "baseline_cpu_ms": 1000 * o,
             "new_cpu_ms": 1000 * n,
             "speedup": o / n if n > 0 else float("inf"),
+            "baseline_decision_ms": ow,
+            "new_decision_ms": nw,
+            "decision_speedup": ow / nw if nw > 0 else float("inf"),
             "baseline_sat_calls": old[0][1],
             "new_sat_calls": new[0][1],
             "fewer_sat_calls": old[0][1] / new[0][1] if new[0][1] else float("inf"),
@@ -83,15 +89,18 @@ def main():
     if a.json:
         print(json.dumps(rows, indent=2))
         return
-    print(f"CPU time per decision (median of {a.repeats} alternating runs × {a.seeds} seeds, "
-          f"{a.iterations} iterations); SAT calls per decision")
-    print(f"{'case':40} {'baseline ms':>12} {'new ms':>9} {'speed-up':>9} {'SAT old':>9} {'SAT new':>8} {'fewer':>7}")
+    print(f"Per decision ({a.iterations} iterations; {a.repeats} alternating runs × {a.seeds} seeds): "
+          "the bench's median decision (wall) and the process's CPU time per decision (load included); SAT calls")
+    print(f"{'case':40} {'old ms':>9} {'new ms':>8} {'×':>6}  {'old cpu':>8} {'new cpu':>8} {'×':>6}  "
+          f"{'SAT old':>8} {'SAT new':>8} {'fewer':>7}")
     for r in rows:
-        print(f"{r['case']:40} {r['baseline_cpu_ms']:12.1f} {r['new_cpu_ms']:9.1f} {r['speedup']:8.1f}× "
-              f"{r['baseline_sat_calls']:9.0f} {r['new_sat_calls']:8.0f} {r['fewer_sat_calls']:6.1f}×")
-    sp = [r["speedup"] for r in rows]
-    print(f"speed-up: median {statistics.median(sp):.1f}×, min {min(sp):.1f}×, "
-          f"geometric mean {statistics.geometric_mean(sp):.1f}×")
+        print(f"{r['case']:40} {r['baseline_decision_ms']:9.1f} {r['new_decision_ms']:8.1f} {r['decision_speedup']:5.1f}×  "
+              f"{r['baseline_cpu_ms']:8.1f} {r['new_cpu_ms']:8.1f} {r['speedup']:5.1f}×  "
+              f"{r['baseline_sat_calls']:8.0f} {r['new_sat_calls']:8.0f} {r['fewer_sat_calls']:6.1f}×")
+    for key, what in (("decision_speedup", "decision"), ("speedup", "CPU")):
+        sp = [r[key] for r in rows]
+        print(f"{what} speed-up: median {statistics.median(sp):.1f}×, min {min(sp):.1f}×, "
+              f"geometric mean {statistics.geometric_mean(sp):.1f}×")
 
 
 if __name__ == "__main__":

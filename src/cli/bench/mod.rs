@@ -23,7 +23,7 @@ const HELP: &str = "\
 epike bench — time KB queries, decisions and a whole sweep
 
 Usage: epike bench [MODEL] [--only PARTS] [--cases IDS] [--iterations N,...]
-                   [--seeds N] [--sweep-seeds N] [--sweep-iterations N]
+                   [--seeds N] [--engines E,...] [--sweep-seeds N] [--sweep-iterations N]
                    [--rounds N] [--seed S] [--trace FILE] [--json] [--index PATH]
 
 Three parts, all run unless --only names some (comma-separated):
@@ -36,10 +36,15 @@ Three parts, all run unless --only names some (comma-separated):
              --seed (default 1) fixes the workload.
   decisions  the ego's first decision of an EPike team on each case, from a
              freshly loaded case (cold caches), at each budget of --iterations
-             (default 500,1000) for seeds 0 to --seeds - 1 (default 10): median,
-             min and max in ms; per decision the SAT calls, the KB cache hit
-             rate, the workspace's states, updates, transition and extension
-             cache hits, and the tree's nodes; totals.
+             (default 500,1000) for seeds 0 to --seeds - 1 (default 10), with
+             each KB query engine of --engines (sat, witness, exact, auto;
+             default auto): median, min and max wall ms, median CPU ms and ms
+             inside the solver; per decision the SAT calls, the cache misses
+             answered without the solver, the KB cache hit rate, the
+             workspace's states, updates, transition and extension cache
+             hits, and the tree's nodes; totals. With several engines, seeds
+             run with each in turn and a table gives the speed-up and the SAT
+             calls saved against the first, and whether the decisions agree.
   sweep      whole runs of an all-EPike and an all-Pike team on each case for
              seeds 0 to --sweep-seeds - 1 (default 20) at --sweep-iterations
              (default: the largest of --iterations): the success / failure /
@@ -57,8 +62,9 @@ then include the recording.
 
 --json prints the reports as one JSON object.
 
-Example:
+Examples:
   cargo run --release -- bench --only decisions,sweep
+  cargo run --release -- bench --only decisions --cases random/v8-d3-o14-c8-diff3-s0 --engines sat,auto
 
 Exit codes: 0 ok; 2 bad input.
 ";

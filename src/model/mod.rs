@@ -12,5 +12,5 @@ mod world_set;
 pub use plausibility::Plausibility;
 pub use plausibility_model::{PlausibilityModel, WorldId, MAX_WORLDS};
 pub use state::State;
-pub use truth::{extension_by_id, ExtensionMemo, Truth};
+pub use truth::{extension_by_id, holds_on_by_id, ExtensionMemo, Partial, Truth};
 pub use world_set::WorldSet;

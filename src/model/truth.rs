@@ -2,10 +2,14 @@
 //! Logic on Knowledge Bases"): `in(c)`, `entailed(c)`, `sat(c)`, `suc` at a
 //! world's KB, and `(M,w) ⊨ B_a^ψ φ` iff `min_a([ψ] ∩ cc_a(w)) ⊆ [φ]`.
 //!
-//! Truth is computed as extensions `[φ]_M` over all worlds at once. Formulas
-//! are interned in a [`FormulaTable`] and evaluated by id: each subformula's
-//! extension is memoised per (model, formula id), and every KB question goes
-//! through the reasoner's cache (`docs/algorithm.md`, "The workspace").
+//! Truth is computed as extensions `[φ]_M`, on demand: a formula is evaluated
+//! at the worlds a question needs (the designated worlds for `s ⊨ φ`, every
+//! world for `[φ]_M`), a conjunct only where the conjuncts before it hold, a
+//! belief's body only at the believer's most plausible worlds of the classes
+//! asked about. Formulas are interned in a [`FormulaTable`] and evaluated by
+//! id; what is known of each subformula's extension is memoised per (model,
+//! formula id), and every KB question goes through the reasoner's cache
+//! (`docs/algorithm.md`, "The workspace").
 
 use super::plausibility_model::PlausibilityModel;
 use super::state::State;
@@ -14,40 +18,72 @@ use crate::kb::hash::FastMap;
 use crate::kb::{Query, Reasoner};
 use crate::logic::{Formula, FormulaId, FormulaNode, FormulaTable, Language};
 
+/// What is known of one formula's extension on one model: the worlds where
+/// it was evaluated (`known`), and among them those where it holds (`value`,
+/// always inside `known`). Truth is evaluated on demand (`docs/algorithm.md`,
+/// "The workspace"): `s ⊨ φ` needs `φ` only at the designated worlds, a
+/// conjunction evaluates a conjunct only where the ones before it hold, and
+/// `B_a φ` evaluates `φ` only at `a`'s most plausible worlds of the classes asked about.
+#[derive(Clone, Debug)]
+pub struct Partial {
+    known: WorldSet,
+    value: WorldSet,
+}
+
+impl Partial {
+    /// Is the extension known at every world?
+    pub fn complete(&self) -> bool {
+        self.known.count() == self.known.universe()
+    }
+
+    /// The worlds where the formula is known to hold.
+    pub fn value(&self) -> &WorldSet {
+        &self.value
+    }
+
+    /// Is the formula known at every world of `need`?
+    pub fn covers(&self, need: &WorldSet) -> bool {
+        need.is_subset(&self.known)
+    }
+
+    /// Is the formula known at world `w`?
+    pub fn covers_world(&self, w: usize) -> bool {
+        self.known.contains(w)
+    }
+}
+
 /// Extensions remembered per (model slot, interned formula): the memo that
-/// [`extension_by_id`] fills, one per set of models sharing a [`FormulaTable`].
-/// One small table per model slot, so that a model's extensions sit together
-/// (a single table over every model and formula misses the processor's caches).
+/// [`extension_by_id`] and [`holds_on_by_id`] fill, one per set of models
+/// sharing a [`FormulaTable`]. One small table per model slot, so that a
+/// model's extensions sit together (a single table over every model and
+/// formula misses the processor's caches).
 #[derive(Default)]
 pub struct ExtensionMemo {
-    per_model: Vec<FastMap<FormulaId, WorldSet>>,
+    per_model: Vec<FastMap<FormulaId, Partial>>,
 }
 
 impl ExtensionMemo {
-    /// Is the extension of `(slot, formula)` remembered?
-    pub fn contains_key(&self, key: &(u32, FormulaId)) -> bool {
-        self.get(key).is_some()
-    }
-
-    /// The remembered extension of `(slot, formula)`.
-    pub fn get(&self, key: &(u32, FormulaId)) -> Option<&WorldSet> {
+    /// What is known of `(slot, formula)`.
+    pub fn get(&self, key: &(u32, FormulaId)) -> Option<&Partial> {
         self.per_model.get(key.0 as usize).and_then(|m| m.get(&key.1))
     }
 
-    /// Remember the extension of `(slot, formula)`.
-    pub fn insert(&mut self, key: (u32, FormulaId), set: WorldSet) {
+    /// The complete extension of `(slot, formula)`, if known at every world.
+    pub fn complete(&self, key: &(u32, FormulaId)) -> Option<&WorldSet> {
+        self.get(key).filter(|p| p.complete()).map(|p| &p.value)
+    }
+
+    /// Record the value of `(slot, formula)` on the worlds `at` (`holds ⊆ at`).
+    fn record(&mut self, key: (u32, FormulaId), n: usize, at: &WorldSet, holds: &WorldSet) {
         let i = key.0 as usize;
         if i >= self.per_model.len() {
             self.per_model.resize_with(i + 1, FastMap::default);
         }
-        self.per_model[i].insert(key.1, set);
-    }
-}
-
-impl std::ops::Index<&(u32, FormulaId)> for ExtensionMemo {
-    type Output = WorldSet;
-    fn index(&self, key: &(u32, FormulaId)) -> &WorldSet {
-        self.get(key).expect("an extension that was remembered")
+        let p = self.per_model[i]
+            .entry(key.1)
+            .or_insert_with(|| Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) });
+        p.known.or_with(at);
+        p.value.or_with(holds);
     }
 }
 
@@ -82,8 +118,8 @@ impl<'m> Truth<'m> {
 }
 
 /// `[φ]_M` for the interned formula `id` on `model`, memoised in `memo` under
-/// `(slot, id)` together with the extensions of its subformulas. `slot` names
-/// the model: one memo may serve many models, each under its own slot.
+/// `(slot, id)` together with what was evaluated of its subformulas. `slot`
+/// names the model: one memo may serve many models, each under its own slot.
 pub fn extension_by_id<'c>(
     model: &PlausibilityModel,
     slot: u32,
@@ -94,7 +130,24 @@ pub fn extension_by_id<'c>(
     id: FormulaId,
 ) -> &'c WorldSet {
     let eval = Eval { model, slot, table, language };
-    eval.get(reasoner, memo, id)
+    let all = WorldSet::full(model.len());
+    eval.on(reasoner, memo, id, &all);
+    memo.complete(&(slot, id)).expect("an extension evaluated at every world")
+}
+
+/// The worlds of `need` where the interned formula `id` holds on `model`,
+/// evaluating only what those worlds require (memoised as for [`extension_by_id`]).
+pub fn holds_on_by_id(
+    model: &PlausibilityModel,
+    slot: u32,
+    table: &FormulaTable,
+    language: &Language,
+    reasoner: &mut Reasoner,
+    memo: &mut ExtensionMemo,
+    id: FormulaId,
+    need: &WorldSet,
+) -> WorldSet {
+    Eval { model, slot, table, language }.on(reasoner, memo, id, need)
 }
 
 /// What one evaluation needs besides the reasoner and the memo.
@@ -109,18 +162,30 @@ struct Eval<'a> {
 const STACK_CLASSES: usize = 128;
 
 impl Eval<'_> {
-    fn get<'c>(&self, reasoner: &mut Reasoner, memo: &'c mut ExtensionMemo, id: FormulaId) -> &'c WorldSet {
+    /// The worlds of `need` where `id` holds (evaluated where not yet known).
+    fn on(&self, reasoner: &mut Reasoner, memo: &mut ExtensionMemo, id: FormulaId, need: &WorldSet) -> WorldSet {
         let key = (self.slot, id);
-        if !memo.contains_key(&key) {
-            let s = self.compute(reasoner, memo, id);
-            memo.insert(key, s);
+        let mut missing = need.clone();
+        if let Some(p) = memo.get(&key) {
+            missing.minus_with(&p.known);
         }
-        &memo[&key]
+        if !missing.is_empty() {
+            let holds = self.compute_on(reasoner, memo, id, &missing);
+            memo.record(key, self.model.len(), &missing, &holds);
+        }
+        let mut out = memo.get(&key).map_or_else(|| WorldSet::empty(self.model.len()), |p| p.value.clone());
+        out.and_with(need);
+        out
     }
 
-    fn kb_atom(&self, reasoner: &mut Reasoner, test: impl Fn(&mut Reasoner, crate::kb::KbId) -> bool) -> WorldSet {
+    fn kb_atom(
+        &self,
+        reasoner: &mut Reasoner,
+        at: &WorldSet,
+        test: impl Fn(&mut Reasoner, crate::kb::KbId) -> bool,
+    ) -> WorldSet {
         let mut s = WorldSet::empty(self.model.len());
-        for w in 0..self.model.len() {
+        for w in at.iter() {
             if test(reasoner, self.model.kb(w)) {
                 s.insert(w);
             }
@@ -128,85 +193,132 @@ impl Eval<'_> {
         s
     }
 
-    fn compute(&self, reasoner: &mut Reasoner, memo: &mut ExtensionMemo, id: FormulaId) -> WorldSet {
+    /// The worlds of `at` (none of them known yet) where `id` holds.
+    fn compute_on(&self, reasoner: &mut Reasoner, memo: &mut ExtensionMemo, id: FormulaId, at: &WorldSet) -> WorldSet {
         let n = self.model.len();
         let language = self.language;
         match self.table.node(id) {
-            FormulaNode::True => WorldSet::full(n),
+            FormulaNode::True => at.clone(),
             FormulaNode::False => WorldSet::empty(n),
-            FormulaNode::In(c) => self.kb_atom(reasoner, |r, kb| r.contains(kb, c)),
-            FormulaNode::Entailed(c) => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Entails(c))),
-            FormulaNode::Sat(c) => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Satisfiable(c))),
-            FormulaNode::Suc => self.kb_atom(reasoner, |r, kb| r.ask(language, kb, Query::Success)),
-            FormulaNode::Not(g) => self.get(reasoner, memo, g).complement(),
+            FormulaNode::In(c) => self.kb_atom(reasoner, at, |r, kb| r.contains(kb, c)),
+            FormulaNode::Entailed(c) => self.kb_atom(reasoner, at, |r, kb| r.ask(language, kb, Query::Entails(c))),
+            FormulaNode::Sat(c) => self.kb_atom(reasoner, at, |r, kb| r.ask(language, kb, Query::Satisfiable(c))),
+            FormulaNode::Suc => self.kb_atom(reasoner, at, |r, kb| r.ask(language, kb, Query::Success)),
+            FormulaNode::Not(g) => {
+                let mut s = at.clone();
+                s.minus_with(&self.on(reasoner, memo, g, at));
+                s
+            }
             FormulaNode::And(ops) => {
-                let mut s = WorldSet::full(n);
+                // A conjunct is evaluated only where the ones before it hold.
+                let mut s = at.clone();
                 for &g in self.table.operands(ops) {
-                    s.and_with(self.get(reasoner, memo, g));
+                    if s.is_empty() {
+                        break;
+                    }
+                    s = self.on(reasoner, memo, g, &s);
                 }
                 s
             }
             FormulaNode::Or(ops) => {
+                // A disjunct is evaluated only where the ones before it fail.
+                let mut rest = at.clone();
                 let mut s = WorldSet::empty(n);
                 for &g in self.table.operands(ops) {
-                    s.or_with(self.get(reasoner, memo, g));
+                    if rest.is_empty() {
+                        break;
+                    }
+                    let t = self.on(reasoner, memo, g, &rest);
+                    rest.minus_with(&t);
+                    s.or_with(&t);
                 }
                 s
             }
             FormulaNode::Implies(a, b) => {
-                let mut s = self.get(reasoner, memo, a).complement();
-                s.or_with(self.get(reasoner, memo, b));
+                let premise = self.on(reasoner, memo, a, at);
+                let mut s = at.clone();
+                s.minus_with(&premise);
+                s.or_with(&self.on(reasoner, memo, b, &premise));
                 s
             }
             FormulaNode::Iff(a, b) => {
-                let a = self.get(reasoner, memo, a).clone();
-                let b = self.get(reasoner, memo, b);
-                a.and(b).or(&a.complement().and(&b.complement()))
+                let a = self.on(reasoner, memo, a, at);
+                let b = self.on(reasoner, memo, b, at);
+                let mut neither = at.clone();
+                neither.minus_with(&a);
+                neither.minus_with(&b);
+                let mut s = a.and(&b);
+                s.or_with(&neither);
+                s
             }
             FormulaNode::Believes { agent, condition, body } => {
-                let cond = match condition {
-                    Some(c) => self.get(reasoner, memo, c).clone(),
-                    None => WorldSet::full(n),
-                };
-                let body = self.get(reasoner, memo, body);
-                believes(self.model, agent.0 as usize, &cond, body)
+                self.believes_on(reasoner, memo, agent.0 as usize, condition, body, at)
             }
         }
     }
-}
 
-/// `[B_a^ψ φ]` from `[ψ]` and `[φ]`: per class of `a`, the least rank among
-/// `[ψ]`-worlds, then whether all of those are `[φ]`-worlds.
-fn believes(model: &PlausibilityModel, a: usize, cond: &WorldSet, body: &WorldSet) -> WorldSet {
-    let order = model.order();
-    let (class, rank) = (order.classes_of(a), order.ranks_of(a));
-    let classes = order.class_count(a);
-    let mut stack = [u32::MAX; STACK_CLASSES];
-    let mut heap = Vec::new();
-    let best: &mut [u32] = if classes <= STACK_CLASSES {
-        &mut stack[..classes]
-    } else {
-        heap.resize(classes, u32::MAX);
-        &mut heap
-    };
-    for w in cond.iter() {
-        let k = class[w] as usize;
-        best[k] = best[k].min(rank[w]);
-    }
-    let mut bad = WorldSet::empty(classes);
-    for w in cond.iter() {
-        let k = class[w] as usize;
-        if rank[w] == best[k] && !body.contains(w) {
-            bad.insert(k);
+    /// The worlds of `at` where `B_a^ψ φ` holds: per class of `a` met by
+    /// `at`, `ψ` on the class, then `φ` on its least-ranked `ψ`-worlds.
+    fn believes_on(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        a: usize,
+        condition: Option<FormulaId>,
+        body: FormulaId,
+        at: &WorldSet,
+    ) -> WorldSet {
+        let n = self.model.len();
+        let order = self.model.order();
+        let (class, rank) = (order.classes_of(a), order.ranks_of(a));
+        let classes = order.class_count(a);
+        let mut asked = WorldSet::empty(classes);
+        for w in at.iter() {
+            asked.insert(class[w] as usize);
         }
-    }
-    let mut s = WorldSet::empty(model.len());
-    for (w, &k) in class.iter().enumerate() {
-        if !bad.contains(k as usize) {
-            s.insert(w);
+        let mut scope = WorldSet::empty(n);
+        for (w, &k) in class.iter().enumerate() {
+            if asked.contains(k as usize) {
+                scope.insert(w);
+            }
         }
+        let cond = match condition {
+            Some(c) => self.on(reasoner, memo, c, &scope),
+            None => scope,
+        };
+        let mut stack = [u32::MAX; STACK_CLASSES];
+        let mut heap = Vec::new();
+        let best: &mut [u32] = if classes <= STACK_CLASSES {
+            &mut stack[..classes]
+        } else {
+            heap.resize(classes, u32::MAX);
+            &mut heap
+        };
+        for w in cond.iter() {
+            let k = class[w] as usize;
+            best[k] = best[k].min(rank[w]);
+        }
+        let mut most = WorldSet::empty(n);
+        for w in cond.iter() {
+            if rank[w] == best[class[w] as usize] {
+                most.insert(w);
+            }
+        }
+        let holds = self.on(reasoner, memo, body, &most);
+        let mut bad = WorldSet::empty(classes);
+        for w in most.iter() {
+            if !holds.contains(w) {
+                bad.insert(class[w] as usize);
+            }
+        }
+        let mut s = WorldSet::empty(n);
+        for w in at.iter() {
+            if !bad.contains(class[w] as usize) {
+                s.insert(w);
+            }
+        }
+        s
     }
-    s
 }
 
 impl State {

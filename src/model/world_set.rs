@@ -115,6 +115,18 @@ impl WorldSet {
         }
     }
 
+    /// Remove the worlds of `other` (in place).
+    pub fn minus_with(&mut self, other: &Self) {
+        for (a, b) in self.words_mut().iter_mut().zip(other.words()) {
+            *a &= !b;
+        }
+    }
+
+    /// Is the set empty?
+    pub fn is_empty(&self) -> bool {
+        self.words().iter().all(|&w| w == 0)
+    }
+
     /// Intersection.
     pub fn and(&self, other: &Self) -> Self {
         let mut s = self.clone();

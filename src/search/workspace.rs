@@ -12,7 +12,7 @@ use crate::error::Result;
 use crate::kb::hash::FastMap;
 use crate::kb::Reasoner;
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language};
-use crate::model::{extension_by_id, ExtensionMemo, PlausibilityModel, State, WorldSet};
+use crate::model::{extension_by_id, holds_on_by_id, ExtensionMemo, PlausibilityModel, State, WorldSet};
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
 use std::rc::Rc;
@@ -207,21 +207,20 @@ impl Workspace {
     pub fn extension_id(&mut self, id: StateId, f: FormulaId) -> &WorldSet {
         let m = self.model_of[id.0 as usize];
         let key = (m as u32, f);
-        if self.extensions.contains_key(&key) {
+        if self.extensions.complete(&key).is_some() {
             self.stats.extension_hits += 1;
-        } else {
-            self.stats.extensions += 1;
-            extension_by_id(
-                &self.models[m],
-                m as u32,
-                &self.formulas,
-                &self.language,
-                &mut self.reasoner,
-                &mut self.extensions,
-                f,
-            );
+            return self.extensions.complete(&key).expect("checked above");
         }
-        &self.extensions[&key]
+        self.stats.extensions += 1;
+        extension_by_id(
+            &self.models[m],
+            m as u32,
+            &self.formulas,
+            &self.language,
+            &mut self.reasoner,
+            &mut self.extensions,
+            f,
+        )
     }
 
     /// `s ⊨ φ`: true at every designated world.
@@ -230,16 +229,34 @@ impl Workspace {
         self.holds_id(id, f)
     }
 
-    /// `s ⊨ φ` for the interned formula `f`.
+    /// `s ⊨ φ` for the interned formula `f`, evaluated only as far as the
+    /// designated worlds need.
     pub fn holds_id(&mut self, id: StateId, f: FormulaId) -> bool {
-        let key = (self.model_of[id.0 as usize] as u32, f);
-        if let Some(ext) = self.extensions.get(&key) {
-            self.stats.extension_hits += 1;
-            return self.states[id.0 as usize].designated().iter().all(|&w| ext.contains(w));
+        let m = self.model_of[id.0 as usize];
+        let key = (m as u32, f);
+        let state = &self.states[id.0 as usize];
+        if let Some(p) = self.extensions.get(&key) {
+            if state.designated().iter().all(|&w| p.covers_world(w)) {
+                self.stats.extension_hits += 1;
+                return state.designated().iter().all(|&w| p.value().contains(w));
+            }
         }
-        self.extension_id(id, f);
-        let ext = &self.extensions[&key];
-        self.states[id.0 as usize].designated().iter().all(|&w| ext.contains(w))
+        self.stats.extensions += 1;
+        let mut need = WorldSet::empty(self.models[m].len());
+        for &w in state.designated() {
+            need.insert(w);
+        }
+        let holds = holds_on_by_id(
+            &self.models[m],
+            m as u32,
+            &self.formulas,
+            &self.language,
+            &mut self.reasoner,
+            &mut self.extensions,
+            f,
+            &need,
+        );
+        holds == need
     }
 
     /// `(M, w) ⊨ φ`.

@@ -371,7 +371,8 @@ impl Reasoner {
         // The consistency test comes first, as for any query.
         let consistent = self.consistent(language, kb);
         let witness = consistent && self.engine == Engine::Witness;
-        let mut asserted = vec![false; if witness { n } else { 0 }];
+        // Time points a constraint of the KB asserts outright (witness engine only).
+        let mut asserted = vec![false; n];
         if witness {
             for i in 0..self.kbs[kb.0 as usize].len() {
                 let c = self.kbs[kb.0 as usize][i];
@@ -381,7 +382,7 @@ impl Reasoner {
             }
         }
         let mut answer = false;
-        for i in 0..n {
+        for (i, &syntactic) in asserted.iter().enumerate() {
             let e = TimePointId(i as u32);
             let q = Query::Executed(e);
             let a = match self.cached(kb, q) {
@@ -391,7 +392,7 @@ impl Reasoner {
                         true
                     } else if !witness {
                         self.compute(language, kb, q)
-                    } else if asserted[i] {
+                    } else if syntactic {
                         self.stats.syntactic_answers += 1;
                         true
                     } else if self.witness_kb(language, kb) & !self.witnesses.time(e) != 0 {

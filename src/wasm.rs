@@ -36,8 +36,9 @@
 //! reproduce the run exactly ([`open_run`] with `events` replays them), which
 //! is how the page recovers from a cancelled search and follows a link.
 //! A `progress` argument, when a function, is called as
-//! `progress(iterations, total, steps, decision)` every 16 iterations of a
-//! search and once (with 0) as a search begins; a truthy answer stops that
+//! `progress(iterations, total, steps, decision)` once (with 0) as a search
+//! begins, then before every iteration and inside long ones, `iterations`
+//! the iterations completed so far (at least 1); a truthy answer stops that
 //! search early (a deadline; the run is then no longer reproducible).
 //!
 //! Build the page bundle with `./build.sh web` (runs

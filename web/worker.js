@@ -19,7 +19,8 @@ function count(n, fallback) {
   return Number.isInteger(v) && v >= 0 && v <= 0xffffffff ? v : fallback;
 }
 
-/** Most progress messages per second (a search calls back every 16 iterations). */
+/** Least time between two progress messages, ms (a search calls back
+ *  before every iteration and inside long ones). */
 const PROGRESS_EVERY_MS = 80;
 
 // The bindings' progress callback: posts {phase, done, total, steps,

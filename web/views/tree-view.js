@@ -24,6 +24,19 @@ const KIND_NAMES = {
   decision: "decision",
 };
 
+// A label's font, with a halo of the background's colour under its glyphs:
+// the edges leaving a node pass under its label (a thick or both edge would
+// cross the text out otherwise).
+function halo(selected) {
+  return {
+    "font-family": "Helvetica, Arial, sans-serif",
+    stroke: selected ? "#fff5cc" : "#fff",
+    "stroke-width": 3,
+    "stroke-linejoin": "round",
+    "paint-order": "stroke",
+  };
+}
+
 function short(text, n = LABEL_CHARS) {
   return text.length > n ? text.slice(0, n - 1) + "…" : text;
 }
@@ -263,10 +276,10 @@ export class TreeView {
         s("title", {}, `${KIND_NAMES[n.kind]} #${n.id}${n.chain_words ? " — " + n.chain_words + " …" : ""}\n${title}\n${sub}`),
         selected ? s("rect", { x: -16, y: -17, width: COL - 20, height: 34, rx: 5, fill: "#fff5cc", stroke: "#e0b400" }) : null,
         shape(n.kind, colour, selected),
-        s("text", { x: 16, y: -3, "font-size": 12, fill: "#1d232b", "font-family": "Helvetica, Arial, sans-serif" }, short(title)),
+        s("text", { x: 16, y: -3, "font-size": 12, fill: "#1d232b", ...halo(selected) }, short(title)),
         s(
           "text",
-          { x: 16, y: 11, "font-size": 10.5, fill: n.revision ? "#a12a2a" : "#5b6470", "font-family": "Helvetica, Arial, sans-serif" },
+          { x: 16, y: 11, "font-size": 10.5, fill: n.revision ? "#a12a2a" : "#5b6470", ...halo(selected) },
           sub + (hidden ? `  ▸ ${hidden} more` : more ? `  (${more} more not shown)` : ""),
         ),
       );

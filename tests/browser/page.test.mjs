@@ -608,6 +608,8 @@ test("model files still show, with their formulas, and perspectives", { skip }, 
   await page.waitForFunction(() => /What R believes/.test(document.querySelector("#view-caption").textContent));
   await page.click(".agent-view[data-agent='H']");
   await page.waitForFunction(() => /What R thinks H believes/.test(document.querySelector("#view-caption").textContent));
+  // The caption comes before the picture (laid out by Graphviz in its worker).
+  await settled();
   assert.deepEqual(await page.$$eval("#picture g.node.designated", (gs) => gs.map((g) => g.dataset.name)), ["w2"]);
   await screenshot(page, "19-model-file");
   assert.deepEqual(takeProblems(), []);

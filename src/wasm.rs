@@ -41,6 +41,11 @@
 //! the iterations completed so far (at least 1); a truthy answer stops that
 //! search early (a deadline; the run is then no longer reproducible).
 //!
+//! **Decisions.** [`decide`] makes the ego's first decision on a freshly
+//! loaded case without a run, as `epike bench --only decisions` does, and
+//! times it with `performance.now()`: for measuring the wasm build
+//! (`bench/wasm_decisions.mjs`).
+//!
 //! Build the page bundle with `./build.sh web` (runs
 //! `wasm-bindgen --target web --out-dir web/pkg ...`); test these bindings
 //! with `cargo test --target wasm32-unknown-unknown` (runs in Node).
@@ -55,8 +60,10 @@ use crate::files::{load_model as load_model_file_text, write_model, LoadedModel}
 use crate::logic::{parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Language};
 use crate::model::{State, Truth};
 use crate::plan::feasible_subplans;
-use crate::search::{tree_dot, Act, ActKind, NodeView, StateId, Tree, MAX_ITERATIONS};
+use crate::search::{tree_dot, Act, ActKind, NodeView, RootAction, StateId, StopReason, Tree, MAX_ITERATIONS};
 use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
@@ -1456,6 +1463,103 @@ pub fn close_run(handle: u32) -> bool {
 #[wasm_bindgen]
 pub fn open_runs() -> usize {
     REGISTRY.with(|r| r.borrow().runs.len())
+}
+
+// ------------------------------------------------------------ decide --
+
+#[wasm_bindgen]
+extern "C" {
+    /// `performance.now()` (ms; Node and browsers, windows and workers).
+    #[wasm_bindgen(catch, js_namespace = performance, js_name = now)]
+    fn performance_now() -> Result<f64, JsValue>;
+}
+
+/// `{iterations?, seed?}` of [`decide`] (as in a run's config).
+#[derive(Deserialize)]
+struct DecideConfig {
+    #[serde(default)]
+    iterations: Option<u32>,
+    #[serde(default)]
+    seed: Option<SeedValue>,
+}
+
+/// What [`decide`] returns.
+#[derive(Serialize)]
+struct DecideData {
+    /// The agent that decided (the case's ego), as people call it.
+    agent: String,
+    /// The subroutine of Algorithm 1 that ran (`None`: nothing to search).
+    subroutine: Option<String>,
+    /// The chosen action (`None`: wait).
+    action: Option<String>,
+    /// The root's actions with scores and visits.
+    root: Vec<RootAction>,
+    iterations: u32,
+    stop: Option<StopReason>,
+    /// The decision's wall time by `performance.now()`, ms (loading the case
+    /// is not in it); `null` where there is no `performance`.
+    ms: Option<f64>,
+    /// Nodes of the search tree.
+    tree_nodes: usize,
+    /// During the decision: reasoner queries, those answered from the cache,
+    /// SAT solver calls, states interned, updates computed.
+    queries: u64,
+    cache_hits: u64,
+    sat_calls: u64,
+    states: usize,
+    updates: u64,
+}
+
+/// The ego's first decision of an EPike team on a freshly loaded case,
+/// without taking the step: the decision `epike bench --only decisions`
+/// times (its search seeded with `seed` itself, so the same seed gives the
+/// same decision as the bench's; a run mixes the step and the agent into
+/// its seeds). For measuring the wasm build (`bench/wasm_decisions.mjs`).
+/// `text`, `file`, `id` as for [`open_run`]; `config` is `{iterations?,
+/// seed? (number or decimal string)}`. Returns `{ok, agent, subroutine,
+/// action, root: [{action, score, visits}], iterations, stop, ms,
+/// tree_nodes, queries, cache_hits, sat_calls, states, updates}` or `{ok:
+/// false, error}`.
+#[wasm_bindgen]
+pub fn decide(text: String, file: Option<String>, id: Option<String>, config: JsValue) -> JsValue {
+    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "case.json".to_string());
+    let id = id.filter(|f| !f.is_empty()).unwrap_or_else(|| file.trim_end_matches(".json").to_string());
+    reply((|| {
+        let c: DecideConfig = if config.is_undefined() || config.is_null() {
+            DecideConfig { iterations: None, seed: None }
+        } else {
+            from_js(config, "config")?
+        };
+        let options =
+            run_options(&RunConfig { team: Vec::new(), iterations: c.iterations, seed: c.seed, max_steps: None })?;
+        let (iterations, seed) = (options.iterations, options.seed);
+        let case = load_case(&text, &file, &id)?;
+        let ego = case.ego;
+        let team = vec![AgentKind::Epike; case.language.agents().len()];
+        let mut sim = Simulation::new(case, &team, options)?;
+        let agent = sim.agents.get(ego.0 as usize).ok_or_else(|| Error::invalid("ego", "not an agent of the team"))?;
+        let (r0, w0) = (sim.ws.reasoner.stats(), sim.ws.stats());
+        let start = performance_now().ok();
+        let d = agent.decide(&mut sim.ws, iterations, StdRng::seed_from_u64(seed), true, &mut |_| false);
+        let ms = start.and_then(|t| performance_now().ok().map(|now| now - t));
+        let (r1, w1) = (sim.ws.reasoner.stats(), sim.ws.stats());
+        let language = &sim.ws.language;
+        Ok(DecideData {
+            agent: sim.text.agent(ego).to_string(),
+            subroutine: d.goal.map(|g| format!("{g:?}")),
+            action: d.act.as_ref().map(|a| a.text(language)),
+            root: d.root,
+            iterations: d.iterations,
+            stop: d.stop,
+            ms,
+            tree_nodes: d.tree.as_ref().map_or(0, |t| t.nodes.len()),
+            queries: r1.queries - r0.queries,
+            cache_hits: r1.cache_hits - r0.cache_hits,
+            sat_calls: r1.sat_calls - r0.sat_calls,
+            states: w1.states - w0.states,
+            updates: w1.updates - w0.updates,
+        })
+    })())
 }
 
 /// Which state of a run to look at.

@@ -632,6 +632,50 @@ mod wasm_tests {
     }
 
     #[wasm_bindgen_test]
+    fn decide_makes_the_egos_first_decision_the_same_every_time() {
+        let once = |seed: u64| {
+            let cfg = jsv(&json!({"iterations": 300, "seed": seed.to_string()}));
+            let d = js(wasm::decide(RUN_CASE1.into(), Some("case1.json".into()), Some("breakfast/case1".into()), cfg));
+            assert_eq!(d["ok"], json!(true), "{d}");
+            d
+        };
+        let d = once(0);
+        assert_eq!(d["agent"], json!("Robot"));
+        assert_eq!(d["subroutine"], json!("SearchAction"), "{d}");
+        assert_eq!((d["iterations"].clone(), d["stop"].clone()), (json!(300), json!("iterations")), "{d}");
+        let root = d["root"].as_array().unwrap();
+        assert!(root.len() >= 2, "{d}");
+        let visits: u64 = root.iter().map(|r| r["visits"].as_u64().unwrap()).sum();
+        assert!(visits > 0 && visits <= 300, "{d}");
+        // The choice is one of the best scored root actions (waiting is `noop`).
+        let best = root.iter().map(|r| r["score"].as_f64().unwrap()).fold(f64::NEG_INFINITY, f64::max);
+        let chosen = d["action"].as_str().unwrap_or("noop");
+        assert!(root.iter().any(|r| r["action"] == json!(chosen) && r["score"].as_f64() == Some(best)), "{d}");
+        assert!(d["tree_nodes"].as_u64().unwrap() > root.len() as u64, "{d}");
+        assert!(d["queries"].as_u64().unwrap() >= d["cache_hits"].as_u64().unwrap(), "{d}");
+        assert!(d["ms"].as_f64().is_some_and(|ms| ms >= 0.0), "Node has performance.now(): {d}");
+        // The same seed gives the same decision (all but the time it took).
+        let strip = |mut v: Value| {
+            v.as_object_mut().unwrap().remove("ms");
+            v
+        };
+        assert_eq!(strip(once(0)), strip(d.clone()));
+        // Bad configs and cases are errors naming the field.
+        for (cfg, at) in [
+            (json!({"iterations": 0}), "iterations"),
+            (json!({"seed": "x"}), "seed"),
+            (json!({"iterations": "many"}), "config"),
+        ] {
+            let e = js(wasm::decide(RUN_CASE1.into(), None, None, jsv(&cfg)));
+            assert_eq!(e["ok"], json!(false), "{cfg}");
+            assert_eq!(e["error"]["location"], json!(at), "{cfg}: {e}");
+        }
+        let broken = RUN_CASE1.replace("\"ego\": \"R\"", "\"ego\": \"Q\"");
+        let e = js(wasm::decide(broken, Some("mine.json".into()), None, JsValue::UNDEFINED));
+        assert_eq!(e["error"]["location"], json!("mine.json: ego"), "{e}");
+    }
+
+    #[wasm_bindgen_test]
     fn random_tasks_are_generated_the_same_every_time_and_run() {
         let limits = js(wasm::random_limits());
         assert_eq!(limits["ok"], json!(true));

@@ -80,7 +80,7 @@ async function loadBindings(dir) {
   const js = join(dir, "epike.js");
   if (!existsSync(js)) usage(`${js} missing: build it first (bench/README.md, "wasm in Node")`);
   const source = readFileSync(js, "utf8");
-  if (source.includes("export function initSync")) {
+  if (/\binitSync\b/.test(source)) {
     const e = await import(pathToFileURL(js).href);
     e.initSync({ module: readFileSync(join(dir, "epike_bg.wasm")) });
     return { e, target: "web" };

@@ -1,8 +1,8 @@
 // Shared by the browser tests: serve web/ on a free loopback port with
 // Python's http.server (what people use, see ./build.sh serve) and drive
-// Debian's Chromium headless through playwright-core with a fresh profile
-// (../shared/TOOLCHAIN.md). Everything started here is stopped by `stop()`,
-// and by the process exit handler if a test crashes.
+// Debian's Chromium headless through playwright-core with a fresh profile.
+// Everything started here is stopped by `stop()`, and by the process exit
+// handler if a test crashes.
 
 import { spawn } from "node:child_process";
 import { mkdtemp, mkdir, rm } from "node:fs/promises";
@@ -20,7 +20,7 @@ export const CHROMIUM = process.env.EPIKE_CHROMIUM || "/usr/bin/chromium";
 // playwright-core is a dev dependency of web/package.json.
 const require = createRequire(join(WEB, "package.json"));
 
-/** The flags of ../shared/TOOLCHAIN.md (playwright adds --headless and the profile). */
+/** Chromium's flags for a headless run on a server (playwright adds --headless and the profile). */
 export const CHROMIUM_ARGS = [
   "--no-sandbox",
   "--disable-gpu",

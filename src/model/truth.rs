@@ -137,6 +137,7 @@ pub fn extension_by_id<'c>(
 
 /// The worlds of `need` where the interned formula `id` holds on `model`,
 /// evaluating only what those worlds require (memoised as for [`extension_by_id`]).
+#[allow(clippy::too_many_arguments)]
 pub fn holds_on_by_id(
     model: &PlausibilityModel,
     slot: u32,

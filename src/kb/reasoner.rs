@@ -129,22 +129,25 @@ impl KbFacts {
     }
 }
 
-/// The literals of a conjunction of literals (`v = d`, `e`, `!e`), to force
-/// into a witness; `None` for any other constraint.
-fn literals_of(expr: &Expr) -> Option<Vec<Force>> {
-    let one = |e: &Expr| match e {
-        Expr::Assign(v, d) => Some(Force::Value(*v, *d)),
-        Expr::Time(t) => Some(Force::Time(*t, true)),
-        Expr::Not(inner) => match **inner {
-            Expr::Time(t) => Some(Force::Time(t, false)),
-            _ => None,
-        },
-        _ => None,
-    };
-    match expr {
-        Expr::And(parts) => parts.iter().map(one).collect(),
-        other => one(other).map(|f| vec![f]),
+/// Literals whose truth makes `expr` take the value `positive` (`v = d`,
+/// `v ≠ d`, `e`, `¬e`, through `¬`, and through `∧` when true, `∨` and `→`
+/// when false), to force into a witness; `None` when the constraint is not of
+/// that shape.
+fn forcing(expr: &Expr, positive: bool) -> Option<Vec<Force>> {
+    let mut out = Vec::new();
+    fn go(e: &Expr, positive: bool, out: &mut Vec<Force>) -> bool {
+        match (e, positive) {
+            (Expr::Assign(v, d), true) => out.push(Force::Value(*v, *d)),
+            (Expr::Assign(v, d), false) => out.push(Force::NotValue(*v, *d)),
+            (Expr::Time(t), p) => out.push(Force::Time(*t, p)),
+            (Expr::Not(inner), p) => return go(inner, !p, out),
+            (Expr::And(parts), true) | (Expr::Or(parts), false) => return parts.iter().all(|x| go(x, positive, out)),
+            (Expr::Implies(a, b), false) => return go(a, true, out) && go(b, false, out),
+            _ => return false,
+        }
+        true
     }
+    go(expr, positive, &mut out).then_some(out)
 }
 
 /// A clock in nanoseconds, given by the caller to measure time inside the solver.
@@ -648,6 +651,13 @@ impl Reasoner {
                     self.stats.core_answers += 1;
                     return true;
                 }
+                let expr = &language.constraint(c).expr;
+                if let Some(force) = forcing(expr, false) {
+                    if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, true) {
+                        self.stats.witness_answers += 1;
+                        return false;
+                    }
+                }
                 let l = self.lit(language, c);
                 !self.solve(language, kb, &[!l], Some(query))
             }
@@ -661,7 +671,7 @@ impl Reasoner {
                     return false;
                 }
                 let expr = &language.constraint(c).expr;
-                if let Some(force) = literals_of(expr) {
+                if let Some(force) = forcing(expr, true) {
                     if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, false) {
                         self.stats.witness_answers += 1;
                         return true;

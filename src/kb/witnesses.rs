@@ -49,6 +49,8 @@ pub(crate) enum Force {
     Value(VarId, u32),
     /// Set time point `e` to the flag.
     Time(TimePointId, bool),
+    /// Give `v` a value other than `d` (each other value is tried in turn).
+    NotValue(VarId, u32),
 }
 
 /// How many kept witnesses a repair tries.
@@ -126,6 +128,9 @@ impl Witnesses {
         let voc = language.vocabulary();
         let mut mask = kb_mask;
         let mut tried = 0;
+        // The variables to move off a value, with the value to avoid.
+        let avoid: Vec<(VarId, u32)> =
+            force.iter().filter_map(|f| if let Force::NotValue(v, d) = *f { Some((v, d)) } else { None }).collect();
         while mask != 0 && tried < REPAIR_TRIES {
             let slot = mask.trailing_zeros() as usize;
             mask &= mask - 1;
@@ -142,13 +147,25 @@ impl Witnesses {
                             }
                         }
                     }
+                    Force::NotValue(..) => {}
                 }
             }
-            if goal.eval(&values, &times) != negated
-                && members.iter().all(|&c| language.constraint(c).expr.eval(&values, &times))
-            {
-                self.insert(&values, &times);
-                return true;
+            // Each variable to move takes its other values in turn (one variable at most, to stay cheap).
+            let choices: Vec<u32> = match avoid.as_slice() {
+                [] => vec![u32::MAX],
+                [(v, d)] => (0..voc.variable(*v).values.len() as u32).filter(|x| x != d).collect(),
+                _ => vec![],
+            };
+            for alt in choices {
+                if let [(v, _)] = avoid.as_slice() {
+                    values[v.0 as usize] = alt;
+                }
+                if goal.eval(&values, &times) != negated
+                    && members.iter().all(|&c| language.constraint(c).expr.eval(&values, &times))
+                {
+                    self.insert(&values, &times);
+                    return true;
+                }
             }
         }
         false

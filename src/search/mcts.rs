@@ -93,6 +93,8 @@ pub struct Mcts<'w> {
     agents: Vec<AgentId>,
     /// The termination formula, built once (SearchAction: failure, tested before `suc`).
     done: Formula,
+    /// `ln(n)` for visit counts `n` seen so far (`config::ln` is a 30-term series).
+    ln_table: std::cell::RefCell<Vec<f64>>,
 }
 
 /// The formula whose truth ends a path of the subroutine `goal` (paper, "Overall
@@ -118,7 +120,7 @@ impl<'w> Mcts<'w> {
         let done = termination_formula(config.goal, config.ego, &agents, ws.failure());
         let mut node = Node::new(NodeKind::RootDecision, root, None);
         node.agent = Some(config.ego);
-        Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, done }
+        Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, done, ln_table: Default::default() }
     }
 
     /// Run the search. `stop(n)` is asked before every iteration and inside
@@ -452,6 +454,17 @@ impl<'w> Mcts<'w> {
         }
     }
 
+    /// `ln(max(1, visits))`, bit-identical to `config::ln`, remembered per count.
+    fn ln_visits(&self, visits: u32) -> f64 {
+        let i = visits as usize;
+        let mut table = self.ln_table.borrow_mut();
+        while table.len() <= i {
+            let n = table.len() as u32;
+            table.push(ln(n.max(1) as f64));
+        }
+        table[i]
+    }
+
     /// UCB1 of a child with `visits` visits, given `ln_parent = ln(max(1, parent visits))`
     /// computed once per selection.
     fn ucb(&self, exploit: f64, visits: u32, ln_parent: f64) -> f64 {
@@ -473,7 +486,7 @@ impl<'w> Mcts<'w> {
             let v = if objective { e.objective } else { e.subjective };
             !skip || (Self::view_matters(e, objective) && !nodes[v].settled)
         };
-        let l = ln(n.visits.max(1) as f64);
+        let l = self.ln_visits(n.visits);
         let mut best: Option<(f64, usize)> = None;
         for (i, e) in n.actions.iter().enumerate() {
             if !live(e, false) && !live(e, true) {
@@ -500,7 +513,7 @@ impl<'w> Mcts<'w> {
     /// worst case first).
     fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
-        let l = ln(n.visits.max(1) as f64);
+        let l = self.ln_visits(n.visits);
         let mut best: Option<(f64, NodeId)> = None;
         for &c in &n.children {
             let child = &self.tree.nodes[c];

@@ -73,6 +73,8 @@ pub struct Workspace {
     transitions: FastMap<(StateId, AgentId, u32), std::result::Result<Transition, String>>,
     /// `[φ]` per (model index, formula id).
     extensions: ExtensionMemo,
+    /// `repoint` answers: (state, designated worlds) → state.
+    repoints: FastMap<(StateId, Vec<usize>), StateId>,
     /// Action models per (actor, act index), with their preconditions interned.
     action_models: FastMap<(AgentId, u32), InternedActionModel>,
     failure: Formula,
@@ -114,6 +116,7 @@ impl Workspace {
             acts: Vec::new(),
             transitions: FastMap::default(),
             extensions: ExtensionMemo::default(),
+            repoints: FastMap::default(),
             action_models: FastMap::default(),
             failure,
             failure_id,
@@ -190,10 +193,16 @@ impl Workspace {
     /// depend on the designated worlds, so the repointed state is canonical
     /// as it is and is interned without contracting again.
     pub fn repoint(&mut self, id: StateId, designated: Vec<usize>) -> StateId {
-        match self.states[id.0 as usize].pointed_at(designated) {
+        let key = (id, designated);
+        if let Some(&r) = self.repoints.get(&key) {
+            return r;
+        }
+        let r = match self.states[id.0 as usize].pointed_at(key.1.clone()) {
             Ok(s) => self.intern_canonical(s),
             Err(_) => id,
-        }
+        };
+        self.repoints.insert(key, r);
+        r
     }
 
     /// `[φ]` on the model of state `id` (cached per model).

@@ -622,6 +622,38 @@ impl Reasoner {
         false
     }
 
+    /// Has the KB a model where constraint `c` is `value`? (`sat(c)` for true,
+    /// `¬entailed(c)` for false; `query` is the one asked, `kb_mask` the KB's
+    /// witnesses.) Witnesses, then cores, then a repaired witness, then the solver.
+    fn model_where(
+        &mut self,
+        language: &Language,
+        kb: KbId,
+        kb_mask: u128,
+        c: ConstraintId,
+        value: bool,
+        query: Query,
+    ) -> bool {
+        let rows = self.witnesses.constraint(language, c);
+        if kb_mask & if value { rows } else { !rows } != 0 {
+            self.stats.witness_answers += 1;
+            return true;
+        }
+        if self.cores.settles(query, &self.kbs[kb.0 as usize], &[]) {
+            self.stats.core_answers += 1;
+            return false;
+        }
+        let expr = &language.constraint(c).expr;
+        if let Some(force) = forcing(expr, value) {
+            if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, !value) {
+                self.stats.witness_answers += 1;
+                return true;
+            }
+        }
+        let l = self.lit(language, c);
+        self.solve(language, kb, &[if value { l } else { !l }], Some(query))
+    }
+
     /// Witnesses, cores and syntax first; the solver for the rest.
     fn compute_witness(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
         let kb_mask = self.witness_kb(language, kb);
@@ -643,43 +675,9 @@ impl Reasoner {
                     self.stats.syntactic_answers += 1;
                     return true;
                 }
-                if kb_mask & !self.witnesses.constraint(language, c) != 0 {
-                    self.stats.witness_answers += 1;
-                    return false;
-                }
-                if settled_by_core(self, query) {
-                    self.stats.core_answers += 1;
-                    return true;
-                }
-                let expr = &language.constraint(c).expr;
-                if let Some(force) = forcing(expr, false) {
-                    if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, true) {
-                        self.stats.witness_answers += 1;
-                        return false;
-                    }
-                }
-                let l = self.lit(language, c);
-                !self.solve(language, kb, &[!l], Some(query))
+                !self.model_where(language, kb, kb_mask, c, false, query)
             }
-            Query::Satisfiable(c) => {
-                if kb_mask & self.witnesses.constraint(language, c) != 0 {
-                    self.stats.witness_answers += 1;
-                    return true;
-                }
-                if settled_by_core(self, query) {
-                    self.stats.core_answers += 1;
-                    return false;
-                }
-                let expr = &language.constraint(c).expr;
-                if let Some(force) = forcing(expr, true) {
-                    if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, false) {
-                        self.stats.witness_answers += 1;
-                        return true;
-                    }
-                }
-                let l = self.lit(language, c);
-                self.solve(language, kb, &[l], Some(query))
-            }
+            Query::Satisfiable(c) => self.model_where(language, kb, kb_mask, c, true, query),
             Query::Executed(e) => {
                 if self.asserts(language, kb, e) {
                     self.stats.syntactic_answers += 1;

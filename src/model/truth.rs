@@ -168,6 +168,10 @@ impl Eval<'_> {
         let key = (self.slot, id);
         let mut missing = need.clone();
         if let Some(p) = memo.get(&key) {
+            if need.is_subset(&p.known) {
+                missing.and_with(&p.value);
+                return missing;
+            }
             missing.minus_with(&p.known);
         }
         if !missing.is_empty() {

@@ -585,24 +585,21 @@ impl<'w> Mcts<'w> {
     /// A decision node's expected utility `E_a` and `P_a(noop)` over its best actions.
     fn expectation(&self, id: NodeId) -> (f64, f64) {
         let n = &self.tree.nodes[id];
-        let scored: Vec<(&Act, f64, f64)> = n
-            .actions
-            .iter()
-            .map(|e| {
-                let oc = if e.act == Act::Noop { 0.0 } else { self.tree.nodes[e.objective].score };
-                (&e.act, self.tree.nodes[e.subjective].score, oc)
-            })
-            .collect();
-        let max = scored.iter().map(|s| s.1).fold(0.0, f64::max);
+        // (subjective score, objective score with noop's counted 0), in the
+        // actions' order; no allocation, the same sums in the same order.
+        let score = |e: &ActionEdge| {
+            let oc = if e.act == Act::Noop { 0.0 } else { self.tree.nodes[e.objective].score };
+            (self.tree.nodes[e.subjective].score, oc)
+        };
+        let max = n.actions.iter().map(|e| score(e).0).fold(0.0, f64::max);
         if max <= EPS {
             return (0.0, 1.0);
         }
-        let perfect = scored.iter().any(|(a, sc, _)| a.kind() == ActKind::Execution && *sc >= 1.0 - EPS);
-        let best: Vec<&(&Act, f64, f64)> =
-            scored.iter().filter(|(a, sc, _)| *sc >= max - EPS && !(perfect && **a == Act::Noop)).collect();
-        let total: f64 = best.iter().map(|b| b.1).sum();
-        let e = best.iter().map(|b| b.1 / total * b.2).sum();
-        let p_noop = best.iter().filter(|b| *b.0 == Act::Noop).map(|b| b.1 / total).sum();
+        let perfect = n.actions.iter().any(|e| e.act.kind() == ActKind::Execution && score(e).0 >= 1.0 - EPS);
+        let best = |e: &&ActionEdge| score(e).0 >= max - EPS && !(perfect && e.act == Act::Noop);
+        let total: f64 = n.actions.iter().filter(best).map(|e| score(e).0).sum();
+        let e = n.actions.iter().filter(best).map(|e| score(e).0 / total * score(e).1).sum();
+        let p_noop = n.actions.iter().filter(best).filter(|e| e.act == Act::Noop).map(|e| score(e).0 / total).sum();
         (e, p_noop)
     }
 

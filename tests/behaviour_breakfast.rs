@@ -1,6 +1,5 @@
-//! Behaviour of EPike and Pike teams on the Breakfast cases (issue 4, item
-//! 6; paper, "Experiment Results"; `domains/README.md`, "The Breakfast
-//! cases"), over several seeds each, read from the run record: the steps'
+//! Behaviour of EPike and Pike teams on the Breakfast cases (paper,
+//! "Experiment Results"; `domains/README.md`, "The Breakfast cases"), over several seeds each, read from the run record: the steps'
 //! machine text (`execute e_mug`, `explain in(C1)`, `intent drink=coffee`,
 //! `ask H in(drink=coffee)`) and the decisions' subroutines.
 //!

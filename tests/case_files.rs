@@ -1,7 +1,7 @@
 //! Case files (`domains/README.md`, `src/cases/`): the paper's encoding
 //! example through the Breakfast cases, the compact belief description and
-//! exactly what it expands to, and bad case files (issue 3, item 6 and "Bad
-//! input").
+//! exactly what it expands to, and bad case files (errors that name the
+//! file and field, never a panic).
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
 use epike::agents::{act_words, constraint_words};

@@ -19,30 +19,28 @@ use std::rc::Rc;
 /// The class description of one element for one agent: (colour, dense least rank) pairs.
 type ClassSignature = Vec<(u32, u32)>;
 
-/// For each agent, the signature of each world's class under `colour`.
+/// For each agent, the signature of each of its classes under `colour`
+/// (look a world's up by its class: `sigs[a][order.class(a, w)]`).
 fn class_signatures(order: &Plausibility, colour: &[u32]) -> Vec<Vec<ClassSignature>> {
     let n = colour.len();
     (0..order.agents())
         .map(|a| {
-            let mut per_class: Vec<std::collections::BTreeMap<u32, u32>> =
-                vec![Default::default(); order.class_count(a)];
+            // Per class: (colour, least rank) for each colour in it, by colour.
+            let mut per_class: Vec<Vec<(u32, u32)>> = vec![Vec::new(); order.class_count(a)];
             for w in 0..n {
-                let e = per_class[order.class(a, w) as usize].entry(colour[w]).or_insert(u32::MAX);
-                *e = (*e).min(order.rank(a, w));
+                per_class[order.class(a, w) as usize].push((colour[w], order.rank(a, w)));
             }
-            let sigs: Vec<ClassSignature> = per_class
+            per_class
                 .into_iter()
-                .map(|m| {
-                    let mut ranks: Vec<u32> = m.values().copied().collect();
+                .map(|mut pairs| {
+                    pairs.sort_unstable();
+                    pairs.dedup_by_key(|p| p.0); // keeps the least rank of each colour
+                    let mut ranks: Vec<u32> = pairs.iter().map(|p| p.1).collect();
                     ranks.sort_unstable();
                     ranks.dedup();
-                    let mut sig: ClassSignature =
-                        m.into_iter().map(|(c, r)| (c, ranks.partition_point(|&x| x < r) as u32)).collect();
-                    sig.sort_unstable();
-                    sig
+                    pairs.iter().map(|&(c, r)| (c, ranks.partition_point(|&x| x < r) as u32)).collect()
                 })
-                .collect();
-            (0..n).map(|w| sigs[order.class(a, w) as usize].clone()).collect()
+                .collect()
         })
         .collect()
 }
@@ -65,8 +63,9 @@ impl State {
         let (mut colour, mut count) = renumber(model.kbs());
         loop {
             let classes = class_signatures(order, &colour);
-            let sigs: Vec<(u32, Vec<&ClassSignature>)> =
-                (0..n).map(|w| (colour[w], classes.iter().map(|c| &c[w]).collect())).collect();
+            let sigs: Vec<(u32, Vec<&ClassSignature>)> = (0..n)
+                .map(|w| (colour[w], classes.iter().enumerate().map(|(a, c)| &c[order.class(a, w) as usize]).collect()))
+                .collect();
             let (next, next_count) = renumber(&sigs);
             colour = next;
             if next_count == count {
@@ -86,8 +85,8 @@ impl State {
         let classes = class_signatures(order, &colour);
         let mut class = Vec::new();
         let mut rank = Vec::new();
-        for sig_a in &classes {
-            let reps: Vec<&ClassSignature> = first.iter().map(|&w| &sig_a[w]).collect();
+        for (a, sig_a) in classes.iter().enumerate() {
+            let reps: Vec<&ClassSignature> = first.iter().map(|&w| &sig_a[order.class(a, w) as usize]).collect();
             let (ids, _) = renumber(&reps);
             class.push(ids);
             rank.push(

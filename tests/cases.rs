@@ -1,5 +1,5 @@
 //! Every case in the registry loads and passes its checks: the examples are
-//! the test corpus (DESIGN.md §3).
+//! the test corpus (`docs/algorithm.md`, "Cases").
 
 use epike::cases::{load_case_file, CaseIndex};
 use std::path::Path;

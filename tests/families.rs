@@ -1,6 +1,6 @@
 //! The Word Puzzle and Search-and-Rescue families (paper, "Experiment
 //! Results": the domains Word Puzzles and SAR, which the paper names but does
-//! not define; DESIGN.md §3; `domains/README.md`): every case is registered,
+//! not define; `docs/algorithm.md`, "Cases"; `domains/README.md`): every case is registered,
 //! passes its checks, and shows its expected behaviour over several seeds,
 //! read from the run record's steps (`execute first_c`, `explain in(C1)`,
 //! `intent middle=o`, `ask H in(room=b)`).

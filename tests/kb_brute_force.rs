@@ -1,5 +1,5 @@
-//! The SAT layer against brute-force truth tables (DESIGN.md §2,
-//! "Constraints and knowledge bases"): on random small vocabularies and random
+//! The SAT layer against brute-force truth tables (`docs/algorithm.md`,
+//! "The KB query engine"): on random small vocabularies and random
 //! constraints, `Reasoner::consistent`, `entails`, `satisfiable`, `executed`
 //! and `success` agree with an enumeration of all assignments using
 //! `Expr::eval` on the constraints as generated (before normalisation), for

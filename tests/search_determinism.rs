@@ -1,4 +1,4 @@
-//! The MCTS is a function of its state, configuration and seed (DESIGN.md
+//! The MCTS is a function of its state, configuration and seed (`docs/algorithm.md`
 //! §2: "A seed makes every run reproducible"): the same search twice — in a
 //! fresh workspace, or in one whose caches are already warm — gives the same
 //! root actions, scores (bit for bit), visits, choice and tree.

@@ -1,5 +1,5 @@
-//! The typeable syntax of constraints and `L_KB` formulas (DESIGN.md §2,
-//! "Plausibility models and states"): printing then parsing gives the same
+//! The typeable syntax of constraints and `L_KB` formulas (`docs/algorithm.md`,
+//! "Conditional Doxastic Logic on Knowledge Bases"): printing then parsing gives the same
 //! AST, parse errors carry the character position of the problem, garbage
 //! never panics, and `in(c)` is by name or by syntactic identity.
 
@@ -410,7 +410,7 @@ fn names_are_checked() {
 #[test]
 fn round_trip_holds_up_to_the_depth_limit() {
     // Formulas and constraints whose depth is within MAX_FORMULA_DEPTH print
-    // to text that parses back (DESIGN.md: "Printing and parsing round-trip").
+    // to text that parses back (`docs/algorithm.md`: "Printing and parsing round-trip").
     let mut b = breakfast();
     let n = MAX_FORMULA_DEPTH;
     // ¬(suc → ¬(suc → …)): parentheses under a negation, nesting on the right.

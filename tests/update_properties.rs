@@ -1,6 +1,6 @@
 //! Properties of the action-priority update and of contraction on random
-//! models and random action models (DESIGN.md §2, "Plausibility models and
-//! states" and "Action models and the action-priority update"; paper,
+//! models and random action models (`docs/algorithm.md`, "Background —
+//! plausibility models" and "Dynamic Model of Evolution — updates"; paper,
 //! "Background" and "Dynamic Model of Evolution").
 //!
 //! Expectations come from the definitions, evaluated independently by
@@ -132,7 +132,7 @@ fn check_axioms(order: &Plausibility) {
                 assert!(!min.is_empty(), "min of {subset:?} is empty");
                 assert_eq!(order.min(a, subset.iter().copied()), min, "min of {subset:?}");
             }
-            // Ranks are dense inside each class (DESIGN.md: re-densified).
+            // Ranks are dense inside each class (`docs/algorithm.md`: re-densified).
             let ranks: BTreeSet<u32> = class.iter().map(|&w| order.rank(a, w)).collect();
             assert_eq!(ranks, (0..ranks.len() as u32).collect());
         }
@@ -177,7 +177,7 @@ fn related(order: &Plausibility, a: usize, x: usize, y: usize) -> bool {
     order.leq(a, x, y) || order.leq(a, y, x)
 }
 
-/// DESIGN.md: `(w,σ) ≤_a (w',σ')` iff `w ~_a w'`, `σ ~_a σ'`, and
+/// `docs/algorithm.md`: `(w,σ) ≤_a (w',σ')` iff `w ~_a w'`, `σ ~_a σ'`, and
 /// `σ <_a σ'` or (`σ ≃_a σ'` and `w ≤_a w'`).
 fn expected_leq(wo: &Plausibility, eo: &Plausibility, a: usize, p: (usize, usize), q: (usize, usize)) -> bool {
     let ((w, s), (v, t)) = (p, q);

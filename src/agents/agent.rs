@@ -1,6 +1,6 @@
 //! A team member: EPike (Algorithm 1 of the paper, "Overall Algorithm") or
 //! the Pike baseline (paper, "Experiment Results": a naive EPike that assumes
-//! what it believes is believed by all; DESIGN.md §2 "Pike").
+//! what it believes is believed by all; `docs/algorithm.md` "Pike").
 
 use crate::error::Result;
 use crate::logic::{AgentId, ConstraintKind, Expr, Formula};

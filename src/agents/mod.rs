@@ -1,5 +1,5 @@
 //! The online agents and the team simulator (paper, "Online Execution
-//! Problem" and "Experiment Results"; DESIGN.md §2).
+//! Problem" and "Experiment Results"; `docs/algorithm.md`).
 
 mod agent;
 mod simulator;

@@ -1,4 +1,4 @@
-//! The team simulator (paper, "Experiment Results"; DESIGN.md §2 "The team
+//! The team simulator (paper, "Experiment Results"; `docs/algorithm.md` "The team
 //! simulator"): each agent starts from its own state, the ego is asked first
 //! after every action, every action is applied to every agent's state and to
 //! the truth, questions are answered by the asked agent from its own state,

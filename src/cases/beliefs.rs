@@ -1,5 +1,5 @@
 //! The compact belief description of a case, expanded into the initial
-//! global pointed model `(M, w*)` (DESIGN.md §3; `domains/README.md`).
+//! global pointed model `(M, w*)` (`docs/algorithm.md`, "Cases"; `domains/README.md`).
 //!
 //! Each contingent piece of the task is described on its own — a constraint
 //! that some agents know and others doubt, or a choice that one agent has

@@ -1,6 +1,6 @@
 //! A loaded case: the task's language and plan library, the initial global
 //! pointed model `(M, w*)`, people's words for it, and its checks
-//! (DESIGN.md §3; paper, "Online Execution Problem": the input of each agent).
+//! (`docs/algorithm.md`, "Cases"; paper, "Online Execution Problem": the input of each agent).
 
 use crate::kb::Reasoner;
 use crate::logic::{AgentId, Formula, Language, TimePointId};

@@ -1,7 +1,7 @@
 //! The case file: a plan library with people's words for it, named
 //! constraints, the initial global pointed model `(M, w*)` (explicit, or as a
 //! compact belief description), a description for people, and checks
-//! (DESIGN.md §3; format: `domains/README.md`, schema: `domains/case.schema.json`).
+//! (`docs/algorithm.md`, "Cases"; format: `domains/README.md`, schema: `domains/case.schema.json`).
 
 use super::beliefs::{product, BeliefPiece, Opinion};
 use super::case::{Case, CaseText, Check};

@@ -1,7 +1,7 @@
 //! Random sequential tasks (paper, "Experiment Results": "randomly generated
 //! sequential tasks" that vary in the number of variables `V`, ordering
 //! constraints `O`, constraints `C` and the constraints the agents differ on,
-//! `Diff`; DESIGN.md §3–§4). The procedure is documented in `docs/generator.md`.
+//! `Diff`; `docs/algorithm.md`, "Cases"). The procedure is documented in `docs/generator.md`.
 //!
 //! A [`RandomTask`] names the parameters and a seed; [`RandomTask::generate`]
 //! writes a case file (JSON text in the format of `domains/README.md`, family

@@ -1,5 +1,5 @@
 //! Cases: case files, their registry, the compact belief description,
-//! loaded cases, and the random task generator (DESIGN.md §3).
+//! loaded cases, and the random task generator (`docs/algorithm.md`, "Cases").
 
 mod beliefs;
 mod case;

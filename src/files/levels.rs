@@ -1,7 +1,7 @@
 //! Plausibility orders written by name, for worlds and for events: per
 //! agent, a list of classes, each a list of rank levels (most plausible
-//! first), each a list of names (paper, "Background"; DESIGN.md §2, "classes
-//! and ranks").
+//! first), each a list of names (paper, "Background"; `docs/algorithm.md`, "Background —
+//! plausibility models").
 
 use super::json::Named;
 use crate::error::{Error, Result};

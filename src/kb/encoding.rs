@@ -1,5 +1,5 @@
-//! The SAT encoding of constraints (DESIGN.md §2, "Constraints and knowledge
-//! bases"): one-hot booleans per decision variable with an always-on
+//! The SAT encoding of constraints (`docs/algorithm.md`, "Performance
+//! Optimization — the SAT layer"): one-hot booleans per decision variable with an always-on
 //! exactly-one, a boolean per time point, and Tseitin definitions. Every
 //! constraint gets one defining literal `x_c` with `x_c ↔ c`; assuming `x_c`
 //! activates `c`, so the defining literal is the constraint's activation

@@ -1,4 +1,4 @@
-//! Constraint knowledge bases on one incremental SAT solver (DESIGN.md §2;
+//! Constraint knowledge bases on one incremental SAT solver (`docs/algorithm.md`;
 //! paper, "Conditional Doxastic Logic on Knowledge Bases" and "Performance
 //! Optimization"), with query engines that rarely need the solver
 //! (`docs/algorithm.md`, "The KB query engine").

@@ -1,5 +1,5 @@
-//! Bisimulation contraction and the canonical form of states (DESIGN.md §2,
-//! "Keep models small").
+//! Bisimulation contraction and the canonical form of states (`docs/algorithm.md`,
+//! "Dynamic Model of Evolution — updates").
 //!
 //! Truth at a world depends only on its KB and, for each agent, on which
 //! bisimulation classes occur in its plausibility class and at which least

@@ -1,6 +1,6 @@
 //! Plausibility models whose worlds are knowledge bases, states, truth, and
 //! bisimulation contraction (paper, "Background" and "Conditional Doxastic
-//! Logic on Knowledge Bases"; DESIGN.md §2).
+//! Logic on Knowledge Bases"; `docs/algorithm.md`).
 
 mod contraction;
 mod plausibility;

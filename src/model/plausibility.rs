@@ -1,4 +1,4 @@
-//! Plausibility orders as classes and ranks (DESIGN.md §2): for each agent,
+//! Plausibility orders as classes and ranks (`docs/algorithm.md`): for each agent,
 //! the worlds (or events) fall into classes `cc_a`, and inside a class a rank
 //! (0 = most plausible). `w ≤_a v` iff same class and `rank(w) ≤ rank(v)`.
 //! This makes every order reflexive, transitive, locally connected and

@@ -1,6 +1,6 @@
 //! The multi-agent temporal plan library `⟨V, E, O, Ag, f⟩` and its encoding
 //! into knowledge bases (paper, "Task Representation & Encoding" and
-//! "Encoding in Knowledge Base"; DESIGN.md §2 "The plan library").
+//! "Encoding in Knowledge Base"; `docs/algorithm.md` "Task Representation & Encoding").
 //!
 //! `V` and `E` (with guards) live in the [`Vocabulary`](crate::logic::Vocabulary)
 //! of the language, `Ag` in its agents; the library adds the owner `f(e)` of

@@ -1,5 +1,5 @@
 //! The actions an agent considers at a state (paper, "Search Tree": "the set
-//! of actions that the agent finds feasible from its perspective"; DESIGN.md
+//! of actions that the agent finds feasible from its perspective"; `docs/algorithm.md`
 //! §2, "Candidate communication" and the further rules).
 
 use super::act::{Act, ActKind};

@@ -1,5 +1,5 @@
 //! Action models, the action-priority update and the paper's actions
-//! (paper, "Dynamic Model of Evolution"; DESIGN.md §2).
+//! (paper, "Dynamic Model of Evolution"; `docs/algorithm.md`).
 
 mod action_model;
 pub mod actions;

@@ -1,4 +1,4 @@
-//! The action-priority update `s ⊗ A` (Baltag & Smets 2008; DESIGN.md §2).
+//! The action-priority update `s ⊗ A` (Baltag & Smets 2008; `docs/algorithm.md`).
 //!
 //! Worlds are the pairs `(w, σ)` with `(M, w) ⊨ pre(σ)`, each KB changed by
 //! `post(σ)`; for agent `a`, `(w,σ) ~_a (w',σ')` iff `w ~_a w'` and

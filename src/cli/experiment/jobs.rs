@@ -1,4 +1,4 @@
-//! The experiment grids (paper, "Experiment Results"; DESIGN.md §4) as lists
+//! The experiment grids (paper, "Experiment Results"; `docs/results.md`) as lists
 //! of jobs, and one job run: a team on a case with a seed and a budget.
 
 use epike::agents::{AgentKind, Outcome, RunOptions, Simulation};

@@ -1,5 +1,5 @@
 //! `epike experiment success|runtime`: the paper's experiments ("Experiment
-//! Results"; DESIGN.md §4) — EPike and Pike teams on the hand-crafted cases
+//! Results"; `docs/results.md`) — EPike and Pike teams on the hand-crafted cases
 //! and on random sequential tasks under several budgets, and the time per
 //! callback against Diff, V, O and C. Writes CSV and SVG plots, runs on every
 //! core (threads live here, in the binary, never in the library), shows

@@ -8,12 +8,12 @@
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord, Simulation, MAX_STEPS};
-use epike::cases::{load_case, load_case_file, Case, CaseIndex};
+use epike::cases::{load_case, Case, CaseIndex};
 use epike::error::Error;
 use epike::search::MAX_ITERATIONS;
 use std::path::{Path, PathBuf};
 mod runs;
-use runs::{show, steps};
+use runs::{registered as load, show, steps};
 
 const E: AgentKind = AgentKind::Epike;
 const P: AgentKind = AgentKind::Pike;
@@ -24,12 +24,6 @@ const SEEDS: u64 = 8;
 
 fn index_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json")
-}
-
-fn load(id: &str) -> Case {
-    let index = CaseIndex::read(&index_path()).unwrap();
-    let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
-    load_case_file(&CaseIndex::path_of(&index_path(), entry)).unwrap()
 }
 
 fn options(seed: u64) -> RunOptions {

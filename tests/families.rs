@@ -9,10 +9,10 @@
 //! message carries the case, the seed, the transcript and the root scores.
 
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord};
-use epike::cases::{load_case_file, Case, CaseIndex};
+use epike::cases::CaseIndex;
 use std::path::{Path, PathBuf};
 mod runs;
-use runs::{show, steps};
+use runs::{registered as load, show, steps};
 
 const E: AgentKind = AgentKind::Epike;
 const P: AgentKind = AgentKind::Pike;
@@ -41,12 +41,6 @@ const CASES: [&str; 15] = [
 
 fn index_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json")
-}
-
-fn load(id: &str) -> Case {
-    let index = CaseIndex::read(&index_path()).unwrap();
-    let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
-    load_case_file(&CaseIndex::path_of(&index_path(), entry)).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
 }
 
 fn run_with(id: &str, team: [AgentKind; 2], seed: u64, iterations: u32) -> RunRecord {

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{breakfast, random_formula, random_state, Oracle, COFFEE, GLASS, JUICE, MUG};
+use common::{breakfast, constraint_pool, random_formula, random_state, Oracle};
 use epike::kb::Reasoner;
 use epike::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaTable};
 use epike::model::{extension_by_id, ExtensionMemo, State, Truth};
@@ -21,14 +21,7 @@ const AGENTS: usize = 2;
 /// formulas to mention (`atoms`).
 fn setup() -> (epike::logic::Language, Vec<ConstraintId>, Vec<ConstraintId>) {
     let mut b = breakfast();
-    let lang = &mut b.lang;
-    let mut named = |name: &str, e: Expr| lang.add_named(name, &e, None, ConstraintKind::Task).unwrap();
-    let mug = named("Mug", Expr::Assign(b.container, MUG));
-    let coffee = named("Coffee", Expr::Assign(b.drink, COFFEE));
-    let juice = named("Juice", Expr::Assign(b.drink, JUICE));
-    let took_mug = named("TookMug", Expr::Time(b.e_mug));
-    let no_glass = named("NoGlass", Expr::Not(Box::new(Expr::Assign(b.container, GLASS))));
-    let pool = vec![b.c1, b.guards[0], mug, coffee, juice, took_mug, no_glass];
+    let pool = constraint_pool(&mut b);
     let mut atoms = pool.clone();
     for e in [Expr::False, Expr::Time(b.e_coffee)] {
         atoms.push(b.lang.intern(&e, ConstraintKind::Query).unwrap());

@@ -7,22 +7,14 @@
 //! than one call per query).
 
 use epike::agents::{run_team, AgentKind, RunOptions, RunRecord};
-use epike::cases::{load_case_file, Case, CaseIndex, RandomTask};
+use epike::cases::{Case, RandomTask};
 use epike::kb::{Engine, ReasonerStats, EXACT_MAX_ASSIGNMENTS};
-use std::path::{Path, PathBuf};
 
 const E: AgentKind = AgentKind::Epike;
 const P: AgentKind = AgentKind::Pike;
 
-fn index_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json")
-}
-
-fn registered(id: &str) -> Case {
-    let index = CaseIndex::read(&index_path()).unwrap();
-    let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
-    load_case_file(&CaseIndex::path_of(&index_path(), entry)).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
-}
+mod runs;
+use runs::registered;
 
 fn random(id: &str) -> Case {
     RandomTask::from_id(id).and_then(|t| t.load()).unwrap_or_else(|e| panic!("{id}: {}", e.report()))

@@ -1,28 +1,14 @@
-//! The MCTS is a function of its state, configuration and seed (`docs/algorithm.md`
-//! §2: "A seed makes every run reproducible"): the same search twice — in a
+//! The MCTS is a function of its state, configuration and seed (`docs/algorithm.md`,
+//! "Search Tree, Tree Policy, Back Up": a seed makes every run reproducible): the same search twice — in a
 //! fresh workspace, or in one whose caches are already warm — gives the same
 //! root actions, scores (bit for bit), visits, choice and tree.
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use epike::cases::{load_case_file, CaseIndex};
 use epike::search::{Goal, Mcts, MctsConfig, StateId, StopReason, Workspace};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
-use std::path::Path;
-
-/// A workspace on a registered case and the root of the ego's search,
-/// built as a team agent builds it: `(M, min_a(cc_a(w*)))`.
-fn setup(id: &str) -> (Workspace, StateId, epike::logic::AgentId) {
-    let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
-    let index = CaseIndex::read(&index_path).unwrap();
-    let case = load_case_file(&CaseIndex::path_of(&index_path, index.find(id).unwrap())).unwrap();
-    let (ego, initial) = (case.ego, case.initial.clone());
-    let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
-    let own = ws.intern(&initial.local(ego));
-    let believed = ws.state(own).believed_by(ego);
-    let root = ws.intern(&believed);
-    (ws, root, ego)
-}
+mod runs;
+use runs::search_root as setup;
 
 /// Everything a search reports, with scores as bits.
 #[derive(Debug, PartialEq, Eq)]

@@ -6,24 +6,11 @@
 //! never descends into a node that can change nothing.
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use epike::cases::{load_case_file, CaseIndex};
 use epike::search::{Goal, Mcts, MctsConfig, NodeKind, SearchResult, StateId, StopReason, Tree, View, Workspace};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
-use std::path::Path;
-
-/// A workspace on a registered case and the ego's root `(M, min_a(cc_a(w*)))`.
-fn setup(id: &str) -> (Workspace, StateId, epike::logic::AgentId) {
-    let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
-    let index = CaseIndex::read(&index_path).unwrap();
-    let case = load_case_file(&CaseIndex::path_of(&index_path, index.find(id).unwrap())).unwrap();
-    let (ego, initial) = (case.ego, case.initial.clone());
-    let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
-    let own = ws.intern(&initial.local(ego));
-    let believed = ws.state(own).believed_by(ego);
-    let root = ws.intern(&believed);
-    (ws, root, ego)
-}
+mod runs;
+use runs::search_root as setup;
 
 fn config(ego: epike::logic::AgentId, iterations: u32) -> MctsConfig {
     let mut c = MctsConfig::epike(Goal::SearchAction, ego);

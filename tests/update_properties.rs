@@ -10,8 +10,8 @@
 mod common;
 
 use common::{
-    breakfast, cc_by_leq, kb_set, min_by_leq, random_formula, random_order, random_state, random_subset, strictly_less,
-    Breakfast, Oracle, TruthTable, COFFEE, GLASS, JUICE, MUG,
+    breakfast, cc_by_leq, constraint_pool, kb_set, min_by_leq, random_formula, random_order, random_state,
+    random_subset, strictly_less, Breakfast, Oracle, TruthTable, COFFEE, GLASS, JUICE, MUG,
 };
 use epike::error::ErrorKind;
 use epike::kb::Reasoner;
@@ -37,14 +37,7 @@ struct Setup {
 
 fn setup() -> Setup {
     let mut b = breakfast();
-    let lang = &mut b.lang;
-    let mut named = |name: &str, e: Expr| lang.add_named(name, &e, None, ConstraintKind::Task).unwrap();
-    let mug = named("Mug", Expr::Assign(b.container, MUG));
-    let coffee = named("Coffee", Expr::Assign(b.drink, COFFEE));
-    let juice = named("Juice", Expr::Assign(b.drink, JUICE));
-    let took_mug = named("TookMug", Expr::Time(b.e_mug));
-    let no_glass = named("NoGlass", Expr::Not(Box::new(Expr::Assign(b.container, GLASS))));
-    let pool = vec![b.c1, b.guards[0], mug, coffee, juice, took_mug, no_glass];
+    let pool = constraint_pool(&mut b);
     let mut atoms = pool.clone();
     for e in [
         Expr::And(vec![Expr::Assign(b.container, MUG), Expr::Assign(b.drink, JUICE)]),

@@ -453,33 +453,12 @@ impl Reasoner {
                     if e != asked {
                         self.stats.queries += 1;
                     }
-                    let kb_m = if witness { self.witness_kb(language, kb) } else { 0 };
                     let a = if !consistent {
                         true
-                    } else if !witness {
-                        self.compute(language, kb, q)
-                    } else if syntactic {
-                        self.stats.syntactic_answers += 1;
-                        true
-                    } else if kb_m & !self.witnesses.time(e) != 0 {
-                        self.stats.witness_answers += 1;
-                        false
-                    } else if self.cores.settles(q, &self.kbs[kb.0 as usize], &[]) {
-                        self.stats.core_answers += 1;
-                        true
-                    } else if self.witnesses.repair(
-                        language,
-                        kb_m,
-                        &self.kbs[kb.0 as usize],
-                        &[Force::Time(e, false)],
-                        &Expr::Time(e),
-                        true,
-                    ) {
-                        self.stats.witness_answers += 1;
-                        false
+                    } else if witness {
+                        self.executed_by_witness(language, kb, e, syntactic)
                     } else {
-                        let l = self.encoding.time_lit(e);
-                        !self.solve(language, kb, &[!l], Some(q))
+                        self.compute(language, kb, q)
                     };
                     self.remember(kb, q, a, n);
                     if let Some(t) = &mut self.trace {
@@ -654,6 +633,32 @@ impl Reasoner {
         self.solve(language, kb, &[if value { l } else { !l }], Some(query))
     }
 
+    /// `KB ⊨ e` with the witness engine (the KB consistent; `asserted`: a
+    /// member asserts `e`): syntax, witnesses, cores, a repaired witness, then the solver.
+    fn executed_by_witness(&mut self, language: &Language, kb: KbId, e: TimePointId, asserted: bool) -> bool {
+        let q = Query::Executed(e);
+        if asserted {
+            self.stats.syntactic_answers += 1;
+            return true;
+        }
+        let kb_mask = self.witness_kb(language, kb);
+        if kb_mask & !self.witnesses.time(e) != 0 {
+            self.stats.witness_answers += 1;
+            return false;
+        }
+        if self.cores.settles(q, &self.kbs[kb.0 as usize], &[]) {
+            self.stats.core_answers += 1;
+            return true;
+        }
+        let goal = Expr::Time(e);
+        if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &[Force::Time(e, false)], &goal, true) {
+            self.stats.witness_answers += 1;
+            return false;
+        }
+        let l = self.encoding.time_lit(e);
+        !self.solve(language, kb, &[!l], Some(q))
+    }
+
     /// Witnesses, cores and syntax first; the solver for the rest.
     fn compute_witness(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
         let kb_mask = self.witness_kb(language, kb);
@@ -679,20 +684,8 @@ impl Reasoner {
             }
             Query::Satisfiable(c) => self.model_where(language, kb, kb_mask, c, true, query),
             Query::Executed(e) => {
-                if self.asserts(language, kb, e) {
-                    self.stats.syntactic_answers += 1;
-                    return true;
-                }
-                if kb_mask & !self.witnesses.time(e) != 0 {
-                    self.stats.witness_answers += 1;
-                    return false;
-                }
-                if settled_by_core(self, query) {
-                    self.stats.core_answers += 1;
-                    return true;
-                }
-                let l = self.encoding.time_lit(e);
-                !self.solve(language, kb, &[!l], Some(query))
+                let asserted = self.asserts(language, kb, e);
+                self.executed_by_witness(language, kb, e, asserted)
             }
             Query::Success => {
                 let voc = language.vocabulary();

@@ -12,7 +12,7 @@ use crate::error::Result;
 use crate::kb::hash::FastMap;
 use crate::kb::Reasoner;
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language};
-use crate::model::{extension_by_id, holds_on_by_id, ExtensionMemo, PlausibilityModel, State, WorldSet};
+use crate::model::{holds_on_by_id, ExtensionMemo, PlausibilityModel, State, WorldSet};
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
 use std::rc::Rc;
@@ -221,7 +221,15 @@ impl Workspace {
             return self.extensions.complete(&key).expect("checked above");
         }
         self.stats.extensions += 1;
-        extension_by_id(
+        let all = WorldSet::full(self.models[m].len());
+        self.holds_on(m, f, &all);
+        self.extensions.complete(&key).expect("an extension evaluated at every world")
+    }
+
+    /// The worlds of `need` where `f` holds on model `m` (evaluated, and
+    /// remembered, where not yet known).
+    fn holds_on(&mut self, m: usize, f: FormulaId, need: &WorldSet) -> WorldSet {
+        holds_on_by_id(
             &self.models[m],
             m as u32,
             &self.formulas,
@@ -229,6 +237,7 @@ impl Workspace {
             &mut self.reasoner,
             &mut self.extensions,
             f,
+            need,
         )
     }
 
@@ -255,16 +264,7 @@ impl Workspace {
         for &w in state.designated() {
             need.insert(w);
         }
-        let holds = holds_on_by_id(
-            &self.models[m],
-            m as u32,
-            &self.formulas,
-            &self.language,
-            &mut self.reasoner,
-            &mut self.extensions,
-            f,
-            &need,
-        );
+        let holds = self.holds_on(m, f, &need);
         holds == need
     }
 

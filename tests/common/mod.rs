@@ -15,6 +15,19 @@ use rand::RngExt;
 use std::collections::{BTreeSet, HashMap};
 use std::rc::Rc;
 
+/// Constraints for the worlds of random Breakfast models: C1, the guard of
+/// `e_mug`, and the named `Mug`, `Coffee`, `Juice`, `TookMug`, `NoGlass`.
+pub fn constraint_pool(b: &mut Breakfast) -> Vec<ConstraintId> {
+    let lang = &mut b.lang;
+    let mut named = |name: &str, e: Expr| lang.add_named(name, &e, None, ConstraintKind::Task).unwrap();
+    let mug = named("Mug", Expr::Assign(b.container, MUG));
+    let coffee = named("Coffee", Expr::Assign(b.drink, COFFEE));
+    let juice = named("Juice", Expr::Assign(b.drink, JUICE));
+    let took_mug = named("TookMug", Expr::Time(b.e_mug));
+    let no_glass = named("NoGlass", Expr::Not(Box::new(Expr::Assign(b.container, GLASS))));
+    vec![b.c1, b.guards[0], mug, coffee, juice, took_mug, no_glass]
+}
+
 /// The paper's Breakfast task (section "Motivating Example" and the encoding
 /// example of "Encoding in Knowledge Base"): `container ∈ {mug, glass}`,
 /// `drink ∈ {coffee, juice}`, time points `e_mug`, `e_glass`, `e_coffee`,

@@ -1,6 +1,32 @@
-//! Helpers shared by the behaviour tests: a run for people, and its steps.
+//! Helpers shared by the behaviour and search tests: a registered case, the
+//! root of the ego's search on it, a run for people, and its steps.
+#![allow(dead_code)]
 
 use epike::agents::RunRecord;
+use epike::cases::{load_case_file, Case, CaseIndex};
+use epike::logic::AgentId;
+use epike::search::{StateId, Workspace};
+use std::path::Path;
+
+/// The case registered under `id` in `domains/index.json`.
+pub fn registered(id: &str) -> Case {
+    let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
+    let index = CaseIndex::read(&index_path).unwrap();
+    let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
+    load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
+}
+
+/// A workspace on a registered case and the root of the ego's search, built
+/// as a team agent builds it: `(M, min_a(cc_a(w*)))`.
+pub fn search_root(id: &str) -> (Workspace, StateId, AgentId) {
+    let case = registered(id);
+    let (ego, initial) = (case.ego, case.initial.clone());
+    let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
+    let own = ws.intern(&initial.local(ego));
+    let believed = ws.state(own).believed_by(ego);
+    let root = ws.intern(&believed);
+    (ws, root, ego)
+}
 
 /// The run for people: transcript, then every decision with its root scores.
 pub fn show(r: &RunRecord) -> String {

@@ -41,11 +41,6 @@ impl Partial {
         &self.value
     }
 
-    /// Is the formula known at every world of `need`?
-    pub fn covers(&self, need: &WorldSet) -> bool {
-        need.is_subset(&self.known)
-    }
-
     /// Is the formula known at world `w`?
     pub fn covers_world(&self, w: usize) -> bool {
         self.known.contains(w)

@@ -506,7 +506,7 @@ impl Simulation {
         let others: Vec<AgentId> = self.ws.language.agent_ids().filter(|&b| b != a).collect();
         let mut types = crate::search::ActionTypes::ALL;
         types.noop = false;
-        self.ws.candidates(believed, a, types, &others)
+        self.ws.candidates(believed, a, types, &others).to_vec()
     }
 
     /// A person playing agent `a` takes `act` (one of [`Simulation::human_options`]);

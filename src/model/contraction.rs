@@ -16,42 +16,98 @@ use crate::kb::KbId;
 use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
-/// The class description of one element for one agent: (colour, dense least rank) pairs.
-type ClassSignature = Vec<(u32, u32)>;
-
-/// For each agent, the signature of each of its classes under `colour`
-/// (look a world's up by its class: `sigs[a][order.class(a, w)]`).
-fn class_signatures(order: &Plausibility, colour: &[u32]) -> Vec<Vec<ClassSignature>> {
-    let n = colour.len();
-    (0..order.agents())
-        .map(|a| {
-            // Per class: (colour, least rank) for each colour in it, by colour.
-            let mut per_class: Vec<Vec<(u32, u32)>> = vec![Vec::new(); order.class_count(a)];
-            for w in 0..n {
-                per_class[order.class(a, w) as usize].push((colour[w], order.rank(a, w)));
-            }
-            per_class
-                .into_iter()
-                .map(|mut pairs| {
-                    pairs.sort_unstable();
-                    pairs.dedup_by_key(|p| p.0); // keeps the least rank of each colour
-                    let mut ranks: Vec<u32> = pairs.iter().map(|p| p.1).collect();
-                    ranks.sort_unstable();
-                    ranks.dedup();
-                    pairs.iter().map(|&(c, r)| (c, ranks.partition_point(|&x| x < r) as u32)).collect()
-                })
-                .collect()
-        })
-        .collect()
+/// Dense ids of `count` items by their sorted order (equal items, equal
+/// ids), the item `i` being the slice `item(i)`; and the number of ids.
+/// `order` is scratch space.
+fn rank_slices<'a>(count: usize, item: impl Fn(usize) -> &'a [u32], order: &mut Vec<usize>) -> (Vec<u32>, usize) {
+    let mut ids = vec![0u32; count];
+    let n = rank_slices_into(count, item, order, &mut ids);
+    (ids, n)
 }
 
-/// Number signatures by their sorted order.
-fn renumber<T: Ord + Clone>(sigs: &[T]) -> (Vec<u32>, usize) {
-    let mut sorted: Vec<T> = sigs.to_vec();
-    sorted.sort();
-    sorted.dedup();
-    let ids = sigs.iter().map(|s| sorted.binary_search(s).map_or(0, |i| i as u32)).collect();
-    (ids, sorted.len())
+/// [`rank_slices`] into `ids` (resized to `count`).
+fn rank_slices_into<'a>(
+    count: usize,
+    item: impl Fn(usize) -> &'a [u32],
+    order: &mut Vec<usize>,
+    ids: &mut Vec<u32>,
+) -> usize {
+    order.clear();
+    order.extend(0..count);
+    order.sort_unstable_by(|&x, &y| item(x).cmp(item(y)));
+    ids.clear();
+    ids.resize(count, 0);
+    let mut next = 0u32;
+    for (i, &x) in order.iter().enumerate() {
+        if i > 0 && item(order[i - 1]) != item(x) {
+            next += 1;
+        }
+        ids[x] = next;
+    }
+    if count == 0 {
+        0
+    } else {
+        next as usize + 1
+    }
+}
+
+/// The class signatures of one agent under a colouring: for each class, the
+/// (colour, dense least rank) pairs of the colours in it, by colour, kept
+/// flat as `c0, r0, c1, r1, …` (comparing the flat slices compares the pair
+/// lists lexicographically).
+struct ClassSignatures {
+    /// The pairs of every class, class after class.
+    flat: Vec<u32>,
+    /// Class `k`'s pairs are `flat[start[k]..start[k + 1]]`.
+    start: Vec<usize>,
+}
+
+impl ClassSignatures {
+    /// The signatures of agent `a`'s classes under `colour`; `scratch` and
+    /// `ranks` are reused.
+    fn new(
+        order: &Plausibility,
+        a: usize,
+        colour: &[u32],
+        scratch: &mut Vec<(u32, u32, u32)>,
+        ranks: &mut Vec<u32>,
+    ) -> Self {
+        let classes = order.class_count(a);
+        scratch.clear();
+        scratch.extend((0..colour.len()).map(|w| (order.class(a, w), colour[w], order.rank(a, w))));
+        scratch.sort_unstable();
+        let mut flat = Vec::with_capacity(2 * scratch.len());
+        let mut start = Vec::with_capacity(classes + 1);
+        let mut i = 0;
+        for k in 0..classes as u32 {
+            start.push(flat.len());
+            let from = flat.len();
+            // The least rank of each colour of class k (the first of its run).
+            while i < scratch.len() && scratch[i].0 == k {
+                let (_, c, r) = scratch[i];
+                if flat.len() == from || flat[flat.len() - 2] != c {
+                    flat.push(c);
+                    flat.push(r);
+                }
+                i += 1;
+            }
+            // Dense ranks within the class: a rank's position among the class's distinct ranks.
+            ranks.clear();
+            ranks.extend(flat[from..].iter().skip(1).step_by(2).copied());
+            ranks.sort_unstable();
+            ranks.dedup();
+            for r in flat[from..].iter_mut().skip(1).step_by(2) {
+                *r = ranks.partition_point(|&x| x < *r) as u32;
+            }
+        }
+        start.push(flat.len());
+        ClassSignatures { flat, start }
+    }
+
+    /// The signature of class `k`.
+    fn of(&self, k: u32) -> &[u32] {
+        &self.flat[self.start[k as usize]..self.start[k as usize + 1]]
+    }
 }
 
 impl State {
@@ -59,15 +115,30 @@ impl State {
     pub fn contracted(&self) -> State {
         let model = self.model();
         let order = model.order();
-        let n = model.len();
-        let (mut colour, mut count) = renumber(model.kbs());
+        let (n, agents) = (model.len(), order.agents());
+        let (mut scratch, mut ranks, mut sorter, mut ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        // The first colouring: the KBs, numbered by sorted order.
+        let kbs: Vec<u32> = model.kbs().iter().map(|k| k.0).collect();
+        let (mut colour, mut count) = rank_slices(n, |w| std::slice::from_ref(&kbs[w]), &mut sorter);
+        // A world's signature in a round: its colour, then for each agent the
+        // id of its class's signature (ids by sorted order, so comparing ids
+        // compares the signatures).
+        let width = agents + 1;
+        let mut world_sigs = vec![0u32; n * width];
         loop {
-            let classes = class_signatures(order, &colour);
-            let sigs: Vec<(u32, Vec<&ClassSignature>)> = (0..n)
-                .map(|w| (colour[w], classes.iter().enumerate().map(|(a, c)| &c[order.class(a, w) as usize]).collect()))
-                .collect();
-            let (next, next_count) = renumber(&sigs);
-            colour = next;
+            for w in 0..n {
+                world_sigs[w * width] = colour[w];
+            }
+            for a in 0..agents {
+                let sigs = ClassSignatures::new(order, a, &colour, &mut scratch, &mut ranks);
+                let classes = sigs.start.len() - 1;
+                rank_slices_into(classes, |k| sigs.of(k as u32), &mut sorter, &mut ids);
+                for w in 0..n {
+                    world_sigs[w * width + 1 + a] = ids[order.class(a, w) as usize];
+                }
+            }
+            let next_count = rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], &mut sorter, &mut ids);
+            std::mem::swap(&mut colour, &mut ids);
             if next_count == count {
                 break;
             }
@@ -82,16 +153,19 @@ impl State {
         }
         let kbs: Vec<KbId> = first.iter().map(|&w| model.kb(w)).collect();
         let names: Vec<String> = first.iter().map(|&w| model.name(w).to_string()).collect();
-        let classes = class_signatures(order, &colour);
-        let mut class = Vec::new();
-        let mut rank = Vec::new();
-        for (a, sig_a) in classes.iter().enumerate() {
-            let reps: Vec<&ClassSignature> = first.iter().map(|&w| &sig_a[order.class(a, w) as usize]).collect();
-            let (ids, _) = renumber(&reps);
+        let mut class = Vec::with_capacity(agents);
+        let mut rank = Vec::with_capacity(agents);
+        for a in 0..agents {
+            let sigs = ClassSignatures::new(order, a, &colour, &mut scratch, &mut ranks);
+            let reps: Vec<u32> = first.iter().map(|&w| order.class(a, w)).collect();
+            let (ids, _) = rank_slices(count, |b| sigs.of(reps[b]), &mut sorter);
             class.push(ids);
             rank.push(
                 (0..count)
-                    .map(|b| reps[b].iter().find(|(c, _)| *c == b as u32).map_or(0, |&(_, r)| r))
+                    .map(|b| {
+                        let pairs = sigs.of(reps[b]);
+                        pairs.chunks_exact(2).find(|p| p[0] == b as u32).map_or(0, |p| p[1])
+                    })
                     .collect::<Vec<u32>>(),
             );
         }

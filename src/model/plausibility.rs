@@ -88,26 +88,27 @@ impl Plausibility {
 
     /// Renumber classes by first element and make ranks dense within each class.
     fn normalize(&mut self) {
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        let mut class_start: Vec<usize> = Vec::new();
         for a in 0..self.class.len() {
             let n = self.class[a].len();
-            let mut map = std::collections::HashMap::new();
-            for w in 0..n {
-                let next = map.len() as u32;
-                let k = *map.entry(self.class[a][w]).or_insert(next);
-                self.class[a][w] = k;
-            }
-            let classes = map.len();
-            let mut ranks: Vec<Vec<u32>> = vec![Vec::new(); classes];
-            for w in 0..n {
-                ranks[self.class[a][w] as usize].push(self.rank[a][w]);
-            }
-            for r in &mut ranks {
-                r.sort_unstable();
-                r.dedup();
+            renumber_by_first(&mut self.class[a]);
+            // The distinct (class, rank) pairs, sorted: a rank's dense value is
+            // its position among the pairs of its class.
+            pairs.clear();
+            pairs.extend((0..n).map(|w| (self.class[a][w], self.rank[a][w])));
+            pairs.sort_unstable();
+            pairs.dedup();
+            class_start.clear();
+            for (i, &(k, _)) in pairs.iter().enumerate() {
+                if class_start.len() <= k as usize {
+                    class_start.resize(k as usize + 1, i);
+                }
             }
             for w in 0..n {
-                let rs = &ranks[self.class[a][w] as usize];
-                self.rank[a][w] = rs.partition_point(|&x| x < self.rank[a][w]) as u32;
+                let key = (self.class[a][w], self.rank[a][w]);
+                let at = pairs.partition_point(|&p| p < key);
+                self.rank[a][w] = (at - class_start[key.0 as usize]) as u32;
             }
         }
     }
@@ -190,5 +191,29 @@ impl Plausibility {
         let mut p = Plausibility { class, rank };
         p.normalize();
         p
+    }
+}
+
+/// Relabel `labels` densely from 0 in order of first occurrence.
+fn renumber_by_first(labels: &mut [u32]) {
+    let n = labels.len();
+    let max = labels.iter().copied().max().unwrap_or(0) as usize;
+    if max < 4 * n.max(1) {
+        let mut map = vec![u32::MAX; max + 1];
+        let mut next = 0;
+        for l in labels.iter_mut() {
+            let k = &mut map[*l as usize];
+            if *k == u32::MAX {
+                *k = next;
+                next += 1;
+            }
+            *l = *k;
+        }
+    } else {
+        let mut map = std::collections::HashMap::new();
+        for l in labels.iter_mut() {
+            let next = map.len() as u32;
+            *l = *map.entry(*l).or_insert(next);
+        }
     }
 }

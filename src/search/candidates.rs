@@ -125,8 +125,18 @@ impl Workspace {
         c
     }
 
-    /// Time points that `a` owns, not executed at `s`, that `a` believes feasible.
-    pub fn executable(&mut self, s: StateId, a: AgentId) -> Vec<TimePointId> {
+    /// Time points that `a` owns, not executed at `s`, that `a` believes
+    /// feasible (remembered per state and agent).
+    pub fn executable(&mut self, s: StateId, a: AgentId) -> Rc<[TimePointId]> {
+        if let Some(known) = self.executable_memo.get(&(s, a)) {
+            return known.clone();
+        }
+        let out: Rc<[TimePointId]> = self.compute_executable(s, a).into();
+        self.executable_memo.insert((s, a), out.clone());
+        out
+    }
+
+    fn compute_executable(&mut self, s: StateId, a: AgentId) -> Vec<TimePointId> {
         let mut out = Vec::new();
         for i in 0..self.language.vocabulary().time_points().len() {
             let e = TimePointId(i as u32);
@@ -205,11 +215,24 @@ impl Workspace {
 
     /// The actions agent `a` considers at `s`, in the order a decision node
     /// expands them: executions, noop, explanations, questions, intents.
-    /// `others` are the agents `a` may ask.
-    pub fn candidates(&mut self, s: StateId, a: AgentId, types: ActionTypes, others: &[AgentId]) -> Vec<Act> {
+    /// `others` are the agents `a` may ask. Remembered per state, agent,
+    /// action types and `others`.
+    pub fn candidates(&mut self, s: StateId, a: AgentId, types: ActionTypes, others: &[AgentId]) -> Rc<[Act]> {
+        // At most `MAX_AGENTS` (8) agents: their ids fit a bit set.
+        let asked = others.iter().fold(0u16, |m, b| m | 1u16.checked_shl(u32::from(b.0)).unwrap_or(0));
+        let key = (s, a, types, asked);
+        if let Some(known) = self.candidate_memo.get(&key) {
+            return known.clone();
+        }
+        let out: Rc<[Act]> = self.compute_candidates(s, a, types, others).into();
+        self.candidate_memo.insert(key, out.clone());
+        out
+    }
+
+    fn compute_candidates(&mut self, s: StateId, a: AgentId, types: ActionTypes, others: &[AgentId]) -> Vec<Act> {
         let mut out = Vec::new();
         if types.execution {
-            out.extend(self.executable(s, a).into_iter().map(Act::Execute));
+            out.extend(self.executable(s, a).iter().copied().map(Act::Execute));
         }
         if types.noop {
             out.push(Act::Noop);

@@ -150,3 +150,43 @@ pub fn ln(x: f64) -> f64 {
     }
     k as f64 * std::f64::consts::LN_2 + 2.0 * sum
 }
+
+thread_local! {
+    /// `ln(max(1, n))` for the visit counts `n` seen so far by the searches
+    /// on this thread, so that the series of [`ln`] runs once per count.
+    static LN_VISITS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+/// The table of `ln(max(1, n))` for `n < table.len()`: taken by a search
+/// (see [`LnTable::covering`]) and handed back when it ends.
+pub(crate) struct LnTable(Vec<f64>);
+
+impl LnTable {
+    /// The thread's table (empty if another search holds it).
+    pub(crate) fn take() -> Self {
+        LnTable(LN_VISITS.with(|t| t.take()))
+    }
+
+    /// Grow the table to cover every count up to `visits`.
+    pub(crate) fn cover(&mut self, visits: u32) {
+        while self.0.len() <= visits as usize {
+            let n = self.0.len() as u32;
+            self.0.push(ln(n.max(1) as f64));
+        }
+    }
+
+    /// `ln(max(1, visits))`, bit-identical to [`ln`].
+    pub(crate) fn of(&self, visits: u32) -> f64 {
+        self.0.get(visits as usize).copied().unwrap_or_else(|| ln(visits.max(1) as f64))
+    }
+}
+
+impl Drop for LnTable {
+    fn drop(&mut self) {
+        let table = std::mem::take(&mut self.0);
+        LN_VISITS.with(|t| {
+            let held = t.take();
+            t.set(if held.len() > table.len() { held } else { table });
+        });
+    }
+}

@@ -7,10 +7,10 @@
 //! checks, settled nodes.
 
 use super::act::{Act, ActKind};
-use super::config::{ln, Goal, MctsConfig};
+use super::config::{Goal, LnTable, MctsConfig};
 use super::tree::{ActionEdge, Node, NodeId, NodeKind, Tree, View};
 use super::workspace::{StateId, Workspace};
-use crate::logic::{AgentId, Formula};
+use crate::logic::{AgentId, Formula, FormulaId};
 use rand::rngs::StdRng;
 use rand::RngExt;
 
@@ -84,6 +84,30 @@ impl Clock<'_> {
     }
 }
 
+/// What a search knows of the truth of `done` and `suc` at one state: two
+/// bits each (known, holds).
+#[derive(Clone, Copy, Default, PartialEq, Eq)]
+struct Truths(u8);
+
+impl Truths {
+    /// The termination formula.
+    const DONE: Truths = Truths(0);
+    /// `suc`.
+    const SUC: Truths = Truths(2);
+
+    fn get(self, which: Truths) -> Option<bool> {
+        let bits = (self.0 >> which.0) & 3;
+        (bits & 1 == 1).then_some(bits & 2 == 2)
+    }
+
+    fn set(&mut self, which: Truths, holds: bool) {
+        self.0 |= (1 | (u8::from(holds) << 1)) << which.0;
+    }
+}
+
+/// The most nodes a search reserves room for before it starts.
+const RESERVED_NODES: usize = 4096;
+
 /// The MCTS over one workspace.
 pub struct Mcts<'w> {
     ws: &'w mut Workspace,
@@ -91,10 +115,18 @@ pub struct Mcts<'w> {
     rng: StdRng,
     tree: Tree,
     agents: Vec<AgentId>,
-    /// The termination formula, built once (SearchAction: failure, tested before `suc`).
-    done: Formula,
-    /// `ln(n)` for visit counts `n` seen so far (`config::ln` is a 30-term series).
-    ln_table: std::cell::RefCell<Vec<f64>>,
+    /// The termination formula, interned once (SearchAction: failure, tested before `suc`).
+    done_id: FormulaId,
+    /// `suc`, interned.
+    suc_id: FormulaId,
+    /// The agents who may execute (the rollouts' movers), in agent order.
+    movers: Vec<AgentId>,
+    /// The path of the current iteration, kept between iterations.
+    path: Vec<NodeId>,
+    /// `ln` of every visit count up to the root's.
+    ln_table: LnTable,
+    /// What is known of `done` and `suc` at each state, by state id.
+    truths: Vec<Truths>,
 }
 
 /// The formula whose truth ends a path of the subroutine `goal` (paper, "Overall
@@ -120,7 +152,31 @@ impl<'w> Mcts<'w> {
         let done = termination_formula(config.goal, config.ego, &agents, ws.failure());
         let mut node = Node::new(NodeKind::RootDecision, root, None);
         node.agent = Some(config.ego);
-        Mcts { ws, config, rng, tree: Tree { nodes: vec![node] }, agents, done, ln_table: Default::default() }
+        let (done_id, suc_id) = (ws.intern_formula(&done), ws.intern_formula(&Formula::Suc));
+        let movers = agents.iter().copied().filter(|&a| config.actions_of(a).execution).collect();
+        let nodes = Self::first_nodes(node, &config);
+        Mcts {
+            ws,
+            config,
+            rng,
+            tree: Tree { nodes },
+            agents,
+            done_id,
+            suc_id,
+            movers,
+            path: Vec::new(),
+            ln_table: LnTable::take(),
+            truths: Vec::new(),
+        }
+    }
+
+    /// The node list holding the root, with room for a typical search (about
+    /// one node per iteration, at most [`RESERVED_NODES`]).
+    fn first_nodes(root: Node, config: &MctsConfig) -> Vec<Node> {
+        let room = (config.iterations as usize).saturating_add(16).min(config.max_nodes).min(RESERVED_NODES);
+        let mut nodes = Vec::with_capacity(room);
+        nodes.push(root);
+        nodes
     }
 
     /// Run the search. `stop(n)` is asked before every iteration and inside
@@ -171,26 +227,43 @@ impl<'w> Mcts<'w> {
 
     /// The termination test of the configured subroutine at a global state.
     fn terminal(&mut self, s: StateId, horizon: u32) -> Option<f64> {
-        let ws = &mut *self.ws;
         match self.config.goal {
             Goal::SearchAction => {
-                if ws.holds(s, &self.done) {
+                if self.holds_remembered(s, Truths::DONE) {
                     Some(0.0)
-                } else if ws.holds(s, &Formula::Suc) || horizon >= self.config.horizon {
+                } else if self.holds_remembered(s, Truths::SUC) || horizon >= self.config.horizon {
                     Some(1.0)
                 } else {
                     None
                 }
             }
-            _ => ws.holds(s, &self.done).then_some(1.0),
+            _ => self.holds_remembered(s, Truths::DONE).then_some(1.0),
         }
+    }
+
+    /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and search.
+    fn holds_remembered(&mut self, s: StateId, which: Truths) -> bool {
+        let i = s.0 as usize;
+        if self.truths.len() <= i {
+            self.truths.resize(i + 1, Truths::default());
+        }
+        if let Some(known) = self.truths[i].get(which) {
+            return known;
+        }
+        let f = if which == Truths::DONE { self.done_id } else { self.suc_id };
+        let holds = self.ws.holds_id(s, f);
+        self.truths[i].set(which, holds);
+        holds
     }
 
     /// One iteration: select down the tree, expand one thing, back up.
     /// Interrupted by the clock, it backs up nothing and leaves the tree as
     /// it was, apart from candidate lists and decision nodes it created.
     fn iterate(&mut self, clock: &mut Clock<'_>) -> Step {
-        let mut path = vec![0];
+        self.ln_table.cover(self.tree.nodes[0].visits + 1);
+        let mut path = std::mem::take(&mut self.path);
+        path.clear();
+        path.push(0);
         let mut node = 0;
         let mut expanded = false;
         loop {
@@ -199,6 +272,7 @@ impl<'w> Mcts<'w> {
                     self.prepare(node);
                     if let Some(pos) = self.next_expandable(node) {
                         if !self.expand_action(node, pos, clock) {
+                            self.path = path;
                             return Step::Interrupted;
                         }
                         expanded = true;
@@ -245,6 +319,7 @@ impl<'w> Mcts<'w> {
         } else {
             path.len() == 1 && self.tree.nodes[0].terminal
         };
+        self.path = path;
         if exhausted {
             Step::Exhausted
         } else {
@@ -256,13 +331,17 @@ impl<'w> Mcts<'w> {
     /// subjective score always does; the objective one is the expectation's
     /// `oc`, which is 0 for noop whatever its split holds.
     fn view_matters(e: &ActionEdge, objective: bool) -> bool {
-        !objective || e.act != Act::Noop
+        !objective || !matches!(e.act, Act::Noop)
     }
 
     /// Mark a node settled when nothing below it can change what is read of
     /// it (`docs/algorithm.md`, "Visits that change nothing"). Called at
-    /// creation and on back-up, children first.
+    /// creation and on back-up, children first; only with `skip_settled`,
+    /// the one reader of the mark.
     fn settle(&mut self, id: NodeId) {
+        if !self.config.skip_settled {
+            return; // nothing reads `settled` then
+        }
         let nodes = &self.tree.nodes;
         let n = &nodes[id];
         let settled = match n.kind {
@@ -279,7 +358,7 @@ impl<'w> Mcts<'w> {
             NodeKind::RootDecision | NodeKind::Decision => {
                 n.ready
                     && n.pending.is_empty()
-                    && ((n.kind == NodeKind::Decision && n.actions.iter().all(|e| e.act == Act::Noop))
+                    && ((n.kind == NodeKind::Decision && n.actions.iter().all(|e| matches!(e.act, Act::Noop)))
                         || n.actions.iter().all(|e| {
                             nodes[e.subjective].settled && (!Self::view_matters(e, true) || nodes[e.objective].settled)
                         }))
@@ -297,7 +376,7 @@ impl<'w> Mcts<'w> {
         let (state, agent) = (n.state, n.agent.unwrap_or(self.config.ego));
         let types = self.config.actions_of(agent);
         let others: Vec<AgentId> = self.agents.iter().copied().filter(|&b| b != agent).collect();
-        let mut pending = self.ws.candidates(state, agent, types, &others);
+        let mut pending = self.ws.candidates(state, agent, types, &others).to_vec();
         if self.tree.nodes[id].depth >= self.config.max_depth {
             pending.retain(|a| *a == Act::Noop);
         }
@@ -410,7 +489,7 @@ impl<'w> Mcts<'w> {
                     if clock.expired() {
                         return None;
                     }
-                    let g = self.ws.repoint(t.state, vec![w]);
+                    let g = self.ws.repoint_one(t.state, w);
                     let mut pn = Node::new(NodeKind::Predict, g, Some(id));
                     pn.horizon = horizon;
                     pn.depth = depth;
@@ -454,17 +533,6 @@ impl<'w> Mcts<'w> {
         }
     }
 
-    /// `ln(max(1, visits))`, bit-identical to `config::ln`, remembered per count.
-    fn ln_visits(&self, visits: u32) -> f64 {
-        let i = visits as usize;
-        let mut table = self.ln_table.borrow_mut();
-        while table.len() <= i {
-            let n = table.len() as u32;
-            table.push(ln(n.max(1) as f64));
-        }
-        table[i]
-    }
-
     /// UCB1 of a child with `visits` visits, given `ln_parent = ln(max(1, parent visits))`
     /// computed once per selection.
     fn ucb(&self, exploit: f64, visits: u32, ln_parent: f64) -> f64 {
@@ -486,7 +554,7 @@ impl<'w> Mcts<'w> {
             let v = if objective { e.objective } else { e.subjective };
             !skip || (Self::view_matters(e, objective) && !nodes[v].settled)
         };
-        let l = self.ln_visits(n.visits);
+        let l = self.ln_table.of(n.visits);
         let mut best: Option<(f64, usize)> = None;
         for (i, e) in n.actions.iter().enumerate() {
             if !live(e, false) && !live(e, true) {
@@ -513,7 +581,7 @@ impl<'w> Mcts<'w> {
     /// worst case first).
     fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
-        let l = self.ln_visits(n.visits);
+        let l = self.ln_table.of(n.visits);
         let mut best: Option<(f64, NodeId)> = None;
         for &c in &n.children {
             let child = &self.tree.nodes[c];
@@ -585,22 +653,44 @@ impl<'w> Mcts<'w> {
     /// A decision node's expected utility `E_a` and `P_a(noop)` over its best actions.
     fn expectation(&self, id: NodeId) -> (f64, f64) {
         let n = &self.tree.nodes[id];
-        // (subjective score, objective score with noop's counted 0), in the
-        // actions' order; no allocation, the same sums in the same order.
+        let nodes = &self.tree.nodes;
+        // (subjective score, objective score with noop's counted 0, is noop),
+        // in the actions' order; no allocation, the same sums in the same order.
         let score = |e: &ActionEdge| {
-            let oc = if e.act == Act::Noop { 0.0 } else { self.tree.nodes[e.objective].score };
-            (self.tree.nodes[e.subjective].score, oc)
+            let noop = matches!(e.act, Act::Noop);
+            let oc = if noop { 0.0 } else { nodes[e.objective].score };
+            (nodes[e.subjective].score, oc, noop)
         };
-        let max = n.actions.iter().map(|e| score(e).0).fold(0.0, f64::max);
+        let mut max = 0.0f64;
+        let mut perfect = false;
+        for e in &n.actions {
+            let (s, _, _) = score(e);
+            max = max.max(s);
+            perfect |= matches!(e.act, Act::Execute(_)) && s >= 1.0 - EPS;
+        }
         if max <= EPS {
             return (0.0, 1.0);
         }
-        let perfect = n.actions.iter().any(|e| e.act.kind() == ActKind::Execution && score(e).0 >= 1.0 - EPS);
-        let best = |e: &&ActionEdge| score(e).0 >= max - EPS && !(perfect && e.act == Act::Noop);
-        let total: f64 = n.actions.iter().filter(best).map(|e| score(e).0).sum();
-        let e = n.actions.iter().filter(best).map(|e| score(e).0 / total * score(e).1).sum();
-        let p_noop = n.actions.iter().filter(best).filter(|e| e.act == Act::Noop).map(|e| score(e).0 / total).sum();
-        (e, p_noop)
+        let best = |(s, _, noop): (f64, f64, bool)| s >= max - EPS && !(perfect && noop);
+        // Sums start from -0.0, as `Iterator::sum` does (an empty one is -0.0).
+        let mut total = -0.0;
+        for e in &n.actions {
+            let v = score(e);
+            if best(v) {
+                total += v.0;
+            }
+        }
+        let (mut e_sum, mut p_noop) = (-0.0, -0.0);
+        for e in &n.actions {
+            let v = score(e);
+            if best(v) {
+                e_sum += v.0 / total * v.1;
+                if v.2 {
+                    p_noop += v.0 / total;
+                }
+            }
+        }
+        (e_sum, p_noop)
     }
 
     /// Simulation policy: agents in random order execute a random time point
@@ -611,8 +701,7 @@ impl<'w> Mcts<'w> {
         let mut s = start;
         let mut h = horizon;
         let mut first = true;
-        let movers: Vec<AgentId> =
-            self.agents.iter().copied().filter(|&a| self.config.actions_of(a).execution).collect();
+        let mut order = Vec::with_capacity(self.movers.len());
         let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
         for step in 0..limit {
             if let Some(v) = self.terminal(s, h) {
@@ -621,7 +710,8 @@ impl<'w> Mcts<'w> {
             if step > 0 && clock.expired() {
                 return None;
             }
-            let mut order = movers.clone();
+            order.clear();
+            order.extend_from_slice(&self.movers);
             if first {
                 order.retain(|&a| Some(a) != waiter);
             }
@@ -632,7 +722,7 @@ impl<'w> Mcts<'w> {
                 order.swap(i, j);
             }
             let mut moved = false;
-            for a in order {
+            for &a in &order {
                 let options = self.ws.executable(s, a);
                 if options.is_empty() {
                     continue;

@@ -75,6 +75,8 @@ pub struct Workspace {
     extensions: ExtensionMemo,
     /// `repoint` answers: (state, designated worlds) → state.
     repoints: FastMap<(StateId, Vec<usize>), StateId>,
+    /// `repoint_one` answers: (state, designated world) → state.
+    repoints_one: FastMap<(StateId, usize), StateId>,
     /// Action models per (actor, act index), with their preconditions interned.
     action_models: FastMap<(AgentId, u32), InternedActionModel>,
     failure: Formula,
@@ -85,6 +87,10 @@ pub struct Workspace {
     pub(super) intent_constraints: Option<Rc<[Vec<Option<ConstraintId>>]>>,
     /// The candidates' formulas about each constraint, once interned.
     pub(super) constraint_formulas: Vec<Option<super::candidates::ConstraintFormulas>>,
+    /// `executable` answers per (state, agent).
+    pub(super) executable_memo: FastMap<(StateId, AgentId), Rc<[crate::logic::TimePointId]>>,
+    /// `candidates` answers per (state, agent, action types, agents asked as a bit set).
+    pub(super) candidate_memo: FastMap<(StateId, AgentId, super::ActionTypes, u16), Rc<[Act]>>,
     stats: WorkspaceStats,
 }
 
@@ -117,12 +123,15 @@ impl Workspace {
             transitions: FastMap::default(),
             extensions: ExtensionMemo::default(),
             repoints: FastMap::default(),
+            repoints_one: FastMap::default(),
             action_models: FastMap::default(),
             failure,
             failure_id,
             time_constraints: Vec::new(),
             intent_constraints: None,
             constraint_formulas: Vec::new(),
+            executable_memo: FastMap::default(),
+            candidate_memo: FastMap::default(),
             stats: WorkspaceStats::default(),
         })
     }
@@ -202,6 +211,16 @@ impl Workspace {
             Err(_) => id,
         };
         self.repoints.insert(key, r);
+        r
+    }
+
+    /// [`Workspace::repoint`] to the one world `w`, without building a key.
+    pub fn repoint_one(&mut self, id: StateId, w: usize) -> StateId {
+        if let Some(&r) = self.repoints_one.get(&(id, w)) {
+            return r;
+        }
+        let r = self.repoint(id, vec![w]);
+        self.repoints_one.insert((id, w), r);
         r
     }
 

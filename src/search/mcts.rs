@@ -307,10 +307,21 @@ impl<'w> Mcts<'w> {
             }
             path.push(node);
         }
-        for &id in path.iter().rev() {
+        // Back up. Only the last two nodes of the path can have new children
+        // or actions; above them a node's score is a function of its
+        // children's scores (and noop probabilities), so once a rescore
+        // changes nothing, nothing above it can change either and only the
+        // visits are counted (`skip_settled` needs every node re-settled).
+        let mut changed = true;
+        for (i, &id) in path.iter().enumerate().rev() {
             self.tree.nodes[id].visits += 1;
-            self.rescore(id);
-            self.settle(id);
+            if changed || self.config.skip_settled {
+                let before = (self.tree.nodes[id].score.to_bits(), self.tree.nodes[id].p_noop.to_bits());
+                self.rescore(id);
+                self.settle(id);
+                let after = (self.tree.nodes[id].score.to_bits(), self.tree.nodes[id].p_noop.to_bits());
+                changed = before != after || i + 2 >= path.len();
+            }
         }
         let exhausted = if self.config.skip_settled {
             // Settled, or nothing to expand and no live action: every later

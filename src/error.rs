@@ -14,12 +14,104 @@ pub struct ParseError {
     pub message: String,
 }
 
+/// A text longer than this many characters is echoed in part, around the position.
+const CARET_WIDTH: usize = 100;
+/// Characters echoed on each side of the position when the text is cut.
+const CARET_CONTEXT: usize = 40;
+
 impl ParseError {
-    /// The source line with a caret under the position, for terminals and the page.
+    /// The source line with a caret under the position, for terminals and the
+    /// page; a text longer than 100 characters is cut to 40 characters either
+    /// side of the position, with `…` where it was cut.
     pub fn caret(&self) -> String {
-        let line: String = self.source.chars().map(|c| if c == '\n' { ' ' } else { c }).collect();
-        format!("{}\n{}^", line, " ".repeat(self.position))
+        let chars: Vec<char> =
+            self.source.chars().map(|c| if c.is_whitespace() || c.is_control() { ' ' } else { c }).collect();
+        let position = self.position.min(chars.len());
+        let (start, end) = if chars.len() <= CARET_WIDTH {
+            (0, chars.len())
+        } else {
+            (position.saturating_sub(CARET_CONTEXT), (position + CARET_CONTEXT).min(chars.len()))
+        };
+        let mut line = String::new();
+        if start > 0 {
+            line.push('…');
+        }
+        line.extend(&chars[start..end]);
+        if end < chars.len() {
+            line.push('…');
+        }
+        let indent = position - start + usize::from(start > 0);
+        format!("{line}\n{}^", " ".repeat(indent))
     }
+}
+
+/// Most characters of a name or text echoed in a message: a longer one is cut, with `…`.
+pub(crate) const ECHO_CHARS: usize = 40;
+
+/// `text` cut to [`ECHO_CHARS`] characters (with `…`), for echoing user input in messages.
+pub(crate) fn echo(text: &str) -> String {
+    match text.char_indices().nth(ECHO_CHARS) {
+        None => text.to_string(),
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+    }
+}
+
+/// Edit distance between two strings (insertions, deletions, substitutions).
+fn distance(a: &[char], b: &[char]) -> usize {
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let here = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(here + 1);
+            prev = here;
+        }
+    }
+    row[b.len()]
+}
+
+/// Longest name compared with the known ones for "did you mean".
+const CLOSE_NAME_CHARS: usize = 64;
+
+/// The known names closest to `wanted` (at most 3, closest first, then in
+/// the order given; duplicates once), for "did you mean". Only names within
+/// about a third of `wanted`'s length in edit distance count; a long
+/// `wanted` gets none, so the cost stays linear in the number of names.
+pub(crate) fn close_names<'a>(wanted: &str, known: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    let w: Vec<char> = wanted.chars().collect();
+    if w.is_empty() || w.len() > CLOSE_NAME_CHARS {
+        return Vec::new();
+    }
+    let limit = (w.len() / 3).max(1);
+    let mut near: Vec<(usize, usize, &str)> = Vec::new();
+    for (i, name) in known.into_iter().enumerate() {
+        let n: Vec<char> = name.chars().take(CLOSE_NAME_CHARS + 1).collect();
+        if n.len().abs_diff(w.len()) > limit || name == wanted {
+            continue;
+        }
+        let d = distance(&w, &n);
+        if d <= limit && !near.iter().any(|&(_, _, m)| m == name) {
+            near.push((d, i, name));
+            near.sort();
+            near.truncate(3);
+        }
+    }
+    near.into_iter().map(|(_, _, name)| name).collect()
+}
+
+/// Longest location and message an error displays; longer ones are cut in the middle.
+const DISPLAY_CHARS: usize = 1000;
+
+/// `text` with its middle left out when it is longer than `max` characters.
+fn cut_middle(text: &str, max: usize) -> std::borrow::Cow<'_, str> {
+    let n = text.chars().count();
+    if n <= max {
+        return text.into();
+    }
+    let head: String = text.chars().take(max / 2).collect();
+    let tail: String = text.chars().skip(n - max / 2).collect();
+    format!("{head} … ({} characters left out) … {tail}", n - 2 * (max / 2)).into()
 }
 
 impl fmt::Display for ParseError {
@@ -89,15 +181,17 @@ impl Error {
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // A hostile input never makes an error echo more than a few kilobytes.
         if !self.location.is_empty() {
-            write!(f, "{}: ", self.location)?;
+            write!(f, "{}: ", cut_middle(&self.location, DISPLAY_CHARS / 4))?;
         }
+        let cut = |m: &str| cut_middle(m, DISPLAY_CHARS).into_owned();
         match &self.kind {
-            ErrorKind::Parse(p) => write!(f, "parse error {p}"),
-            ErrorKind::Invalid(m) => write!(f, "{m}"),
-            ErrorKind::Limit(m) => write!(f, "limit exceeded: {m}"),
-            ErrorKind::NotApplicable(m) => write!(f, "action not applicable: {m}"),
-            ErrorKind::Io(m) => write!(f, "{m}"),
+            ErrorKind::Parse(p) => write!(f, "parse error at character {}: {}", p.position + 1, cut(&p.message)),
+            ErrorKind::Invalid(m) => write!(f, "{}", cut(m)),
+            ErrorKind::Limit(m) => write!(f, "limit exceeded: {}", cut(m)),
+            ErrorKind::NotApplicable(m) => write!(f, "action not applicable: {}", cut(m)),
+            ErrorKind::Io(m) => write!(f, "{}", cut(m)),
         }
     }
 }

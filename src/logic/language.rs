@@ -8,7 +8,7 @@
 
 use super::constraint::Expr;
 use super::vocabulary::{is_identifier, Vocabulary};
-use crate::error::{Error, Result};
+use crate::error::{echo, Error, Result};
 use std::collections::HashMap;
 
 /// Most agents in one language.
@@ -68,17 +68,21 @@ impl Language {
         if agents.is_empty() || agents.len() > MAX_AGENTS {
             return Err(Error::limit("agents", format!("between 1 and {MAX_AGENTS} agents")));
         }
+        // At most MAX_AGENTS agents: comparing them pairwise is cheap.
         for (i, a) in agents.iter().enumerate() {
             if !is_identifier(a) {
-                return Err(Error::invalid(format!("agents[{i}]"), format!("agent name {a:?} is not an identifier")));
+                return Err(Error::invalid(
+                    format!("agents[{i}]"),
+                    format!("agent name {:?} is not an identifier", echo(a)),
+                ));
             }
             if agents[..i].contains(a) {
                 return Err(Error::invalid(format!("agents[{i}]"), format!("duplicate agent {a}")));
             }
-            if vocabulary.symbol(a).is_some() {
+            if let Some(s) = vocabulary.symbol(a) {
                 return Err(Error::invalid(
                     format!("agents[{i}]"),
-                    format!("agent {a} has the name of a variable or time point"),
+                    format!("duplicate name {a}: agent {a} clashes with {} {a}", s.kind()),
                 ));
             }
         }
@@ -138,14 +142,24 @@ impl Language {
         kind: ConstraintKind,
     ) -> Result<ConstraintId> {
         if !is_identifier(name) {
-            return Err(Error::invalid("", format!("constraint name {name:?} is not an identifier")));
+            return Err(Error::invalid("", format!("constraint name {:?} is not an identifier", echo(name))));
         }
-        if self.by_name.contains_key(name)
-            || self.vocabulary.symbol(name).is_some()
-            || self.agent(name).is_some()
-            || !self.vocabulary.assignments_with_value(name).is_empty()
-        {
-            return Err(Error::invalid("", format!("duplicate name {name}")));
+        let clash = if self.by_name.contains_key(name) {
+            Some("constraint")
+        } else if let Some(s) = self.vocabulary.symbol(name) {
+            Some(s.kind())
+        } else if self.agent(name).is_some() {
+            Some("agent")
+        } else if !self.vocabulary.assignments_with_value(name).is_empty() {
+            Some("value")
+        } else {
+            None
+        };
+        if let Some(other) = clash {
+            return Err(Error::invalid(
+                "",
+                format!("duplicate name {name}: constraint {name} clashes with {other} {name}"),
+            ));
         }
         let id = self.intern(expr, kind)?;
         let info = &mut self.constraints[id.0 as usize];

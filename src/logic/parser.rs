@@ -20,7 +20,7 @@ use super::constraint::Expr;
 use super::formula::{Formula, MAX_FORMULA_DEPTH};
 use super::language::{ConstraintId, ConstraintKind, Language};
 use super::vocabulary::{Symbol, Vocabulary};
-use crate::error::{Error, ErrorKind, ParseError};
+use crate::error::{close_names, echo, Error, ErrorKind, ParseError};
 
 /// Longest formula or constraint text accepted, in characters.
 pub const MAX_TEXT_LEN: usize = 20_000;
@@ -43,7 +43,7 @@ enum Tok {
 
 fn describe(t: &Tok) -> String {
     match t {
-        Tok::Ident(s) => format!("'{s}'"),
+        Tok::Ident(s) => format!("'{}'", echo(s)),
         Tok::Eq => "'='".into(),
         Tok::Not => "'!'".into(),
         Tok::And => "'&'".into(),
@@ -62,7 +62,11 @@ struct Parser<'a> {
     src: &'a str,
     toks: Vec<(Tok, usize)>,
     pos: usize,
-    depth: usize,
+    /// The syntax-tree level of what is parsed next, as far as known from
+    /// above (the root is level 1; `!`, `B[…]`, `->` and `<->` add one).
+    level: usize,
+    /// How many parentheses and brackets are open.
+    brackets: usize,
 }
 
 fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
@@ -114,7 +118,7 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
 
 impl<'a> Parser<'a> {
     fn new(src: &'a str) -> Result<Self, ParseError> {
-        Ok(Parser { src, toks: lex(src)?, pos: 0, depth: 0 })
+        Ok(Parser { src, toks: lex(src)?, pos: 0, level: 1, brackets: 0 })
     }
 
     fn peek(&self) -> &Tok {
@@ -154,15 +158,41 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// Recursion guard against stack overflow; the depth limit itself is
-    /// checked on the parsed formula, whose depth counts differently.
-    fn enter(&mut self) -> Result<(), ParseError> {
-        self.depth += 1;
-        if self.depth > 4 * MAX_FORMULA_DEPTH + 8 {
+    /// One syntax-tree level down (the operand of `!`, `B[…]`, `->`, `<->`).
+    /// Together with [`Parser::open`] this bounds the parser's recursion; the
+    /// depth of the whole tree is checked on the result (`&` and `|` are only
+    /// known to add a level once their first operand is parsed).
+    fn deeper(&mut self) -> Result<(), ParseError> {
+        self.level += 1;
+        if self.level > MAX_FORMULA_DEPTH {
             Err(self.error_at(self.at(), format!("nested deeper than {MAX_FORMULA_DEPTH} levels")))
         } else {
             Ok(())
         }
+    }
+
+    /// Back up one syntax-tree level.
+    fn shallower(&mut self) {
+        self.level -= 1;
+    }
+
+    /// Consume the opening parenthesis or bracket `t`: brackets nest at most
+    /// as deep as the syntax tree may.
+    fn open(&mut self, t: Tok, wanted: &str) -> Result<(), ParseError> {
+        let at = self.at();
+        self.expect(t, wanted)?;
+        self.brackets += 1;
+        if self.brackets > MAX_FORMULA_DEPTH {
+            return Err(self.error_at(at, format!("parentheses nested deeper than {MAX_FORMULA_DEPTH} levels")));
+        }
+        Ok(())
+    }
+
+    /// Consume the closing parenthesis or bracket `t`.
+    fn close(&mut self, t: Tok, wanted: &str) -> Result<(), ParseError> {
+        self.expect(t, wanted)?;
+        self.brackets -= 1;
+        Ok(())
     }
 
     fn finish(&self) -> Result<(), ParseError> {
@@ -185,29 +215,28 @@ trait Grammar {
     fn iff(a: Self::Node, b: Self::Node) -> Self::Node;
 
     fn top(&mut self, p: &mut Parser) -> Result<Self::Node, ParseError> {
-        p.enter()?;
         let a = self.implication(p)?;
-        let r = if *p.peek() == Tok::Iff {
+        if *p.peek() == Tok::Iff {
             p.bump();
+            p.deeper()?;
             let b = self.implication(p)?;
+            p.shallower();
             if *p.peek() == Tok::Iff {
                 return Err(p.error_at(p.at(), "a chain of '<->' needs parentheses"));
             }
-            Self::iff(a, b)
+            Ok(Self::iff(a, b))
         } else {
-            a
-        };
-        p.depth -= 1;
-        Ok(r)
+            Ok(a)
+        }
     }
 
     fn implication(&mut self, p: &mut Parser) -> Result<Self::Node, ParseError> {
         let a = self.disjunction(p)?;
         if *p.peek() == Tok::Implies {
             p.bump();
-            p.enter()?;
+            p.deeper()?;
             let b = self.implication(p)?;
-            p.depth -= 1;
+            p.shallower();
             Ok(Self::implies(a, b))
         } else {
             Ok(a)
@@ -233,16 +262,55 @@ trait Grammar {
     }
 
     fn parenthesised(&mut self, p: &mut Parser) -> Result<Self::Node, ParseError> {
-        p.expect(Tok::LParen, "'('")?;
+        p.open(Tok::LParen, "'('")?;
         let n = self.top(p)?;
-        p.expect(Tok::RParen, "')'")?;
+        p.close(Tok::RParen, "')'")?;
         Ok(n)
     }
 }
 
-/// Constraints over a vocabulary.
+/// Constraints over a vocabulary; inside a formula, also the language (for
+/// the constraint names an unknown name is compared with).
 struct ConstraintGrammar<'v> {
     vocabulary: &'v Vocabulary,
+    language: Option<&'v Language>,
+}
+
+/// Named constraints listed in a message about an unknown name.
+const LISTED_NAMES: usize = 8;
+
+/// Why `name` means nothing here, with the names it may have been meant to be.
+fn unknown_name(name: &str, vocabulary: &Vocabulary, language: Option<&Language>) -> String {
+    let constraints: Vec<&str> = match language {
+        Some(l) => {
+            (0..l.constraint_count() as u32).filter_map(|c| l.constraint(ConstraintId(c)).name.as_deref()).collect()
+        }
+        None => Vec::new(),
+    };
+    let values = vocabulary.variables().iter().flat_map(|v| v.values.iter().map(String::as_str));
+    let known = constraints
+        .iter()
+        .copied()
+        .chain(vocabulary.time_points().iter().map(|e| e.name.as_str()))
+        .chain(vocabulary.variables().iter().map(|v| v.name.as_str()))
+        .chain(values);
+    let close = close_names(name, known);
+    let what = if language.is_some() {
+        "not a constraint, time point, variable or value"
+    } else {
+        "not a time point, variable or value"
+    };
+    let hint = if !close.is_empty() {
+        format!(" (did you mean {}?)", close.join(", "))
+    } else if language.is_some() && constraints.is_empty() {
+        " (no constraint has a name)".to_string()
+    } else if language.is_some() {
+        let more = if constraints.len() > LISTED_NAMES { ", …" } else { "" };
+        format!(" (constraints: {}{more})", constraints[..constraints.len().min(LISTED_NAMES)].join(", "))
+    } else {
+        String::new()
+    };
+    format!("unknown name '{}': {what}{hint}", echo(name))
 }
 
 impl Grammar for ConstraintGrammar<'_> {
@@ -251,9 +319,9 @@ impl Grammar for ConstraintGrammar<'_> {
     fn unary(&mut self, p: &mut Parser) -> Result<Expr, ParseError> {
         if *p.peek() == Tok::Not {
             p.bump();
-            p.enter()?;
+            p.deeper()?;
             let e = self.unary(p)?;
-            p.depth -= 1;
+            p.shallower();
             Ok(e.not())
         } else {
             self.atom(p)
@@ -282,12 +350,13 @@ impl Grammar for ConstraintGrammar<'_> {
                     };
                     let var = voc
                         .variable_id(&name)
-                        .ok_or_else(|| p.error_at(start, format!("unknown decision variable '{name}'")))?;
+                        .ok_or_else(|| p.error_at(start, format!("unknown decision variable '{}'", echo(&name))))?;
                     let d = voc.value_index(var, &value).ok_or_else(|| {
                         p.error_at(
                             vpos,
                             format!(
-                                "'{value}' is not a value of {name} (values: {})",
+                                "'{}' is not a value of {name} (values: {})",
+                                echo(&value),
                                 voc.variable(var).values.join(", ")
                             ),
                         )
@@ -301,9 +370,7 @@ impl Grammar for ConstraintGrammar<'_> {
                     }
                     None => match voc.assignments_with_value(&name) {
                         [(v, d)] => Ok(Expr::Assign(*v, *d)),
-                        [] => Err(
-                            p.error_at(start, format!("unknown name '{name}' (not a time point, variable or value)"))
-                        ),
+                        [] => Err(p.error_at(start, unknown_name(&name, voc, self.language))),
                         many => Err(p.error_at(
                             start,
                             format!(
@@ -351,7 +418,12 @@ impl FormulaGrammar<'_> {
                 self.language.constraint_by_name(&name).ok_or_else(|| p.unexpected("a constraint"))?
             }
             _ => {
-                let expr = ConstraintGrammar { vocabulary: self.language.vocabulary() }.top(p)?;
+                // The constraint is measured on its own, as a constraint.
+                let (level, brackets) = (p.level, p.brackets);
+                (p.level, p.brackets) = (1, 0);
+                let language = &*self.language;
+                let expr = ConstraintGrammar { vocabulary: language.vocabulary(), language: Some(language) }.top(p)?;
+                (p.level, p.brackets) = (level, brackets);
                 if expr.depth() > MAX_FORMULA_DEPTH {
                     return Err(p.error_at(start, format!("constraint nested deeper than {MAX_FORMULA_DEPTH} levels")));
                 }
@@ -370,31 +442,37 @@ impl Grammar for FormulaGrammar<'_> {
         match (p.peek().clone(), p.peek2().clone()) {
             (Tok::Not, _) => {
                 p.bump();
-                p.enter()?;
+                p.deeper()?;
                 let f = self.unary(p)?;
-                p.depth -= 1;
+                p.shallower();
                 Ok(f.not())
             }
             (Tok::Ident(b), Tok::LBracket) if b == "B" => {
                 p.bump();
-                p.bump();
+                p.open(Tok::LBracket, "'['")?;
                 let apos = p.at();
                 let agent = match p.bump() {
                     Tok::Ident(a) => self.language.agent(&a).ok_or_else(|| {
-                        p.error_at(apos, format!("unknown agent '{a}' (agents: {})", self.language.agents().join(", ")))
+                        p.error_at(
+                            apos,
+                            format!("unknown agent '{}' (agents: {})", echo(&a), self.language.agents().join(", ")),
+                        )
                     })?,
                     _ => return Err(p.error_at(apos, "expected an agent name after 'B['")),
                 };
                 let condition = if *p.peek() == Tok::Or {
                     p.bump();
-                    Some(Box::new(self.top(p)?))
+                    p.deeper()?;
+                    let c = self.top(p)?;
+                    p.shallower();
+                    Some(Box::new(c))
                 } else {
                     None
                 };
-                p.expect(Tok::RBracket, "']' or '|' and a condition")?;
-                p.enter()?;
+                p.close(Tok::RBracket, "']' or '|' and a condition")?;
+                p.deeper()?;
                 let body = self.unary(p)?;
-                p.depth -= 1;
+                p.shallower();
                 Ok(Formula::Believes { agent, condition, body: Box::new(body) })
             }
             _ => self.atom(p),
@@ -429,7 +507,8 @@ impl Grammar for FormulaGrammar<'_> {
                 _ => Err(p.error_at(
                     p.at(),
                     format!(
-                        "unknown word '{name}': a formula is built from in(…), entailed(…), sat(…), suc, B[agent] …"
+                        "unknown word '{}': a formula is built from in(…), entailed(…), sat(…), suc, B[agent] …",
+                        echo(&name)
                     ),
                 )),
             },
@@ -454,7 +533,7 @@ impl Grammar for FormulaGrammar<'_> {
 /// Parse a constraint over a vocabulary.
 pub fn parse_constraint(src: &str, vocabulary: &Vocabulary) -> Result<Expr, ParseError> {
     let mut p = Parser::new(src)?;
-    let e = ConstraintGrammar { vocabulary }.top(&mut p)?;
+    let e = ConstraintGrammar { vocabulary, language: None }.top(&mut p)?;
     p.finish()?;
     if e.depth() > MAX_FORMULA_DEPTH {
         return Err(p.error_at(0, format!("constraint nested deeper than {MAX_FORMULA_DEPTH} levels")));

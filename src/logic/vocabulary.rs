@@ -1,7 +1,7 @@
 //! The atoms of constraints: finite-domain decision variables and boolean
 //! time points (paper, "Task Representation & Encoding": `V` and `E`).
 
-use crate::error::{Error, Result};
+use crate::error::{echo, Error, Result};
 use std::collections::HashMap;
 
 /// Most decision variables in one vocabulary.
@@ -56,12 +56,27 @@ pub struct Vocabulary {
     values: HashMap<String, Vec<(VarId, u32)>>,
 }
 
-/// True for names the parsers accept as identifiers.
+/// Longest name (variable, value, time point, agent, constraint), in characters.
+const MAX_NAME_CHARS: usize = 64;
+
+/// True for names the parsers accept as identifiers: letters, digits and
+/// `_`, not starting with a digit, at most 64 characters, not a keyword.
 pub fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+    name.len() <= MAX_NAME_CHARS
+        && matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
         && !matches!(name, "true" | "false" | "in" | "entailed" | "sat" | "suc" | "B")
+}
+
+impl Symbol {
+    /// What the symbol is, for messages: `variable` or `time point`.
+    pub(crate) fn kind(self) -> &'static str {
+        match self {
+            Symbol::Variable(_) => "variable",
+            Symbol::TimePoint(_) => "time point",
+        }
+    }
 }
 
 fn check_name(what: &str, name: &str) -> Result<()> {
@@ -71,7 +86,8 @@ fn check_name(what: &str, name: &str) -> Result<()> {
         Err(Error::invalid(
             "",
             format!(
-                "{what} name {name:?} is not an identifier (letters, digits and _, not starting with a digit, not a keyword)"
+                "{what} name {:?} is not an identifier (letters, digits and _, not starting with a digit, at most {MAX_NAME_CHARS} characters, not a keyword)",
+                echo(name)
             ),
         ))
     }
@@ -95,15 +111,21 @@ impl Vocabulary {
         if values.len() > MAX_DOMAIN {
             return Err(Error::limit("", format!("variable {name}: at most {MAX_DOMAIN} values")));
         }
-        if self.symbols.contains_key(name) {
-            return Err(Error::invalid("", format!("duplicate name {name}")));
+        if let Some(s) = self.symbol(name) {
+            return Err(Error::invalid(
+                "",
+                format!("duplicate name {name}: variable {name} clashes with {} {name}", s.kind()),
+            ));
         }
         let id = VarId(self.variables.len() as u32);
+        // At most MAX_DOMAIN values: comparing them pairwise is cheap.
         for (i, v) in values.iter().enumerate() {
             check_name("value", v)?;
             if values[..i].contains(v) {
                 return Err(Error::invalid("", format!("variable {name}: duplicate value {v}")));
             }
+        }
+        for (i, v) in values.iter().enumerate() {
             self.values.entry(v.to_string()).or_default().push((id, i as u32));
         }
         self.symbols.insert(name.to_string(), Symbol::Variable(id));
@@ -118,8 +140,11 @@ impl Vocabulary {
         if self.time_points.len() >= MAX_TIME_POINTS {
             return Err(Error::limit("", format!("at most {MAX_TIME_POINTS} time points")));
         }
-        if self.symbols.contains_key(name) {
-            return Err(Error::invalid("", format!("duplicate name {name}")));
+        if let Some(s) = self.symbol(name) {
+            return Err(Error::invalid(
+                "",
+                format!("duplicate name {name}: time point {name} clashes with {} {name}", s.kind()),
+            ));
         }
         for &(v, d) in &guard {
             if v.0 as usize >= self.variables.len() || d as usize >= self.variables[v.0 as usize].values.len() {

@@ -230,7 +230,22 @@ pub fn product(agents: usize, pieces: &[LocalModel]) -> Result<(LocalModel, Plau
         truth: 0,
     };
     for p in pieces {
-        let n = acc.worlds.len() * p.worlds.len();
+        if let [kb] = p.worlds.as_slice() {
+            // One world (a shared constraint): extend every world in place, so
+            // that many shared constraints cost one pass each, not a copy.
+            for (w, name) in acc.worlds.iter_mut().zip(&mut acc.names) {
+                w.extend(kb);
+                name.push_str(&p.names[0]);
+            }
+            for a in 0..agents {
+                for (class, rank) in acc.class[a].iter_mut().zip(&mut acc.rank[a]) {
+                    *rank += p.rank[a][0];
+                    *class += p.class[a][0];
+                }
+            }
+            continue;
+        }
+        let n = acc.worlds.len().saturating_mul(p.worlds.len());
         if n > MAX_WORLDS {
             return Err(Error::limit(
                 "beliefs",

@@ -5,18 +5,22 @@
 
 use super::beliefs::{product, BeliefPiece, Opinion};
 use super::case::{Case, CaseText, Check};
-use crate::error::{Error, Result};
-use crate::files::json::{at_file, from_json, read_text, Named};
+use crate::error::{echo, Error, Result};
+use crate::files::json::{at_file, at_most, from_json, listing, read_text, Named};
 use crate::files::levels::{plausibility, NamedLevels};
-use crate::files::model_file::{guard_assignments, kb_member, KbEntry};
+use crate::files::model_file::{guard_assignments, kb_members, KbEntry};
+use crate::files::names::Names;
+use crate::files::MAX_NAMED_CONSTRAINTS;
 use crate::kb::Reasoner;
 use crate::logic::{
-    parse_constraint, parse_formula_at, AgentId, ConstraintKind, Expr, Language, TimePointId, VarId, Vocabulary,
+    parse_constraint, parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Language, TimePointId, VarId,
+    Vocabulary, MAX_AGENTS, MAX_DOMAIN, MAX_TIME_POINTS, MAX_VARIABLES,
 };
-use crate::model::{PlausibilityModel, State};
+use crate::model::{PlausibilityModel, State, MAX_WORLDS};
 use crate::plan::{OrderingConstraint, PlanLibrary};
 use crate::update::{actions, ActionModel};
 use serde::Deserialize;
+use std::collections::HashMap;
 use std::path::Path;
 use std::rc::Rc;
 
@@ -182,20 +186,61 @@ pub fn load_case_file(path: &Path) -> Result<Case> {
     load_case(&text, &path.display().to_string(), &id)
 }
 
+/// Longest text for people (a name, a label, a paragraph), in bytes.
+const MAX_LABEL_BYTES: usize = 4000;
+
 fn check_text(location: &str, text: &str) -> Result<()> {
     if text.trim().is_empty() {
         return Err(Error::invalid(location, "must not be empty"));
     }
-    if text.len() > 4000 {
-        return Err(Error::limit(location, "a text for people has at most 4000 bytes"));
+    if text.len() > MAX_LABEL_BYTES {
+        return Err(Error::limit(location, format!("a text for people has at most {MAX_LABEL_BYTES} bytes")));
     }
     Ok(())
 }
 
 fn agent(language: &Language, name: &str, at: &str) -> Result<AgentId> {
-    language
-        .agent(name)
-        .ok_or_else(|| Error::invalid(at, format!("unknown agent {name:?} (agents: {})", language.agents().join(", "))))
+    language.agent(name).ok_or_else(|| {
+        Error::invalid(at, format!("unknown agent {:?} (agents: {})", echo(name), language.agents().join(", ")))
+    })
+}
+
+/// Every count limit of a case file, checked before anything else is read:
+/// the work after them is linear in what they bound.
+fn check_limits(doc: &CaseDocument) -> Result<()> {
+    at_most(doc.variables.len(), MAX_VARIABLES, "decision variables", "variables")?;
+    for (name, entry) in &doc.variables.0 {
+        at_most(entry.values.len(), MAX_DOMAIN, "values", &format!("variables.{}.values", echo(name)))?;
+    }
+    at_most(doc.time_points.len(), MAX_TIME_POINTS, "time points", "time_points")?;
+    at_most(doc.agents.len(), MAX_AGENTS, "agents", "agents")?;
+    at_most(doc.constraints.len(), MAX_NAMED_CONSTRAINTS, "named constraints", "constraints")?;
+    if let Some(model) = &doc.model {
+        at_most(model.worlds.len(), MAX_WORLDS, "worlds", "model.worlds")?;
+    }
+    at_most(doc.history.len(), MAX_HISTORY, "actions", "history")?;
+    at_most(doc.checks.len(), MAX_CHECKS, "checks", "checks")
+}
+
+/// Variables, values, time points, constraints and agents: identifiers, and
+/// one name means one thing (`docs/formats.md`, "Names").
+fn check_names(doc: &CaseDocument) -> Result<()> {
+    let mut names = Names::default();
+    for (name, entry) in &doc.variables.0 {
+        let here = format!("variables.{name}");
+        names.declare("variable", name, &here)?;
+        names.values(entry.values.0.iter().map(|(v, _)| (v.as_str(), format!("{here}.values.{v}"))))?;
+    }
+    for (name, _) in &doc.time_points.0 {
+        names.declare("time point", name, &format!("time_points.{name}"))?;
+    }
+    for (name, _) in &doc.constraints.0 {
+        names.declare("constraint", name, &format!("constraints.{name}"))?;
+    }
+    for (name, _) in &doc.agents.0 {
+        names.declare("agent", name, &format!("agents.{name}"))?;
+    }
+    Ok(())
 }
 
 fn guard(text: &str, voc: &Vocabulary, at: &str) -> Result<Vec<(VarId, u32)>> {
@@ -206,6 +251,8 @@ fn guard(text: &str, voc: &Vocabulary, at: &str) -> Result<Vec<(VarId, u32)>> {
 }
 
 fn build(doc: CaseDocument, id: &str) -> Result<Case> {
+    check_limits(&doc)?;
+    check_names(&doc)?;
     check_text("name", &doc.name)?;
     check_text("family", &doc.family)?;
     if doc.description.is_empty() {
@@ -218,14 +265,8 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
     let mut voc = Vocabulary::new();
     let mut value_labels = Vec::new();
     let mut variable_labels = Vec::new();
-    if let Some((_, n)) = doc.variables.duplicate() {
-        return Err(Error::invalid(format!("variables.{n}"), format!("variable {n} is given twice")));
-    }
     for (name, entry) in &doc.variables.0 {
         let here = format!("variables.{name}");
-        if let Some((_, v)) = entry.values.duplicate() {
-            return Err(Error::invalid(format!("{here}.values.{v}"), format!("value {v} is given twice")));
-        }
         let values: Vec<&str> = entry.values.0.iter().map(|(v, _)| v.as_str()).collect();
         voc.add_variable(name, &values).map_err(|e| e.within(&here))?;
         for (v, label) in &entry.values.0 {
@@ -234,20 +275,15 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
         value_labels.push(entry.values.0.iter().map(|(_, l)| l.clone()).collect());
         variable_labels.push(entry.label.clone().unwrap_or_else(|| name.clone()));
     }
-    if let Some((_, n)) = doc.time_points.duplicate() {
-        return Err(Error::invalid(format!("time_points.{n}"), format!("time point {n} is given twice")));
-    }
     for (name, entry) in &doc.time_points.0 {
         let here = format!("time_points.{name}");
         let g = guard(&entry.guard, &voc, &format!("{here}.guard"))?;
         voc.add_time_point(name, g).map_err(|e| e.within(&here))?;
         check_text(&format!("{here}.label"), &entry.label)?;
     }
-    if let Some((_, n)) = doc.agents.duplicate() {
-        return Err(Error::invalid(format!("agents.{n}"), format!("agent {n} is given twice")));
-    }
     let agent_ids: Vec<&str> = doc.agents.0.iter().map(|(a, _)| a.as_str()).collect();
-    let mut language = Language::new(voc.clone(), &agent_ids).map_err(|e| e.within("agents"))?;
+    // Names and counts are checked above; what is left is "at least one agent".
+    let mut language = Language::new(voc.clone(), &agent_ids)?;
     for (a, label) in &doc.agents.0 {
         check_text(&format!("agents.{a}"), label)?;
     }
@@ -263,7 +299,7 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
         let here = format!("orderings[{k}]");
         let tp = |n: &str, f: &str| {
             voc.time_point_id(n)
-                .ok_or_else(|| Error::invalid(format!("{here}.{f}"), format!("unknown time point {n:?}")))
+                .ok_or_else(|| Error::invalid(format!("{here}.{f}"), format!("unknown time point {:?}", echo(n))))
         };
         orderings.push(OrderingConstraint {
             before: tp(&o.before, "before")?,
@@ -274,9 +310,6 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
     let library = PlanLibrary::new(&mut language, owners, orderings)?;
 
     // Named constraints of the task.
-    if let Some((_, n)) = doc.constraints.duplicate() {
-        return Err(Error::invalid(format!("constraints.{n}"), format!("constraint {n} is given twice")));
-    }
     for (name, entry) in &doc.constraints.0 {
         let here = format!("constraints.{name}");
         let expr = parse_constraint(&entry.constraint, language.vocabulary())
@@ -295,9 +328,6 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
     let mut initial = library.compile(&mut reasoner, &initial);
 
     // The history: actions taken before the case starts.
-    if doc.history.len() > MAX_HISTORY {
-        return Err(Error::limit("history", format!("at most {MAX_HISTORY} actions")));
-    }
     let mut history = Vec::new();
     for (i, h) in doc.history.iter().enumerate() {
         let here = format!("history[{i}]");
@@ -306,9 +336,6 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
         history.push(action);
     }
 
-    if doc.checks.len() > MAX_CHECKS {
-        return Err(Error::limit("checks", format!("at most {MAX_CHECKS} checks")));
-    }
     let mut checks = Vec::new();
     for (i, c) in doc.checks.iter().enumerate() {
         let formula = parse_formula_at(&c.formula, &mut language, &format!("checks[{i}].formula"))?;
@@ -340,10 +367,9 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
 fn history_action(h: &HistoryEntry, library: &PlanLibrary, language: &mut Language, here: &str) -> Result<ActionModel> {
     match h {
         HistoryEntry::Execute(name) => {
-            let e: TimePointId = language
-                .vocabulary()
-                .time_point_id(name)
-                .ok_or_else(|| Error::invalid(format!("{here}.execute"), format!("unknown time point {name:?}")))?;
+            let e: TimePointId = language.vocabulary().time_point_id(name).ok_or_else(|| {
+                Error::invalid(format!("{here}.execute"), format!("unknown time point {:?}", echo(name)))
+            })?;
             library.execution(language, e)
         }
         HistoryEntry::Intent { agent: a, constraint } => {
@@ -360,8 +386,44 @@ fn history_action(h: &HistoryEntry, library: &PlanLibrary, language: &mut Langua
     }
 }
 
+/// The agents named at `at`, each once.
 fn agents_of(language: &Language, names: &[String], at: &str) -> Result<Vec<AgentId>> {
-    names.iter().enumerate().map(|(i, n)| agent(language, n, &format!("{at}[{i}]"))).collect()
+    let mut out: Vec<AgentId> = Vec::with_capacity(names.len().min(MAX_AGENTS));
+    for (i, n) in names.iter().enumerate() {
+        let here = format!("{at}[{i}]");
+        let a = agent(language, n, &here)?;
+        if let Some(j) = out.iter().position(|&b| b == a) {
+            return Err(Error::invalid(here, format!("agent {n} is already {at}[{j}]")));
+        }
+        out.push(a);
+    }
+    Ok(out)
+}
+
+/// The values of `variable` named in `names` (at `at[i]`), each once.
+fn choice_values(voc: &Vocabulary, v: VarId, names: &[String], at: &str) -> Result<Vec<u32>> {
+    let var = voc.variable(v);
+    let mut seen = vec![None; var.values.len()];
+    let mut out = Vec::with_capacity(names.len().min(var.values.len()));
+    for (k, name) in names.iter().enumerate() {
+        let here = format!("{at}[{k}]");
+        let d = value_of(voc, v, name, &here)?;
+        if let Some(j) = seen[d as usize].replace(k) {
+            return Err(Error::invalid(here, format!("{name} is already {at}[{j}]")));
+        }
+        out.push(d);
+    }
+    Ok(out)
+}
+
+fn value_of(voc: &Vocabulary, v: VarId, name: &str, at: &str) -> Result<u32> {
+    let var = voc.variable(v);
+    voc.value_index(v, name).ok_or_else(|| {
+        Error::invalid(
+            at,
+            format!("{:?} is not a value of {} (values: {})", echo(name), var.name, var.values.join(", ")),
+        )
+    })
 }
 
 fn from_beliefs(
@@ -372,19 +434,25 @@ fn from_beliefs(
 ) -> Result<State> {
     let agents = language.agents().len();
     let mut pieces = Vec::new();
-    let mut described = Vec::new();
+    // The constraints described so far, with where; and how many worlds the product will have.
+    let mut described: HashMap<ConstraintId, String> = HashMap::new();
+    let mut worlds = 1usize;
     for (i, b) in beliefs.iter().enumerate() {
         let here = format!("beliefs[{i}]");
-        let named = |name: &str, at: &str| {
-            language.constraint_by_name(name).ok_or_else(|| {
-                Error::invalid(at, format!("unknown constraint {name:?}: name one of the case's constraints"))
-            })
+        let mut describe = |name: &str, at: String, language: &Language| -> Result<ConstraintId> {
+            let c = language.constraint_by_name(name).ok_or_else(|| {
+                Error::invalid(&at, format!("unknown constraint {:?}: name one of the case's constraints", echo(name)))
+            })?;
+            if let Some(first) = described.get(&c) {
+                return Err(Error::invalid(at, format!("this constraint is described twice (first at {first})")));
+            }
+            described.insert(c, at);
+            Ok(c)
         };
-        let piece = match b {
+        let (piece, kind) = match b {
             BeliefEntry::Shared { constraint, holds } => {
-                let c = named(constraint, &format!("{here}.shared.constraint"))?;
-                described.push((c, format!("{here}.shared.constraint")));
-                BeliefPiece::Shared { constraint: c, present: *holds }
+                let c = describe(constraint, format!("{here}.shared.constraint"), language)?;
+                (BeliefPiece::Shared { constraint: c, present: *holds }, "shared")
             }
             BeliefEntry::Private {
                 constraint,
@@ -395,8 +463,7 @@ fn from_beliefs(
                 distrusted_by,
             } => {
                 let at = format!("{here}.private");
-                let c = named(constraint, &format!("{at}.constraint"))?;
-                described.push((c, format!("{at}.constraint")));
+                let c = describe(constraint, format!("{at}.constraint"), language)?;
                 let knowers = agents_of(language, knowers, &format!("{at}.knowers"))?;
                 if knowers.len() == agents {
                     return Err(Error::invalid(
@@ -404,74 +471,62 @@ fn from_beliefs(
                         "everyone knows it: describe it as \"shared\"",
                     ));
                 }
-                BeliefPiece::Private {
+                let piece = BeliefPiece::Private {
                     constraint: c,
                     present: *holds,
                     knowers,
                     others_believe: others_believe.opinion(),
                     knowers_think_others_believe: knowers_think_others_believe.unwrap_or(*others_believe).opinion(),
                     distrusted_by: agents_of(language, distrusted_by, &format!("{at}.distrusted_by"))?,
-                }
+                };
+                (piece, "private")
             }
             BeliefEntry::Choice { variable, chosen, candidates, choosers, others_believe } => {
                 let at = format!("{here}.choice");
-                let voc = language.vocabulary().clone();
+                let voc = language.vocabulary();
                 let v = voc.variable_id(variable).ok_or_else(|| {
-                    Error::invalid(format!("{at}.variable"), format!("unknown decision variable {variable:?}"))
+                    Error::invalid(format!("{at}.variable"), format!("unknown decision variable {:?}", echo(variable)))
                 })?;
-                let value = |name: &str, where_: &str| {
-                    voc.value_index(v, name)
-                        .ok_or_else(|| Error::invalid(where_, format!("{name:?} is not a value of {variable}")))
-                };
                 let candidates: Vec<u32> = match candidates {
-                    Some(cs) => cs
-                        .iter()
-                        .enumerate()
-                        .map(|(k, c)| value(c, &format!("{at}.candidates[{k}]")))
-                        .collect::<Result<_>>()?,
+                    Some(cs) => choice_values(voc, v, cs, &format!("{at}.candidates"))?,
                     None => (0..voc.variable(v).values.len() as u32).collect(),
                 };
-                let chosen_d = value(chosen, &format!("{at}.chosen"))?;
+                let chosen_d = value_of(voc, v, chosen, &format!("{at}.chosen"))?;
                 let chosen_i = candidates.iter().position(|&d| d == chosen_d).ok_or_else(|| {
                     Error::invalid(format!("{at}.chosen"), "the chosen value must be one of the candidates")
                 })?;
                 let others = match others_believe {
                     Some(o) => {
-                        let d = value(o, &format!("{at}.others_believe"))?;
+                        let d = value_of(voc, v, o, &format!("{at}.others_believe"))?;
                         Some(candidates.iter().position(|&x| x == d).ok_or_else(|| {
                             Error::invalid(format!("{at}.others_believe"), "must be one of the candidates")
                         })?)
                     }
                     None => None,
                 };
+                let choosers = agents_of(language, choosers, &format!("{at}.choosers"))?;
                 let ids = candidates
                     .iter()
                     .map(|&d| language.intern(&Expr::Assign(v, d), ConstraintKind::Intent))
                     .collect::<Result<Vec<_>>>()?;
-                BeliefPiece::Choice {
-                    candidates: ids,
-                    chosen: chosen_i,
-                    choosers: agents_of(language, choosers, &format!("{at}.choosers"))?,
-                    others_believe: others,
-                }
+                (BeliefPiece::Choice { candidates: ids, chosen: chosen_i, choosers, others_believe: others }, "choice")
             }
         };
-        let kind = match b {
-            BeliefEntry::Shared { .. } => "shared",
-            BeliefEntry::Private { .. } => "private",
-            BeliefEntry::Choice { .. } => "choice",
-        };
-        pieces.push(piece.local_model(agents).map_err(|e| e.within(&format!("{here}.{kind}")))?);
-    }
-    for (i, (c, at)) in described.iter().enumerate() {
-        if described[..i].iter().any(|(d, _)| d == c) {
-            return Err(Error::invalid(at, "this constraint is described twice"));
+        let local = piece.local_model(agents).map_err(|e| e.within(&format!("{here}.{kind}")))?;
+        // Refuse a description too large before building more of it.
+        worlds = worlds.saturating_mul(local.worlds.len());
+        if worlds > MAX_WORLDS {
+            return Err(Error::limit(
+                here,
+                format!("the belief description expands to more than {MAX_WORLDS} worlds (at this entry)"),
+            ));
         }
+        pieces.push(local);
     }
     // Constraints not described are common knowledge and hold.
     for (name, _) in &constraints.0 {
         if let Some(c) = language.constraint_by_name(name) {
-            if !described.iter().any(|(d, _)| *d == c) {
+            if !described.contains_key(&c) {
                 pieces.push(BeliefPiece::Shared { constraint: c, present: true }.local_model(agents)?);
             }
         }
@@ -484,23 +539,27 @@ fn from_beliefs(
 }
 
 fn from_worlds(model: &ModelEntry, language: &mut Language, reasoner: &mut Reasoner) -> Result<State> {
-    let mut names: Vec<String> = Vec::new();
-    let mut kbs = Vec::new();
+    let mut names: Vec<String> = Vec::with_capacity(model.worlds.len());
+    let mut index: HashMap<&str, usize> = HashMap::with_capacity(model.worlds.len());
+    let mut kbs = Vec::with_capacity(model.worlds.len());
     for (i, world) in model.worlds.iter().enumerate() {
         let here = format!("model.worlds[{i}]");
-        if names.contains(&world.name) {
-            return Err(Error::invalid(format!("{here}.name"), format!("world {} is given twice", world.name)));
+        if let Some(j) = index.insert(&world.name, i) {
+            return Err(Error::invalid(
+                format!("{here}.name"),
+                format!("world {} is given twice (first at model.worlds[{j}])", echo(&world.name)),
+            ));
         }
-        let mut members = Vec::new();
-        for (k, entry) in world.kb.iter().enumerate() {
-            members.push(kb_member(entry, language, &format!("{here}.kb[{k}]"))?);
-        }
+        let members = kb_members(&world.kb, language, &here)?;
         names.push(world.name.clone());
         kbs.push(reasoner.kb(members));
     }
     let order = plausibility(&model.plausibility, &names, language, "model.plausibility", "world")?;
-    let truth = names.iter().position(|n| *n == model.truth).ok_or_else(|| {
-        Error::invalid("model.truth", format!("unknown world {:?} (worlds: {})", model.truth, names.join(", ")))
+    let truth = *index.get(model.truth.as_str()).ok_or_else(|| {
+        Error::invalid(
+            "model.truth",
+            format!("unknown world {:?} (worlds: {})", echo(&model.truth), listing(&names, 12)),
+        )
     })?;
     let m = PlausibilityModel::new(kbs, names, order).map_err(|e| e.within("model"))?;
     State::new(Rc::new(m), vec![truth])

@@ -4,21 +4,26 @@
 //! sequence applied in order (paper, "Dynamic Model of Evolution"; format:
 //! `docs/formats.md`).
 
-use super::json::{at_file, from_json, read_text};
+use super::json::{at_file, at_most, from_json, listing, read_text};
 use super::levels::{plausibility, NamedLevels};
-use crate::error::{Error, ErrorKind, Result};
+use crate::error::{echo, Error, ErrorKind, Result};
 use crate::kb::Reasoner;
-use crate::logic::{parse_constraint, parse_formula_at, AgentId, ConstraintKind, Expr, Formula, Language};
+use crate::logic::{
+    parse_constraint, parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Formula, Language,
+};
 use crate::model::{Plausibility, State};
 use crate::update::actions::{self, Predecessor, MAX_PREDECESSORS};
 use crate::update::{ActionKind, ActionModel, Event, PostLiteral, MAX_EVENTS};
 use serde::de::{MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer};
+use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
 
 /// Most actions one action file may list.
 pub const MAX_ACTIONS: usize = 1024;
+/// Most literals in one event's postcondition.
+pub const MAX_POSTCONDITION: usize = 64;
 
 /// One action as written: an object with exactly one key, the kind of action.
 #[derive(Debug)]
@@ -254,7 +259,7 @@ pub fn apply_actions(
 
 fn agent(language: &Language, name: &str, location: &str) -> Result<AgentId> {
     language.agent(name).ok_or_else(|| {
-        Error::invalid(location, format!("unknown agent {name:?} (agents: {})", language.agents().join(", ")))
+        Error::invalid(location, format!("unknown agent {:?} (agents: {})", echo(name), language.agents().join(", ")))
     })
 }
 
@@ -296,7 +301,10 @@ fn build(entry: &ActionEntry, language: &mut Language) -> Result<(ActionModel, S
             let voc = language.vocabulary();
             let unknown = |name: &str, at: &str| {
                 let known: Vec<&str> = voc.time_points().iter().map(|e| e.name.as_str()).collect();
-                Error::invalid(at, format!("unknown time point {name:?} (time points: {})", known.join(", ")))
+                Error::invalid(
+                    at,
+                    format!("unknown time point {:?} (time points: {})", echo(name), listing(&known, 12)),
+                )
             };
             let e = voc.time_point_id(&x.time_point).ok_or_else(|| unknown(&x.time_point, "time_point"))?;
             if x.predecessors.len() > MAX_PREDECESSORS {
@@ -344,6 +352,31 @@ fn literal(text: &str, language: &mut Language, location: &str) -> Result<PostLi
     Ok(PostLiteral { constraint: c, add })
 }
 
+/// A postcondition as written at `here`: a conjunction of literals, each
+/// about a different constraint, so that their order does not matter
+/// (`docs/formats.md`, "General action models").
+fn postcondition(texts: &[String], language: &mut Language, here: &str) -> Result<Vec<PostLiteral>> {
+    let mut out: Vec<PostLiteral> = Vec::with_capacity(texts.len());
+    let mut first: HashMap<ConstraintId, usize> = HashMap::with_capacity(texts.len());
+    for (k, t) in texts.iter().enumerate() {
+        let at = format!("{here}[{k}]");
+        let lit = literal(t, language, &at)?;
+        if let Some(j) = first.insert(lit.constraint, k) {
+            let how = if out[j].add == lit.add { "repeats" } else { "contradicts" };
+            return Err(Error::invalid(
+                at,
+                format!(
+                    "{} {how} {} (postcondition[{j}]): a postcondition is a conjunction of literals about different constraints, each added or removed",
+                    echo(t),
+                    echo(&texts[j])
+                ),
+            ));
+        }
+        out.push(lit);
+    }
+    Ok(out)
+}
+
 fn action_model(x: &ActionModelEntry, language: &mut Language) -> Result<(ActionModel, String)> {
     if x.events.is_empty() {
         return Err(Error::invalid("events", "an action needs at least one event"));
@@ -351,27 +384,28 @@ fn action_model(x: &ActionModelEntry, language: &mut Language) -> Result<(Action
     if x.events.len() > MAX_EVENTS {
         return Err(Error::limit("events", format!("{} events (at most {MAX_EVENTS})", x.events.len())));
     }
+    for (i, e) in x.events.iter().enumerate() {
+        at_most(e.postcondition.len(), MAX_POSTCONDITION, "literals", &format!("events[{i}].postcondition"))?;
+    }
     let mut names: Vec<String> = Vec::with_capacity(x.events.len());
+    let mut index: HashMap<&str, usize> = HashMap::with_capacity(x.events.len());
     let mut events = Vec::with_capacity(x.events.len());
     for (i, e) in x.events.iter().enumerate() {
         let here = format!("events[{i}]");
         if e.name.trim().is_empty() {
             return Err(Error::invalid(format!("{here}.name"), "an event needs a name"));
         }
-        if let Some(j) = names.iter().position(|n| *n == e.name) {
+        if let Some(j) = index.insert(&e.name, i) {
             return Err(Error::invalid(
                 format!("{here}.name"),
-                format!("event {} is already events[{j}]: event names are unique", e.name),
+                format!("event {} is already events[{j}]: event names are unique", echo(&e.name)),
             ));
         }
         let precondition = match &e.precondition {
             Some(t) => parse_formula_at(t, language, &format!("{here}.precondition"))?,
             None => Formula::True,
         };
-        let mut postcondition = Vec::with_capacity(e.postcondition.len());
-        for (k, t) in e.postcondition.iter().enumerate() {
-            postcondition.push(literal(t, language, &format!("{here}.postcondition[{k}]"))?);
-        }
+        let postcondition = postcondition(&e.postcondition, language, &format!("{here}.postcondition"))?;
         names.push(e.name.clone());
         events.push(Event { name: e.name.clone(), precondition, postcondition });
     }
@@ -392,19 +426,20 @@ fn action_model(x: &ActionModelEntry, language: &mut Language) -> Result<(Action
                 return Err(Error::invalid("designated", "an action needs at least one designated event"));
             }
             let mut out = Vec::with_capacity(list.len());
+            let mut is_designated = vec![false; names.len()];
             for (i, name) in list.iter().enumerate() {
                 let at = format!("designated[{i}]");
-                let e = names.iter().position(|n| n == name).ok_or_else(|| {
-                    Error::invalid(&at, format!("unknown event {name:?} (events: {})", names.join(", ")))
+                let e = *index.get(name.as_str()).ok_or_else(|| {
+                    Error::invalid(&at, format!("unknown event {:?} (events: {})", echo(name), listing(&names, 12)))
                 })?;
-                if out.contains(&e) {
-                    return Err(Error::invalid(at, format!("event {name} is designated twice")));
+                if std::mem::replace(&mut is_designated[e], true) {
+                    return Err(Error::invalid(at, format!("event {} is designated twice", echo(name))));
                 }
                 out.push(e);
             }
             out
         }
     };
-    let summary = format!("action model with events {}", names.join(", "));
+    let summary = format!("action model with events {}", listing(&names, 12));
     Ok((ActionModel::new(ActionKind::Custom, events, order, designated)?, summary))
 }

@@ -2,10 +2,11 @@
 //! order-preserving name → value objects the formats use, and a compact
 //! pretty-printer for writing them back (`docs/formats.md`).
 
-use crate::error::{Error, ErrorKind, Result};
-use serde::de::{DeserializeOwned, MapAccess, Visitor};
+use crate::error::{echo, Error, ErrorKind, Result};
+use serde::de::{DeserializeOwned, MapAccess, SeqAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::collections::HashSet;
 use std::fmt;
 use std::io::Read;
 use std::marker::PhantomData;
@@ -13,6 +14,10 @@ use std::path::Path;
 
 /// Largest model or action file accepted, in bytes (4 MiB).
 pub const MAX_FILE_BYTES: usize = 4 << 20;
+
+/// Deepest nesting of JSON arrays and objects in a file: the same limit as
+/// for formulas and constraints ([`crate::logic::MAX_FORMULA_DEPTH`]).
+pub const MAX_JSON_DEPTH: usize = crate::logic::MAX_FORMULA_DEPTH;
 
 /// A JSON object `{"name": value, …}` read in document order, duplicates kept
 /// (validation reports them with their name). serde_json's `preserve_order`
@@ -58,12 +63,34 @@ impl<V: Serialize> Serialize for Named<V> {
 }
 
 impl<V> Named<V> {
-    /// The first name that occurs twice, with the index of its second occurrence.
+    /// The first name that occurs twice, with the index of its second
+    /// occurrence (one pass with a hash set: linear in the number of names).
     pub fn duplicate(&self) -> Option<(usize, &str)> {
-        (0..self.0.len())
-            .find(|&i| self.0[..i].iter().any(|(k, _)| *k == self.0[i].0))
-            .map(|i| (i, self.0[i].0.as_str()))
+        let mut seen = HashSet::with_capacity(self.0.len());
+        self.0.iter().position(|(k, _)| !seen.insert(k.as_str())).map(|i| (i, self.0[i].0.as_str()))
     }
+
+    /// The number of names.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+}
+
+/// An error unless `count` is at most `max`: "`count` `what` (at most `max`)" at `location`.
+pub(crate) fn at_most(count: usize, max: usize, what: &str, location: &str) -> Result<()> {
+    if count > max {
+        return Err(Error::limit(location, format!("{count} {what} (at most {max})")));
+    }
+    Ok(())
+}
+
+/// The first `max` of `names`, joined with `, ` (and `…` when there are more), for messages.
+pub(crate) fn listing<S: AsRef<str>>(names: &[S], max: usize) -> String {
+    let mut out: Vec<String> = names.iter().take(max).map(|n| echo(n.as_ref())).collect();
+    if names.len() > max {
+        out.push(format!("… ({} in all)", names.len()));
+    }
+    out.join(", ")
 }
 
 /// A document that must be a JSON object (serde would also accept a derived
@@ -92,17 +119,127 @@ pub(crate) fn at_file(mut e: Error, file: &str) -> Error {
     e
 }
 
-/// Deserialize a document, with the JSON path of any error (and line/column from serde_json).
-pub(crate) fn from_json<T: DeserializeOwned>(text: &str, file: &str) -> Result<T> {
+/// Any JSON value, read and dropped: checks the syntax (with the JSON path
+/// of an error) without building anything.
+struct Skim;
+
+impl<'de> Deserialize<'de> for Skim {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        struct SkimVisitor;
+        impl<'de> Visitor<'de> for SkimVisitor {
+            type Value = Skim;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a JSON value")
+            }
+            fn visit_bool<E>(self, _: bool) -> std::result::Result<Skim, E> {
+                Ok(Skim)
+            }
+            fn visit_i64<E>(self, _: i64) -> std::result::Result<Skim, E> {
+                Ok(Skim)
+            }
+            fn visit_u64<E>(self, _: u64) -> std::result::Result<Skim, E> {
+                Ok(Skim)
+            }
+            fn visit_f64<E>(self, _: f64) -> std::result::Result<Skim, E> {
+                Ok(Skim)
+            }
+            fn visit_str<E>(self, _: &str) -> std::result::Result<Skim, E> {
+                Ok(Skim)
+            }
+            fn visit_unit<E>(self) -> std::result::Result<Skim, E> {
+                Ok(Skim)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Skim, A::Error> {
+                while seq.next_element::<Skim>()?.is_some() {}
+                Ok(Skim)
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> std::result::Result<Skim, A::Error> {
+                while map.next_key::<String>()?.is_some() {
+                    map.next_value::<Skim>()?;
+                }
+                Ok(Skim)
+            }
+        }
+        deserializer.deserialize_any(SkimVisitor)
+    }
+}
+
+/// The first place where arrays and objects nest deeper than [`MAX_JSON_DEPTH`],
+/// as (line, column), both from 1; one pass over the bytes.
+fn too_deep(text: &str) -> Option<(usize, usize)> {
+    let (mut depth, mut line, mut column) = (0usize, 1, 0);
+    let (mut in_string, mut escaped) = (false, false);
+    for &b in text.as_bytes() {
+        if b == b'\n' {
+            line += 1;
+            column = 0;
+        } else if b & 0xC0 != 0x80 {
+            column += 1; // a character starts here (UTF-8 continuation bytes do not count)
+        }
+        if in_string {
+            match b {
+                _ if escaped => escaped = false,
+                b'\\' => escaped = true,
+                b'"' => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        match b {
+            b'"' => in_string = true,
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_JSON_DEPTH {
+                    return Some((line, column));
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// `file: path` for a serde error at `path` (just `file` at the top).
+fn serde_error(e: serde_path_to_error::Error<serde_json::Error>, file: &str) -> Error {
+    // serde_path_to_error writes `?` for a place it could not name (after the last field).
+    let path = e.path().to_string();
+    let path = path.trim_end_matches('?').trim_end_matches('.');
+    let location = if path.is_empty() || path == "." { file.to_string() } else { format!("{file}: {path}") };
+    let inner = e.into_inner();
+    let message = match inner.classify() {
+        serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
+            format!("{inner} (the file is not valid JSON)")
+        }
+        _ => inner.to_string(),
+    };
+    Error::invalid(location, message)
+}
+
+/// Check that `text` is one well-formed JSON value within the size and
+/// nesting limits, before reading it as anything: a syntax error is reported
+/// as one (with the JSON path, line and column), whatever the file holds.
+pub(crate) fn check_json(text: &str, file: &str) -> Result<()> {
     if text.len() > MAX_FILE_BYTES {
         return Err(Error::limit(file, format!("the file has {} bytes (at most {MAX_FILE_BYTES})", text.len())));
     }
+    if let Some((line, column)) = too_deep(text) {
+        return Err(Error::limit(
+            file,
+            format!("arrays and objects nested deeper than {MAX_JSON_DEPTH} levels at line {line} column {column}"),
+        ));
+    }
     let mut de = serde_json::Deserializer::from_str(text);
-    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let path = e.path().to_string();
-        let location = if path == "." { file.to_string() } else { format!("{file}: {path}") };
-        Error::invalid(location, e.into_inner().to_string())
-    })?;
+    serde_path_to_error::deserialize::<_, Skim>(&mut de).map_err(|e| serde_error(e, file))?;
+    de.end().map_err(|e| Error::invalid(file, format!("{e} (the file is not valid JSON)")))
+}
+
+/// Deserialize a document, with the JSON path of any error (and line/column
+/// from serde_json); the syntax and the limits of [`check_json`] come first.
+pub(crate) fn from_json<T: DeserializeOwned>(text: &str, file: &str) -> Result<T> {
+    check_json(text, file)?;
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| serde_error(e, file))?;
     de.end().map_err(|e| Error::invalid(file, e.to_string()))?;
     Ok(value)
 }

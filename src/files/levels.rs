@@ -3,20 +3,19 @@
 //! first), each a list of names (paper, "Background"; `docs/algorithm.md`, "Background —
 //! plausibility models").
 
-use super::json::Named;
-use crate::error::{Error, Result};
-use crate::logic::Language;
+use super::json::{at_most, listing, Named};
+use crate::error::{echo, Error, Result};
+use crate::logic::{Language, MAX_AGENTS};
 use crate::model::Plausibility;
+use std::collections::HashMap;
 
 /// Per agent (by name): classes → rank levels → element names.
 pub(crate) type NamedLevels = Named<Vec<Vec<Vec<String>>>>;
 
-/// Index of each name in `names`, or the error for an unknown one at `location`.
-fn index_of(names: &[String], name: &str, what: &str, location: &str) -> Result<usize> {
-    names.iter().position(|n| n == name).ok_or_else(|| {
-        let known = names.iter().take(12).cloned().collect::<Vec<_>>().join(", ");
-        let more = if names.len() > 12 { ", …" } else { "" };
-        Error::invalid(location, format!("unknown {what} {name:?} ({what}s: {known}{more})"))
+/// Index of `name` in `names` (through `index`), or the error for an unknown one at `location`.
+fn index_of(index: &HashMap<&str, usize>, names: &[String], name: &str, what: &str, location: &str) -> Result<usize> {
+    index.get(name).copied().ok_or_else(|| {
+        Error::invalid(location, format!("unknown {what} {:?} ({what}s: {})", echo(name), listing(names, 12)))
     })
 }
 
@@ -30,14 +29,16 @@ pub(crate) fn plausibility(
     path: &str,
     what: &str,
 ) -> Result<Plausibility> {
+    at_most(levels.len(), MAX_AGENTS, "agents", path)?;
     if let Some((_, name)) = levels.duplicate() {
         return Err(Error::invalid(format!("{path}.{name}"), format!("agent {name} is given twice")));
     }
+    let index: HashMap<&str, usize> = names.iter().enumerate().map(|(i, n)| (n.as_str(), i)).collect();
     for (agent, _) in &levels.0 {
         if language.agent(agent).is_none() {
             return Err(Error::invalid(
                 format!("{path}.{agent}"),
-                format!("unknown agent {agent:?} (agents: {})", language.agents().join(", ")),
+                format!("unknown agent {:?} (agents: {})", echo(agent), language.agents().join(", ")),
             ));
         }
     }
@@ -61,11 +62,14 @@ pub(crate) fn plausibility(
                 let mut level_indices = Vec::new();
                 for (m, name) in level.iter().enumerate() {
                     let at = format!("{here}[{k}][{l}][{m}]");
-                    let i = index_of(names, name, what, &at)?;
+                    let i = index_of(&index, names, name, what, &at)?;
                     if let Some(first) = &seen[i] {
                         return Err(Error::invalid(
                             at,
-                            format!("{what} {name} is already at {first}: each {what} is in exactly one class, once"),
+                            format!(
+                                "{what} {} is already at {first}: each {what} is in exactly one class, once",
+                                echo(name)
+                            ),
                         ));
                     }
                     seen[i] = Some(at);

@@ -8,23 +8,27 @@
 //! formula or constraint that does not parse also carries the character
 //! position ([`Error::report`] adds the caret line).
 
-use super::json::{at_file, from_json, read_text, Named, ObjectOnly};
+use super::json::{at_file, at_most, from_json, listing, read_text, Named, ObjectOnly};
 use super::levels::{plausibility, NamedLevels};
-use crate::error::{Error, Result};
+use super::names::Names;
+use crate::error::{close_names, echo, Error, Result};
 use crate::kb::Reasoner;
 use crate::logic::{
     is_identifier, parse_constraint, parse_formula_at, ConstraintId, ConstraintKind, Expr, Formula, Language, VarId,
-    Vocabulary,
+    Vocabulary, MAX_AGENTS, MAX_DOMAIN, MAX_TIME_POINTS, MAX_VARIABLES,
 };
 use crate::model::{PlausibilityModel, State, MAX_WORLDS};
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
 use std::rc::Rc;
 
 /// Most formulas one model file may list.
 pub const MAX_MODEL_FORMULAS: usize = 4096;
+/// Most named constraints one model or case file may declare.
+pub const MAX_NAMED_CONSTRAINTS: usize = 1024;
 
 /// The JSON document of a model file, as written (names, not ids).
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -243,29 +247,49 @@ pub(crate) fn guard_assignments(
     }
 }
 
-fn vocabulary(doc: &ModelDocument) -> Result<Vocabulary> {
-    let mut voc = Vocabulary::new();
-    if let Some((_, name)) = doc.variables.duplicate() {
-        return Err(Error::invalid(format!("variables.{name}"), format!("variable {name} is given twice")));
+/// Every count limit of a model file, checked before anything else is read:
+/// the work after them is linear in what they bound.
+fn check_limits(doc: &ModelDocument) -> Result<()> {
+    at_most(doc.variables.len(), MAX_VARIABLES, "decision variables", "variables")?;
+    for (name, values) in &doc.variables.0 {
+        at_most(values.len(), MAX_DOMAIN, "values", &format!("variables.{}", echo(name)))?;
     }
+    at_most(doc.time_points.len(), MAX_TIME_POINTS, "time points", "time_points")?;
+    at_most(doc.agents.len(), MAX_AGENTS, "agents", "agents")?;
+    at_most(doc.constraints.len(), MAX_NAMED_CONSTRAINTS, "named constraints", "constraints")?;
+    at_most(doc.worlds.len(), MAX_WORLDS, "worlds", "worlds")?;
+    at_most(doc.plausibility.len(), MAX_AGENTS, "agents", "plausibility")?;
+    at_most(doc.designated.len(), MAX_WORLDS, "designated worlds", "designated")?;
+    at_most(doc.formulas.len(), MAX_MODEL_FORMULAS, "formulas", "formulas")
+}
+
+/// Variables, values, time points, constraints and agents: identifiers, and
+/// one name means one thing (`docs/formats.md`, "Names").
+fn check_names(doc: &ModelDocument) -> Result<()> {
+    let mut names = Names::default();
     for (name, values) in &doc.variables.0 {
         let here = format!("variables.{name}");
-        for (i, v) in values.iter().enumerate() {
-            if !is_identifier(v) {
-                return Err(Error::invalid(
-                    format!("{here}[{i}]"),
-                    format!("value {v:?} is not an identifier (letters, digits and _, not starting with a digit, not a keyword)"),
-                ));
-            }
-            if values[..i].contains(v) {
-                return Err(Error::invalid(format!("{here}[{i}]"), format!("value {v} is given twice")));
-            }
-        }
+        names.declare("variable", name, &here)?;
+        names.values(values.iter().enumerate().map(|(i, v)| (v.as_str(), format!("{here}[{i}]"))))?;
+    }
+    for (name, _) in &doc.time_points.0 {
+        names.declare("time point", name, &format!("time_points.{name}"))?;
+    }
+    for (name, _) in &doc.constraints.0 {
+        names.declare("constraint", name, &format!("constraints.{name}"))?;
+    }
+    for (i, name) in doc.agents.iter().enumerate() {
+        names.declare("agent", name, &format!("agents[{i}]"))?;
+    }
+    Ok(())
+}
+
+fn vocabulary(doc: &ModelDocument) -> Result<Vocabulary> {
+    let mut voc = Vocabulary::new();
+    for (name, values) in &doc.variables.0 {
+        let here = format!("variables.{name}");
         let values: Vec<&str> = values.iter().map(String::as_str).collect();
         voc.add_variable(name, &values).map_err(|e| e.within(&here))?;
-    }
-    if let Some((_, name)) = doc.time_points.duplicate() {
-        return Err(Error::invalid(format!("time_points.{name}"), format!("time point {name} is given twice")));
     }
     for (name, guard) in &doc.time_points.0 {
         let here = format!("time_points.{name}");
@@ -275,6 +299,21 @@ fn vocabulary(doc: &ModelDocument) -> Result<Vocabulary> {
         voc.add_time_point(name, assignments).map_err(|e| e.within(&here))?;
     }
     Ok(voc)
+}
+
+/// The constraints of a knowledge base as written at `here` (`….kb`), each once.
+pub(crate) fn kb_members(kb: &[KbEntry], language: &mut Language, here: &str) -> Result<Vec<ConstraintId>> {
+    let mut members = Vec::with_capacity(kb.len());
+    let mut first: HashMap<ConstraintId, usize> = HashMap::with_capacity(kb.len());
+    for (k, entry) in kb.iter().enumerate() {
+        let at = format!("{here}.kb[{k}]");
+        let c = kb_member(entry, language, &at)?;
+        if let Some(j) = first.insert(c, k) {
+            return Err(Error::invalid(at, format!("the same constraint as {here}.kb[{j}]")));
+        }
+        members.push(c);
+    }
+    Ok(members)
 }
 
 /// The constraint a KB entry names or writes.
@@ -294,26 +333,30 @@ pub(crate) fn kb_member(entry: &KbEntry, language: &mut Language, here: &str) ->
     }
     let voc = language.vocabulary();
     if is_identifier(text) && voc.symbol(text).is_none() && voc.assignments_with_value(text).is_empty() {
-        let mut names: Vec<String> = (0..language.constraint_count() as u32)
-            .filter_map(|c| language.constraint(ConstraintId(c)).name.clone())
+        let names: Vec<&str> = (0..language.constraint_count() as u32)
+            .filter_map(|c| language.constraint(ConstraintId(c)).name.as_deref())
             .collect();
-        names.truncate(12);
-        let known =
-            if names.is_empty() { "none are named".to_string() } else { format!("constraints: {}", names.join(", ")) };
-        return Err(Error::invalid(here, format!("unknown constraint name {text:?} ({known})")));
+        let close = close_names(text, names.iter().copied());
+        let known = if names.is_empty() {
+            "none are named".to_string()
+        } else if !close.is_empty() {
+            format!("did you mean {}?", close.join(", "))
+        } else {
+            format!("constraints: {}", listing(&names, 12))
+        };
+        return Err(Error::invalid(here, format!("unknown constraint name {:?} ({known})", echo(text))));
     }
     let expr = parse_constraint(text, voc).map_err(|e| Error::parse(here, e))?;
     language.intern(&expr, kind).map_err(|e| e.within(here))
 }
 
 fn build(doc: ModelDocument) -> Result<LoadedModel> {
+    check_limits(&doc)?;
+    check_names(&doc)?;
     let voc = vocabulary(&doc)?;
     let agents: Vec<&str> = doc.agents.iter().map(String::as_str).collect();
     let mut language = Language::new(voc, &agents)?;
 
-    if let Some((_, name)) = doc.constraints.duplicate() {
-        return Err(Error::invalid(format!("constraints.{name}"), format!("constraint {name} is given twice")));
-    }
     for (name, entry) in &doc.constraints.0 {
         let here = format!("constraints.{name}");
         let expr = parse_constraint(&entry.constraint, language.vocabulary())
@@ -325,32 +368,22 @@ fn build(doc: ModelDocument) -> Result<LoadedModel> {
     if doc.worlds.is_empty() {
         return Err(Error::invalid("worlds", "a model needs at least one world"));
     }
-    if doc.worlds.len() > MAX_WORLDS {
-        return Err(Error::limit("worlds", format!("{} worlds (at most {MAX_WORLDS})", doc.worlds.len())));
-    }
     let mut reasoner = Reasoner::new(&language);
     let mut names: Vec<String> = Vec::with_capacity(doc.worlds.len());
+    let mut index: HashMap<&str, usize> = HashMap::with_capacity(doc.worlds.len());
     let mut kbs = Vec::with_capacity(doc.worlds.len());
     for (i, world) in doc.worlds.iter().enumerate() {
         let here = format!("worlds[{i}]");
         if world.name.trim().is_empty() {
             return Err(Error::invalid(format!("{here}.name"), "a world needs a name"));
         }
-        if let Some(j) = names.iter().position(|n| *n == world.name) {
+        if let Some(j) = index.insert(&world.name, i) {
             return Err(Error::invalid(
                 format!("{here}.name"),
-                format!("world {} is already worlds[{j}]: world names are unique", world.name),
+                format!("world {} is already worlds[{j}]: world names are unique", echo(&world.name)),
             ));
         }
-        let mut members = Vec::with_capacity(world.kb.len());
-        for (k, entry) in world.kb.iter().enumerate() {
-            let at = format!("{here}.kb[{k}]");
-            let c = kb_member(entry, &mut language, &at)?;
-            if let Some(j) = members.iter().position(|&m| m == c) {
-                return Err(Error::invalid(at, format!("the same constraint as {here}.kb[{j}]")));
-            }
-            members.push(c);
-        }
+        let members = kb_members(&world.kb, &mut language, &here)?;
         names.push(world.name.clone());
         kbs.push(reasoner.kb(members));
     }
@@ -361,26 +394,20 @@ fn build(doc: ModelDocument) -> Result<LoadedModel> {
         return Err(Error::invalid("designated", "a state needs at least one designated world"));
     }
     let mut designated = Vec::with_capacity(doc.designated.len());
+    let mut is_designated = vec![false; names.len()];
     for (i, name) in doc.designated.iter().enumerate() {
         let at = format!("designated[{i}]");
-        let w = names
-            .iter()
-            .position(|n| n == name)
-            .ok_or_else(|| Error::invalid(&at, format!("unknown world {name:?} (worlds: {})", names.join(", "))))?;
-        if designated.contains(&w) {
-            return Err(Error::invalid(at, format!("world {name} is designated twice")));
+        let w = *index.get(name.as_str()).ok_or_else(|| {
+            Error::invalid(&at, format!("unknown world {:?} (worlds: {})", echo(name), listing(&names, 12)))
+        })?;
+        if std::mem::replace(&mut is_designated[w], true) {
+            return Err(Error::invalid(at, format!("world {} is designated twice", echo(name))));
         }
         designated.push(w);
     }
     let model = PlausibilityModel::new(kbs, names, order)?;
     let state = State::new(Rc::new(model), designated)?;
 
-    if doc.formulas.len() > MAX_MODEL_FORMULAS {
-        return Err(Error::limit(
-            "formulas",
-            format!("{} formulas (at most {MAX_MODEL_FORMULAS})", doc.formulas.len()),
-        ));
-    }
     let mut formulas = Vec::with_capacity(doc.formulas.len());
     for (i, entry) in doc.formulas.into_iter().enumerate() {
         let formula = parse_formula_at(&entry.formula, &mut language, &format!("formulas[{i}].formula"))?;

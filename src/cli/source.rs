@@ -11,6 +11,8 @@ use super::{read_stdin, Env, Failure};
 use epike::cases::{load_case, Case, CaseIndex, RandomTask};
 use epike::error::{Error, ErrorKind};
 use epike::files::{load_model, read_text, LoadedModel};
+use serde::de::IgnoredAny;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// The registry read when `--index` is not given.
@@ -39,11 +41,24 @@ pub fn index_path(a: &Args) -> PathBuf {
     PathBuf::from(a.value("--index").unwrap_or(DEFAULT_INDEX))
 }
 
-/// Does this JSON text look like a case file rather than a model file?
-fn is_case_text(text: &str) -> bool {
-    match serde_json::from_str::<serde_json::Value>(text) {
-        Ok(serde_json::Value::Object(m)) => ["ego", "family", "beliefs", "checks"].iter().any(|k| m.contains_key(*k)),
-        _ => false,
+/// What a text holds, told by its top-level fields.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// A JSON object with a field only case files have.
+    Case,
+    /// A JSON object without one.
+    Model,
+    /// Not a JSON object (or not JSON at all): either loader reports why,
+    /// the syntax first, so nothing is guessed.
+    Unknown,
+}
+
+/// The kind of a text: only its top-level keys are kept, the values are skipped.
+fn kind_of(text: &str) -> Kind {
+    match serde_json::from_str::<HashMap<String, IgnoredAny>>(text) {
+        Ok(m) if ["ego", "family", "beliefs", "checks"].iter().any(|k| m.contains_key(*k)) => Kind::Case,
+        Ok(_) => Kind::Model,
+        Err(_) => Kind::Unknown,
     }
 }
 
@@ -156,7 +171,7 @@ fn case_from(src: Source) -> Result<Case, Failure> {
 /// Load a case or a model file, told apart by its fields.
 pub fn load_any(arg: &str, env: &mut Env<'_>, index: &Path) -> Result<Loaded, Failure> {
     let src = read_source(arg, env, index)?;
-    if src.id.is_some() || is_case_text(&src.text) {
+    if src.id.is_some() || kind_of(&src.text) != Kind::Model {
         let file = src.file.clone();
         Ok(Loaded::Case(Box::new(case_from(src)?), file))
     } else {
@@ -175,7 +190,7 @@ pub fn load_case_arg(arg: &str, env: &mut Env<'_>, index: &Path) -> Result<(Case
 
 /// A clear error when a source holds a model file rather than a case.
 fn refuse_model(src: &Source) -> Result<(), Failure> {
-    if src.id.is_none() && !is_case_text(&src.text) && serde_json::from_str::<serde_json::Value>(&src.text).is_ok() {
+    if src.id.is_none() && kind_of(&src.text) == Kind::Model {
         return Err(Failure::Input(Error::invalid(
             src.file.clone(),
             "this is not a case file (a case has \"ego\", \"time_points\", \"beliefs\" or \"model\", …: \
@@ -236,8 +251,11 @@ mod tests {
 
     #[test]
     fn case_text_is_told_from_model_text() {
-        assert!(is_case_text(r#"{"ego": "R"}"#));
-        assert!(!is_case_text(r#"{"agents": ["R"], "worlds": []}"#));
-        assert!(!is_case_text("not json"));
+        assert_eq!(kind_of(r#"{"ego": "R"}"#), Kind::Case);
+        assert_eq!(kind_of(r#"{"agents": ["R"], "worlds": []}"#), Kind::Model);
+        assert_eq!(kind_of("not json"), Kind::Unknown);
+        assert_eq!(kind_of(r#"{"ego": "R", "checks": [],}"#), Kind::Unknown);
+        // Deep nesting is skipped without recursion; the loader then refuses it.
+        assert_eq!(kind_of(&format!("{{\"ego\": {}{}}}", "[".repeat(100_000), "]".repeat(100_000))), Kind::Case);
     }
 }

@@ -1,5 +1,7 @@
 //! Hand-written argument parsing for the `epike` commands: positional
-//! arguments, boolean flags, flags with a value, `-h`/`--help`, and `--`.
+//! arguments, boolean flags, flags with a value, `-h`/`--help`, and `--`
+//! (`docs/cli.md`). A flag with a value takes one value: giving it twice is
+//! an error that names it; a boolean flag given twice is the flag.
 
 /// The parsed arguments of one command.
 #[derive(Debug, Default)]
@@ -54,7 +56,9 @@ impl Args {
                     }
                     None => return Err(format!("{f} needs a value")),
                 };
-                out.values.retain(|(g, _)| *g != f);
+                if let Some((_, first)) = out.values.iter().find(|(g, _)| *g == f) {
+                    return Err(format!("{f} is given twice ({first:?} and {value:?}): give it once"));
+                }
                 out.values.push((f, value));
                 continue;
             }
@@ -108,5 +112,12 @@ mod tests {
         assert!(Args::parse(&strings(&["--bogus"]), &[], &[]).is_err());
         assert!(Args::parse(&strings(&["--rounds"]), &[], &["--rounds"]).is_err());
         assert!(a.number("--seed", 0, 5, 9).is_err());
+    }
+
+    #[test]
+    fn args_a_valued_flag_given_twice_is_an_error_naming_it() {
+        let e = Args::parse(&strings(&["--seed", "1", "--seed=2"]), &[], &["--seed"]).unwrap_err();
+        assert_eq!(e, r#"--seed is given twice ("1" and "2"): give it once"#);
+        assert!(Args::parse(&strings(&["--json", "--json"]), &["--json"], &[]).is_ok());
     }
 }

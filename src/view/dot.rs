@@ -2,9 +2,32 @@
 //! bases, designated worlds bold, one colour per agent, `dir=both` for
 //! equally plausible worlds (the legend of the paper's Figure 1,
 //! "Background"). Every user string is escaped for DOT's quoted strings.
+//!
+//! The picture grows linearly with the model (`docs/formats.md`, "Limits"):
+//! a world's box lists at most `MAX_BOX_LINES` (12) constraints, a line or a
+//! name is cut at `MAX_LINE_CHARS` (120) characters, and when more than
+//! `JUNCTION_ABOVE` (16) arrows would join two rank levels of a class they go
+//! through one small dot (every world with a line into the dot finds every
+//! world the dot points to strictly more plausible).
 
 use super::model_graph::{EdgeKind, ModelGraph};
+use std::collections::HashSet;
 use std::fmt::Write;
+
+/// Most constraints listed in one world's box; the rest are counted.
+const MAX_BOX_LINES: usize = 12;
+/// Longest line (a constraint, a world name, a tooltip entry) in characters; longer ones are cut with `…`.
+const MAX_LINE_CHARS: usize = 120;
+/// Two adjacent rank levels joined by more arrows than this are joined through a dot.
+const JUNCTION_ABOVE: usize = 16;
+
+/// `s` cut to `MAX_LINE_CHARS` (120) characters, with `…`.
+fn cut(s: &str) -> String {
+    match s.char_indices().nth(MAX_LINE_CHARS) {
+        None => s.to_string(),
+        Some((i, _)) => format!("{}…", &s[..i]),
+    }
+}
 
 /// One colour per agent (there are at most [`crate::logic::MAX_AGENTS`] agents).
 const AGENT_COLOURS: [&str; 8] =
@@ -49,10 +72,10 @@ impl ModelGraph {
         writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
         writeln!(out, "  edge [fontname=\"Helvetica\"];")?;
         for w in &self.worlds {
-            let mut label = escape(&w.name);
+            let mut label = escape(&cut(&w.name));
             label.push_str("\\n");
             let mut tooltip = Vec::new();
-            let mut hidden = 0;
+            let (mut hidden, mut listed, mut unlisted) = (0, 0, 0);
             if w.constraints.is_empty() {
                 label.push_str("{}\\l");
             }
@@ -61,16 +84,24 @@ impl ModelGraph {
                     hidden += 1;
                     continue;
                 }
+                if listed == MAX_BOX_LINES {
+                    unlisted += 1;
+                    continue;
+                }
+                listed += 1;
                 let mark = if c.differs { "* " } else { "" };
                 let line = match &c.name {
                     Some(n) => format!("{mark}{n} = {}", c.text),
                     None => format!("{mark}{}", c.text),
                 };
-                label.push_str(&escape(&line));
+                label.push_str(&escape(&cut(&line)));
                 label.push_str("\\l");
                 if let (Some(n), Some(l)) = (&c.name, &c.label) {
-                    tooltip.push(format!("{n}: {l}"));
+                    tooltip.push(cut(&format!("{n}: {l}")));
                 }
+            }
+            if unlisted > 0 {
+                label.push_str(&format!("+ {unlisted} more constraint{}\\l", if unlisted == 1 { "" } else { "s" }));
             }
             if hidden > 0 {
                 label.push_str(&format!("+ {hidden} encoding constraint{}\\l", if hidden == 1 { "" } else { "s" }));
@@ -87,8 +118,33 @@ impl ModelGraph {
             }
             writeln!(out, "  w{} [{attrs}];", w.index)?;
         }
+        // Adjacent rank levels joined by many arrows: (agent, class, rank of the less plausible level).
+        let mut place = vec![Vec::new(); self.orders.len()];
+        let mut junctions = Vec::new();
+        for (a, classes) in self.orders.iter().enumerate() {
+            place[a] = vec![(0, 0); self.worlds.len()];
+            for (k, levels) in classes.iter().enumerate() {
+                for (r, level) in levels.iter().enumerate() {
+                    for &w in level {
+                        if let Some(p) = place[a].get_mut(w) {
+                            *p = (k, r);
+                        }
+                    }
+                    if r > 0 && level.len().saturating_mul(levels[r - 1].len()) > JUNCTION_ABOVE {
+                        junctions.push((a, k, r));
+                    }
+                }
+            }
+        }
+        let joined: HashSet<(usize, usize, usize)> = junctions.iter().copied().collect();
+        let agent_name = |a: usize| escape(&cut(self.agents.get(a).map_or("?", String::as_str)));
         for e in &self.edges {
-            let name = self.agents.get(e.agent).map_or("?", String::as_str);
+            if e.kind == EdgeKind::MorePlausible {
+                let (k, r) = place.get(e.agent).and_then(|p| p.get(e.from)).copied().unwrap_or_default();
+                if joined.contains(&(e.agent, k, r)) {
+                    continue;
+                }
+            }
             let colour = agent_colour(e.agent);
             let dir = if e.kind == EdgeKind::EquallyPlausible { ", dir=both" } else { "" };
             writeln!(
@@ -96,10 +152,30 @@ impl ModelGraph {
                 "  w{} -> w{} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\"{dir}];",
                 e.from,
                 e.to,
-                escape(name)
+                agent_name(e.agent)
             )?;
         }
-        let legend: String = self.legend.iter().map(|l| format!("{}\\l", escape(l))).collect();
+        for &(a, k, r) in &junctions {
+            let colour = agent_colour(a);
+            let levels = &self.orders[a][k];
+            writeln!(out, "  j{a}_{k}_{r} [shape=point, width=0.08, color=\"{colour}\"];")?;
+            for &from in &levels[r] {
+                writeln!(out, "  w{from} -> j{a}_{k}_{r} [color=\"{colour}\", dir=none];")?;
+            }
+            for &to in &levels[r - 1] {
+                writeln!(
+                    out,
+                    "  j{a}_{k}_{r} -> w{to} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\"];",
+                    agent_name(a)
+                )?;
+            }
+        }
+        let mut legend: String = self.legend.iter().map(|l| format!("{}\\l", escape(l))).collect();
+        if !junctions.is_empty() {
+            legend.push_str(&format!(
+                "Arrows through a dot (more than {JUNCTION_ABOVE} between two rank levels): every world with a line into the dot finds every world the dot points to strictly more plausible.\\l"
+            ));
+        }
         writeln!(out, "  labelloc=b;")?;
         writeln!(out, "  labeljust=l;")?;
         writeln!(out, "  fontsize=10;")?;

@@ -237,7 +237,14 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
     }
 
     let truth = case.initial.model().name(f.truth);
-    let of = f.all_subplans.map_or(String::new(), |n| format!(" of {n}"));
+    let of = match f.all_subplans {
+        Some(n) => format!(" of {n}"),
+        // More full assignments than a u128 holds: say how many digits.
+        None => {
+            let digits: f64 = voc.variables().iter().map(|v| (v.values.len() as f64).log10()).sum();
+            format!(" of about 10^{}", digits.floor())
+        }
+    };
     if f.too_many {
         writeln!(
             out,

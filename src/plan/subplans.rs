@@ -31,7 +31,10 @@ fn extend(
     let vars = language.vocabulary().variables();
     if prefix.len() == vars.len() {
         if out.len() >= MAX_SUBPLANS {
-            return Err(Error::limit("", format!("more than {MAX_SUBPLANS} feasible subplans")));
+            return Err(Error::limit(
+                "",
+                format!("more than {MAX_SUBPLANS} feasible subplans (plan::MAX_SUBPLANS): too many to enumerate"),
+            ));
         }
         out.push(prefix.iter().map(|&(_, d)| d).collect());
         return Ok(());

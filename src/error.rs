@@ -206,3 +206,43 @@ impl From<ParseError> for Error {
 
 /// Result with the library's error.
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn caret(source: &str, position: usize) -> String {
+        ParseError { source: source.to_string(), position, message: String::new() }.caret()
+    }
+
+    #[test]
+    fn error_caret_shows_short_texts_whole_and_long_ones_around_the_position() {
+        assert_eq!(caret("a &\tb", 4), "a & b\n    ^");
+        let long: String = (0..300).map(|i| char::from(b'a' + (i % 26) as u8)).collect();
+        let c = caret(&long, 150);
+        let (line, mark) = c.split_once('\n').unwrap();
+        assert_eq!(line.chars().count(), 2 * CARET_CONTEXT + 2);
+        assert!(line.starts_with('…') && line.ends_with('…'));
+        assert_eq!(line.chars().nth(mark.len() - 1), long.chars().nth(150));
+        assert!(caret(&long, 3).starts_with(&long[..43]));
+        assert!(caret(&long, 300).ends_with(&format!("{}^", " ".repeat(CARET_CONTEXT + 1))));
+    }
+
+    #[test]
+    fn error_echo_and_display_are_bounded() {
+        assert_eq!(echo("short"), "short");
+        assert_eq!(echo(&"x".repeat(100)), format!("{}…", "x".repeat(ECHO_CHARS)));
+        let e = Error::invalid("y".repeat(10_000), "z".repeat(100_000));
+        assert!(e.to_string().len() < 2 * DISPLAY_CHARS, "{}", e.to_string().len());
+        assert!(e.to_string().contains("characters left out"));
+    }
+
+    #[test]
+    fn error_close_names_are_near_in_edit_distance() {
+        assert_eq!(close_names("C9", ["C1", "C2", "mug", "C1"]), ["C1", "C2"]);
+        assert_eq!(close_names("muug", ["mug", "glass"]), ["mug"]);
+        assert!(close_names("zebra", ["C1", "mug"]).is_empty());
+        assert!(close_names(&"q".repeat(1000), ["q"]).is_empty());
+        assert_eq!(distance(&['k', 'i', 't'], &['s', 'i', 't', 's']), 2);
+    }
+}

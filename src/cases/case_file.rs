@@ -436,6 +436,7 @@ fn from_beliefs(
     let mut pieces = Vec::new();
     // The constraints described so far, with where; and how many worlds the product will have.
     let mut described: HashMap<ConstraintId, String> = HashMap::new();
+    let mut chosen_at: HashMap<VarId, String> = HashMap::new();
     let mut worlds = 1usize;
     for (i, b) in beliefs.iter().enumerate() {
         let here = format!("beliefs[{i}]");
@@ -487,6 +488,12 @@ fn from_beliefs(
                 let v = voc.variable_id(variable).ok_or_else(|| {
                     Error::invalid(format!("{at}.variable"), format!("unknown decision variable {:?}", echo(variable)))
                 })?;
+                if let Some(first) = chosen_at.insert(v, format!("{at}.variable")) {
+                    return Err(Error::invalid(
+                        format!("{at}.variable"),
+                        format!("the choice of {variable} is described twice (first at {first})"),
+                    ));
+                }
                 let candidates: Vec<u32> = match candidates {
                     Some(cs) => choice_values(voc, v, cs, &format!("{at}.candidates"))?,
                     None => (0..voc.variable(v).values.len() as u32).collect(),

@@ -264,8 +264,9 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
 
     writeln!(
         out,
-        "\nInitial model (M, w*): {} worlds; the true world w* = {truth} is designated",
-        f.graph.worlds.len()
+        "\nInitial model (M, w*): {} world{}; the true world w* = {truth} is designated",
+        f.graph.worlds.len(),
+        if f.graph.worlds.len() == 1 { "" } else { "s" }
     )?;
     out.push_str(&worlds_text(&f.graph));
 

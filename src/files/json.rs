@@ -368,6 +368,19 @@ mod tests {
     }
 
     #[test]
+    fn json_nesting_is_counted_outside_strings_only() {
+        let ok = format!("{}\"[[{{\\\"[\"{}", "[".repeat(MAX_JSON_DEPTH), "]".repeat(MAX_JSON_DEPTH));
+        assert_eq!(too_deep(&ok), None, "{ok}");
+        let deep = format!("[\n{}", "[".repeat(MAX_JSON_DEPTH));
+        assert_eq!(too_deep(&deep), Some((2, MAX_JSON_DEPTH)));
+        let e = check_json(&deep, "d.json").unwrap_err();
+        assert!(matches!(e.kind, ErrorKind::Limit(_)), "{e}");
+        let e = check_json("{\"a\": [1,]}", "t.json").unwrap_err();
+        assert_eq!(e.location, "t.json: a");
+        assert!(e.to_string().contains("at line 1 column 10 (the file is not valid JSON)"), "{e}");
+    }
+
+    #[test]
     fn json_layout_writes_two_levels() {
         let mut l = Layout::default();
         l.field("a", compact(&[1, 2]));

@@ -106,4 +106,12 @@ mod tests {
         let e = n.declare("agent", "Rö", "agents.Rö").unwrap_err();
         assert_eq!(e.location, "agents.Rö");
     }
+
+    #[test]
+    fn names_identifier_rule_says_what_is_identifier_accepts() {
+        // The message promises "at most 64 characters".
+        assert!(IDENTIFIER.contains("at most 64 characters"));
+        assert!(is_identifier(&"a".repeat(64)));
+        assert!(!is_identifier(&"a".repeat(65)));
+    }
 }

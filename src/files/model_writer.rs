@@ -14,18 +14,25 @@ use super::model_file::{ConstraintEntry, FormulaEntry, KbEntry, KindName, Kinded
 use crate::kb::Reasoner;
 use crate::logic::{ConstraintId, ConstraintKind, Expr, Language};
 use crate::model::State;
+use std::collections::{HashMap, HashSet};
 
-/// World names, made unique (and non-empty) for a file.
+/// World names, made unique (and non-empty) for a file; hash sets keep it
+/// linear when many names are equal.
 fn unique_names(names: &[String]) -> Vec<String> {
+    let given: HashSet<&str> = names.iter().map(String::as_str).collect();
+    let mut taken: HashSet<String> = HashSet::with_capacity(names.len());
+    // The next suffix to try for each base, so that equal names do not retry from 2.
+    let mut next: HashMap<String, usize> = HashMap::new();
     let mut out: Vec<String> = Vec::with_capacity(names.len());
     for (i, n) in names.iter().enumerate() {
         let base = if n.trim().is_empty() { format!("w{i}") } else { n.clone() };
         let mut name = base.clone();
-        let mut k = 2;
-        while out.contains(&name) || (name != *n && names.contains(&name)) {
+        let k = next.entry(base.clone()).or_insert(2);
+        while taken.contains(&name) || (name != *n && given.contains(name.as_str())) {
             name = format!("{base}#{k}");
-            k += 1;
+            *k += 1;
         }
+        taken.insert(name.clone());
         out.push(name);
     }
     out

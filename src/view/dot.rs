@@ -171,7 +171,8 @@ impl ModelGraph {
             }
         }
         let mut legend: String = self.legend.iter().map(|l| format!("{}\\l", escape(l))).collect();
-        if !junctions.is_empty() {
+        // A picture drawn without its legend (the page draws its own) gets no line about dots either.
+        if !junctions.is_empty() && !self.legend.is_empty() {
             legend.push_str(&format!(
                 "Arrows through a dot (more than {JUNCTION_ABOVE} between two rank levels): every world with a line into the dot finds every world the dot points to strictly more plausible.\\l"
             ));

@@ -431,7 +431,7 @@ mod tests {
     fn model_file_case1_loads_with_its_formulas() {
         let m = load_model(CASE1, "case1.json").unwrap();
         assert_eq!(m.language.agents(), ["R", "H"]);
-        assert_eq!(m.state.model().names(), ["w1", "w2"]);
+        assert_eq!(m.state.model().names().iter().map(|n| &**n).collect::<Vec<&str>>(), ["w1", "w2"]);
         assert_eq!(m.state.designated(), [0]);
         assert_eq!(m.formulas.len(), 4);
         assert!(m.formulas.iter().all(|f| f.expect == Some(true)));

@@ -61,7 +61,8 @@ pub fn write_model(
 ) -> String {
     let voc = language.vocabulary();
     let model = state.model();
-    let names = unique_names(model.names());
+    let given: Vec<String> = model.names().iter().map(|n| n.to_string()).collect();
+    let names = unique_names(&given);
     let mut doc = Layout::default();
     if let Some(d) = description {
         doc.field("description", compact(d));

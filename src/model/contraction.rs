@@ -152,7 +152,7 @@ impl State {
             }
         }
         let kbs: Vec<KbId> = first.iter().map(|&w| model.kb(w)).collect();
-        let names: Vec<String> = first.iter().map(|&w| model.name(w).to_string()).collect();
+        let names: Vec<Rc<str>> = first.iter().map(|&w| model.names()[w].clone()).collect();
         let mut class = Vec::with_capacity(agents);
         let mut rank = Vec::with_capacity(agents);
         for a in 0..agents {
@@ -171,7 +171,7 @@ impl State {
         }
         let order = Plausibility::new(model.agents(), count, class, rank)
             .expect("contraction keeps the shape of the plausibility order");
-        let model = PlausibilityModel::new(kbs, names, order).expect("contraction keeps a valid model");
+        let model = PlausibilityModel::with_shared_names(kbs, names, order).expect("contraction keeps a valid model");
         let designated = self.designated().iter().map(|&w| colour[w] as usize).collect();
         State::new(Rc::new(model), designated).expect("contraction keeps designated worlds")
     }

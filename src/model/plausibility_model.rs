@@ -4,6 +4,7 @@
 use super::plausibility::Plausibility;
 use crate::error::{Error, Result};
 use crate::kb::KbId;
+use std::rc::Rc;
 
 /// Most worlds a model may have (also bounds every update's product).
 pub const MAX_WORLDS: usize = 4096;
@@ -15,13 +16,19 @@ pub type WorldId = usize;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PlausibilityModel {
     kbs: Vec<KbId>,
-    names: Vec<String>,
+    names: Vec<Rc<str>>,
     order: Plausibility,
 }
 
 impl PlausibilityModel {
     /// A model from its worlds' KBs and names and the plausibility order.
     pub fn new(kbs: Vec<KbId>, names: Vec<String>, order: Plausibility) -> Result<Self> {
+        Self::with_shared_names(kbs, names.into_iter().map(Rc::from).collect(), order)
+    }
+
+    /// [`PlausibilityModel::new`] with names that other models may share
+    /// (updates and contraction keep them without copying).
+    pub fn with_shared_names(kbs: Vec<KbId>, names: Vec<Rc<str>>, order: Plausibility) -> Result<Self> {
         if kbs.is_empty() {
             return Err(Error::invalid("worlds", "a model needs at least one world"));
         }
@@ -68,7 +75,7 @@ impl PlausibilityModel {
     }
 
     /// All world names.
-    pub fn names(&self) -> &[String] {
+    pub fn names(&self) -> &[Rc<str>] {
         &self.names
     }
 
@@ -79,6 +86,6 @@ impl PlausibilityModel {
 
     /// The world called `name`.
     pub fn world(&self, name: &str) -> Option<WorldId> {
-        self.names.iter().position(|n| n == name)
+        self.names.iter().position(|n| &**n == name)
     }
 }

@@ -90,7 +90,7 @@ impl State {
     pub fn map_kbs(&self, mut f: impl FnMut(KbId) -> KbId) -> State {
         let m = &self.model;
         let kbs = m.kbs().iter().map(|&kb| f(kb)).collect();
-        let model = PlausibilityModel::new(kbs, m.names().to_vec(), m.order().clone())
+        let model = PlausibilityModel::with_shared_names(kbs, m.names().to_vec(), m.order().clone())
             .expect("changing KBs keeps the shape of a valid model");
         State { model: Rc::new(model), designated: self.designated.clone() }.contracted()
     }

@@ -97,9 +97,9 @@ impl State {
             .iter()
             .map(|&(w, s)| {
                 if action.events().len() == 1 {
-                    model.name(w).to_string()
+                    model.names()[w].clone()
                 } else {
-                    format!("{}.{}", model.name(w), action.events()[s].name)
+                    Rc::from(format!("{}.{}", model.name(w), action.events()[s].name))
                 }
             })
             .collect();
@@ -114,7 +114,7 @@ impl State {
             rank.push(pairs.iter().map(|&(w, s)| eo.rank(a, s) * MAX_WORLDS as u32 + wo.rank(a, w)).collect());
         }
         let order = Plausibility::new(agents, pairs.len(), class, rank)?;
-        let model = PlausibilityModel::new(kbs, names, order)?;
+        let model = PlausibilityModel::with_shared_names(kbs, names, order)?;
         Ok((State::new(Rc::new(model), designated)?, pairs))
     }
 }

@@ -122,7 +122,7 @@ fn workload(m: &mut LoadedModel, rounds: u64, seed: u64) -> Result<Work> {
                 m.reasoner.kb(members)
             })
             .collect();
-        let model = PlausibilityModel::new(kbs, base.names().to_vec(), base.order().clone())?;
+        let model = PlausibilityModel::with_shared_names(kbs, base.names().to_vec(), base.order().clone())?;
         let state = State::new(Rc::new(model), initial.designated().to_vec())?;
         let mut truth = Truth::new(state.model());
         for f in &formulas {

@@ -158,13 +158,35 @@ impl State {
         for a in 0..agents {
             let sigs = ClassSignatures::new(order, a, &colour, &mut scratch, &mut ranks);
             let reps: Vec<u32> = first.iter().map(|&w| order.class(a, w)).collect();
-            let (ids, _) = rank_slices(count, |b| sigs.of(reps[b]), &mut sorter);
-            class.push(ids);
+            // The new world's class: its representative's class signature,
+            // numbered by sorted order. Number each class's signature once,
+            // then the representatives by those numbers (the same order, and
+            // no signature compared once per world).
+            let classes = sigs.start.len() - 1;
+            rank_slices_into(classes, |k| sigs.of(k as u32), &mut sorter, &mut ids);
+            let class_ids: Vec<u32> = reps.iter().map(|&k| ids[k as usize]).collect();
+            let (new_class, _) = rank_slices(count, |b| std::slice::from_ref(&class_ids[b]), &mut sorter);
+            class.push(new_class);
+            // Its rank: the dense rank of its own colour in that signature
+            // (pairs are sorted by colour).
             rank.push(
                 (0..count)
                     .map(|b| {
                         let pairs = sigs.of(reps[b]);
-                        pairs.chunks_exact(2).find(|p| p[0] == b as u32).map_or(0, |p| p[1])
+                        let (mut lo, mut hi) = (0, pairs.len() / 2);
+                        while lo < hi {
+                            let mid = (lo + hi) / 2;
+                            if pairs[2 * mid] < b as u32 {
+                                lo = mid + 1;
+                            } else {
+                                hi = mid;
+                            }
+                        }
+                        if 2 * lo < pairs.len() && pairs[2 * lo] == b as u32 {
+                            pairs[2 * lo + 1]
+                        } else {
+                            0
+                        }
                     })
                     .collect::<Vec<u32>>(),
             );

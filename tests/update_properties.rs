@@ -563,7 +563,7 @@ fn with_duplicate(state: &State, w: usize) -> State {
     let m = state.model();
     let mut kbs = m.kbs().to_vec();
     kbs.push(m.kb(w));
-    let mut names = m.names().to_vec();
+    let mut names: Vec<String> = m.names().iter().map(|n| n.to_string()).collect();
     names.push(format!("{}'", m.name(w)));
     let class: Vec<Vec<u32>> = (0..m.agents())
         .map(|a| (0..m.len()).map(|v| m.order().class(a, v)).chain([m.order().class(a, w)]).collect())

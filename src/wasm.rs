@@ -61,7 +61,7 @@ use crate::logic::{parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr
 use crate::model::{State, Truth};
 use crate::plan::feasible_subplans;
 use crate::search::{tree_dot, Act, ActKind, NodeView, RootAction, StateId, StopReason, Tree, MAX_ITERATIONS};
-use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph};
+use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph, MAX_DRAWN_WORLDS};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
@@ -290,7 +290,11 @@ struct ViewData {
     /// The picture as Graphviz DOT, with its legend (for export).
     dot: String,
     /// The same without the legend, for the page (which draws its own).
+    /// Both are empty, and the graph lists no arrows, when the model has more
+    /// than [`MAX_DRAWN_WORLDS`] worlds; `no_picture` then says why.
     picture_dot: String,
+    /// Why there is no picture, when there is none.
+    no_picture: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -398,7 +402,18 @@ fn view(o: &mut Opened, chain: Vec<String>) -> Result<ViewData, Error> {
     let View { state, considered, .. } = view_state(&o.model, &chain)?;
     let mut graph = ModelGraph::new(&o.model.language, &mut o.model.reasoner, &state);
     let words = world_words(&graph, o.words.as_ref());
+    let worlds = graph.worlds.len();
+    let no_picture = (worlds > MAX_DRAWN_WORLDS).then(|| {
+        format!(
+            "This model has {worlds} worlds: too many to draw (pictures have at most {MAX_DRAWN_WORLDS}). \
+             Its worlds are listed below; a formula can still be checked on them."
+        )
+    });
+    if no_picture.is_some() {
+        graph.edges = Vec::new();
+    }
     let (dot, picture_dot) = match &o.words {
+        _ if no_picture.is_some() => (String::new(), String::new()),
         None => {
             let dot = graph.to_dot();
             let legend = std::mem::take(&mut graph.legend);
@@ -417,6 +432,7 @@ fn view(o: &mut Opened, chain: Vec<String>) -> Result<ViewData, Error> {
         words,
         dot,
         picture_dot,
+        no_picture,
     })
 }
 

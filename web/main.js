@@ -11,7 +11,7 @@
 // reproduces it: runs are deterministic, and the page replays them.
 
 import { WorkerClient } from "./worker-client.js";
-import { $, h, download, safeName, thinks, score } from "./lib/dom.js";
+import { $, h, fill, download, safeName, thinks, score } from "./lib/dom.js";
 import { ModelView } from "./views/model-view.js";
 import { TreeView } from "./views/tree-view.js";
 import { batchChart, seedTables } from "./views/batch-view.js";
@@ -1195,7 +1195,8 @@ async function checkEditor() {
   try {
     const info = await core.call("case_info", [text, `${CUSTOM_ID}.json`, CUSTOM_ID]);
     const failed = info.checks.filter((k) => k.actual !== k.expect);
-    result.replaceChildren(
+    fill(
+      result,
       h("p", { class: `verdict ${failed.length ? "false" : "true"}` }, failed.length ? `Loads, but ${failed.length} check${failed.length === 1 ? "" : "s"} fail` : "The case is valid"),
       h("p", {}, `${info.name} — ${info.agents.map((a) => `${a.name} (${a.label})`).join(", ")}; ${info.checks.length} checks.`),
       failed.length ? h("ul", {}, failed.map((k) => h("li", {}, h("code", {}, k.formula), ` is ${k.actual}, expected ${k.expect}`))) : null,
@@ -1204,7 +1205,8 @@ async function checkEditor() {
     return info;
   } catch (e) {
     const d = e.data || { message: e.message };
-    result.replaceChildren(
+    fill(
+      result,
       h("p", { class: "verdict error" }, "The case has an error"),
       d.location ? h("p", { class: "location" }, h("span", { class: "k" }, "Where: "), h("code", {}, d.location)) : null,
       h("p", { class: "message" }, d.message),

@@ -9,3 +9,8 @@ mod model_text;
 pub use dot::{agent_colour, escape as dot_escape};
 pub use model_graph::{kind_name, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode};
 pub use model_text::{model_text, worlds_text};
+
+/// Most worlds a picture of a model is drawn for: beyond it a layout is
+/// unreadable (and Graphviz in the page runs out of memory near a thousand
+/// worlds), so the page lists the worlds without a picture.
+pub const MAX_DRAWN_WORLDS: usize = 64;

@@ -3,6 +3,11 @@
 
 export const $ = (id) => document.getElementById(id);
 
+/** Replace the children of `el` (strings become text nodes; null, undefined and false are left out). */
+export function fill(el, ...children) {
+  el.replaceChildren(...children.flat(Infinity).filter((c) => c !== null && c !== undefined && c !== false));
+}
+
 /** A DOM element with properties and children (strings become text nodes). */
 export function h(tag, props = {}, ...children) {
   const e = document.createElement(tag);

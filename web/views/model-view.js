@@ -4,7 +4,7 @@
 // on demand, and the formula box. Pictures: the core's DOT, laid out by
 // Graphviz in the layout worker, sanitized (render/model.js).
 
-import { $, h, download, safeName, thinks } from "../lib/dom.js";
+import { $, h, fill, download, safeName, thinks } from "../lib/dom.js";
 import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.js";
 
 /** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
@@ -52,7 +52,7 @@ export class ModelView {
     });
     $("download-svg").addEventListener("click", () => this.#exportSvg());
     $("download-dot").addEventListener("click", () => {
-      if (this.view) download(`${this.#baseName()}.dot`, "text/vnd.graphviz", this.view.dot);
+      if (this.view && this.view.dot) download(`${this.#baseName()}.dot`, "text/vnd.graphviz", this.view.dot);
     });
     $("download-model").addEventListener("click", async () => {
       if (!this.current) return;
@@ -313,7 +313,8 @@ export class ModelView {
       const r = await this.core.call("world_subplans", [this.current.handle, world]);
       const head = h("tr", {}, r.variables.map((v) => h("th", {}, v)));
       const rows = r.plans.map((p) => h("tr", {}, p.map((x) => h("td", {}, x))));
-      box.replaceChildren(
+      fill(
+        box,
         h(
           "p",
           { class: "hint" },
@@ -334,6 +335,13 @@ export class ModelView {
     this.#renderPerspective();
     this.#renderLegend();
     this.#renderWorlds();
+    $("download-svg").disabled = $("download-dot").disabled = Boolean(view.no_picture);
+    if (view.no_picture) {
+      this.svg = null;
+      $("picture").replaceChildren(h("p", { class: "hint no-picture" }, view.no_picture));
+      document.body.dataset.modelShown = String(Date.now());
+      return;
+    }
     let svg;
     try {
       const text = await this.layout.call("render_svg", [view.picture_dot]);
@@ -496,7 +504,7 @@ export class ModelView {
   }
 
   async #exportSvg() {
-    if (!this.view) return;
+    if (!this.view || !this.view.dot) return;
     try {
       const text = await this.layout.call("render_svg", [this.view.dot]);
       download(`${this.#baseName()}.svg`, "image/svg+xml", text);

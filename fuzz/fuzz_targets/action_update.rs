@@ -17,7 +17,7 @@ fuzz_target!(|data: &[u8]| {
     if serde_json::from_str::<serde_json::Value>(text).is_err() {
         return;
     }
-    for i in 0..MODELS.len() {
+    for (i, (name, _)) in MODELS.iter().enumerate() {
         let mut m = model(i);
         let Ok(actions) = load_actions(text, "fuzz.json", &mut m.language) else { continue };
         let Ok(state) = apply_actions(&m.state, &m.language, &mut m.reasoner, &actions) else { continue };
@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
         }
         let written = m.to_json();
         if let Err(e) = load_model(&written, "written.json") {
-            panic!("{}: the updated model does not load: {}\n{written}", MODELS[i].0, e.report());
+            panic!("{name}: the updated model does not load: {}\n{written}", e.report());
         }
     }
 });

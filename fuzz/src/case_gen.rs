@@ -17,8 +17,8 @@ pub const MAX_AGENTS: usize = 3;
 pub const MAX_VARIABLES: usize = 3;
 /// Most values per variable.
 pub const MAX_VALUES: usize = 3;
-/// Most time points.
-pub const MAX_TIME_POINTS: usize = 6;
+/// Most time points besides the one per assignment.
+pub const MAX_EXTRA_TIME_POINTS: usize = 2;
 /// Most ordering constraints.
 pub const MAX_ORDERINGS: usize = 6;
 /// Most named constraints.
@@ -34,9 +34,9 @@ pub const MAX_CHECKS: usize = 3;
 /// Deepest constraint or formula written (deeper parts become `true`).
 pub const MAX_DEPTH: usize = 4;
 /// Most MCTS iterations per decision in the simulation.
-pub const MAX_SIM_ITERATIONS: u32 = 4;
+pub const MAX_SIM_ITERATIONS: u32 = 8;
 /// Most steps of the simulation.
-pub const MAX_SIM_STEPS: u32 = 3;
+pub const MAX_SIM_STEPS: u32 = 4;
 
 /// A constraint over the vocabulary (indices are taken modulo what exists).
 #[derive(Arbitrary, Debug, Clone)]
@@ -196,13 +196,20 @@ pub enum HistorySpec {
     Explain(u8, ExplainSpec),
 }
 
-/// A time point: its variable's assignment as guard (or `true`, or two assignments), and its owner.
+/// A time point besides the one per assignment: guarded by an assignment
+/// (or by `true`, or by two assignments), with its owner.
 #[derive(Arbitrary, Debug, Clone)]
 pub struct TimePointSpec {
     variable: u8,
     value: u8,
     owner: u8,
     guard: u8,
+}
+
+/// A time point as written: its owner and its guard's assignments.
+struct TimePointOut {
+    owner: usize,
+    guard: Vec<(usize, usize)>,
 }
 
 /// The whole case, and the run made on it.
@@ -213,8 +220,9 @@ pub struct CaseSpec {
     agents: u8,
     ego: u8,
     variables: Vec<u8>,
+    owners: Vec<u8>,
     time_points: Vec<TimePointSpec>,
-    orderings: Vec<(u8, u8, bool)>,
+    orderings: Vec<(u8, u8, u8)>,
     constraints: Vec<ExprSpec>,
     beliefs: Vec<BeliefSpec>,
     model: Option<ModelSpec>,
@@ -229,7 +237,7 @@ pub struct CaseSpec {
 struct Shape {
     agents: usize,
     values: Vec<usize>,
-    time_points: usize,
+    time_points: Vec<TimePointOut>,
     constraints: usize,
 }
 
@@ -265,8 +273,30 @@ impl Shape {
         format!("{}={}", variable_name(v), value_name(v, d))
     }
 
+    fn guard_text(guard: &[(usize, usize)]) -> String {
+        if guard.is_empty() {
+            return "true".into();
+        }
+        let parts: Vec<String> =
+            guard.iter().map(|&(v, d)| format!("{}={}", variable_name(v), value_name(v, d))).collect();
+        parts.join(" & ")
+    }
+
     fn agents_in(&self, mask: u8) -> Vec<String> {
         (0..self.agents).filter(|i| mask & (1 << i) != 0).map(agent_name).collect()
+    }
+
+    /// Some agents but not all (when there are two or more): the knowers of a private constraint.
+    fn some_agents(&self, mask: u8) -> Vec<String> {
+        let all = (1u8 << self.agents) - 1;
+        let mut m = mask & all;
+        if m == 0 {
+            m = 1 << (mask as usize % self.agents);
+        }
+        if m == all && self.agents > 1 {
+            m &= !(1 << (mask as usize % self.agents));
+        }
+        self.agents_in(m)
     }
 
     fn agent(&self, i: u8) -> String {
@@ -285,7 +315,9 @@ impl Shape {
                 let (v, d) = self.assignment(*v, *d);
                 value_name(v, d)
             }
-            ExprSpec::TimePoint(t) if self.time_points > 0 => time_point_name(*t as usize % self.time_points),
+            ExprSpec::TimePoint(t) if !self.time_points.is_empty() => {
+                time_point_name(*t as usize % self.time_points.len())
+            }
             ExprSpec::TimePoint(_) => "true".into(),
             _ if depth >= MAX_DEPTH => "true".into(),
             ExprSpec::Not(a) => format!("!{}", self.expr(a, depth + 1)),
@@ -355,12 +387,14 @@ impl Shape {
                 let mut p = Map::new();
                 p.insert("constraint".into(), named(*constraint).into());
                 p.insert("holds".into(), (*holds).into());
-                p.insert("knowers".into(), self.agents_in(*knowers).into());
+                let knowers = self.some_agents(*knowers);
                 p.insert("others_believe".into(), Self::opinion(*others_believe).into());
                 if let Some(k) = knowers_think {
                     p.insert("knowers_think_others_believe".into(), Self::opinion(*k).into());
                 }
-                let distrust = self.agents_in(*distrusted_by);
+                let distrust: Vec<String> =
+                    self.agents_in(*distrusted_by).into_iter().filter(|a| !knowers.contains(a)).collect();
+                p.insert("knowers".into(), knowers.into());
                 if !distrust.is_empty() {
                     p.insert("distrusted_by".into(), distrust.into());
                 }
@@ -369,14 +403,22 @@ impl Shape {
             BeliefSpec::Choice { variable, chosen, candidates, choosers, others_believe } => {
                 let v = *variable as usize % self.values.len();
                 let n = self.values[v];
+                let chosen = *chosen as usize % n;
                 let mut p = Map::new();
                 p.insert("variable".into(), variable_name(v).into());
-                p.insert("chosen".into(), value_name(v, *chosen as usize % n).into());
+                p.insert("chosen".into(), value_name(v, chosen).into());
                 if let Some(mask) = candidates {
-                    let cs: Vec<String> = (0..n).filter(|d| mask & (1 << d) != 0).map(|d| value_name(v, d)).collect();
+                    // The chosen value and at least one other, when there is one.
+                    let mut m = (*mask as usize | 1 << chosen) & ((1 << n) - 1);
+                    if m.count_ones() < 2 && n > 1 {
+                        m |= 1 << ((chosen + 1) % n);
+                    }
+                    let cs: Vec<String> = (0..n).filter(|d| m & (1 << d) != 0).map(|d| value_name(v, d)).collect();
                     p.insert("candidates".into(), cs.into());
                 }
-                p.insert("choosers".into(), self.agents_in(*choosers).into());
+                let all = (1u8 << self.agents) - 1;
+                let m = if choosers & all == 0 { 1 << (*choosers as usize % self.agents) } else { choosers & all };
+                p.insert("choosers".into(), self.agents_in(m).into());
                 if let Some(o) = others_believe {
                     p.insert("others_believe".into(), value_name(v, *o as usize % n).into());
                 }
@@ -441,12 +483,30 @@ impl CaseSpec {
         if values.is_empty() {
             values.push(2);
         }
-        Shape {
-            agents: 1 + self.agents as usize % MAX_AGENTS,
-            values,
-            time_points: self.time_points.len().min(MAX_TIME_POINTS),
-            constraints: self.constraints.len().min(MAX_CONSTRAINTS),
+        let agents = 1 + self.agents as usize % MAX_AGENTS;
+        // One time point per assignment, as in the paper's plan libraries, then the extras.
+        let mut time_points = Vec::new();
+        for (v, &n) in values.iter().enumerate() {
+            for d in 0..n {
+                let k = time_points.len();
+                let owner = self.owners.get(k).map_or(k, |&o| o as usize) % agents;
+                time_points.push(TimePointOut { owner, guard: vec![(v, d)] });
+            }
         }
+        for t in self.time_points.iter().take(MAX_EXTRA_TIME_POINTS) {
+            let v = t.variable as usize % values.len();
+            let first = (v, t.value as usize % values[v]);
+            let guard = match t.guard % 4 {
+                0 => vec![],
+                1 if values.len() > 1 => {
+                    let w = (v + 1) % values.len();
+                    vec![first, (w, (t.guard / 4) as usize % values[w])]
+                }
+                _ => vec![first],
+            };
+            time_points.push(TimePointOut { owner: t.owner as usize % agents, guard });
+        }
+        Shape { agents, values, time_points, constraints: self.constraints.len().min(MAX_CONSTRAINTS) }
     }
 
     /// The number of agents of the case written.
@@ -487,29 +547,42 @@ impl CaseSpec {
             variables.insert(variable_name(v), json!({ "values": values }));
         }
         let mut time_points = Map::new();
-        let mut guards = Vec::new();
-        for (i, t) in self.time_points.iter().take(MAX_TIME_POINTS).enumerate() {
-            let guard = match t.guard % 4 {
-                0 => "true".to_string(),
-                1 if s.values.len() > 1 => {
-                    let (v, _) = s.assignment(t.variable, t.value);
-                    let w = (v + 1) % s.values.len();
-                    format!("{} & {}", s.assign_text(t.variable, t.value), s.assign_text(w as u8, t.guard / 4))
-                }
-                _ => s.assign_text(t.variable, t.value),
-            };
+        for (i, t) in s.time_points.iter().enumerate() {
             time_points.insert(
                 time_point_name(i),
-                json!({"owner": s.agent(t.owner), "guard": guard, "label": format!("step {i}")}),
+                json!({"owner": agent_name(t.owner), "guard": Shape::guard_text(&t.guard), "label": format!("step {i}")}),
             );
-            guards.push(guard);
         }
+        // Two distinct time points; the guard is both of theirs (which the
+        // loader requires), or now and then `true`.
         let mut orderings = Vec::new();
-        if s.time_points > 0 {
-            for &(a, b, guarded) in self.orderings.iter().take(MAX_ORDERINGS) {
-                let (a, b) = (a as usize % s.time_points, b as usize % s.time_points);
-                let guard = if guarded && guards[a] != "true" { guards[a].clone() } else { "true".to_string() };
-                orderings.push(json!({"before": time_point_name(a), "after": time_point_name(b), "guard": guard}));
+        let n = s.time_points.len();
+        {
+            let conflict = |x: &TimePointOut, y: &TimePointOut| {
+                x.guard.iter().any(|&(v, d)| y.guard.iter().any(|&(w, e)| v == w && d != e))
+            };
+            for &(a, b, g) in self.orderings.iter().take(MAX_ORDERINGS) {
+                let a = a as usize % n;
+                let others: Vec<usize> =
+                    (0..n).filter(|&j| j != a && !conflict(&s.time_points[a], &s.time_points[j])).collect();
+                if others.is_empty() {
+                    continue;
+                }
+                let b = others[b as usize % others.len()];
+                let mut guard = s.time_points[a].guard.clone();
+                for &x in &s.time_points[b].guard {
+                    if !guard.contains(&x) {
+                        guard.push(x);
+                    }
+                }
+                if g % 8 == 0 {
+                    guard.clear();
+                }
+                orderings.push(json!({
+                    "before": time_point_name(a),
+                    "after": time_point_name(b),
+                    "guard": Shape::guard_text(&guard),
+                }));
             }
         }
         let mut constraints = Map::new();
@@ -530,7 +603,13 @@ impl CaseSpec {
             Some(m) => doc.insert("model".into(), s.model(m)),
             None => doc.insert(
                 "beliefs".into(),
-                self.beliefs.iter().take(MAX_BELIEFS).map(|b| s.belief(b)).collect::<Vec<_>>().into(),
+                self.beliefs
+                    .iter()
+                    .take(MAX_BELIEFS)
+                    .filter(|b| s.constraints > 0 || matches!(b, BeliefSpec::Choice { .. }))
+                    .map(|b| s.belief(b))
+                    .collect::<Vec<_>>()
+                    .into(),
             ),
         };
         let history: Vec<Value> = self
@@ -538,10 +617,7 @@ impl CaseSpec {
             .iter()
             .take(MAX_HISTORY)
             .map(|h| match h {
-                HistorySpec::Execute(t) if s.time_points > 0 => {
-                    json!({"execute": time_point_name(*t as usize % s.time_points)})
-                }
-                HistorySpec::Execute(_) => json!({"execute": "t0"}),
+                HistorySpec::Execute(t) => json!({"execute": time_point_name(*t as usize % s.time_points.len())}),
                 HistorySpec::Intent(a, e) => json!({"intent": {"agent": s.agent(*a), "constraint": s.expr(e, 0)}}),
                 HistorySpec::Explain(a, f) => {
                     json!({"explain": {"agent": s.agent(*a), "formula": s.explainable(f, 0)}})

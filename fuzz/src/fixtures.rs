@@ -36,8 +36,8 @@ pub fn languages() -> &'static [Language] {
     LANGUAGES.get_or_init(|| {
         let mut out: Vec<Language> = (0..MODELS.len()).map(|i| model(i).language).collect();
         for (name, text) in CASES {
-            let case = load_case(text, name, name)
-                .unwrap_or_else(|e| panic!("fixture {name} does not load: {}", e.report()));
+            let case =
+                load_case(text, name, name).unwrap_or_else(|e| panic!("fixture {name} does not load: {}", e.report()));
             out.push(case.language);
         }
         out

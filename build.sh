@@ -3,16 +3,23 @@
 #
 #   ./build.sh setup         install what is missing (wasm target, rustfmt,
 #                            clippy, wasm-bindgen-cli pinned to Cargo.lock,
-#                            npm ci in web/, Debian's chromium)
+#                            cargo-fuzz pinned in this file, npm ci in web/,
+#                            Debian's chromium)
 #   ./build.sh test          setup + fmt, clippy (native and wasm32), native
 #                            tests, wasm32 release build, wasm32 tests (Node),
-#                            web bundle, browser tests (headless Chromium)
+#                            web bundle, browser tests (headless Chromium),
+#                            fuzz smoke (each fuzz target for a few seconds)
 #   ./build.sh web           build the page: web/pkg (wasm-bindgen --target
 #                            web), web/vendor (Graphviz), web/domains (copy)
 #   ./build.sh browser-test  only the browser tests (after ./build.sh web);
 #                            screenshots in target/screenshots/
 #   ./build.sh serve [PORT]  web + serve web/ on http://127.0.0.1:PORT/
 #   ./build.sh bench [ARGS]  cargo run --release -- bench [ARGS]
+#   ./build.sh fuzz [SECONDS [TARGET...]]
+#                            build the fuzz targets of fuzz/ and run each (or
+#                            the TARGETs named) for SECONDS (default 60) on
+#                            fuzz/corpus/<target>, seeded from domains/;
+#                            figures per target at the end (fuzz/README.md)
 #   ./build.sh help          this text
 #
 # CI runs `bash .ci/run`, which is `./build.sh test`, on a fresh clone and
@@ -190,6 +197,38 @@ setup_wasm_bindgen_cli() {
     [[ "$have" == "$want" ]] || die "wasm-bindgen is '$have' after install, expected '$want'"
 }
 
+# cargo-fuzz, the `cargo fuzz` subcommand that builds and runs the targets in
+# fuzz/ (libFuzzer itself comes with the libfuzzer-sys crate, compiled from
+# source with the machine's C++ compiler). Pinned like wasm-bindgen-cli.
+CARGO_FUZZ_VERSION=0.13.2
+
+setup_cargo_fuzz() {
+    local have
+    have="$(installed_cli_version cargo-fuzz)"
+    [[ "$have" == "$CARGO_FUZZ_VERSION" ]] && return 0
+    info "cargo-fuzz: have '${have:-none}', need '$CARGO_FUZZ_VERSION' (this compiles for a few minutes)"
+    if ! cargo install cargo-fuzz --version "$CARGO_FUZZ_VERSION" --locked; then
+        warn "'cargo install --locked' failed; retrying without --locked"
+        cargo install cargo-fuzz --version "$CARGO_FUZZ_VERSION"
+    fi
+    have="$(installed_cli_version cargo-fuzz)"
+    [[ "$have" == "$CARGO_FUZZ_VERSION" ]] || die "cargo-fuzz is '$have' after install, expected '$CARGO_FUZZ_VERSION'"
+}
+
+# What the fuzz steps need besides cargo-fuzz: a C++ compiler for libFuzzer,
+# python3 for the seed corpus (fuzz/seed_corpus.py).
+setup_fuzz_tools() {
+    if ! command -v c++ >/dev/null 2>&1; then
+        info "c++ not found: apt-get install g++"
+        apt_install g++ || die "no C++ compiler (libfuzzer-sys builds libFuzzer with it); install g++"
+    fi
+    if ! command -v python3 >/dev/null 2>&1; then
+        info "python3 not found: apt-get install python3"
+        apt_install python3 || die "python3 not found (fuzz/seed_corpus.py); install python3"
+    fi
+    setup_cargo_fuzz
+}
+
 cmd_setup() {
     banner "setup"
     local t0=$SECONDS
@@ -197,9 +236,14 @@ cmd_setup() {
     setup_node
     setup_wasm_bindgen_cli
     setup_web_packages
-    # `web` and `serve` do not need a browser: only setup and test install it.
-    [[ "${1:-}" == "--no-browser" ]] || setup_chromium
+    # `web` and `serve` need neither a browser nor the fuzz tools: only setup
+    # and test install them.
+    if [[ "${1:-}" != "--for-web" ]]; then
+        setup_chromium
+        setup_fuzz_tools
+    fi
     info "toolchain: $(rustc --version); $(wasm-bindgen --version); node $(node --version); npm $(npm --version)"
+    if command -v cargo-fuzz >/dev/null 2>&1; then info "fuzzer: $(cargo fuzz --version)"; fi
     if [[ -x "$CHROMIUM" ]]; then info "browser: $("$CHROMIUM" --version 2>/dev/null)"; fi
     info "setup done in $((SECONDS - t0))s"
 }
@@ -266,7 +310,7 @@ browser_tests() {
 }
 
 cmd_web() {
-    cmd_setup --no-browser
+    cmd_setup --for-web
     banner "web: web/pkg (wasm-bindgen --target web), web/vendor, web/domains"
     web_build
 }
@@ -287,6 +331,118 @@ cmd_serve() {
     exec python3 -m http.server "$port" --bind 127.0.0.1 --directory "$ROOT/web"
 }
 
+# ------------------------------------------------------------------- fuzz --
+
+# The fuzz targets of fuzz/ (cargo-fuzz and libFuzzer; fuzz/README.md), in
+# the order they run.
+FUZZ_DIR="$ROOT/fuzz"
+FUZZ_TARGETS=(formula_roundtrip case_json case_structured model_json action_update)
+FUZZ_TARGET_DIR="$TARGET_DIR/fuzz"
+FUZZ_LOGS="$TARGET_DIR/fuzz-logs"
+# Seconds per target in the fuzz smoke step of `./build.sh test`.
+FUZZ_SMOKE_SECONDS=4
+
+# The sanitizer of the fuzz builds: FUZZ_SANITIZER, default none. Only the
+# stable toolchain is on the machine. With `--sanitizer none`, cargo fuzz
+# passes only stable rustc flags (SanitizerCoverage through -Cpasses and
+# -Cllvm-args, --cfg fuzzing, -Cdebug-assertions): no nightly needed.
+# AddressSanitizer (`-Zsanitizer=address`) works on stable 1.95 too with
+# RUSTC_BOOTSTRAP=1, set below for any sanitizer but none: the stable std for
+# x86_64-unknown-linux-gnu ships the runtime (librustc-stable_rt.asan.a);
+# checked here. None is the default because epike is safe Rust, where an
+# out-of-bounds index or an overflow already panics under the fuzz build's
+# debug assertions, and ASan made the targets 5 to 8 times slower (seed
+# corpora, 15 s each: formula_roundtrip 3.4k vs 22.5k exec/s, action_update
+# 0.35k vs 1.7k). ASan still checks the SAT solver's unsafe code: run
+# `FUZZ_SANITIZER=address ./build.sh fuzz` now and then.
+FUZZ_SANITIZER="${FUZZ_SANITIZER:-none}"
+
+# cargo fuzz SUBCOMMAND [ARGS...] with fuzz/, the target dir and the sanitizer above.
+cargo_fuzz() {
+    local sub="$1"
+    shift
+    local -a env=()
+    [[ "$FUZZ_SANITIZER" == none ]] || env=(RUSTC_BOOTSTRAP=1)
+    env "${env[@]}" cargo fuzz "$sub" --fuzz-dir "$FUZZ_DIR" --target-dir "$FUZZ_TARGET_DIR" \
+        --sanitizer "$FUZZ_SANITIZER" "$@"
+}
+
+fuzz_build() {
+    local t0=$SECONDS
+    cargo_fuzz build || return
+    info "fuzz targets built (sanitizer: $FUZZ_SANITIZER) in $((SECONDS - t0))s"
+}
+
+# The seed corpus of every target under $1/<target>, from domains/.
+fuzz_seed() {
+    python3 "$FUZZ_DIR/seed_corpus.py" "$ROOT/domains" "$1"
+}
+
+# Run the targets $3... for $1 seconds each on the corpus $2/<target>, one
+# after the other; then a table of the figures. Returns 1 if any target
+# failed (its input is under fuzz/artifacts/<target>/, its output in the log).
+fuzz_run_all() {
+    local secs="$1" corpus="$2" t log rc t0 failed=0 execs rate cov status
+    shift 2
+    local -a rows=()
+    mkdir -p "$FUZZ_LOGS"
+    for t in "$@"; do
+        log="$FUZZ_LOGS/$t.log"
+        info "fuzz $t for ${secs}s (corpus ${corpus#"$ROOT/"}/$t, log ${log#"$ROOT/"})"
+        t0=$SECONDS
+        set +e
+        cargo_fuzz run "$t" "$corpus/$t" -- -max_total_time="$secs" -timeout=30 -print_final_stats=1 >"$log" 2>&1
+        rc=$?
+        set -e
+        execs="$(awk '/^stat::number_of_executed_units:/ { print $2 }' "$log")"
+        rate="$(awk '/^stat::average_exec_per_sec:/ { print $2 }' "$log")"
+        cov="$(sed -n 's/^#[0-9]*[[:space:]]*DONE[[:space:]]*cov: \([0-9]*\).*/\1/p' "$log" | tail -n1)"
+        if (( rc == 0 )); then
+            status=ok
+        else
+            status="FAILED (exit $rc)"
+            failed=1
+            tail -n 60 "$log"
+            grep -E '^(SUMMARY|artifact_prefix|Test unit written to)' "$log" || true
+        fi
+        rows+=("$(printf '%-18s %10s %6ss %9s %6s %7s  %s' "$t" "${execs:-?}" "$((SECONDS - t0))" \
+            "${rate:-?}" "${cov:-?}" "$(find "$corpus/$t" -type f | wc -l)" "$status")")
+    done
+    info "$(printf '%-18s %10s %7s %9s %6s %7s  %s' target execs time 'exec/s' cov corpus status)"
+    for t in "${rows[@]}"; do info "$t"; done
+    return "$failed"
+}
+
+# The smoke step of `./build.sh test`: build the targets and run each for a
+# few seconds on a fresh seed corpus, so that they keep building and running.
+fuzz_smoke() {
+    cargo fmt --check --manifest-path "$FUZZ_DIR/Cargo.toml" || return
+    fuzz_build || return
+    local corpus="$TARGET_DIR/fuzz-smoke"
+    rm -rf "$corpus"
+    fuzz_seed "$corpus" || return
+    fuzz_run_all "$FUZZ_SMOKE_SECONDS" "$corpus" "${FUZZ_TARGETS[@]}"
+}
+
+cmd_fuzz() {
+    local secs="${1:-60}" t
+    [[ "$secs" =~ ^[1-9][0-9]*$ ]] || die "fuzz: SECONDS must be a whole number of seconds, got '$secs'"
+    [[ $# -gt 0 ]] && shift
+    local -a targets=("$@")
+    (( ${#targets[@]} > 0 )) || targets=("${FUZZ_TARGETS[@]}")
+    for t in "${targets[@]}"; do
+        [[ " ${FUZZ_TARGETS[*]} " == *" $t "* ]] || die "fuzz: unknown target '$t' (targets: ${FUZZ_TARGETS[*]})"
+    done
+    banner "setup (fuzz tools)"
+    setup_fuzz_tools
+    banner "fuzz: build (sanitizer: $FUZZ_SANITIZER)"
+    fuzz_build
+    banner "fuzz: seed corpus from domains/ into fuzz/corpus/"
+    fuzz_seed "$FUZZ_DIR/corpus"
+    banner "fuzz: ${#targets[@]} target(s), ${secs}s each"
+    fuzz_run_all "$secs" "$FUZZ_DIR/corpus" "${targets[@]}"
+}
+
 # ------------------------------------------------------------------- test --
 
 # Each step: "name|command". Run in order; the first failure stops the run.
@@ -302,6 +458,7 @@ TEST_STEPS=(
     "test (wasm32, Node)|cargo test --target $WASM_TARGET --tests"
     "web bundle|web_build"
     "browser tests|browser_tests"
+    "fuzz (smoke)|fuzz_smoke"
 )
 
 cmd_test() {
@@ -384,6 +541,7 @@ main() {
         browser-test) cmd_browser_test ;;
         serve) cmd_serve "$@" ;;
         bench) cmd_bench "$@" ;;
+        fuzz)  cmd_fuzz "$@" ;;
         help|-h|--help) usage ;;
         *) usage >&2; die "unknown command '$cmd'" ;;
     esac

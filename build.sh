@@ -341,6 +341,10 @@ FUZZ_TARGET_DIR="$TARGET_DIR/fuzz"
 FUZZ_LOGS="$TARGET_DIR/fuzz-logs"
 # Seconds per target in the fuzz smoke step of `./build.sh test`.
 FUZZ_SMOKE_SECONDS=4
+# Extra `cargo fuzz build/run` options: none for `./build.sh fuzz` (optimised,
+# with debug assertions); the smoke step builds with --dev, unoptimised, which
+# takes about half the compile time and is fast enough for a few seconds.
+FUZZ_BUILD_ARGS=()
 
 # The sanitizer of the fuzz builds: FUZZ_SANITIZER, default none. Only the
 # stable toolchain is on the machine. With `--sanitizer none`, cargo fuzz
@@ -364,13 +368,13 @@ cargo_fuzz() {
     local -a env=()
     [[ "$FUZZ_SANITIZER" == none ]] || env=(RUSTC_BOOTSTRAP=1)
     env "${env[@]}" cargo fuzz "$sub" --fuzz-dir "$FUZZ_DIR" --target-dir "$FUZZ_TARGET_DIR" \
-        --sanitizer "$FUZZ_SANITIZER" "$@"
+        --sanitizer "$FUZZ_SANITIZER" "${FUZZ_BUILD_ARGS[@]}" "$@"
 }
 
 fuzz_build() {
     local t0=$SECONDS
     cargo_fuzz build || return
-    info "fuzz targets built (sanitizer: $FUZZ_SANITIZER) in $((SECONDS - t0))s"
+    info "fuzz targets built (sanitizer: $FUZZ_SANITIZER${FUZZ_BUILD_ARGS[*]:+, ${FUZZ_BUILD_ARGS[*]}}) in $((SECONDS - t0))s"
 }
 
 # The seed corpus of every target under $1/<target>, from domains/.
@@ -417,6 +421,7 @@ fuzz_run_all() {
 # few seconds on a fresh seed corpus, so that they keep building and running.
 fuzz_smoke() {
     cargo fmt --check --manifest-path "$FUZZ_DIR/Cargo.toml" || return
+    FUZZ_BUILD_ARGS=(--dev)
     fuzz_build || return
     local corpus="$TARGET_DIR/fuzz-smoke"
     rm -rf "$corpus"

@@ -357,7 +357,8 @@ FUZZ_BUILD_ARGS=()
 # out-of-bounds index or an overflow already panics under the fuzz build's
 # debug assertions, and ASan made the targets 5 to 8 times slower (seed
 # corpora, 15 s each: formula_roundtrip 3.4k vs 22.5k exec/s, action_update
-# 0.35k vs 1.7k). ASan still checks the SAT solver's unsafe code: run
+# before its JSON pre-check 0.35k vs 1.7k). ASan still checks the SAT
+# solver's unsafe code: run
 # `FUZZ_SANITIZER=address ./build.sh fuzz` now and then.
 FUZZ_SANITIZER="${FUZZ_SANITIZER:-none}"
 

@@ -17,15 +17,8 @@ use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
 /// Dense ids of `count` items by their sorted order (equal items, equal
-/// ids), the item `i` being the slice `item(i)`; and the number of ids.
-/// `order` is scratch space.
-fn rank_slices<'a>(count: usize, item: impl Fn(usize) -> &'a [u32], order: &mut Vec<usize>) -> (Vec<u32>, usize) {
-    let mut ids = vec![0u32; count];
-    let n = rank_slices_into(count, item, order, &mut ids);
-    (ids, n)
-}
-
-/// [`rank_slices`] into `ids` (resized to `count`).
+/// ids), the item `i` being the slice `item(i)`, into `ids` (resized to
+/// `count`); returns the number of ids. `order` is scratch space.
 fn rank_slices_into<'a>(
     count: usize,
     item: impl Fn(usize) -> &'a [u32],
@@ -108,6 +101,22 @@ impl ClassSignatures {
     fn of(&self, k: u32) -> &[u32] {
         &self.flat[self.start[k as usize]..self.start[k as usize + 1]]
     }
+
+    /// The dense least rank of colour `c` in class `k` (pairs are sorted by
+    /// colour), if `c` occurs there.
+    fn rank_of(&self, k: u32, c: u32) -> Option<u32> {
+        let pairs = self.of(k);
+        let (mut lo, mut hi) = (0, pairs.len() / 2);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if pairs[2 * mid] < c {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        (2 * lo < pairs.len() && pairs[2 * lo] == c).then(|| pairs[2 * lo + 1])
+    }
 }
 
 impl State {
@@ -119,7 +128,8 @@ impl State {
         let (mut scratch, mut ranks, mut sorter, mut ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         // The first colouring: the KBs, numbered by sorted order.
         let kbs: Vec<u32> = model.kbs().iter().map(|k| k.0).collect();
-        let (mut colour, mut count) = rank_slices(n, |w| std::slice::from_ref(&kbs[w]), &mut sorter);
+        let mut colour = Vec::new();
+        let mut count = rank_slices_into(n, |w| std::slice::from_ref(&kbs[w]), &mut sorter, &mut colour);
         // A world's signature in a round: its colour, then for each agent the
         // id of its class's signature (ids by sorted order, so comparing ids
         // compares the signatures).
@@ -158,38 +168,14 @@ impl State {
         for a in 0..agents {
             let sigs = ClassSignatures::new(order, a, &colour, &mut scratch, &mut ranks);
             let reps: Vec<u32> = first.iter().map(|&w| order.class(a, w)).collect();
-            // The new world's class: its representative's class signature,
-            // numbered by sorted order. Number each class's signature once,
-            // then the representatives by those numbers (the same order, and
-            // no signature compared once per world).
+            // The new world's class is labelled by the id of its
+            // representative's class signature (`Plausibility::new`
+            // renumbers labels by first occurrence); its rank is the dense
+            // rank of its own colour in that signature.
             let classes = sigs.start.len() - 1;
             rank_slices_into(classes, |k| sigs.of(k as u32), &mut sorter, &mut ids);
-            let class_ids: Vec<u32> = reps.iter().map(|&k| ids[k as usize]).collect();
-            let (new_class, _) = rank_slices(count, |b| std::slice::from_ref(&class_ids[b]), &mut sorter);
-            class.push(new_class);
-            // Its rank: the dense rank of its own colour in that signature
-            // (pairs are sorted by colour).
-            rank.push(
-                (0..count)
-                    .map(|b| {
-                        let pairs = sigs.of(reps[b]);
-                        let (mut lo, mut hi) = (0, pairs.len() / 2);
-                        while lo < hi {
-                            let mid = (lo + hi) / 2;
-                            if pairs[2 * mid] < b as u32 {
-                                lo = mid + 1;
-                            } else {
-                                hi = mid;
-                            }
-                        }
-                        if 2 * lo < pairs.len() && pairs[2 * lo] == b as u32 {
-                            pairs[2 * lo + 1]
-                        } else {
-                            0
-                        }
-                    })
-                    .collect::<Vec<u32>>(),
-            );
+            class.push(reps.iter().map(|&k| ids[k as usize]).collect());
+            rank.push((0..count).map(|b| sigs.rank_of(reps[b], b as u32).unwrap_or(0)).collect::<Vec<u32>>());
         }
         let order = Plausibility::new(model.agents(), count, class, rank)
             .expect("contraction keeps the shape of the plausibility order");

@@ -158,7 +158,7 @@ thread_local! {
 }
 
 /// The table of `ln(max(1, n))` for `n < table.len()`: taken by a search
-/// (see [`LnTable::covering`]) and handed back when it ends.
+/// (see [`LnTable::cover`]) and handed back when it ends.
 pub(crate) struct LnTable(Vec<f64>);
 
 impl LnTable {

@@ -84,25 +84,13 @@ impl Clock<'_> {
     }
 }
 
-/// What a search knows of the truth of `done` and `suc` at one state: two
-/// bits each (known, holds).
-#[derive(Clone, Copy, Default, PartialEq, Eq)]
-struct Truths(u8);
-
-impl Truths {
+/// Which remembered truth of a state: the termination formula or `suc`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Truth {
     /// The termination formula.
-    const DONE: Truths = Truths(0);
+    Done,
     /// `suc`.
-    const SUC: Truths = Truths(2);
-
-    fn get(self, which: Truths) -> Option<bool> {
-        let bits = (self.0 >> which.0) & 3;
-        (bits & 1 == 1).then_some(bits & 2 == 2)
-    }
-
-    fn set(&mut self, which: Truths, holds: bool) {
-        self.0 |= (1 | (u8::from(holds) << 1)) << which.0;
-    }
+    Suc,
 }
 
 /// The most nodes a search reserves room for before it starts.
@@ -125,8 +113,8 @@ pub struct Mcts<'w> {
     path: Vec<NodeId>,
     /// `ln` of every visit count up to the root's.
     ln_table: LnTable,
-    /// What is known of `done` and `suc` at each state, by state id.
-    truths: Vec<Truths>,
+    /// What is known of `done` and `suc` (in that order) at each state, by state id.
+    truths: Vec<[Option<bool>; 2]>,
 }
 
 /// The formula whose truth ends a path of the subroutine `goal` (paper, "Overall
@@ -229,30 +217,31 @@ impl<'w> Mcts<'w> {
     fn terminal(&mut self, s: StateId, horizon: u32) -> Option<f64> {
         match self.config.goal {
             Goal::SearchAction => {
-                if self.holds_remembered(s, Truths::DONE) {
+                if self.holds_remembered(s, Truth::Done) {
                     Some(0.0)
-                } else if self.holds_remembered(s, Truths::SUC) || horizon >= self.config.horizon {
+                } else if self.holds_remembered(s, Truth::Suc) || horizon >= self.config.horizon {
                     Some(1.0)
                 } else {
                     None
                 }
             }
-            _ => self.holds_remembered(s, Truths::DONE).then_some(1.0),
+            _ => self.holds_remembered(s, Truth::Done).then_some(1.0),
         }
     }
 
     /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and search.
-    fn holds_remembered(&mut self, s: StateId, which: Truths) -> bool {
+    fn holds_remembered(&mut self, s: StateId, which: Truth) -> bool {
         let i = s.0 as usize;
         if self.truths.len() <= i {
-            self.truths.resize(i + 1, Truths::default());
+            self.truths.resize(i + 1, [None; 2]);
         }
-        if let Some(known) = self.truths[i].get(which) {
+        let slot = which as usize;
+        if let Some(known) = self.truths[i][slot] {
             return known;
         }
-        let f = if which == Truths::DONE { self.done_id } else { self.suc_id };
+        let f = if which == Truth::Done { self.done_id } else { self.suc_id };
         let holds = self.ws.holds_id(s, f);
-        self.truths[i].set(which, holds);
+        self.truths[i][slot] = Some(holds);
         holds
     }
 

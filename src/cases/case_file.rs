@@ -231,16 +231,9 @@ fn check_names(doc: &CaseDocument) -> Result<()> {
         names.declare("variable", name, &here)?;
         names.values(entry.values.0.iter().map(|(v, _)| (v.as_str(), format!("{here}.values.{v}"))))?;
     }
-    for (name, _) in &doc.time_points.0 {
-        names.declare("time point", name, &format!("time_points.{name}"))?;
-    }
-    for (name, _) in &doc.constraints.0 {
-        names.declare("constraint", name, &format!("constraints.{name}"))?;
-    }
-    for (name, _) in &doc.agents.0 {
-        names.declare("agent", name, &format!("agents.{name}"))?;
-    }
-    Ok(())
+    names.declare_keys("time point", "time_points", doc.time_points.0.iter().map(|(n, _)| n))?;
+    names.declare_keys("constraint", "constraints", doc.constraints.0.iter().map(|(n, _)| n))?;
+    names.declare_keys("agent", "agents", doc.agents.0.iter().map(|(n, _)| n))
 }
 
 fn guard(text: &str, voc: &Vocabulary, at: &str) -> Result<Vec<(VarId, u32)>> {

@@ -272,12 +272,8 @@ fn check_names(doc: &ModelDocument) -> Result<()> {
         names.declare("variable", name, &here)?;
         names.values(values.iter().enumerate().map(|(i, v)| (v.as_str(), format!("{here}[{i}]"))))?;
     }
-    for (name, _) in &doc.time_points.0 {
-        names.declare("time point", name, &format!("time_points.{name}"))?;
-    }
-    for (name, _) in &doc.constraints.0 {
-        names.declare("constraint", name, &format!("constraints.{name}"))?;
-    }
+    names.declare_keys("time point", "time_points", doc.time_points.0.iter().map(|(n, _)| n))?;
+    names.declare_keys("constraint", "constraints", doc.constraints.0.iter().map(|(n, _)| n))?;
     for (i, name) in doc.agents.iter().enumerate() {
         names.declare("agent", name, &format!("agents[{i}]"))?;
     }

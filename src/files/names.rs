@@ -44,6 +44,19 @@ impl Names {
         }
     }
 
+    /// Declare each of `names` as a `kind` at `section.name` (a JSON object's keys).
+    pub fn declare_keys<'a>(
+        &mut self,
+        kind: &'static str,
+        section: &str,
+        names: impl IntoIterator<Item = &'a String>,
+    ) -> Result<()> {
+        for name in names {
+            self.declare(kind, name, &format!("{section}.{name}"))?;
+        }
+        Ok(())
+    }
+
     /// Declare the values of one variable (at `paths`): identifiers, each once.
     pub fn values<'a>(&mut self, values: impl IntoIterator<Item = (&'a str, String)>) -> Result<()> {
         let mut here: HashMap<&str, String> = HashMap::new();

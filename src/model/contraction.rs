@@ -12,6 +12,7 @@
 use super::plausibility::Plausibility;
 use super::plausibility_model::PlausibilityModel;
 use super::state::State;
+use super::truth::{uncut, Poll};
 use crate::kb::KbId;
 use std::hash::{Hash, Hasher};
 use std::rc::Rc;
@@ -113,6 +114,13 @@ impl ClassSignatures {
 impl State {
     /// The bisimulation contraction of this state, in canonical form.
     pub fn contracted(&self) -> State {
+        uncut(self.contracted_within(&mut Poll::never()))
+    }
+
+    /// [`State::contracted`], asking `poll` once per refinement round (a
+    /// round's work counted as the worlds times the agents plus one);
+    /// `None` if it said stop.
+    pub(crate) fn contracted_within(&self, poll: &mut Poll<'_>) -> Option<State> {
         let model = self.model();
         let order = model.order();
         let (n, agents) = (model.len(), order.agents());
@@ -126,6 +134,9 @@ impl State {
         let width = agents + 1;
         let mut world_sigs = vec![0u32; n * width];
         loop {
+            if poll.spend(n * width) {
+                return None;
+            }
             for w in 0..n {
                 world_sigs[w * width] = colour[w];
             }
@@ -143,6 +154,9 @@ impl State {
                 break;
             }
             count = next_count;
+        }
+        if poll.spend(n * width) {
+            return None;
         }
         // One world per colour, in colour order: the first member gives KB and name.
         let mut first = vec![usize::MAX; count];
@@ -195,7 +209,7 @@ impl State {
             .expect("contraction keeps the shape of the plausibility order");
         let model = PlausibilityModel::with_shared_names(kbs, names, order).expect("contraction keeps a valid model");
         let designated = self.designated().iter().map(|&w| colour[w] as usize).collect();
-        State::new(Rc::new(model), designated).expect("contraction keeps designated worlds")
+        Some(State::new(Rc::new(model), designated).expect("contraction keeps designated worlds"))
     }
 
     /// Do two contracted states have the same structure (names aside)?

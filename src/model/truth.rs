@@ -9,7 +9,8 @@
 //! asked about. Formulas are interned in a [`FormulaTable`] and evaluated by
 //! id; what is known of each subformula's extension is memoised per (model,
 //! formula id), and every KB question goes through the reasoner's cache
-//! (`docs/algorithm.md`, "The workspace").
+//! (`docs/algorithm.md`, "The workspace"). A [`Poll`] lets a caller's stop
+//! request reach inside one evaluation (`docs/algorithm.md`, "Deadline").
 
 use super::plausibility_model::PlausibilityModel;
 use super::state::State;
@@ -45,6 +46,54 @@ impl Partial {
     pub fn covers_world(&self, w: usize) -> bool {
         self.known.contains(w)
     }
+}
+
+/// Cheap steps (one world's KB question, one world of a product, …) between
+/// two questions a [`Poll`] asks its caller.
+pub(crate) const POLL_EVERY: usize = 64;
+
+/// A caller's stop request as a long computation asks it (`docs/algorithm.md`,
+/// "Deadline"): the computation counts its work in cheap steps and asks once
+/// every [`POLL_EVERY`] of them; once the answer is stop it stays stop, and
+/// the computation is abandoned, remembering only what it finished.
+pub(crate) struct Poll<'a> {
+    ask: Option<&'a mut dyn FnMut() -> bool>,
+    /// Steps left before the next question.
+    left: usize,
+    stopped: bool,
+}
+
+impl<'a> Poll<'a> {
+    /// A poll that asks `ask`.
+    pub(crate) fn new(ask: &'a mut dyn FnMut() -> bool) -> Self {
+        Poll { ask: Some(ask), left: POLL_EVERY, stopped: false }
+    }
+
+    /// A poll that never asks and never stops.
+    pub(crate) fn never() -> Poll<'static> {
+        Poll { ask: None, left: usize::MAX, stopped: false }
+    }
+
+    /// `work` cheap steps are about to be done: should they be abandoned?
+    #[inline]
+    pub(crate) fn spend(&mut self, work: usize) -> bool {
+        if work < self.left {
+            self.left -= work;
+            return self.stopped;
+        }
+        self.left = POLL_EVERY;
+        if !self.stopped {
+            if let Some(ask) = self.ask.as_mut() {
+                self.stopped = ask();
+            }
+        }
+        self.stopped
+    }
+}
+
+/// The answer of a computation given [`Poll::never`], which cannot be cut short.
+pub(crate) fn uncut<T>(answer: Option<T>) -> T {
+    answer.expect("a poll that never asks never stops a computation")
 }
 
 /// Extensions remembered per (model slot, interned formula): the memo that
@@ -126,7 +175,7 @@ pub fn extension_by_id<'c>(
 ) -> &'c WorldSet {
     let eval = Eval { model, slot, table, language };
     let all = WorldSet::full(model.len());
-    eval.on(reasoner, memo, id, &all);
+    uncut(eval.on(reasoner, memo, id, &all, &mut Poll::never()));
     memo.complete(&(slot, id)).expect("an extension evaluated at every world")
 }
 
@@ -143,7 +192,26 @@ pub fn holds_on_by_id(
     id: FormulaId,
     need: &WorldSet,
 ) -> WorldSet {
-    Eval { model, slot, table, language }.on(reasoner, memo, id, need)
+    uncut(Eval { model, slot, table, language }.on(reasoner, memo, id, need, &mut Poll::never()))
+}
+
+/// [`holds_on_by_id`] asking `poll` as it goes (one step per world's KB
+/// questions, one per world for each belief evaluated): `None`
+/// when it said stop, having remembered only the (sub)formulas it evaluated
+/// on every world it was asked about.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn holds_on_within(
+    model: &PlausibilityModel,
+    slot: u32,
+    table: &FormulaTable,
+    language: &Language,
+    reasoner: &mut Reasoner,
+    memo: &mut ExtensionMemo,
+    id: FormulaId,
+    need: &WorldSet,
+    poll: &mut Poll<'_>,
+) -> Option<WorldSet> {
+    Eval { model, slot, table, language }.on(reasoner, memo, id, need, poll)
 }
 
 /// What one evaluation needs besides the reasoner and the memo.
@@ -158,55 +226,80 @@ struct Eval<'a> {
 const STACK_CLASSES: usize = 128;
 
 impl Eval<'_> {
-    /// The worlds of `need` where `id` holds (evaluated where not yet known).
-    fn on(&self, reasoner: &mut Reasoner, memo: &mut ExtensionMemo, id: FormulaId, need: &WorldSet) -> WorldSet {
+    /// The worlds of `need` where `id` holds (evaluated where not yet known);
+    /// `None` if `poll` stopped it, with nothing of `id` recorded.
+    fn on(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        id: FormulaId,
+        need: &WorldSet,
+        poll: &mut Poll<'_>,
+    ) -> Option<WorldSet> {
         let key = (self.slot, id);
         let mut missing = need.clone();
         if let Some(p) = memo.get(&key) {
             if need.is_subset(&p.known) {
                 missing.and_with(&p.value);
-                return missing;
+                return Some(missing);
             }
             missing.minus_with(&p.known);
         }
         if !missing.is_empty() {
-            let holds = self.compute_on(reasoner, memo, id, &missing);
+            let holds = self.compute_on(reasoner, memo, id, &missing, poll)?;
             memo.record(key, self.model.len(), &missing, &holds);
         }
         let mut out = memo.get(&key).map_or_else(|| WorldSet::empty(self.model.len()), |p| p.value.clone());
         out.and_with(need);
-        out
+        Some(out)
     }
 
+    /// The worlds of `at` whose KB passes `test`, one poll step per world.
     fn kb_atom(
         &self,
         reasoner: &mut Reasoner,
         at: &WorldSet,
+        poll: &mut Poll<'_>,
         test: impl Fn(&mut Reasoner, crate::kb::KbId) -> bool,
-    ) -> WorldSet {
+    ) -> Option<WorldSet> {
         let mut s = WorldSet::empty(self.model.len());
         for w in at.iter() {
+            if poll.spend(1) {
+                return None;
+            }
             if test(reasoner, self.model.kb(w)) {
                 s.insert(w);
             }
         }
-        s
+        Some(s)
     }
 
-    /// The worlds of `at` (none of them known yet) where `id` holds.
-    fn compute_on(&self, reasoner: &mut Reasoner, memo: &mut ExtensionMemo, id: FormulaId, at: &WorldSet) -> WorldSet {
+    /// The worlds of `at` (none of them known yet) where `id` holds; `None`
+    /// if `poll` stopped it.
+    fn compute_on(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        id: FormulaId,
+        at: &WorldSet,
+        poll: &mut Poll<'_>,
+    ) -> Option<WorldSet> {
         let n = self.model.len();
         let language = self.language;
-        match self.table.node(id) {
+        Some(match self.table.node(id) {
             FormulaNode::True => at.clone(),
             FormulaNode::False => WorldSet::empty(n),
-            FormulaNode::In(c) => self.kb_atom(reasoner, at, |r, kb| r.contains(kb, c)),
-            FormulaNode::Entailed(c) => self.kb_atom(reasoner, at, |r, kb| r.ask(language, kb, Query::Entails(c))),
-            FormulaNode::Sat(c) => self.kb_atom(reasoner, at, |r, kb| r.ask(language, kb, Query::Satisfiable(c))),
-            FormulaNode::Suc => self.kb_atom(reasoner, at, |r, kb| r.ask(language, kb, Query::Success)),
+            FormulaNode::In(c) => self.kb_atom(reasoner, at, poll, |r, kb| r.contains(kb, c))?,
+            FormulaNode::Entailed(c) => {
+                self.kb_atom(reasoner, at, poll, |r, kb| r.ask(language, kb, Query::Entails(c)))?
+            }
+            FormulaNode::Sat(c) => {
+                self.kb_atom(reasoner, at, poll, |r, kb| r.ask(language, kb, Query::Satisfiable(c)))?
+            }
+            FormulaNode::Suc => self.kb_atom(reasoner, at, poll, |r, kb| r.ask(language, kb, Query::Success))?,
             FormulaNode::Not(g) => {
                 let mut s = at.clone();
-                s.minus_with(&self.on(reasoner, memo, g, at));
+                s.minus_with(&self.on(reasoner, memo, g, at, poll)?);
                 s
             }
             FormulaNode::And(ops) => {
@@ -216,7 +309,7 @@ impl Eval<'_> {
                     if s.is_empty() {
                         break;
                     }
-                    s = self.on(reasoner, memo, g, &s);
+                    s = self.on(reasoner, memo, g, &s, poll)?;
                 }
                 s
             }
@@ -228,22 +321,22 @@ impl Eval<'_> {
                     if rest.is_empty() {
                         break;
                     }
-                    let t = self.on(reasoner, memo, g, &rest);
+                    let t = self.on(reasoner, memo, g, &rest, poll)?;
                     rest.minus_with(&t);
                     s.or_with(&t);
                 }
                 s
             }
             FormulaNode::Implies(a, b) => {
-                let premise = self.on(reasoner, memo, a, at);
+                let premise = self.on(reasoner, memo, a, at, poll)?;
                 let mut s = at.clone();
                 s.minus_with(&premise);
-                s.or_with(&self.on(reasoner, memo, b, &premise));
+                s.or_with(&self.on(reasoner, memo, b, &premise, poll)?);
                 s
             }
             FormulaNode::Iff(a, b) => {
-                let a = self.on(reasoner, memo, a, at);
-                let b = self.on(reasoner, memo, b, at);
+                let a = self.on(reasoner, memo, a, at, poll)?;
+                let b = self.on(reasoner, memo, b, at, poll)?;
                 let mut neither = at.clone();
                 neither.minus_with(&a);
                 neither.minus_with(&b);
@@ -252,13 +345,14 @@ impl Eval<'_> {
                 s
             }
             FormulaNode::Believes { agent, condition, body } => {
-                self.believes_on(reasoner, memo, agent.0 as usize, condition, body, at)
+                self.believes_on(reasoner, memo, agent.0 as usize, condition, body, at, poll)?
             }
-        }
+        })
     }
 
     /// The worlds of `at` where `B_a^ψ φ` holds: per class of `a` met by
     /// `at`, `ψ` on the class, then `φ` on its least-ranked `ψ`-worlds.
+    #[allow(clippy::too_many_arguments)]
     fn believes_on(
         &self,
         reasoner: &mut Reasoner,
@@ -267,8 +361,13 @@ impl Eval<'_> {
         condition: Option<FormulaId>,
         body: FormulaId,
         at: &WorldSet,
-    ) -> WorldSet {
+        poll: &mut Poll<'_>,
+    ) -> Option<WorldSet> {
         let n = self.model.len();
+        // A few passes over the worlds: one poll step per world.
+        if poll.spend(n) {
+            return None;
+        }
         let order = self.model.order();
         let (class, rank) = (order.classes_of(a), order.ranks_of(a));
         let classes = order.class_count(a);
@@ -283,7 +382,7 @@ impl Eval<'_> {
             }
         }
         let cond = match condition {
-            Some(c) => self.on(reasoner, memo, c, &scope),
+            Some(c) => self.on(reasoner, memo, c, &scope, poll)?,
             None => scope,
         };
         let mut stack = [u32::MAX; STACK_CLASSES];
@@ -304,7 +403,7 @@ impl Eval<'_> {
                 most.insert(w);
             }
         }
-        let holds = self.on(reasoner, memo, body, &most);
+        let holds = self.on(reasoner, memo, body, &most, poll)?;
         let mut bad = WorldSet::empty(classes);
         for w in most.iter() {
             if !holds.contains(w) {
@@ -317,7 +416,7 @@ impl Eval<'_> {
                 s.insert(w);
             }
         }
-        s
+        Some(s)
     }
 }
 

@@ -5,6 +5,7 @@
 use super::act::{Act, ActKind};
 use super::workspace::{StateId, Workspace};
 use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, FormulaTable, TimePointId, VarId};
+use crate::model::{uncut, Poll};
 use std::rc::Rc;
 
 /// Which kinds of action an agent may take in a search.
@@ -128,15 +129,26 @@ impl Workspace {
     /// Time points that `a` owns, not executed at `s`, that `a` believes
     /// feasible (remembered per state and agent).
     pub fn executable(&mut self, s: StateId, a: AgentId) -> Rc<[TimePointId]> {
-        if let Some(known) = self.executable_memo.get(&(s, a)) {
-            return known.clone();
-        }
-        let out: Rc<[TimePointId]> = self.compute_executable(s, a).into();
-        self.executable_memo.insert((s, a), out.clone());
-        out
+        uncut(self.executable_within(s, a, &mut Poll::never()))
     }
 
-    fn compute_executable(&mut self, s: StateId, a: AgentId) -> Vec<TimePointId> {
+    /// [`Workspace::executable`] asking `poll`; `None` (nothing remembered)
+    /// if it said stop.
+    pub(super) fn executable_within(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        poll: &mut Poll<'_>,
+    ) -> Option<Rc<[TimePointId]>> {
+        if let Some(known) = self.executable_memo.get(&(s, a)) {
+            return Some(known.clone());
+        }
+        let out: Rc<[TimePointId]> = self.compute_executable(s, a, poll)?.into();
+        self.executable_memo.insert((s, a), out.clone());
+        Some(out)
+    }
+
+    fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<TimePointId>> {
         let mut out = Vec::new();
         for i in 0..self.language.vocabulary().time_points().len() {
             let e = TimePointId(i as u32);
@@ -146,17 +158,21 @@ impl Workspace {
             let Some(c) = self.time_constraint(e) else { continue };
             let f = self.about(c);
             let (entailed, believed_sat) = (f.entailed, f.believes_sat[a.0 as usize]);
-            if !self.holds_id(s, entailed) && self.holds_id(s, believed_sat) {
+            if !self.holds_within(s, entailed, poll)? && self.holds_within(s, believed_sat, poll)? {
                 out.push(e);
             }
         }
-        out
+        Some(out)
     }
 
-    /// Task and intent constraints that occur in some world's KB of `s`'s model.
-    fn explainable_constraints(&self, s: StateId) -> Vec<ConstraintId> {
+    /// Task and intent constraints that occur in some world's KB of `s`'s
+    /// model; `None` if `poll` (one step per world) said stop.
+    fn explainable_constraints(&self, s: StateId, poll: &mut Poll<'_>) -> Option<Vec<ConstraintId>> {
         let mut out: Vec<ConstraintId> = Vec::new();
         for &kb in self.state(s).model().kbs() {
+            if poll.spend(1) {
+                return None;
+            }
             for &c in self.reasoner.constraints(kb) {
                 let kind = self.language.constraint(c).kind;
                 if matches!(kind, ConstraintKind::Task | ConstraintKind::Intent) && !out.contains(&c) {
@@ -165,7 +181,7 @@ impl Workspace {
             }
         }
         out.sort_unstable();
-        out
+        Some(out)
     }
 
     /// The intent constraints `v = d` of every variable (outer) and value
@@ -194,14 +210,15 @@ impl Workspace {
     /// agent already sees as settled (`B_a ⋀_j B_j entailed(v = d)`). A value
     /// forced by `a`'s private knowledge stays a candidate: announcing it is
     /// what a partner who does not see it needs.
-    fn intent_constraints(&mut self, s: StateId, a: AgentId) -> Vec<ConstraintId> {
+    /// `None` if `poll` said stop.
+    fn intent_constraints(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<ConstraintId>> {
         let table = self.intent_table();
         let mut out = Vec::new();
         for values in table.iter() {
             let mut settled = false;
             for &c in values.iter().flatten() {
                 let f = self.about(c).believes_settled[a.0 as usize];
-                if self.holds_id(s, f) {
+                if self.holds_within(s, f, poll)? {
                     settled = true;
                     break;
                 }
@@ -210,7 +227,7 @@ impl Workspace {
                 out.extend(values.iter().flatten());
             }
         }
-        out
+        Some(out)
     }
 
     /// The actions agent `a` considers at `s`, in the order a decision node
@@ -218,26 +235,60 @@ impl Workspace {
     /// `others` are the agents `a` may ask. Remembered per state, agent,
     /// action types and `others`.
     pub fn candidates(&mut self, s: StateId, a: AgentId, types: ActionTypes, others: &[AgentId]) -> Rc<[Act]> {
+        uncut(self.candidates_polled(s, a, types, others, &mut Poll::never()))
+    }
+
+    /// [`Workspace::candidates`] asking `stop` now and then while it works
+    /// (at most once every few dozen worlds' KB questions): `None` if it
+    /// said stop, with no candidate list remembered.
+    pub fn candidates_within(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        types: ActionTypes,
+        others: &[AgentId],
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Option<Rc<[Act]>> {
+        self.candidates_polled(s, a, types, others, &mut Poll::new(stop))
+    }
+
+    /// [`Workspace::candidates`] asking `poll`.
+    pub(super) fn candidates_polled(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        types: ActionTypes,
+        others: &[AgentId],
+        poll: &mut Poll<'_>,
+    ) -> Option<Rc<[Act]>> {
         // At most `MAX_AGENTS` (8) agents: their ids fit a bit set.
         let asked = others.iter().fold(0u16, |m, b| m | 1u16.checked_shl(u32::from(b.0)).unwrap_or(0));
         let key = (s, a, types, asked);
         if let Some(known) = self.candidate_memo.get(&key) {
-            return known.clone();
+            return Some(known.clone());
         }
-        let out: Rc<[Act]> = self.compute_candidates(s, a, types, others).into();
+        let out: Rc<[Act]> = self.compute_candidates(s, a, types, others, poll)?.into();
         self.candidate_memo.insert(key, out.clone());
-        out
+        Some(out)
     }
 
-    fn compute_candidates(&mut self, s: StateId, a: AgentId, types: ActionTypes, others: &[AgentId]) -> Vec<Act> {
+    fn compute_candidates(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        types: ActionTypes,
+        others: &[AgentId],
+        poll: &mut Poll<'_>,
+    ) -> Option<Vec<Act>> {
         let mut out = Vec::new();
         if types.execution {
-            out.extend(self.executable(s, a).iter().copied().map(Act::Execute));
+            out.extend(self.executable_within(s, a, poll)?.iter().copied().map(Act::Execute));
         }
         if types.noop {
             out.push(Act::Noop);
         }
-        let constraints = if types.explanation || types.question { self.explainable_constraints(s) } else { vec![] };
+        let constraints =
+            if types.explanation || types.question { self.explainable_constraints(s, poll)? } else { vec![] };
         if types.explanation {
             let n = self.state(s).model().len();
             for &c in &constraints {
@@ -245,14 +296,14 @@ impl Workspace {
                 let (believed, all_know) = (f.believes_in[a.0 as usize], f.believes_all_others_know[a.0 as usize]);
                 for negated in [false, true] {
                     let (believed, all_know) = (believed[negated as usize], all_know[negated as usize]);
-                    if !self.holds_id(s, believed) {
+                    if !self.holds_within(s, believed, poll)? {
                         continue;
                     }
-                    if self.holds_id(s, all_know) {
+                    if self.holds_within(s, all_know, poll)? {
                         continue;
                     }
                     // Only an explanation that removes a world can change anything.
-                    if self.extension_id(s, believed).count() == n {
+                    if self.extension_within(s, believed, poll)?.count() == n {
                         continue;
                     }
                     out.push(Act::Explain(if negated { Formula::In(c).not() } else { Formula::In(c) }));
@@ -261,7 +312,7 @@ impl Workspace {
         }
         if types.question {
             let mut topics: Vec<ConstraintId> = constraints.clone();
-            for c in self.intent_constraints(s, a) {
+            for c in self.intent_constraints(s, a, poll)? {
                 if !topics.contains(&c) {
                     topics.push(c);
                 }
@@ -281,8 +332,8 @@ impl Workspace {
                 }
                 for &c in &topics {
                     let [yes_id, no_id] = self.about(c).believes_in[b.0 as usize];
-                    let yes = self.extension_id(s, yes_id).clone();
-                    let no = self.extension_id(s, no_id);
+                    let yes = self.extension_within(s, yes_id, poll)?.clone();
+                    let no = self.extension_within(s, no_id, poll)?;
                     let answer = |w: usize| {
                         if yes.contains(w) {
                             0
@@ -299,13 +350,13 @@ impl Workspace {
             }
         }
         if types.intent {
-            for c in self.intent_constraints(s, a) {
+            for c in self.intent_constraints(s, a, poll)? {
                 let f = self.about(c).believes_sat[a.0 as usize];
-                if self.holds_id(s, f) {
+                if self.holds_within(s, f, poll)? {
                     out.push(Act::Intent(c));
                 }
             }
         }
-        out
+        Some(out)
     }
 }

@@ -11,6 +11,7 @@ use super::config::{Goal, LnTable, MctsConfig};
 use super::tree::{ActionEdge, Node, NodeId, NodeKind, Tree, View};
 use super::workspace::{StateId, Workspace};
 use crate::logic::{AgentId, Formula, FormulaId};
+use crate::model::Poll;
 use rand::rngs::StdRng;
 use rand::RngExt;
 
@@ -83,6 +84,20 @@ impl Clock<'_> {
         self.fired
     }
 }
+
+/// A workspace operation that asks the clock now and then while it works
+/// (`docs/algorithm.md`, "Deadline"); `Err(Cut)` if the clock stopped it.
+fn within<T>(
+    ws: &mut Workspace,
+    clock: &mut Clock<'_>,
+    op: impl FnOnce(&mut Workspace, &mut Poll<'_>) -> Option<T>,
+) -> Result<T, Cut> {
+    let mut ask = || clock.expired();
+    op(ws, &mut Poll::new(&mut ask)).ok_or(Cut)
+}
+
+/// The clock cut the search short inside an iteration.
+struct Cut;
 
 /// What a search knows of the truth of `done` and `suc` at one state: two
 /// bits each (known, holds).
@@ -181,9 +196,11 @@ impl<'w> Mcts<'w> {
 
     /// Run the search. `stop(n)` is asked before every iteration and inside
     /// long ones (before each expansion, between the predict children of a
-    /// split, between rollout steps), `n` the iterations completed so far
-    /// (at least 1); once it answers true the search ends within that call's
-    /// work, leaving out the interrupted iteration. `stop(0)` is called once
+    /// split, between rollout steps, and inside the workspace's updates,
+    /// candidate lists and truth, every few dozen worlds' work), `n` the
+    /// iterations completed so far (at least 1); once it answers true the
+    /// search ends within that call's work, leaving out the interrupted
+    /// iteration and abandoning the workspace operation it was in. `stop(0)` is called once
     /// as the search begins, its answer ignored, so that a caller can start a
     /// per-decision clock.
     pub fn run(mut self, stop: &mut dyn FnMut(u32) -> bool) -> SearchResult {
@@ -226,34 +243,35 @@ impl<'w> Mcts<'w> {
     }
 
     /// The termination test of the configured subroutine at a global state.
-    fn terminal(&mut self, s: StateId, horizon: u32) -> Option<f64> {
-        match self.config.goal {
+    fn terminal(&mut self, s: StateId, horizon: u32, clock: &mut Clock<'_>) -> Result<Option<f64>, Cut> {
+        Ok(match self.config.goal {
             Goal::SearchAction => {
-                if self.holds_remembered(s, Truths::DONE) {
+                if self.holds_remembered(s, Truths::DONE, clock)? {
                     Some(0.0)
-                } else if self.holds_remembered(s, Truths::SUC) || horizon >= self.config.horizon {
+                } else if self.holds_remembered(s, Truths::SUC, clock)? || horizon >= self.config.horizon {
                     Some(1.0)
                 } else {
                     None
                 }
             }
-            _ => self.holds_remembered(s, Truths::DONE).then_some(1.0),
-        }
+            _ => self.holds_remembered(s, Truths::DONE, clock)?.then_some(1.0),
+        })
     }
 
-    /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and search.
-    fn holds_remembered(&mut self, s: StateId, which: Truths) -> bool {
+    /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and
+    /// search (remembered only once answered).
+    fn holds_remembered(&mut self, s: StateId, which: Truths, clock: &mut Clock<'_>) -> Result<bool, Cut> {
         let i = s.0 as usize;
         if self.truths.len() <= i {
             self.truths.resize(i + 1, Truths::default());
         }
         if let Some(known) = self.truths[i].get(which) {
-            return known;
+            return Ok(known);
         }
         let f = if which == Truths::DONE { self.done_id } else { self.suc_id };
-        let holds = self.ws.holds_id(s, f);
+        let holds = within(self.ws, clock, |ws, p| ws.holds_within(s, f, p))?;
         self.truths[i].set(which, holds);
-        holds
+        Ok(holds)
     }
 
     /// One iteration: select down the tree, expand one thing, back up.
@@ -269,7 +287,10 @@ impl<'w> Mcts<'w> {
         loop {
             match self.tree.nodes[node].kind {
                 NodeKind::RootDecision | NodeKind::Decision => {
-                    self.prepare(node);
+                    if self.prepare(node, clock).is_err() {
+                        self.path = path;
+                        return Step::Interrupted;
+                    }
                     if let Some(pos) = self.next_expandable(node) {
                         if !self.expand_action(node, pos, clock) {
                             self.path = path;
@@ -378,22 +399,25 @@ impl<'w> Mcts<'w> {
         self.tree.nodes[id].settled = settled;
     }
 
-    /// Compute the candidate actions of a root or decision node once.
-    fn prepare(&mut self, id: NodeId) {
+    /// Compute the candidate actions of a root or decision node once
+    /// (`Err` if the clock stopped it: the node is left unprepared).
+    fn prepare(&mut self, id: NodeId, clock: &mut Clock<'_>) -> Result<(), Cut> {
         if self.tree.nodes[id].ready {
-            return;
+            return Ok(());
         }
         let n = &self.tree.nodes[id];
         let (state, agent) = (n.state, n.agent.unwrap_or(self.config.ego));
         let types = self.config.actions_of(agent);
         let others: Vec<AgentId> = self.agents.iter().copied().filter(|&b| b != agent).collect();
-        let mut pending = self.ws.candidates(state, agent, types, &others).to_vec();
+        let mut pending =
+            within(self.ws, clock, |ws, p| ws.candidates_polled(state, agent, types, &others, p))?.to_vec();
         if self.tree.nodes[id].depth >= self.config.max_depth {
             pending.retain(|a| *a == Act::Noop);
         }
         let n = &mut self.tree.nodes[id];
         n.pending = pending;
         n.ready = true;
+        Ok(())
     }
 
     /// The position in `pending` of the next candidate to expand, if any:
@@ -478,7 +502,7 @@ impl<'w> Mcts<'w> {
         node.horizon = horizon;
         node.depth = depth;
         node.penalty = self.config.penalties.of(act.kind());
-        match self.ws.apply(state, agent, act) {
+        match within(self.ws, clock, |ws, p| ws.apply_polled(state, agent, act, p)).ok()? {
             Err(_) => {
                 node.terminal = true;
                 node.settled = true;
@@ -505,7 +529,7 @@ impl<'w> Mcts<'w> {
                     pn.horizon = horizon;
                     pn.depth = depth;
                     pn.waiter = (*act == Act::Noop).then_some(agent);
-                    match self.terminal(g, horizon) {
+                    match self.terminal(g, horizon, clock).ok()? {
                         Some(v) => {
                             pn.terminal = true;
                             pn.score = v;
@@ -715,7 +739,7 @@ impl<'w> Mcts<'w> {
         let mut order = Vec::with_capacity(self.movers.len());
         let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
         for step in 0..limit {
-            if let Some(v) = self.terminal(s, h) {
+            if let Some(v) = self.terminal(s, h, clock).ok()? {
                 return Some(v);
             }
             if step > 0 && clock.expired() {
@@ -734,12 +758,12 @@ impl<'w> Mcts<'w> {
             }
             let mut moved = false;
             for &a in &order {
-                let options = self.ws.executable(s, a);
+                let options = within(self.ws, clock, |ws, p| ws.executable_within(s, a, p)).ok()?;
                 if options.is_empty() {
                     continue;
                 }
                 let e = options[self.rng.random_range(0..options.len())];
-                match self.ws.apply(s, a, &Act::Execute(e)) {
+                match within(self.ws, clock, |ws, p| ws.apply_polled(s, a, &Act::Execute(e), p)).ok()? {
                     Ok(t) => {
                         s = t.state;
                         h += 1;
@@ -753,7 +777,7 @@ impl<'w> Mcts<'w> {
                 return Some(0.0);
             }
         }
-        Some(self.terminal(s, h).unwrap_or(0.0))
+        Some(self.terminal(s, h, clock).ok()?.unwrap_or(0.0))
     }
 }
 

@@ -6,13 +6,20 @@
 //! Formulas are interned in the workspace's [`FormulaTable`]: truth is cached
 //! per (model, [`FormulaId`]) for every subformula, and actions are interned
 //! too, so a cache hit neither clones nor deep-hashes a formula.
+//!
+//! The operations a search calls come in two forms: the plain one, and one
+//! given a `stop` closure that it asks now and then while it works (every
+//! few dozen worlds' KB questions, once per contraction round): when `stop`
+//! says stop, the operation is abandoned and answers `None`, remembering
+//! only what it had finished — no transition, candidate list or partial
+//! truth (`docs/algorithm.md`, "Deadline").
 
 use super::act::Act;
 use crate::error::Result;
 use crate::kb::hash::FastMap;
 use crate::kb::Reasoner;
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language};
-use crate::model::{holds_on_by_id, ExtensionMemo, PlausibilityModel, State, WorldSet};
+use crate::model::{holds_on_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet};
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
 use std::rc::Rc;
@@ -156,6 +163,12 @@ impl Workspace {
         self.intern_canonical(state.contracted())
     }
 
+    /// [`Workspace::intern`] asking `poll` during the contraction; `None`
+    /// (nothing interned) if it said stop.
+    fn intern_within(&mut self, state: &State, poll: &mut Poll<'_>) -> Option<StateId> {
+        Some(self.intern_canonical(state.contracted_within(poll)?))
+    }
+
     /// Intern a state that is already contracted (its model is canonical).
     fn intern_canonical(&mut self, state: State) -> StateId {
         let h = state.canonical_hash();
@@ -233,22 +246,27 @@ impl Workspace {
     /// `[φ]` for the interned formula `f` on the model of state `id`, borrowed
     /// from the cache (computed with its subformulas on a miss).
     pub fn extension_id(&mut self, id: StateId, f: FormulaId) -> &WorldSet {
+        uncut(self.extension_within(id, f, &mut Poll::never()))
+    }
+
+    /// [`Workspace::extension_id`] asking `poll`; `None` if it said stop.
+    pub(super) fn extension_within(&mut self, id: StateId, f: FormulaId, poll: &mut Poll<'_>) -> Option<&WorldSet> {
         let m = self.model_of[id.0 as usize];
         let key = (m as u32, f);
         if self.extensions.complete(&key).is_some() {
             self.stats.extension_hits += 1;
-            return self.extensions.complete(&key).expect("checked above");
+            return self.extensions.complete(&key);
         }
         self.stats.extensions += 1;
         let all = WorldSet::full(self.models[m].len());
-        self.holds_on(m, f, &all);
-        self.extensions.complete(&key).expect("an extension evaluated at every world")
+        self.holds_on(m, f, &all, poll)?;
+        Some(self.extensions.complete(&key).expect("an extension evaluated at every world"))
     }
 
     /// The worlds of `need` where `f` holds on model `m` (evaluated, and
-    /// remembered, where not yet known).
-    fn holds_on(&mut self, m: usize, f: FormulaId, need: &WorldSet) -> WorldSet {
-        holds_on_by_id(
+    /// remembered, where not yet known); `None` if `poll` said stop.
+    fn holds_on(&mut self, m: usize, f: FormulaId, need: &WorldSet, poll: &mut Poll<'_>) -> Option<WorldSet> {
+        holds_on_within(
             &self.models[m],
             m as u32,
             &self.formulas,
@@ -257,6 +275,7 @@ impl Workspace {
             &mut self.extensions,
             f,
             need,
+            poll,
         )
     }
 
@@ -269,13 +288,18 @@ impl Workspace {
     /// `s ⊨ φ` for the interned formula `f`, evaluated only as far as the
     /// designated worlds need.
     pub fn holds_id(&mut self, id: StateId, f: FormulaId) -> bool {
+        uncut(self.holds_within(id, f, &mut Poll::never()))
+    }
+
+    /// [`Workspace::holds_id`] asking `poll`; `None` if it said stop.
+    pub(super) fn holds_within(&mut self, id: StateId, f: FormulaId, poll: &mut Poll<'_>) -> Option<bool> {
         let m = self.model_of[id.0 as usize];
         let key = (m as u32, f);
         let state = &self.states[id.0 as usize];
         if let Some(p) = self.extensions.get(&key) {
             if state.designated().iter().all(|&w| p.covers_world(w)) {
                 self.stats.extension_hits += 1;
-                return state.designated().iter().all(|&w| p.value().contains(w));
+                return Some(state.designated().iter().all(|&w| p.value().contains(w)));
             }
         }
         self.stats.extensions += 1;
@@ -283,8 +307,8 @@ impl Workspace {
         for &w in state.designated() {
             need.insert(w);
         }
-        let holds = self.holds_on(m, f, &need);
-        holds == need
+        let holds = self.holds_on(m, f, &need, poll)?;
+        Some(holds == need)
     }
 
     /// `(M, w) ⊨ φ`.
@@ -329,16 +353,44 @@ impl Workspace {
 
     /// `s ⊗ act` by `actor` (cached), with the implicit-belief-revision test.
     pub fn apply(&mut self, id: StateId, actor: AgentId, act: &Act) -> std::result::Result<Transition, String> {
+        uncut(self.apply_polled(id, actor, act, &mut Poll::never()))
+    }
+
+    /// [`Workspace::apply`] asking `stop` now and then while it works (at most
+    /// once every few dozen worlds' KB questions, once per contraction
+    /// round): `None` if it said stop, with nothing cached.
+    pub fn apply_within(
+        &mut self,
+        id: StateId,
+        actor: AgentId,
+        act: &Act,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Option<std::result::Result<Transition, String>> {
+        self.apply_polled(id, actor, act, &mut Poll::new(stop))
+    }
+
+    /// [`Workspace::apply`] asking `poll`.
+    pub(super) fn apply_polled(
+        &mut self,
+        id: StateId,
+        actor: AgentId,
+        act: &Act,
+        poll: &mut Poll<'_>,
+    ) -> Option<std::result::Result<Transition, String>> {
         let a = self.act_id(act);
         let key = (id, actor, a);
         if let Some(t) = self.transitions.get(&key) {
             self.stats.transition_hits += 1;
-            return t.clone();
+            return Some(t.clone());
         }
+        let t = match self.compute(id, actor, a, poll) {
+            Ok(None) => return None,
+            Ok(Some(t)) => Ok(t),
+            Err(e) => Err(e.to_string()),
+        };
         self.stats.updates += 1;
-        let t = self.compute(id, actor, a).map_err(|e| e.to_string());
         self.transitions.insert(key, t.clone());
-        t
+        Some(t)
     }
 
     /// `s ⊗ act` for an action that was really taken: when the model says the
@@ -362,19 +414,27 @@ impl Workspace {
         }
     }
 
-    fn compute(&mut self, id: StateId, actor: AgentId, a: u32) -> Result<Transition> {
+    /// The update of state `id` by `actor`'s interned action `a`; `Ok(None)`
+    /// if `poll` said stop.
+    fn compute(&mut self, id: StateId, actor: AgentId, a: u32, poll: &mut Poll<'_>) -> Result<Option<Transition>> {
         let (model, pres) = self.action_model_by_index(actor, a)?;
         if model.order().agents() != self.states[id.0 as usize].model().agents() {
             // Let the product report the mismatch.
             let before = &self.states[id.0 as usize];
             before.product_traced(&self.language, &mut self.reasoner, &model)?;
         }
-        let sets: Vec<WorldSet> = pres.iter().map(|&p| self.extension_id(id, p).clone()).collect();
+        let mut sets: Vec<WorldSet> = Vec::with_capacity(pres.len());
+        for &p in pres.iter() {
+            let Some(set) = self.extension_within(id, p, poll) else { return Ok(None) };
+            sets.push(set.clone());
+        }
         let before = &self.states[id.0 as usize];
-        let (product, pairs) = before.product_given(&mut self.reasoner, &model, &sets)?;
-        let implicit_revision = revises(before, &product, &pairs, actor);
-        let state = self.intern(&product);
-        Ok(Transition { state, implicit_revision })
+        let Some((product, pairs)) = before.product_within(&mut self.reasoner, &model, &sets, poll)? else {
+            return Ok(None);
+        };
+        let Some(implicit_revision) = revises(before, &product, &pairs, actor, poll) else { return Ok(None) };
+        let Some(state) = self.intern_within(&product, poll) else { return Ok(None) };
+        Ok(Some(Transition { state, implicit_revision }))
     }
 
     /// Counters so far.
@@ -386,14 +446,24 @@ impl Workspace {
 /// At a designated world of `before`, does some agent other than `actor`
 /// find most plausible, after the update, a world that comes from a world it
 /// did not find most plausible before? Ranks are dense from 0 in every class,
-/// so the most plausible worlds of a class are those of rank 0.
-fn revises(before: &State, after: &State, pairs: &[(usize, usize)], actor: AgentId) -> bool {
+/// so the most plausible worlds of a class are those of rank 0. `None` if
+/// `poll` (asked once per designated world and agent) said stop.
+fn revises(
+    before: &State,
+    after: &State,
+    pairs: &[(usize, usize)],
+    actor: AgentId,
+    poll: &mut Poll<'_>,
+) -> Option<bool> {
     let (old, new) = (before.model().order(), after.model().order());
     for &p in after.designated() {
         let w = pairs[p].0;
         for a in 0..old.agents() {
             if a == actor.0 as usize {
                 continue;
+            }
+            if poll.spend(pairs.len()) {
+                return None;
             }
             let (old_class, old_rank) = (old.classes_of(a), old.ranks_of(a));
             let (new_class, new_rank) = (new.classes_of(a), new.ranks_of(a));
@@ -403,9 +473,9 @@ fn revises(before: &State, after: &State, pairs: &[(usize, usize)], actor: Agent
                 new_class[q] == k && new_rank[q] == 0 && !(old_class[from] == was_k && old_rank[from] == 0)
             });
             if newly_best {
-                return true;
+                return Some(true);
             }
         }
     }
-    false
+    Some(false)
 }

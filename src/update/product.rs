@@ -11,8 +11,11 @@ use super::action_model::ActionModel;
 use crate::error::{Error, ErrorKind, Result};
 use crate::kb::Reasoner;
 use crate::logic::Language;
-use crate::model::{Plausibility, PlausibilityModel, State, Truth, WorldSet, MAX_WORLDS};
+use crate::model::{uncut, Plausibility, PlausibilityModel, Poll, State, Truth, WorldSet, MAX_WORLDS};
 use std::rc::Rc;
+
+/// An update's product with the pair `(w, σ)` each of its worlds comes from.
+type Traced = (State, Vec<(usize, usize)>);
 
 impl State {
     /// `s ⊗ A`, contracted. Fails if no designated pair survives (the action
@@ -51,6 +54,19 @@ impl State {
         action: &ActionModel,
         pres: &[WorldSet],
     ) -> Result<(State, Vec<(usize, usize)>)> {
+        self.product_within(reasoner, action, pres, &mut Poll::never()).map(uncut)
+    }
+
+    /// [`Self::product_given`], asking `poll` once per world of the product
+    /// as its KBs are edited and once per agent as its order is built; `Ok(None)`
+    /// if it said stop (the KBs edited so far stay interned in the reasoner).
+    pub(crate) fn product_within(
+        &self,
+        reasoner: &mut Reasoner,
+        action: &ActionModel,
+        pres: &[WorldSet],
+        poll: &mut Poll<'_>,
+    ) -> Result<Option<Traced>> {
         let model = self.model();
         if action.order().agents() != model.agents() {
             return Err(Error::invalid("", "the action and the model have different numbers of agents"));
@@ -83,16 +99,18 @@ impl State {
                 ),
             });
         }
-        let kbs = pairs
-            .iter()
-            .map(|&(w, s)| {
-                let mut kb = model.kb(w);
-                for lit in &action.events()[s].postcondition {
-                    kb = reasoner.edit(kb, lit.constraint, lit.add);
-                }
-                kb
-            })
-            .collect();
+        let mut kbs = Vec::with_capacity(pairs.len());
+        for &(w, s) in &pairs {
+            let post = &action.events()[s].postcondition;
+            if poll.spend(1 + post.len()) {
+                return Ok(None);
+            }
+            let mut kb = model.kb(w);
+            for lit in post {
+                kb = reasoner.edit(kb, lit.constraint, lit.add);
+            }
+            kbs.push(kb);
+        }
         let names = pairs
             .iter()
             .map(|&(w, s)| {
@@ -109,12 +127,15 @@ impl State {
         let mut class = Vec::with_capacity(agents);
         let mut rank = Vec::with_capacity(agents);
         for a in 0..agents {
+            if poll.spend(pairs.len()) {
+                return Ok(None);
+            }
             // Class labels and lexicographic ranks; Plausibility::new renumbers and densifies.
             class.push(pairs.iter().map(|&(w, s)| wo.class(a, w) * width + eo.class(a, s)).collect());
             rank.push(pairs.iter().map(|&(w, s)| eo.rank(a, s) * MAX_WORLDS as u32 + wo.rank(a, w)).collect());
         }
         let order = Plausibility::new(agents, pairs.len(), class, rank)?;
         let model = PlausibilityModel::with_shared_names(kbs, names, order)?;
-        Ok((State::new(Rc::new(model), designated)?, pairs))
+        Ok(Some((State::new(Rc::new(model), designated)?, pairs)))
     }
 }

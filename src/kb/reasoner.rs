@@ -171,7 +171,12 @@ pub struct Reasoner {
     model_times: Vec<bool>,
     clock: Option<Clock>,
     kbs: Vec<Box<[ConstraintId]>>,
-    kb_index: FastMap<Box<[ConstraintId]>, KbId>,
+    /// The KBs by a hash of their constraints: the first KB of each hash
+    /// (the constraints are kept once, in `kbs`, and growing the index moves
+    /// no more than two words per KB).
+    kb_index: FastMap<u64, KbId>,
+    /// The other KBs of a hash already in `kb_index` (rare).
+    kb_collisions: FastMap<u64, Vec<KbId>>,
     /// The cached answers, by KB id.
     facts: Vec<KbFacts>,
     edits: FastMap<(KbId, ConstraintId, bool), KbId>,
@@ -201,6 +206,7 @@ impl Reasoner {
             clock: None,
             kbs: Vec::new(),
             kb_index: FastMap::default(),
+            kb_collisions: FastMap::default(),
             facts: Vec::new(),
             edits: FastMap::default(),
             assumptions: Vec::new(),
@@ -252,16 +258,33 @@ impl Reasoner {
         let mut v: Vec<ConstraintId> = constraints.into_iter().collect();
         v.sort_unstable();
         v.dedup();
-        let key = v.into_boxed_slice();
-        if let Some(&id) = self.kb_index.get(&key) {
-            return id;
+        let h = {
+            use std::hash::{Hash, Hasher};
+            let mut h = super::hash::FastHasher::default();
+            v.hash(&mut h);
+            h.finish()
+        };
+        let same = |kbs: &[Box<[ConstraintId]>], id: KbId| *kbs[id.0 as usize] == *v;
+        let first = self.kb_index.get(&h).copied();
+        if let Some(id) = first {
+            if same(&self.kbs, id) {
+                return id;
+            }
+            if let Some(&id) = self.kb_collisions.get(&h).and_then(|ids| ids.iter().find(|&&id| same(&self.kbs, id))) {
+                return id;
+            }
         }
         // Past the limit, KBs still work but share no more cache entries.
         let id = KbId(self.kbs.len() as u32);
         if self.kbs.len() < MAX_KBS {
-            self.kb_index.insert(key.clone(), id);
+            match first {
+                None => {
+                    self.kb_index.insert(h, id);
+                }
+                Some(_) => self.kb_collisions.entry(h).or_default().push(id),
+            }
         }
-        self.kbs.push(key);
+        self.kbs.push(v.into_boxed_slice());
         id
     }
 

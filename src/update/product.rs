@@ -88,7 +88,7 @@ impl State {
         let designated: Vec<usize> = pairs
             .iter()
             .enumerate()
-            .filter(|(_, (w, s))| self.designated().contains(w) && action.designated().contains(s))
+            .filter(|(_, (w, s))| self.designated().binary_search(w).is_ok() && action.designated().contains(s))
             .map(|(i, _)| i)
             .collect();
         if designated.is_empty() {

@@ -31,7 +31,8 @@ hang), and each decision's subroutine, choice and best-scored root actions.
                      same run
   --max-steps K      the step cap, 1 to 1000 (default 40)
   --timeout-ms T     a wall-clock deadline per decision, 1 to 3600000 ms: a
-                     search stops early when it is reached (runs are then no
+                     search stops early when it is reached, within a few
+                     milliseconds even inside a slow update (runs are then no
                      longer reproducible)
   --json             the full run record as JSON: the options, every step,
                      every decision with the root's actions, scores and visits,
@@ -116,6 +117,17 @@ pub(super) fn deadline<'a>(
     }))
 }
 
+/// Why a search stopped, in words (the JSON name with spaces).
+pub(super) fn stop_words(r: StopReason) -> &'static str {
+    match r {
+        StopReason::Iterations => "iterations",
+        StopReason::Deadline => "deadline",
+        StopReason::NodeLimit => "node limit",
+        StopReason::StorageLimit => "storage limit",
+        StopReason::Exhausted => "exhausted",
+    }
+}
+
 /// The transcript and a summary of the decisions, for people.
 fn run_text(case_name: &str, record: &RunRecord, agents: &[String], names: &[String]) -> String {
     let mut out = String::new();
@@ -158,9 +170,10 @@ fn run_text(case_name: &str, record: &RunRecord, agents: &[String], names: &[Str
         let best: Vec<String> =
             root.iter().take(3).map(|r| format!("{} {:.3}/{}", r.action, r.score, r.visits)).collect();
         let cut = match d.stop {
-            Some(StopReason::Deadline) => " (deadline)",
-            Some(StopReason::NodeLimit) => " (node limit)",
-            _ => "",
+            Some(r @ (StopReason::Deadline | StopReason::NodeLimit | StopReason::StorageLimit)) => {
+                format!(" ({})", stop_words(r))
+            }
+            _ => String::new(),
         };
         let tail = if best.is_empty() { String::new() } else { format!(" [{}]", best.join(", ")) };
         let _ = writeln!(out, "  #{} {}: {what} → {choice}{cut}{tail}", d.index, d.agent);

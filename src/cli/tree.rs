@@ -3,7 +3,7 @@
 //! tree as text, JSON or DOT, limited in nodes and pruned by visits.
 
 use super::args::Args;
-use super::run::{deadline, parse_team, run_options};
+use super::run::{deadline, parse_team, run_options, stop_words};
 use super::source::{index_path, load_case_arg};
 use super::{usage, Env, Failure, Format, Outcome};
 use epike::agents::Simulation;
@@ -196,7 +196,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
                 decision.agent,
                 decision.action.as_deref().unwrap_or("wait"),
                 decision.iterations,
-                decision.stop.map_or("-".to_string(), |r| format!("{r:?}").to_lowercase()),
+                decision.stop.map_or("-", stop_words),
             );
             let root: Vec<String> =
                 decision.root.iter().map(|r| format!("{} {:.3}/{}", r.action, r.score, r.visits)).collect();

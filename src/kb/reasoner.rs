@@ -183,7 +183,13 @@ pub struct Reasoner {
     assumptions: Vec<Lit>,
     stats: ReasonerStats,
     trace: Option<Vec<TraceEntry>>,
+    /// An estimate of the bytes of the KBs, edits and answers kept ([`Reasoner::stored`]).
+    stored: usize,
 }
+
+/// Estimated bytes of one kept KB besides its constraints: its handle and
+/// allocation, index entry and facts.
+const KB_BYTES: usize = 112;
 
 impl Reasoner {
     /// A reasoner over the vocabulary of `language` (base clauses only), with
@@ -212,6 +218,7 @@ impl Reasoner {
             assumptions: Vec::new(),
             stats: ReasonerStats::default(),
             trace: None,
+            stored: 0,
         };
         r.kb(std::iter::empty());
         // Auto never fails: it falls back to the witness engine.
@@ -284,6 +291,7 @@ impl Reasoner {
                 Some(_) => self.kb_collisions.entry(h).or_default().push(id),
             }
         }
+        self.stored += KB_BYTES + 4 * v.len();
         self.kbs.push(v.into_boxed_slice());
         id
     }
@@ -316,6 +324,7 @@ impl Reasoner {
         };
         let r = self.kb(next);
         self.edits.insert((kb, c, add), r);
+        self.stored += 24;
         r
     }
 
@@ -401,6 +410,7 @@ impl Reasoner {
             self.facts.resize_with(i + 1, KbFacts::default);
         }
         let f = &mut self.facts[i];
+        self.stored += 8;
         match query {
             Query::Consistent => f.consistent = Some(answer),
             Query::Success => f.success = Some(answer),
@@ -825,6 +835,13 @@ impl Reasoner {
     /// Counters so far.
     pub fn stats(&self) -> ReasonerStats {
         ReasonerStats { kbs: self.kbs.len(), clauses: self.encoding.clauses, ..self.stats }
+    }
+
+    /// An estimate of the bytes the reasoner keeps for its KBs, their edits
+    /// and its remembered answers (the solver's clauses aside): what a
+    /// search's storage limit counts (`docs/algorithm.md`, "Limits").
+    pub fn stored(&self) -> usize {
+        self.stored
     }
 }
 

@@ -104,6 +104,8 @@ pub(crate) fn uncut<T>(answer: Option<T>) -> T {
 #[derive(Default)]
 pub struct ExtensionMemo {
     per_model: Vec<FastMap<FormulaId, Partial>>,
+    /// An estimate of the bytes of the entries ([`ExtensionMemo::stored`]).
+    stored: usize,
 }
 
 impl ExtensionMemo {
@@ -117,15 +119,23 @@ impl ExtensionMemo {
         self.get(key).filter(|p| p.complete()).map(|p| &p.value)
     }
 
+    /// An estimate of the bytes the entries take: per entry, its two sets of
+    /// worlds (2 bits a world) and about 96 bytes of table and handles.
+    pub fn stored(&self) -> usize {
+        self.stored
+    }
+
     /// Record the value of `(slot, formula)` on the worlds `at` (`holds ⊆ at`).
     fn record(&mut self, key: (u32, FormulaId), n: usize, at: &WorldSet, holds: &WorldSet) {
         let i = key.0 as usize;
         if i >= self.per_model.len() {
             self.per_model.resize_with(i + 1, FastMap::default);
         }
-        let p = self.per_model[i]
-            .entry(key.1)
-            .or_insert_with(|| Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) });
+        let stored = &mut self.stored;
+        let p = self.per_model[i].entry(key.1).or_insert_with(|| {
+            *stored += 96 + n.div_ceil(4);
+            Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) }
+        });
         p.known.or_with(at);
         p.value.or_with(holds);
     }

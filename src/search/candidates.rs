@@ -144,6 +144,7 @@ impl Workspace {
             return Some(known.clone());
         }
         let out: Rc<[TimePointId]> = self.compute_executable(s, a, poll)?.into();
+        self.stored += 48 + 4 * out.len();
         self.executable_memo.insert((s, a), out.clone());
         Some(out)
     }
@@ -268,6 +269,7 @@ impl Workspace {
             return Some(known.clone());
         }
         let out: Rc<[Act]> = self.compute_candidates(s, a, types, others, poll)?.into();
+        self.stored += 64 + 64 * out.len();
         self.candidate_memo.insert(key, out.clone());
         Some(out)
     }

@@ -14,6 +14,10 @@ pub const DEFAULT_ITERATIONS: u32 = 1000;
 pub const MAX_ITERATIONS: u32 = 1_000_000;
 /// Default limit on the nodes of one search tree.
 pub const DEFAULT_MAX_NODES: usize = 200_000;
+/// Default limit on what a run's workspace may store, in estimated bytes
+/// ([`Workspace::stored`](super::Workspace::stored)): a search stops when
+/// the workspace holds this much (`docs/algorithm.md`, "Limits").
+pub const DEFAULT_MAX_STORED: usize = 384 << 20;
 
 /// Which subroutine of Algorithm 1 the search serves; decides the termination test.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]

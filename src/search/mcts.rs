@@ -27,6 +27,8 @@ pub enum StopReason {
     Deadline,
     /// The tree reached its node limit.
     NodeLimit,
+    /// The workspace holds as much as it may ([`Workspace::max_stored`]).
+    StorageLimit,
     /// The root has nothing left to explore (every path is terminal).
     Exhausted,
 }
@@ -96,7 +98,8 @@ fn within<T>(
     op(ws, &mut Poll::new(&mut ask)).ok_or(Cut)
 }
 
-/// The clock cut the search short inside an iteration.
+/// The search was cut short inside an iteration: by the clock, or because
+/// the workspace holds as much as it may.
 struct Cut;
 
 /// What a search knows of the truth of `done` and `suc` at one state: two
@@ -217,6 +220,10 @@ impl<'w> Mcts<'w> {
                 reason = StopReason::NodeLimit;
                 break;
             }
+            if self.full() {
+                reason = StopReason::StorageLimit;
+                break;
+            }
             match self.iterate(&mut clock) {
                 Step::Done => {}
                 Step::Exhausted => {
@@ -225,7 +232,7 @@ impl<'w> Mcts<'w> {
                     break;
                 }
                 Step::Interrupted => {
-                    reason = StopReason::Deadline;
+                    reason = if clock.fired { StopReason::Deadline } else { StopReason::StorageLimit };
                     break;
                 }
             }
@@ -240,6 +247,17 @@ impl<'w> Mcts<'w> {
             .collect();
         let choice = choose(&root_actions, &mut self.rng);
         SearchResult { choice, root_actions, iterations: done, stop: reason, tree: self.tree }
+    }
+
+    /// Does the workspace hold as much as it may?
+    fn full(&self) -> bool {
+        self.ws.stored() >= self.ws.max_stored
+    }
+
+    /// Should the iteration stop here: has the clock stopped it, or is the
+    /// workspace full?
+    fn cut(&mut self, clock: &mut Clock<'_>) -> bool {
+        clock.expired() || self.full()
     }
 
     /// The termination test of the configured subroutine at a global state.
@@ -439,9 +457,10 @@ impl<'w> Mcts<'w> {
     }
 
     /// Expand the candidate at `pos` of a root or decision node: its split
-    /// node(s). False, with the tree as it was, if the clock stopped it.
+    /// node(s). False, with the tree as it was, if the clock stopped it or
+    /// the workspace is full.
     fn expand_action(&mut self, id: NodeId, pos: usize, clock: &mut Clock<'_>) -> bool {
-        if clock.expired() {
+        if self.cut(clock) {
             return false;
         }
         let before = self.tree.nodes.len();
@@ -521,7 +540,7 @@ impl<'w> Mcts<'w> {
                 let id = self.push(node);
                 let worlds = self.ws.state(t.state).designated().to_vec();
                 for w in worlds {
-                    if clock.expired() {
+                    if self.cut(clock) {
                         return None;
                     }
                     let g = self.ws.repoint_one(t.state, w);
@@ -742,7 +761,7 @@ impl<'w> Mcts<'w> {
             if let Some(v) = self.terminal(s, h, clock).ok()? {
                 return Some(v);
             }
-            if step > 0 && clock.expired() {
+            if step > 0 && self.cut(clock) {
                 return None;
             }
             order.clear();

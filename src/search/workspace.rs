@@ -15,6 +15,7 @@
 //! truth (`docs/algorithm.md`, "Deadline").
 
 use super::act::Act;
+use super::config::DEFAULT_MAX_STORED;
 use crate::error::Result;
 use crate::kb::hash::FastMap;
 use crate::kb::Reasoner;
@@ -69,6 +70,10 @@ pub struct Workspace {
     pub library: PlanLibrary,
     /// The formulas asked about so far, interned (ids key the truth cache).
     pub formulas: FormulaTable,
+    /// Most estimated bytes the run may store ([`Workspace::stored`]): a
+    /// search stops, as [`StopReason::StorageLimit`](super::StopReason::StorageLimit),
+    /// when the workspace holds this much (default [`DEFAULT_MAX_STORED`]).
+    pub max_stored: usize,
     states: Vec<State>,
     state_index: FastMap<u64, Vec<StateId>>,
     models: Vec<Rc<PlausibilityModel>>,
@@ -99,6 +104,9 @@ pub struct Workspace {
     /// `candidates` answers per (state, agent, action types, agents asked as a bit set).
     pub(super) candidate_memo: FastMap<(StateId, AgentId, super::ActionTypes, u16), Rc<[Act]>>,
     stats: WorkspaceStats,
+    /// An estimate of the bytes of the interned states and models and of the
+    /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
+    pub(super) stored: usize,
 }
 
 fn model_hash(m: &PlausibilityModel) -> u64 {
@@ -120,6 +128,7 @@ impl Workspace {
             reasoner,
             library,
             formulas,
+            max_stored: DEFAULT_MAX_STORED,
             states: Vec::new(),
             state_index: FastMap::default(),
             models: Vec::new(),
@@ -140,6 +149,7 @@ impl Workspace {
             executable_memo: FastMap::default(),
             candidate_memo: FastMap::default(),
             stats: WorkspaceStats::default(),
+            stored: 0,
         })
     }
 
@@ -193,6 +203,9 @@ impl Workspace {
         let m = match model {
             Some(m) => m,
             None => {
+                // A world: its KB and name handles, and a class and a rank per agent.
+                let per_world = 24 + 8 * state.model().agents();
+                self.stored += 128 + per_world * state.model().len();
                 self.models.push(state.model_rc().clone());
                 self.model_index.entry(mh).or_default().push(self.models.len() - 1);
                 self.models.len() - 1
@@ -200,6 +213,7 @@ impl Workspace {
         };
         let shared = State::new(self.models[m].clone(), state.designated().to_vec()).unwrap_or(state);
         let id = StateId(self.states.len() as u32);
+        self.stored += 64 + 8 * shared.designated().len();
         self.states.push(shared);
         self.model_of.push(m);
         self.state_index.entry(h).or_default().push(id);
@@ -223,6 +237,7 @@ impl Workspace {
             Ok(s) => self.intern_canonical(s),
             Err(_) => id,
         };
+        self.stored += 48 + 8 * key.1.len();
         self.repoints.insert(key, r);
         r
     }
@@ -389,6 +404,7 @@ impl Workspace {
             Err(e) => Err(e.to_string()),
         };
         self.stats.updates += 1;
+        self.stored += 48;
         self.transitions.insert(key, t.clone());
         Some(t)
     }
@@ -435,6 +451,16 @@ impl Workspace {
         let Some(implicit_revision) = revises(before, &product, &pairs, actor, poll) else { return Ok(None) };
         let Some(state) = self.intern_within(&product, poll) else { return Ok(None) };
         Ok(Some(Transition { state, implicit_revision }))
+    }
+
+    /// An estimate of the bytes the run keeps: the interned states and their
+    /// distinct models (per world a KB and a name handle, and a class and a
+    /// rank per agent), the remembered truth (two bits a world per model and
+    /// formula), the reasoner's KBs and answers, and the cached transitions,
+    /// repoints and candidates. It only grows; a search stops when it reaches
+    /// [`Workspace::max_stored`].
+    pub fn stored(&self) -> usize {
+        self.stored + self.extensions.stored() + self.reasoner.stored()
     }
 
     /// Counters so far.

@@ -79,12 +79,22 @@ impl<'a> Poll<'a> {
     pub(crate) fn spend(&mut self, work: usize) -> bool {
         if work < self.left {
             self.left -= work;
-            return self.stopped;
+            false
+        } else {
+            self.ask_now()
         }
-        self.left = POLL_EVERY;
-        if !self.stopped {
-            if let Some(ask) = self.ask.as_mut() {
-                self.stopped = ask();
+    }
+
+    /// The steps are spent (none are left once the caller said stop): ask.
+    #[cold]
+    fn ask_now(&mut self) -> bool {
+        match self.ask.as_mut() {
+            None => self.left = usize::MAX,
+            Some(ask) => {
+                if !self.stopped {
+                    self.stopped = ask();
+                }
+                self.left = if self.stopped { 0 } else { POLL_EVERY };
             }
         }
         self.stopped

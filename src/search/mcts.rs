@@ -145,6 +145,8 @@ pub struct Mcts<'w> {
     ln_table: LnTable,
     /// What is known of `done` and `suc` at each state, by state id.
     truths: Vec<Truths>,
+    /// The rollouts' order of movers, kept between rollouts.
+    order: Vec<AgentId>,
 }
 
 /// The formula whose truth ends a path of the subroutine `goal` (paper, "Overall
@@ -185,6 +187,7 @@ impl<'w> Mcts<'w> {
             path: Vec::new(),
             ln_table: LnTable::take(),
             truths: Vec::new(),
+            order: Vec::new(),
         }
     }
 
@@ -538,8 +541,8 @@ impl<'w> Mcts<'w> {
                     return Some(self.push(node));
                 }
                 let id = self.push(node);
-                let worlds = self.ws.state(t.state).designated().to_vec();
-                for w in worlds {
+                for i in 0..self.ws.state(t.state).designated().len() {
+                    let w = self.ws.state(t.state).designated()[i];
                     if self.cut(clock) {
                         return None;
                     }
@@ -752,10 +755,24 @@ impl<'w> Mcts<'w> {
     /// waited does not move first.
     /// `None` if the clock stopped it.
     fn rollout(&mut self, start: StateId, horizon: u32, waiter: Option<AgentId>, clock: &mut Clock<'_>) -> Option<f64> {
+        let mut order = std::mem::take(&mut self.order);
+        let score = self.rollout_with(&mut order, start, horizon, waiter, clock);
+        self.order = order;
+        score
+    }
+
+    /// [`Self::rollout`] with the scratch list of movers `order`.
+    fn rollout_with(
+        &mut self,
+        order: &mut Vec<AgentId>,
+        start: StateId,
+        horizon: u32,
+        waiter: Option<AgentId>,
+        clock: &mut Clock<'_>,
+    ) -> Option<f64> {
         let mut s = start;
         let mut h = horizon;
         let mut first = true;
-        let mut order = Vec::with_capacity(self.movers.len());
         let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
         for step in 0..limit {
             if let Some(v) = self.terminal(s, h, clock).ok()? {
@@ -776,7 +793,7 @@ impl<'w> Mcts<'w> {
                 order.swap(i, j);
             }
             let mut moved = false;
-            for &a in &order {
+            for &a in order.iter() {
                 let options = within(self.ws, clock, |ws, p| ws.executable_within(s, a, p)).ok()?;
                 if options.is_empty() {
                     continue;

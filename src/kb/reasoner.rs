@@ -171,14 +171,25 @@ pub struct Reasoner {
     model_times: Vec<bool>,
     clock: Option<Clock>,
     kbs: Vec<Box<[ConstraintId]>>,
-    kb_index: FastMap<Box<[ConstraintId]>, KbId>,
+    /// The KBs by a hash of their constraints: the first KB of each hash
+    /// (the constraints are kept once, in `kbs`, and growing the index moves
+    /// no more than two words per KB).
+    kb_index: FastMap<u64, KbId>,
+    /// The other KBs of a hash already in `kb_index` (rare).
+    kb_collisions: FastMap<u64, Vec<KbId>>,
     /// The cached answers, by KB id.
     facts: Vec<KbFacts>,
     edits: FastMap<(KbId, ConstraintId, bool), KbId>,
     assumptions: Vec<Lit>,
     stats: ReasonerStats,
     trace: Option<Vec<TraceEntry>>,
+    /// An estimate of the bytes of the KBs, edits and answers kept ([`Reasoner::stored`]).
+    stored: usize,
 }
+
+/// Estimated bytes of one kept KB besides its constraints: its handle and
+/// allocation, index entry and facts.
+const KB_BYTES: usize = 112;
 
 impl Reasoner {
     /// A reasoner over the vocabulary of `language` (base clauses only), with
@@ -201,11 +212,13 @@ impl Reasoner {
             clock: None,
             kbs: Vec::new(),
             kb_index: FastMap::default(),
+            kb_collisions: FastMap::default(),
             facts: Vec::new(),
             edits: FastMap::default(),
             assumptions: Vec::new(),
             stats: ReasonerStats::default(),
             trace: None,
+            stored: 0,
         };
         r.kb(std::iter::empty());
         // Auto never fails: it falls back to the witness engine.
@@ -252,16 +265,34 @@ impl Reasoner {
         let mut v: Vec<ConstraintId> = constraints.into_iter().collect();
         v.sort_unstable();
         v.dedup();
-        let key = v.into_boxed_slice();
-        if let Some(&id) = self.kb_index.get(&key) {
-            return id;
+        let h = {
+            use std::hash::{Hash, Hasher};
+            let mut h = super::hash::FastHasher::default();
+            v.hash(&mut h);
+            h.finish()
+        };
+        let same = |kbs: &[Box<[ConstraintId]>], id: KbId| *kbs[id.0 as usize] == *v;
+        let first = self.kb_index.get(&h).copied();
+        if let Some(id) = first {
+            if same(&self.kbs, id) {
+                return id;
+            }
+            if let Some(&id) = self.kb_collisions.get(&h).and_then(|ids| ids.iter().find(|&&id| same(&self.kbs, id))) {
+                return id;
+            }
         }
         // Past the limit, KBs still work but share no more cache entries.
         let id = KbId(self.kbs.len() as u32);
         if self.kbs.len() < MAX_KBS {
-            self.kb_index.insert(key.clone(), id);
+            match first {
+                None => {
+                    self.kb_index.insert(h, id);
+                }
+                Some(_) => self.kb_collisions.entry(h).or_default().push(id),
+            }
         }
-        self.kbs.push(key);
+        self.stored += KB_BYTES + 4 * v.len();
+        self.kbs.push(v.into_boxed_slice());
         id
     }
 
@@ -293,6 +324,7 @@ impl Reasoner {
         };
         let r = self.kb(next);
         self.edits.insert((kb, c, add), r);
+        self.stored += 24;
         r
     }
 
@@ -378,6 +410,7 @@ impl Reasoner {
             self.facts.resize_with(i + 1, KbFacts::default);
         }
         let f = &mut self.facts[i];
+        self.stored += 8;
         match query {
             Query::Consistent => f.consistent = Some(answer),
             Query::Success => f.success = Some(answer),
@@ -802,6 +835,13 @@ impl Reasoner {
     /// Counters so far.
     pub fn stats(&self) -> ReasonerStats {
         ReasonerStats { kbs: self.kbs.len(), clauses: self.encoding.clauses, ..self.stats }
+    }
+
+    /// An estimate of the bytes the reasoner keeps for its KBs, their edits
+    /// and its remembered answers (the solver's clauses aside): what a
+    /// search's storage limit counts (`docs/algorithm.md`, "Limits").
+    pub fn stored(&self) -> usize {
+        self.stored
     }
 }
 

@@ -11,6 +11,7 @@ use super::config::{Goal, LnTable, MctsConfig};
 use super::tree::{ActionEdge, Node, NodeId, NodeKind, Tree, View};
 use super::workspace::{StateId, Workspace};
 use crate::logic::{AgentId, Formula, FormulaId};
+use crate::model::Poll;
 use rand::rngs::StdRng;
 use rand::RngExt;
 
@@ -26,6 +27,8 @@ pub enum StopReason {
     Deadline,
     /// The tree reached its node limit.
     NodeLimit,
+    /// The workspace holds as much as it may ([`Workspace::max_stored`]).
+    StorageLimit,
     /// The root has nothing left to explore (every path is terminal).
     Exhausted,
 }
@@ -84,6 +87,21 @@ impl Clock<'_> {
     }
 }
 
+/// A workspace operation that asks the clock now and then while it works
+/// (`docs/algorithm.md`, "Deadline"); `Err(Cut)` if the clock stopped it.
+fn within<T>(
+    ws: &mut Workspace,
+    clock: &mut Clock<'_>,
+    op: impl FnOnce(&mut Workspace, &mut Poll<'_>) -> Option<T>,
+) -> Result<T, Cut> {
+    let mut ask = || clock.expired();
+    op(ws, &mut Poll::new(&mut ask)).ok_or(Cut)
+}
+
+/// The search was cut short inside an iteration: by the clock, or because
+/// the workspace holds as much as it may.
+struct Cut;
+
 /// Which remembered truth of a state: the termination formula or `suc`.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Truth {
@@ -115,6 +133,8 @@ pub struct Mcts<'w> {
     ln_table: LnTable,
     /// What is known of `done` and `suc` (in that order) at each state, by state id.
     truths: Vec<[Option<bool>; 2]>,
+    /// The rollouts' order of movers, kept between rollouts.
+    order: Vec<AgentId>,
 }
 
 /// The formula whose truth ends a path of the subroutine `goal` (paper, "Overall
@@ -155,6 +175,7 @@ impl<'w> Mcts<'w> {
             path: Vec::new(),
             ln_table: LnTable::take(),
             truths: Vec::new(),
+            order: Vec::new(),
         }
     }
 
@@ -169,9 +190,11 @@ impl<'w> Mcts<'w> {
 
     /// Run the search. `stop(n)` is asked before every iteration and inside
     /// long ones (before each expansion, between the predict children of a
-    /// split, between rollout steps), `n` the iterations completed so far
-    /// (at least 1); once it answers true the search ends within that call's
-    /// work, leaving out the interrupted iteration. `stop(0)` is called once
+    /// split, between rollout steps, and inside the workspace's updates,
+    /// candidate lists and truth, every few dozen worlds' work), `n` the
+    /// iterations completed so far (at least 1); once it answers true the
+    /// search ends within that call's work, leaving out the interrupted
+    /// iteration and abandoning the workspace operation it was in. `stop(0)` is called once
     /// as the search begins, its answer ignored, so that a caller can start a
     /// per-decision clock.
     pub fn run(mut self, stop: &mut dyn FnMut(u32) -> bool) -> SearchResult {
@@ -188,6 +211,10 @@ impl<'w> Mcts<'w> {
                 reason = StopReason::NodeLimit;
                 break;
             }
+            if self.full() {
+                reason = StopReason::StorageLimit;
+                break;
+            }
             match self.iterate(&mut clock) {
                 Step::Done => {}
                 Step::Exhausted => {
@@ -196,7 +223,7 @@ impl<'w> Mcts<'w> {
                     break;
                 }
                 Step::Interrupted => {
-                    reason = StopReason::Deadline;
+                    reason = if clock.fired { StopReason::Deadline } else { StopReason::StorageLimit };
                     break;
                 }
             }
@@ -213,36 +240,48 @@ impl<'w> Mcts<'w> {
         SearchResult { choice, root_actions, iterations: done, stop: reason, tree: self.tree }
     }
 
+    /// Does the workspace hold as much as it may?
+    fn full(&self) -> bool {
+        self.ws.stored() >= self.ws.max_stored
+    }
+
+    /// Should the iteration stop here: has the clock stopped it, or is the
+    /// workspace full?
+    fn cut(&mut self, clock: &mut Clock<'_>) -> bool {
+        clock.expired() || self.full()
+    }
+
     /// The termination test of the configured subroutine at a global state.
-    fn terminal(&mut self, s: StateId, horizon: u32) -> Option<f64> {
-        match self.config.goal {
+    fn terminal(&mut self, s: StateId, horizon: u32, clock: &mut Clock<'_>) -> Result<Option<f64>, Cut> {
+        Ok(match self.config.goal {
             Goal::SearchAction => {
-                if self.holds_remembered(s, Truth::Done) {
+                if self.holds_remembered(s, Truth::Done, clock)? {
                     Some(0.0)
-                } else if self.holds_remembered(s, Truth::Suc) || horizon >= self.config.horizon {
+                } else if self.holds_remembered(s, Truth::Suc, clock)? || horizon >= self.config.horizon {
                     Some(1.0)
                 } else {
                     None
                 }
             }
-            _ => self.holds_remembered(s, Truth::Done).then_some(1.0),
-        }
+            _ => self.holds_remembered(s, Truth::Done, clock)?.then_some(1.0),
+        })
     }
 
-    /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and search.
-    fn holds_remembered(&mut self, s: StateId, which: Truth) -> bool {
+    /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and
+    /// search (remembered only once answered).
+    fn holds_remembered(&mut self, s: StateId, which: Truth, clock: &mut Clock<'_>) -> Result<bool, Cut> {
         let i = s.0 as usize;
         if self.truths.len() <= i {
             self.truths.resize(i + 1, [None; 2]);
         }
         let slot = which as usize;
         if let Some(known) = self.truths[i][slot] {
-            return known;
+            return Ok(known);
         }
         let f = if which == Truth::Done { self.done_id } else { self.suc_id };
-        let holds = self.ws.holds_id(s, f);
+        let holds = within(self.ws, clock, |ws, p| ws.holds_within(s, f, p))?;
         self.truths[i][slot] = Some(holds);
-        holds
+        Ok(holds)
     }
 
     /// One iteration: select down the tree, expand one thing, back up.
@@ -258,7 +297,10 @@ impl<'w> Mcts<'w> {
         loop {
             match self.tree.nodes[node].kind {
                 NodeKind::RootDecision | NodeKind::Decision => {
-                    self.prepare(node);
+                    if self.prepare(node, clock).is_err() {
+                        self.path = path;
+                        return Step::Interrupted;
+                    }
                     if let Some(pos) = self.next_expandable(node) {
                         if !self.expand_action(node, pos, clock) {
                             self.path = path;
@@ -367,22 +409,25 @@ impl<'w> Mcts<'w> {
         self.tree.nodes[id].settled = settled;
     }
 
-    /// Compute the candidate actions of a root or decision node once.
-    fn prepare(&mut self, id: NodeId) {
+    /// Compute the candidate actions of a root or decision node once
+    /// (`Err` if the clock stopped it: the node is left unprepared).
+    fn prepare(&mut self, id: NodeId, clock: &mut Clock<'_>) -> Result<(), Cut> {
         if self.tree.nodes[id].ready {
-            return;
+            return Ok(());
         }
         let n = &self.tree.nodes[id];
         let (state, agent) = (n.state, n.agent.unwrap_or(self.config.ego));
         let types = self.config.actions_of(agent);
         let others: Vec<AgentId> = self.agents.iter().copied().filter(|&b| b != agent).collect();
-        let mut pending = self.ws.candidates(state, agent, types, &others).to_vec();
+        let mut pending =
+            within(self.ws, clock, |ws, p| ws.candidates_polled(state, agent, types, &others, p))?.to_vec();
         if self.tree.nodes[id].depth >= self.config.max_depth {
             pending.retain(|a| *a == Act::Noop);
         }
         let n = &mut self.tree.nodes[id];
         n.pending = pending;
         n.ready = true;
+        Ok(())
     }
 
     /// The position in `pending` of the next candidate to expand, if any:
@@ -404,9 +449,10 @@ impl<'w> Mcts<'w> {
     }
 
     /// Expand the candidate at `pos` of a root or decision node: its split
-    /// node(s). False, with the tree as it was, if the clock stopped it.
+    /// node(s). False, with the tree as it was, if the clock stopped it or
+    /// the workspace is full.
     fn expand_action(&mut self, id: NodeId, pos: usize, clock: &mut Clock<'_>) -> bool {
-        if clock.expired() {
+        if self.cut(clock) {
             return false;
         }
         let before = self.tree.nodes.len();
@@ -467,7 +513,7 @@ impl<'w> Mcts<'w> {
         node.horizon = horizon;
         node.depth = depth;
         node.penalty = self.config.penalties.of(act.kind());
-        match self.ws.apply(state, agent, act) {
+        match within(self.ws, clock, |ws, p| ws.apply_polled(state, agent, act, p)).ok()? {
             Err(_) => {
                 node.terminal = true;
                 node.settled = true;
@@ -484,9 +530,9 @@ impl<'w> Mcts<'w> {
                     return Some(self.push(node));
                 }
                 let id = self.push(node);
-                let worlds = self.ws.state(t.state).designated().to_vec();
-                for w in worlds {
-                    if clock.expired() {
+                for i in 0..self.ws.state(t.state).designated().len() {
+                    let w = self.ws.state(t.state).designated()[i];
+                    if self.cut(clock) {
                         return None;
                     }
                     let g = self.ws.repoint_one(t.state, w);
@@ -494,7 +540,7 @@ impl<'w> Mcts<'w> {
                     pn.horizon = horizon;
                     pn.depth = depth;
                     pn.waiter = (*act == Act::Noop).then_some(agent);
-                    match self.terminal(g, horizon) {
+                    match self.terminal(g, horizon, clock).ok()? {
                         Some(v) => {
                             pn.terminal = true;
                             pn.score = v;
@@ -698,16 +744,30 @@ impl<'w> Mcts<'w> {
     /// waited does not move first.
     /// `None` if the clock stopped it.
     fn rollout(&mut self, start: StateId, horizon: u32, waiter: Option<AgentId>, clock: &mut Clock<'_>) -> Option<f64> {
+        let mut order = std::mem::take(&mut self.order);
+        let score = self.rollout_with(&mut order, start, horizon, waiter, clock);
+        self.order = order;
+        score
+    }
+
+    /// [`Self::rollout`] with the scratch list of movers `order`.
+    fn rollout_with(
+        &mut self,
+        order: &mut Vec<AgentId>,
+        start: StateId,
+        horizon: u32,
+        waiter: Option<AgentId>,
+        clock: &mut Clock<'_>,
+    ) -> Option<f64> {
         let mut s = start;
         let mut h = horizon;
         let mut first = true;
-        let mut order = Vec::with_capacity(self.movers.len());
         let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
         for step in 0..limit {
-            if let Some(v) = self.terminal(s, h) {
+            if let Some(v) = self.terminal(s, h, clock).ok()? {
                 return Some(v);
             }
-            if step > 0 && clock.expired() {
+            if step > 0 && self.cut(clock) {
                 return None;
             }
             order.clear();
@@ -722,13 +782,13 @@ impl<'w> Mcts<'w> {
                 order.swap(i, j);
             }
             let mut moved = false;
-            for &a in &order {
-                let options = self.ws.executable(s, a);
+            for &a in order.iter() {
+                let options = within(self.ws, clock, |ws, p| ws.executable_within(s, a, p)).ok()?;
                 if options.is_empty() {
                     continue;
                 }
                 let e = options[self.rng.random_range(0..options.len())];
-                match self.ws.apply(s, a, &Act::Execute(e)) {
+                match within(self.ws, clock, |ws, p| ws.apply_polled(s, a, &Act::Execute(e), p)).ok()? {
                     Ok(t) => {
                         s = t.state;
                         h += 1;
@@ -742,7 +802,7 @@ impl<'w> Mcts<'w> {
                 return Some(0.0);
             }
         }
-        Some(self.terminal(s, h).unwrap_or(0.0))
+        Some(self.terminal(s, h, clock).ok()?.unwrap_or(0.0))
     }
 }
 

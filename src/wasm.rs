@@ -60,7 +60,7 @@ use crate::files::{load_model as load_model_file_text, write_model, LoadedModel}
 use crate::logic::{parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Language};
 use crate::model::{State, Truth};
 use crate::plan::feasible_subplans;
-use crate::search::{tree_dot, Act, ActKind, NodeView, RootAction, StateId, StopReason, Tree, MAX_ITERATIONS};
+use crate::search::{tree_dot, Act, ActKind, NodeView, RootAction, StopReason, Tree, MAX_ITERATIONS};
 use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph, MAX_DRAWN_WORLDS};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -927,11 +927,10 @@ impl Event {
     }
 }
 
-/// The states after each step.
+/// What the run had recorded after each step (its states are the
+/// simulation's [`Simulation::history`]).
 #[derive(Clone)]
 struct Snapshot {
-    truth: StateId,
-    agents: Vec<StateId>,
     /// Decisions recorded when the snapshot was taken.
     decisions: usize,
 }
@@ -1139,8 +1138,7 @@ impl RunEntry {
     /// Snapshot every new step; stop keeping trees past the budget.
     fn sync(&mut self) {
         while self.snapshots.len() <= self.steps() {
-            let agents = (0..self.team.len()).filter_map(|a| self.sim.agent_state(AgentId(a as u8))).collect();
-            self.snapshots.push(Snapshot { truth: self.sim.truth, agents, decisions: self.sim.record.decisions.len() });
+            self.snapshots.push(Snapshot { decisions: self.sim.record.decisions.len() });
         }
         self.kept_nodes =
             (0..self.sim.record.decisions.len()).filter_map(|i| self.sim.tree(i)).map(|t| t.nodes.len()).sum();
@@ -1621,12 +1619,12 @@ fn find_tree(run: &RunEntry, decision: usize) -> Result<&Tree, Error> {
         if d.subroutine.is_none() || d.iterations == 0 {
             Error::invalid("decision", format!("decision {decision} needed no search, so it has no tree"))
         } else {
-            Error::limit(
-                "decision",
-                format!(
-                    "the tree of decision {decision} was not kept (more than {MAX_KEPT_TREE_NODES} nodes kept already)"
-                ),
-            )
+            let why = if run.sim.trees_let_go() {
+                "the run's states filled the storage limit, so its trees were let go".to_string()
+            } else {
+                format!("more than {MAX_KEPT_TREE_NODES} nodes kept already")
+            };
+            Error::limit("decision", format!("the tree of decision {decision} was not kept ({why})"))
         }
     })
 }
@@ -1643,7 +1641,7 @@ pub fn run_state(handle: u32, spec: JsValue) -> JsValue {
         let (opened, of, step, chain, chain_labels, suggested, node) = with_run(handle, |run| {
             let last = run.snapshots.len().saturating_sub(1);
             let step = spec.step.unwrap_or(last);
-            let Some(snap) = run.snapshots.get(step).cloned() else {
+            let Some(snap) = run.sim.history().get(step).cloned() else {
                 return Err(Error::invalid("step", format!("no step {step}: the run has {last} steps")));
             };
             let truth = run.sim.ws.state(snap.truth).clone();

@@ -10,7 +10,7 @@
 #![cfg(not(target_arch = "wasm32"))] // large models: native only
 
 use epike::agents::{AgentKind, RunOptions, RunRecord, Simulation};
-use epike::cases::{load_case, Case};
+use epike::cases::{load_case, load_case_file, Case, CaseIndex};
 use epike::logic::{AgentId, ConstraintId, Formula};
 use epike::model::WorldSet;
 use epike::search::{
@@ -318,7 +318,7 @@ fn run(case: usize, limit: Option<usize>) -> (RunRecord, usize) {
 }
 
 #[test]
-fn a_run_whose_workspace_fills_up_goes_on_to_its_end() {
+fn a_run_whose_workspace_fills_up_is_compacted_and_goes_on_to_its_end() {
     let case = 8;
     let (whole, grown) = run(case, None);
     assert!(whole.decisions.iter().all(|d| d.stop != Some(StopReason::StorageLimit)));
@@ -327,15 +327,78 @@ fn a_run_whose_workspace_fills_up_goes_on_to_its_end() {
     let (limited, _) = run(case, Some(grown / 3));
     let first = limited.decisions.iter().position(|d| d.stop == Some(StopReason::StorageLimit));
     let first = first.expect("some search met the limit");
-    // Up to the limit the run is the same run; from it on, searches stop and
-    // the run still ends as runs end (its outcome recorded).
+    // Up to the limit the run is the same run; then the workspace is compacted
+    // before the next decision, which finds room again, and the run ends as
+    // runs end (its outcome recorded).
     assert_eq!(limited.decisions[..first], whole.decisions[..first]);
     assert!(limited.steps.len() <= 12 && !limited.transcript.is_empty());
-    for d in &limited.decisions[first + 1..] {
-        if let Some(stop) = d.stop {
-            assert_eq!((stop, d.iterations, d.action.as_deref()), (StopReason::StorageLimit, 0, None), "{d:?}");
-        }
-    }
+    let later = limited.decisions[first + 1..].iter().filter(|d| d.stop.is_some());
+    assert!(later.clone().count() > 0, "a search after the limit");
+    assert!(later.clone().all(|d| d.iterations > 0), "every later search found room: {:?}", limited.decisions);
     let json = serde_json::to_value(&limited).unwrap();
     assert_eq!(json["decisions"][first]["stop"], "storage_limit");
+}
+
+/// The record of a run of `team` on `case`, compacting the workspace before every step or never.
+fn stepped(case: Case, team: &[AgentKind], seed: u64, compact: bool) -> RunRecord {
+    let options = RunOptions { iterations: 200, seed, max_steps: 12, keep_tree: None };
+    let mut sim = Simulation::new(case, team, options).unwrap();
+    loop {
+        if compact {
+            assert!(sim.compact(), "no trace is kept, so the workspace compacts");
+            // Only the states of the steps so far are left.
+            let held = sim.history().len() * (sim.agents.len() + 1);
+            assert!(sim.ws.stats().states <= held, "{} states left", sim.ws.stats().states);
+        }
+        if !sim.step(&mut |_| false).expect("the run goes on") {
+            break;
+        }
+    }
+    sim.record
+}
+
+#[test]
+fn compacting_before_every_step_changes_no_record() {
+    let index_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
+    let index = CaseIndex::read(&index_path).unwrap();
+    let mut compared = 0;
+    for entry in &index.cases {
+        let id = &entry.id;
+        let load = || load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap();
+        let n = load().language.agents().len();
+        for kind in [AgentKind::Epike, AgentKind::Pike] {
+            let team = vec![kind; n];
+            for seed in 0..2 {
+                let plain = stepped(load(), &team, seed, false);
+                let compacted = stepped(load(), &team, seed, true);
+                assert_eq!(plain, compacted, "{id} {kind:?} seed {seed}");
+                compared += 1;
+            }
+        }
+    }
+    for n in [4, 6] {
+        for seed in 0..2 {
+            let team = [AgentKind::Epike, AgentKind::Epike];
+            let plain = stepped(private_case(n), &team, seed, false);
+            assert_eq!(plain, stepped(private_case(n), &team, seed, true), "{n} private constraints, seed {seed}");
+            compared += 1;
+        }
+    }
+    assert!(compared >= 40, "every registry case compared: {compared}");
+}
+
+#[test]
+fn a_run_that_keeps_every_tree_lets_them_go_when_they_fill_the_storage() {
+    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: None };
+    let team = [AgentKind::Epike, AgentKind::Epike];
+    let plain = Simulation::new(private_case(8), &team, options).unwrap();
+    let start = plain.ws.stored();
+    let mut sim = Simulation::new(private_case(8), &team, options).unwrap();
+    sim.keep_all_trees(true);
+    // Room for a tenth of what the first decision's tree holds, beyond twice the start.
+    sim.ws.max_stored = 2 * (start + 30_000);
+    sim.run(&mut |_| false).expect("the run completes");
+    assert!(sim.trees_let_go());
+    assert!((0..sim.record.decisions.len()).all(|i| sim.tree(i).is_none()));
+    assert!(!sim.record.transcript.is_empty());
 }

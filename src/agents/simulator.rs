@@ -145,6 +145,15 @@ pub struct RunRecord {
     pub transcript: Vec<String>,
 }
 
+/// The states of a run at one moment: the truth and each agent's own.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StepStates {
+    /// The truth `(M, {w*})`.
+    pub truth: StateId,
+    /// Each agent's state, by agent index.
+    pub agents: Vec<StateId>,
+}
+
 /// A team on a case: the workspace, the agents, the truth.
 pub struct Simulation {
     /// The shared workspace.
@@ -164,7 +173,10 @@ pub struct Simulation {
     /// The record so far.
     pub record: RunRecord,
     trees: Vec<(usize, Tree)>,
+    /// The truth and every agent's state before the first step and after each.
+    history: Vec<StepStates>,
     keep_all_trees: bool,
+    trees_let_go: bool,
     done: bool,
     pending: Option<(AgentId, Act, Vec<usize>)>,
 }
@@ -190,6 +202,7 @@ impl Simulation {
         for (i, &kind) in team.iter().enumerate() {
             agents.push(TeamAgent::new(&mut ws, kind, AgentId(i as u8), &case.initial)?);
         }
+        let history = vec![StepStates { truth, agents: agents.iter().map(|a| a.state).collect() }];
         let record = RunRecord {
             case: case.id.clone(),
             team: team.to_vec(),
@@ -212,7 +225,9 @@ impl Simulation {
             decisions: vec![],
             record,
             trees: vec![],
+            history,
             keep_all_trees: false,
+            trees_let_go: false,
             done: false,
             pending: None,
         })
@@ -234,6 +249,69 @@ impl Simulation {
         self.trees.iter().find(|(i, _)| *i == index).map(|(_, t)| t)
     }
 
+    /// The states before the first step (index 0) and after each step.
+    pub fn history(&self) -> &[StepStates] {
+        &self.history
+    }
+
+    /// Free the workspace's states that neither a step of [`Simulation::history`],
+    /// an agent, nor a kept tree refers to, with every cache
+    /// ([`Workspace::compact`]); the states kept get new ids, here and in the
+    /// trees. Returns false (nothing changed) while the reasoner keeps a trace.
+    pub fn compact(&mut self) -> bool {
+        let mut keep: Vec<StateId> = vec![self.truth];
+        keep.extend(self.agents.iter().map(|a| a.state));
+        for h in &self.history {
+            keep.push(h.truth);
+            keep.extend(&h.agents);
+        }
+        for (_, tree) in &self.trees {
+            keep.extend(tree.nodes.iter().map(|n| n.state));
+        }
+        let Some(map) = self.ws.compact(&keep) else { return false };
+        let new = |id: StateId| map.get(id).expect("a state the simulation holds was kept");
+        self.truth = new(self.truth);
+        for a in &mut self.agents {
+            a.state = new(a.state);
+        }
+        for h in &mut self.history {
+            h.truth = new(h.truth);
+            for s in &mut h.agents {
+                *s = new(*s);
+            }
+        }
+        for (_, tree) in &mut self.trees {
+            for n in &mut tree.nodes {
+                n.state = new(n.state);
+            }
+        }
+        true
+    }
+
+    /// Before a decision: compact when the workspace holds more than half
+    /// of what a search may store (`docs/algorithm.md`, "Limits"), so each
+    /// decision finds room and the run's peak stays near the bound.
+    /// If the kept trees alone hold more than that, they are let go (and no
+    /// more are kept): a run's storage stays bounded even on a page that keeps
+    /// every tree.
+    fn make_room(&mut self) {
+        let half = self.ws.max_stored / 2;
+        if self.ws.stored() <= half || !self.compact() {
+            return;
+        }
+        if self.ws.stored() > half && (!self.trees.is_empty() || self.keep_all_trees) {
+            self.trees.clear();
+            self.keep_all_trees = false;
+            self.trees_let_go = true;
+            self.compact();
+        }
+    }
+
+    /// Were the kept trees let go to make room ([`Workspace::max_stored`])?
+    pub fn trees_let_go(&self) -> bool {
+        self.trees_let_go
+    }
+
     fn rng(&self, agent: AgentId) -> StdRng {
         let step = self.record.steps.len() as u64;
         let mix = self.record.options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
@@ -252,6 +330,7 @@ impl Simulation {
             if self.agents[a.0 as usize].kind == AgentKind::Human {
                 continue;
             }
+            self.make_room();
             let index = self.record.decisions.len();
             let keep = self.keep_all_trees || self.record.options.keep_tree == Some(index);
             let rng = self.rng(a);
@@ -406,6 +485,7 @@ impl Simulation {
             decisions,
             changes,
         });
+        self.history.push(StepStates { truth: self.truth, agents: self.agents.iter().map(|a| a.state).collect() });
         Ok(())
     }
 

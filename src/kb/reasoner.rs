@@ -837,6 +837,29 @@ impl Reasoner {
         ReasonerStats { kbs: self.kbs.len(), clauses: self.encoding.clauses, ..self.stats }
     }
 
+    /// Start again from the base clauses with only the KBs of `keep` (sorted,
+    /// without repeats), which get new ids in the same order — the empty KB
+    /// stays `KbId(0)` — and return them, one per kept KB. Every cached
+    /// answer, witness, core and learnt clause goes (they only save work;
+    /// no later answer changes); the engine, the clock and the counters stay.
+    /// `None`, and nothing changed, while a trace is kept: its entries name
+    /// KBs by id ([`Reasoner::enable_trace`]).
+    pub fn compact(&mut self, language: &Language, keep: &[KbId]) -> Option<Vec<KbId>> {
+        if self.trace.is_some() {
+            return None;
+        }
+        let mut fresh = Reasoner::new(language);
+        if fresh.engine != self.engine {
+            // The engine was accepted for this task before, so it is again.
+            fresh.set_engine(language, self.engine).ok()?;
+        }
+        fresh.clock = self.clock.take();
+        fresh.stats = self.stats;
+        let renamed = keep.iter().map(|&kb| fresh.kb(self.constraints(kb).iter().copied())).collect();
+        *self = fresh;
+        Some(renamed)
+    }
+
     /// An estimate of the bytes the reasoner keeps for its KBs, their edits
     /// and its remembered answers (the solver's clauses aside): what a
     /// search's storage limit counts (`docs/algorithm.md`, "Limits").

@@ -18,7 +18,7 @@ use super::act::Act;
 use super::config::DEFAULT_MAX_STORED;
 use crate::error::Result;
 use crate::kb::hash::FastMap;
-use crate::kb::Reasoner;
+use crate::kb::{KbId, Reasoner};
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language};
 use crate::model::{holds_on_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet};
 use crate::plan::PlanLibrary;
@@ -37,6 +37,20 @@ pub struct Transition {
     /// Did some agent other than the actor get a most plausible world that
     /// was not most plausible for it before (at a designated world)?
     pub implicit_revision: bool,
+}
+
+/// The new ids of the states a [`Workspace::compact`] kept.
+#[derive(Clone, Debug)]
+pub struct Renumbering {
+    from: Vec<StateId>,
+    to: Vec<StateId>,
+}
+
+impl Renumbering {
+    /// The new id of a kept state (`None` if it was not kept).
+    pub fn get(&self, old: StateId) -> Option<StateId> {
+        self.from.binary_search(&old).ok().map(|i| self.to[i])
+    }
 }
 
 /// Counters of the workspace's caches.
@@ -461,6 +475,51 @@ impl Workspace {
     /// [`Workspace::max_stored`].
     pub fn stored(&self) -> usize {
         self.stored + self.extensions.stored() + self.reasoner.stored()
+    }
+
+    /// Free everything but the states of `keep`: the other interned states,
+    /// the models only they used, every cached answer, and the reasoner's
+    /// KBs but those of the kept models ([`Reasoner::compact`];
+    /// `docs/algorithm.md`, "Limits"). The kept states get new ids, returned
+    /// as a [`Renumbering`]; every other id is void. Their KBs keep their
+    /// order, so contracted models stay contracted and nothing is contracted
+    /// again. `None`, and nothing changed, while the reasoner keeps a trace.
+    pub fn compact(&mut self, keep: &[StateId]) -> Option<Renumbering> {
+        let mut ids = keep.to_vec();
+        ids.sort_unstable();
+        ids.dedup();
+        let mut kbs: Vec<KbId> = ids.iter().flat_map(|&id| self.state(id).model().kbs().iter().copied()).collect();
+        kbs.sort_unstable();
+        kbs.dedup();
+        let renamed = self.reasoner.compact(&self.language, &kbs)?;
+        let kept: Vec<State> = ids.iter().map(|&id| self.state(id).clone()).collect();
+        self.states.clear();
+        self.state_index.clear();
+        self.models.clear();
+        self.model_index.clear();
+        self.model_of.clear();
+        self.transitions.clear();
+        self.extensions = ExtensionMemo::default();
+        self.repoints.clear();
+        self.repoints_one.clear();
+        self.executable_memo.clear();
+        self.candidate_memo.clear();
+        self.stored = 0;
+        // One renamed model per distinct kept model.
+        let mut models: FastMap<*const PlausibilityModel, Rc<PlausibilityModel>> = FastMap::default();
+        let mut to = Vec::with_capacity(ids.len());
+        for s in &kept {
+            let m = s.model();
+            let model = models.entry(Rc::as_ptr(s.model_rc())).or_insert_with(|| {
+                let kbs_now = m.kbs().iter().map(|kb| renamed[kbs.binary_search(kb).expect("a kept KB")]).collect();
+                let model = PlausibilityModel::with_shared_names(kbs_now, m.names().to_vec(), m.order().clone())
+                    .expect("renaming KBs keeps the shape of a valid model");
+                Rc::new(model)
+            });
+            let state = State::new(model.clone(), s.designated().to_vec()).expect("the same designated worlds");
+            to.push(self.intern_canonical(state));
+        }
+        Some(Renumbering { from: ids, to })
     }
 
     /// Counters so far.

@@ -50,7 +50,10 @@
 //! `wasm-bindgen --target web --out-dir web/pkg ...`); test these bindings
 //! with `cargo test --target wasm32-unknown-unknown` (runs in Node).
 
-use crate::agents::{act_words, constraint_words, Advance, AgentKind, RunOptions, Simulation, MAX_STEPS};
+use crate::agents::{
+    act_words, constraint_words, AgentKind, Person, Progress, RunEvent, RunOptions, RunSession, Simulation, Status,
+    MAX_KEPT_TREE_NODES, MAX_STEPS,
+};
 use crate::cases::{
     load_case, Case, CaseIndex, CaseText, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN,
     MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
@@ -60,7 +63,7 @@ use crate::files::{load_model as load_model_file_text, write_model, LoadedModel}
 use crate::logic::{parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Language};
 use crate::model::{State, Truth};
 use crate::plan::feasible_subplans;
-use crate::search::{tree_dot, Act, ActKind, NodeView, RootAction, StopReason, Tree, MAX_ITERATIONS};
+use crate::search::{tree_dot, NodeView, RootAction, StopReason, Tree, MAX_ITERATIONS};
 use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph, MAX_DRAWN_WORLDS};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -75,11 +78,6 @@ use wasm_bindgen::JsCast;
 pub const MAX_OPEN_MODELS: usize = 64;
 /// Most runs open at once.
 pub const MAX_OPEN_RUNS: usize = 16;
-/// Most events a run may record (a run has at most [`MAX_STEPS`] steps).
-pub const MAX_EVENTS: usize = 4 * MAX_STEPS as usize + 16;
-/// Search-tree nodes kept over all the decisions of a run; past it, later
-/// decisions keep no tree (the page says so).
-pub const MAX_KEPT_TREE_NODES: usize = 3_000_000;
 /// Most nodes one tree view returns.
 pub const MAX_TREE_VIEW_NODES: usize = 20_000;
 /// Most feasible subplans listed for one world.
@@ -907,83 +905,12 @@ pub fn generate_case(params: JsValue) -> JsValue {
 
 // ------------------------------------------------------------- runs --
 
-/// What changed a run, in order: the run is these events replayed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "event", rename_all = "snake_case", deny_unknown_fields)]
-enum Event {
-    /// [`run_advance`] once; `steps`: the steps after it.
-    Advance { steps: usize },
-    /// A person playing `agent` took `action` (`None`: waited).
-    Act { agent: String, action: Option<String>, steps: usize },
-    /// A person answered the waiting question (0 yes, 1 no, 2 unsure).
-    Answer { answer: u8, steps: usize },
-}
-
-impl Event {
-    fn steps(&self) -> usize {
-        match self {
-            Event::Advance { steps } | Event::Act { steps, .. } | Event::Answer { steps, .. } => *steps,
-        }
-    }
-}
-
-/// What the run had recorded after each step (its states are the
-/// simulation's [`Simulation::history`]).
-#[derive(Clone)]
-struct Snapshot {
-    /// Decisions recorded when the snapshot was taken.
-    decisions: usize,
-}
-
-/// What a person may do now.
-#[derive(Clone, Serialize)]
-struct ActionChoice {
-    /// Machine text, e.g. `execute e_mug` (pass it to [`run_act`]).
-    action: String,
-    /// The line for people.
-    words: String,
-    /// `execution`, `explanation`, `question` or `intent`.
-    kind: ActKind,
-    #[serde(skip)]
-    act: Act,
-}
-
-#[derive(Clone, Serialize)]
-struct Person {
-    /// Name in formulas.
-    agent: String,
-    /// Name for people.
-    label: String,
-    options: Vec<ActionChoice>,
-}
-
-/// Where a run stands.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "status", rename_all = "snake_case")]
-enum Status {
-    /// Nothing has been asked yet.
-    Ready,
-    /// Someone acted (or a person did): ask again.
-    Acted,
-    /// A person's turn: `people` says what they may do.
-    HumanTurn,
-    /// A question waits for a person's answer.
-    NeedsAnswer { from: String, to: String, question: String },
-    /// The run has ended.
-    Done,
-}
-
+/// An open run: the case it was opened from (to rewind it) and its session.
 struct RunEntry {
     text: String,
     file: String,
     case: CaseInfo,
-    team: Vec<AgentKind>,
-    sim: Simulation,
-    status: Status,
-    events: Vec<Event>,
-    snapshots: Vec<Snapshot>,
-    people: Vec<Person>,
-    kept_nodes: usize,
+    session: RunSession,
 }
 
 /// The options of a run as the page sends them.
@@ -1087,12 +1014,14 @@ fn words_for(sim: &Simulation, state: &State) -> Words {
 }
 
 /// The progress callback as a `stop` closure for the searches.
-fn stop_fn<'a>(progress: &'a JsValue, total: u32, steps: usize, decision: usize) -> impl FnMut(u32) -> bool + 'a {
+/// The progress callback `(done, total, steps, decision) → stop?` as the session's progress.
+fn progress_fn(progress: &JsValue) -> impl FnMut(Progress) -> bool + '_ {
     let f = progress.is_function().then(|| progress.unchecked_ref::<ProgressCallback>());
-    move |done| match f {
-        Some(f) => {
-            f.call4(&JsValue::NULL, done, total, steps as u32, decision as u32).map(|v| v.is_truthy()).unwrap_or(false)
-        }
+    move |p: Progress| match f {
+        Some(f) => f
+            .call4(&JsValue::NULL, p.done, p.total, p.steps as u32, p.decision as u32)
+            .map(|v| v.is_truthy())
+            .unwrap_or(false),
         None => false,
     }
 }
@@ -1112,186 +1041,8 @@ impl RunEntry {
         let mut case = load_case(&text, &file, &id)?;
         let info = case_info_of(&mut case);
         let team = team_of(config, case.language.agents())?;
-        let options = run_options(config)?;
-        let mut sim = Simulation::new(case, &team, options)?;
-        sim.keep_all_trees(true);
-        let mut run = RunEntry {
-            text,
-            file,
-            case: info,
-            team,
-            sim,
-            status: Status::Ready,
-            events: Vec::new(),
-            snapshots: Vec::new(),
-            people: Vec::new(),
-            kept_nodes: 0,
-        };
-        run.sync();
-        Ok(run)
-    }
-
-    fn steps(&self) -> usize {
-        self.sim.record.steps.len()
-    }
-
-    /// Snapshot every new step; stop keeping trees past the budget.
-    fn sync(&mut self) {
-        while self.snapshots.len() <= self.steps() {
-            self.snapshots.push(Snapshot { decisions: self.sim.record.decisions.len() });
-        }
-        self.kept_nodes =
-            (0..self.sim.record.decisions.len()).filter_map(|i| self.sim.tree(i)).map(|t| t.nodes.len()).sum();
-        if self.kept_nodes > MAX_KEPT_TREE_NODES {
-            self.sim.keep_all_trees(false);
-        }
-    }
-
-    fn record_event(&mut self, event: Event) -> Result<(), Error> {
-        if self.events.len() >= MAX_EVENTS {
-            return Err(Error::limit("events", format!("a run records at most {MAX_EVENTS} events")));
-        }
-        self.events.push(event);
-        Ok(())
-    }
-
-    fn agent(&self, name: &str) -> Result<AgentId, Error> {
-        self.sim.ws.language.agent(name).ok_or_else(|| Error::invalid("agent", format!("unknown agent {name:?}")))
-    }
-
-    /// One call of [`Simulation::advance`].
-    fn advance(&mut self, progress: &JsValue) -> Result<(), Error> {
-        if matches!(self.status, Status::HumanTurn) {
-            return Err(Error::invalid("advance", "it is a person's turn: take an action or wait"));
-        }
-        let total = self.sim.record.options.iterations;
-        let (steps, decision) = (self.steps(), self.sim.record.decisions.len());
-        let mut stop = stop_fn(progress, total, steps, decision);
-        let r = self.sim.advance(&mut stop)?;
-        self.people.clear();
-        self.status = match r {
-            Advance::Acted => Status::Acted,
-            Advance::Done => Status::Done,
-            Advance::NeedsAnswer { from, to, question } => Status::NeedsAnswer { from, to, question },
-            Advance::HumanTurn { .. } => {
-                self.people = self.options();
-                Status::HumanTurn
-            }
-        };
-        self.record_event(Event::Advance { steps: self.steps() })?;
-        self.sync();
-        Ok(())
-    }
-
-    /// The actions of every person in the team, now.
-    fn options(&mut self) -> Vec<Person> {
-        let mut out = Vec::new();
-        for (i, &k) in self.team.iter().enumerate() {
-            if k != AgentKind::Human {
-                continue;
-            }
-            let a = AgentId(i as u8);
-            let acts = self.sim.human_options(a);
-            let language = &self.sim.ws.language;
-            let options = acts
-                .into_iter()
-                .map(|act| ActionChoice {
-                    action: act.text(language),
-                    words: act_words(language, &self.sim.text, a, &act),
-                    kind: act.kind(),
-                    act,
-                })
-                .collect();
-            out.push(Person {
-                agent: language.agent_name(a).to_string(),
-                label: self.sim.text.agent(a).to_string(),
-                options,
-            });
-        }
-        out
-    }
-
-    /// A person's action (one of [`Person::options`]), or `None` to wait.
-    fn act(&mut self, agent: &str, action: Option<String>) -> Result<(), Error> {
-        if !matches!(self.status, Status::HumanTurn) {
-            return Err(Error::invalid("action", "it is not a person's turn now"));
-        }
-        let a = self.agent(agent)?;
-        let act = match &action {
-            None => None,
-            Some(text) => {
-                let person = self.people.iter().find(|p| p.agent == agent);
-                let choice = person.and_then(|p| p.options.iter().find(|o| &o.action == text));
-                match choice {
-                    Some(c) => Some(c.act.clone()),
-                    None => {
-                        return Err(Error::invalid("action", format!("{text:?} is not among {agent}'s actions now")))
-                    }
-                }
-            }
-        };
-        self.sim.human_act(a, act)?;
-        self.people.clear();
-        self.status = if self.sim.is_done() { Status::Done } else { Status::Acted };
-        self.record_event(Event::Act { agent: agent.to_string(), action, steps: self.steps() })?;
-        self.sync();
-        Ok(())
-    }
-
-    fn answer(&mut self, answer: u8) -> Result<(), Error> {
-        if !matches!(self.status, Status::NeedsAnswer { .. }) {
-            return Err(Error::invalid("answer", "no question is waiting for an answer"));
-        }
-        if answer > 2 {
-            return Err(Error::invalid("answer", "0 (yes), 1 (no) or 2 (I don't know)"));
-        }
-        self.sim.answer(answer)?;
-        self.status = if self.sim.is_done() { Status::Done } else { Status::Acted };
-        self.record_event(Event::Answer { answer, steps: self.steps() })?;
-        self.sync();
-        Ok(())
-    }
-
-    /// Replay recorded events (the same seed gives the same run); with
-    /// `until`, stop right after the event that took the run to `until` steps.
-    fn replay(&mut self, events: &[Event], until: Option<usize>, progress: &JsValue) -> Result<(), Error> {
-        if until == Some(0) {
-            return Ok(());
-        }
-        for (i, e) in events.iter().enumerate() {
-            match e {
-                Event::Advance { .. } => self.advance(progress)?,
-                Event::Act { agent, action, .. } => self.act(agent, action.clone())?,
-                Event::Answer { answer, .. } => self.answer(*answer)?,
-            }
-            if self.steps() != e.steps() {
-                return Err(Error::invalid(
-                    format!("events[{i}]"),
-                    format!(
-                        "the replay differs from the record: {} steps instead of {} (a time limit makes runs unrepeatable)",
-                        self.steps(),
-                        e.steps()
-                    ),
-                ));
-            }
-            if until == Some(self.steps()) {
-                break;
-            }
-        }
-        Ok(())
-    }
-
-    /// The decisions asked for at each position p (0: the start; p: after
-    /// step p), i.e. before step p + 1 or, at the end, after the last step.
-    fn positions(&self) -> Vec<Vec<usize>> {
-        let n = self.snapshots.len();
-        (0..n)
-            .map(|p| {
-                let from = self.snapshots[p].decisions;
-                let to = self.snapshots.get(p + 1).map_or(self.sim.record.decisions.len(), |s| s.decisions);
-                (from..to).collect()
-            })
-            .collect()
+        let session = RunSession::new(case, &team, run_options(config)?)?;
+        Ok(RunEntry { text, file, case: info, session })
     }
 }
 
@@ -1312,7 +1063,7 @@ struct RunData<'a> {
     /// The run record, as `epike run --json` prints it.
     record_json: String,
     /// The events so far (give them to [`open_run`] to replay the run).
-    events: &'a [Event],
+    events: &'a [RunEvent],
     /// Per position p (0 = the start, p = after step p): the decisions asked for there.
     positions: Vec<Vec<usize>>,
     /// At a person's turn: what each person may do.
@@ -1322,22 +1073,23 @@ struct RunData<'a> {
 }
 
 fn run_data(handle: u32, run: &RunEntry) -> RunData<'_> {
-    let o = &run.sim.record.options;
+    let (session, sim) = (&run.session, run.session.sim());
+    let o = &sim.record.options;
     RunData {
         handle,
         case: &run.case,
-        team: &run.team,
+        team: session.team(),
         seed: o.seed.to_string(),
         iterations: o.iterations,
         max_steps: o.max_steps,
-        steps: run.steps(),
-        done: run.sim.is_done(),
-        status: &run.status,
-        record_json: serde_json::to_string_pretty(&run.sim.record).unwrap_or_default(),
-        events: &run.events,
-        positions: run.positions(),
-        people: &run.people,
-        trees: (0..run.sim.record.decisions.len()).filter(|&i| run.sim.tree(i).is_some()).collect(),
+        steps: session.steps(),
+        done: sim.is_done(),
+        status: session.status(),
+        record_json: serde_json::to_string_pretty(&sim.record).unwrap_or_default(),
+        events: session.events(),
+        positions: session.positions(),
+        people: session.people(),
+        trees: session.trees(),
     }
 }
 
@@ -1376,13 +1128,10 @@ pub fn open_run(
             return Err(Error::limit("", format!("{open} runs are open (at most {MAX_OPEN_RUNS}): close one first")));
         }
         let config: RunConfig = from_js(config, "config")?;
-        let events: Vec<Event> =
+        let events: Vec<RunEvent> =
             if events.is_undefined() || events.is_null() { Vec::new() } else { from_js(events, "events")? };
-        if events.len() > MAX_EVENTS {
-            return Err(Error::limit("events", format!("at most {MAX_EVENTS} events")));
-        }
         let mut run = RunEntry::new(text, file, id, &config)?;
-        run.replay(&events, None, &progress)?;
+        run.session.replay(&events, None, &mut progress_fn(&progress))?;
         Ok(REGISTRY.with(|r| {
             let mut r = r.borrow_mut();
             let h = r.handle();
@@ -1409,14 +1158,12 @@ pub fn run_data_of(handle: u32) -> JsValue {
 /// a person must act or answer (`to_end` true). Returns the run's data.
 #[wasm_bindgen]
 pub fn run_advance(handle: u32, to_end: bool, progress: JsValue) -> JsValue {
-    let r = with_run(handle, |run| loop {
-        if run.sim.is_done() {
-            run.status = Status::Done;
-            return Ok(());
-        }
-        run.advance(&progress)?;
-        if !to_end || !matches!(run.status, Status::Acted) {
-            return Ok(());
+    let r = with_run(handle, |run| {
+        let mut progress = progress_fn(&progress);
+        if to_end {
+            run.session.advance_to_end(&mut progress)
+        } else {
+            run.session.advance(&mut progress)
         }
     });
     reply_run(handle, r)
@@ -1426,14 +1173,14 @@ pub fn run_advance(handle: u32, to_end: bool, progress: JsValue) -> JsValue {
 /// texts, or `null` to wait (which ends the run if nobody else acts).
 #[wasm_bindgen]
 pub fn run_act(handle: u32, agent: String, action: Option<String>) -> JsValue {
-    let r = with_run(handle, |run| run.act(&agent, action));
+    let r = with_run(handle, |run| run.session.act(&agent, action));
     reply_run(handle, r)
 }
 
 /// A person's answer to the waiting question: 0 yes, 1 no, 2 I don't know.
 #[wasm_bindgen]
 pub fn run_answer(handle: u32, answer: u8) -> JsValue {
-    let r = with_run(handle, |run| run.answer(answer));
+    let r = with_run(handle, |run| run.session.answer(answer));
     reply_run(handle, r)
 }
 
@@ -1442,21 +1189,10 @@ pub fn run_answer(handle: u32, answer: u8) -> JsValue {
 #[wasm_bindgen]
 pub fn run_truncate(handle: u32, steps: u32, progress: JsValue) -> JsValue {
     let r = with_run(handle, |run| {
-        let steps = steps as usize;
-        if steps >= run.steps() {
-            return Ok(());
-        }
-        let config = RunConfig {
-            team: run.team.iter().map(|k| format!("{k:?}").to_lowercase()).collect(),
-            iterations: Some(run.sim.record.options.iterations),
-            seed: Some(SeedValue::Number(run.sim.record.options.seed)),
-            max_steps: Some(run.sim.record.options.max_steps),
-        };
-        let mut fresh = RunEntry::new(run.text.clone(), run.file.clone(), run.case.id.clone(), &config)?;
-        let events = run.events.clone();
-        fresh.replay(&events, Some(steps), &progress)?;
-        *run = fresh;
-        Ok(())
+        let (team, options) = (run.session.team().to_vec(), run.session.sim().record.options);
+        let (text, file, id) = (&run.text, &run.file, &run.case.id);
+        let fresh = || RunSession::new(load_case(text, file, id)?, &team, options);
+        run.session.truncate(steps as usize, fresh, &mut progress_fn(&progress))
     });
     reply_run(handle, r)
 }
@@ -1464,7 +1200,8 @@ pub fn run_truncate(handle: u32, steps: u32, progress: JsValue) -> JsValue {
 /// The run record as JSON text, exactly as `epike run CASE --json` prints it.
 #[wasm_bindgen]
 pub fn run_record_json(handle: u32) -> String {
-    with_run(handle, |run| Ok(serde_json::to_string_pretty(&run.sim.record).unwrap_or_default())).unwrap_or_default()
+    with_run(handle, |run| Ok(serde_json::to_string_pretty(&run.session.sim().record).unwrap_or_default()))
+        .unwrap_or_default()
 }
 
 /// Close a run; false when the handle was not open.
@@ -1611,15 +1348,15 @@ struct RunStateData {
 }
 
 fn find_tree(run: &RunEntry, decision: usize) -> Result<&Tree, Error> {
-    if decision >= run.sim.record.decisions.len() {
+    if decision >= run.session.sim().record.decisions.len() {
         return Err(Error::invalid("decision", format!("no decision {decision} in this run")));
     }
-    run.sim.tree(decision).ok_or_else(|| {
-        let d = &run.sim.record.decisions[decision];
+    run.session.sim().tree(decision).ok_or_else(|| {
+        let d = &run.session.sim().record.decisions[decision];
         if d.subroutine.is_none() || d.iterations == 0 {
             Error::invalid("decision", format!("decision {decision} needed no search, so it has no tree"))
         } else {
-            let why = if run.sim.trees_let_go() {
+            let why = if run.session.sim().trees_let_go() {
                 "the run's states filled the storage limit, so its trees were let go".to_string()
             } else {
                 format!("more than {MAX_KEPT_TREE_NODES} nodes kept already")
@@ -1639,22 +1376,22 @@ fn find_tree(run: &RunEntry, decision: usize) -> Result<&Tree, Error> {
 pub fn run_state(handle: u32, spec: JsValue) -> JsValue {
     reply(from_js::<StateSpec>(spec, "state").and_then(|spec| {
         let (opened, of, step, chain, chain_labels, suggested, node) = with_run(handle, |run| {
-            let last = run.snapshots.len().saturating_sub(1);
+            let last = run.session.steps();
             let step = spec.step.unwrap_or(last);
-            let Some(snap) = run.sim.history().get(step).cloned() else {
+            let Some(snap) = run.session.sim().history().get(step).cloned() else {
                 return Err(Error::invalid("step", format!("no step {step}: the run has {last} steps")));
             };
-            let truth = run.sim.ws.state(snap.truth).clone();
+            let truth = run.session.sim().ws.state(snap.truth).clone();
             let true_world = truth.designated().first().copied();
             let (state, chain, suggested, node, tw) = match spec.of.as_str() {
                 "truth" => (truth.clone(), vec![], vec![], None, true_world),
                 "agent" => {
                     let name = spec.agent.clone().unwrap_or_default();
-                    let a = run.agent(&name)?;
+                    let a = run.session.agent(&name)?;
                     let Some(&id) = snap.agents.get(a.0 as usize) else {
                         return Err(Error::invalid("agent", format!("no state for agent {name}")));
                     };
-                    let s = run.sim.ws.state(id).clone();
+                    let s = run.session.sim().ws.state(id).clone();
                     let same = s.model().kbs() == truth.model().kbs() && s.model().order() == truth.model().order();
                     (s, vec![], vec![name], None, if same { true_world } else { None })
                 }
@@ -1665,15 +1402,21 @@ pub fn run_state(handle: u32, spec: JsValue) -> JsValue {
                     if n >= tree.nodes.len() {
                         return Err(Error::invalid("node", format!("no node {n} (the tree has {})", tree.nodes.len())));
                     }
-                    let s = run.sim.ws.state(tree.nodes[n].state).clone();
+                    let s = run.session.sim().ws.state(tree.nodes[n].state).clone();
                     let data = node_data(run, tree, n);
                     let chain = data.chain.clone();
                     (s, chain, vec![], Some(data), None)
                 }
                 other => return Err(Error::invalid("of", format!("{other:?} is not truth, agent or node"))),
             };
-            let words = words_for(&run.sim, &state);
-            let file = write_model(&run.sim.ws.language, &run.sim.ws.reasoner, &state, Some(&run.case.name), &[]);
+            let words = words_for(run.session.sim(), &state);
+            let file = write_model(
+                &run.session.sim().ws.language,
+                &run.session.sim().ws.reasoner,
+                &state,
+                Some(&run.case.name),
+                &[],
+            );
             let model = load_model_file_text(&file, "state.json")?;
             let labels = chain.iter().map(|n| label_of(run, n)).collect();
             Ok((
@@ -1692,7 +1435,13 @@ pub fn run_state(handle: u32, spec: JsValue) -> JsValue {
 }
 
 fn label_of(run: &RunEntry, name: &str) -> String {
-    run.sim.ws.language.agent(name).map(|a| run.sim.text.agent(a).to_string()).unwrap_or_else(|| name.to_string())
+    run.session
+        .sim()
+        .ws
+        .language
+        .agent(name)
+        .map(|a| run.session.sim().text.agent(a).to_string())
+        .unwrap_or_else(|| name.to_string())
 }
 
 /// A node of a search tree as the page shows it.
@@ -1714,13 +1463,13 @@ struct TreeNodeData {
 }
 
 fn node_data(run: &RunEntry, tree: &Tree, id: usize) -> TreeNodeData {
-    decorate_node(run, tree, tree.node_view(&run.sim.ws.language, id))
+    decorate_node(run, tree, tree.node_view(&run.session.sim().ws.language, id))
 }
 
 fn decorate_node(run: &RunEntry, tree: &Tree, view: NodeView) -> TreeNodeData {
     let n = &tree.nodes[view.id];
     let words = match (&n.act, n.agent) {
-        (Some(act), Some(a)) => Some(act_words(&run.sim.ws.language, &run.sim.text, a, act)),
+        (Some(act), Some(a)) => Some(act_words(&run.session.sim().ws.language, &run.session.sim().text, a, act)),
         _ => None,
     };
     let mut chain = view.perspective.clone();
@@ -1751,9 +1500,9 @@ pub fn run_tree(handle: u32, decision: u32, max_nodes: u32, min_visits: u32) -> 
         let d = decision as usize;
         let tree = find_tree(run, d)?;
         let max = (max_nodes as usize).clamp(1, MAX_TREE_VIEW_NODES);
-        let views = tree.view(&run.sim.ws.language, max, min_visits);
+        let views = tree.view(&run.session.sim().ws.language, max, min_visits);
         let nodes = views.into_iter().map(|v| decorate_node(run, tree, v)).collect();
-        let record = serde_json::to_value(&run.sim.record.decisions[d]).unwrap_or_default();
+        let record = serde_json::to_value(&run.session.sim().record.decisions[d]).unwrap_or_default();
         Ok(TreeData { decision: d, record, total_nodes: tree.nodes.len(), nodes })
     }))
 }
@@ -1765,7 +1514,7 @@ pub fn run_tree_dot(handle: u32, decision: u32, max_nodes: u32, min_visits: u32)
     with_run(handle, |run| {
         let tree = find_tree(run, decision as usize)?;
         let max = (max_nodes as usize).clamp(1, MAX_TREE_VIEW_NODES);
-        Ok(tree_dot(&tree.view(&run.sim.ws.language, max, min_visits)))
+        Ok(tree_dot(&tree.view(&run.session.sim().ws.language, max, min_visits)))
     })
     .unwrap_or_default()
 }

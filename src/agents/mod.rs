@@ -2,10 +2,12 @@
 //! Problem" and "Experiment Results"; `docs/algorithm.md`).
 
 mod agent;
+mod session;
 mod simulator;
 mod words;
 
 pub use agent::{AgentKind, Decision, TeamAgent};
+pub use session::{ActionChoice, Person, Progress, RunEvent, RunSession, Status, MAX_KEPT_TREE_NODES, MAX_RUN_EVENTS};
 pub use simulator::{
     run_team, Advance, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord,
     StepStates, DEFAULT_MAX_STEPS, MAX_STEPS,

@@ -1,0 +1,128 @@
+//! The run session (`docs/algorithm.md`, "Simulation"): a run people step
+//! through and play in is its events; replaying them rebuilds the same run,
+//! rewinding replays a prefix, and a wrong move is an error that names it.
+
+use epike::agents::{AgentKind, RunEvent, RunOptions, RunSession, Status};
+use epike::cases::{load_case_file, Case, CaseIndex};
+use std::path::Path;
+
+fn case(id: &str) -> Case {
+    let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
+    let index = CaseIndex::read(&index_path).unwrap();
+    let entry = index.find(id).unwrap_or_else(|| panic!("{id} is registered"));
+    load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap()
+}
+
+fn options(seed: u64) -> RunOptions {
+    RunOptions { iterations: 200, seed, max_steps: 12, keep_tree: None }
+}
+
+fn never(_: epike::agents::Progress) -> bool {
+    false
+}
+
+/// The robot is EPike and the human a person who always takes their first
+/// option and answers "yes": the session to the end, with its events.
+fn played(id: &str, seed: u64) -> RunSession {
+    let team = [AgentKind::Epike, AgentKind::Human];
+    let mut s = RunSession::new(case(id), &team, options(seed)).unwrap();
+    for _ in 0..100 {
+        match s.status().clone() {
+            Status::Done => break,
+            Status::HumanTurn => {
+                let p = &s.people()[0];
+                let (agent, action) = (p.agent.clone(), p.options.first().map(|o| o.action.clone()));
+                s.act(&agent, action).unwrap();
+            }
+            Status::NeedsAnswer { .. } => s.answer(0).unwrap(),
+            Status::Ready | Status::Acted => s.advance(&mut never).unwrap(),
+        }
+    }
+    assert_eq!(s.status(), &Status::Done, "{id}: the run ends");
+    s
+}
+
+const CASES: [&str; 3] = ["breakfast/case1", "breakfast/case2", "breakfast/case1_distrust"];
+
+#[test]
+fn replaying_the_events_rebuilds_the_same_run() {
+    for id in CASES {
+        for seed in 0..2 {
+            let s = played(id, seed);
+            assert!(s.events().iter().any(|e| matches!(e, RunEvent::Act { .. })), "{id}: a person acted");
+            let mut again = RunSession::new(case(id), s.team(), options(seed)).unwrap();
+            again.replay(s.events(), None, &mut never).unwrap();
+            assert_eq!(again.sim().record, s.sim().record, "{id} seed {seed}");
+            assert_eq!(again.events(), s.events());
+            assert_eq!(again.positions(), s.positions());
+            assert_eq!(again.sim().history(), s.sim().history());
+        }
+    }
+}
+
+#[test]
+fn positions_cover_every_decision_once_in_order() {
+    for id in CASES {
+        let s = played(id, 0);
+        let all: Vec<usize> = s.positions().concat();
+        assert_eq!(all, (0..s.sim().record.decisions.len()).collect::<Vec<_>>(), "{id}");
+        assert_eq!(s.positions().len(), s.steps() + 1);
+    }
+}
+
+#[test]
+fn rewinding_replays_a_prefix_of_the_run() {
+    for id in CASES {
+        let s = played(id, 1);
+        assert!(s.steps() >= 2, "{id}: at least two steps");
+        for k in 0..s.steps() {
+            let mut r = played(id, 1);
+            let fresh = || RunSession::new(case(id), s.team(), options(1));
+            r.truncate(k, fresh, &mut never).unwrap();
+            assert_eq!(r.steps(), k, "{id}: back to step {k}");
+            assert_eq!(r.sim().record.steps[..], s.sim().record.steps[..k]);
+            assert_eq!(r.sim().history()[..], s.sim().history()[..=k]);
+            assert_eq!(r.events(), &s.events()[..r.events().len()]);
+        }
+    }
+}
+
+#[test]
+fn moves_out_of_turn_and_unknown_moves_are_errors_that_name_them() {
+    let team = [AgentKind::Epike, AgentKind::Human];
+    let mut s = RunSession::new(case("breakfast/case1"), &team, options(0)).unwrap();
+    let e = s.act("H", None).unwrap_err();
+    assert_eq!(e.location, "action");
+    let e = s.answer(0).unwrap_err();
+    assert_eq!(e.location, "answer");
+    while s.status() != &Status::HumanTurn {
+        s.advance(&mut never).unwrap();
+    }
+    let e = s.act("H", Some("execute e_nothing".into())).unwrap_err();
+    assert!(e.to_string().contains("execute e_nothing"), "{e}");
+    let e = s.act("Z", None).unwrap_err();
+    assert!(e.to_string().contains("\"Z\""), "{e}");
+    let e = s.advance(&mut never).unwrap_err();
+    assert_eq!(e.location, "advance");
+    // A record that does not match the run is refused at the event.
+    let mut fresh = RunSession::new(case("breakfast/case1"), &team, options(0)).unwrap();
+    let e = fresh.replay(&[RunEvent::Advance { steps: 7 }], None, &mut never).unwrap_err();
+    assert_eq!(e.location, "events[0]");
+}
+
+#[test]
+fn a_stopped_search_reports_its_progress_and_the_session_goes_on() {
+    let team = [AgentKind::Epike, AgentKind::Epike];
+    let mut s = RunSession::new(case("breakfast/case1"), &team, options(0)).unwrap();
+    let mut seen = Vec::new();
+    s.advance(&mut |p| {
+        seen.push(p);
+        p.done >= 10
+    })
+    .unwrap();
+    assert!(seen.iter().all(|p| p.total == 200 && p.steps == 0 && p.decision == 0));
+    let searched: Vec<u32> = s.sim().record.decisions.iter().map(|d| d.iterations).collect();
+    assert!(searched.iter().all(|&i| i <= 10), "{searched:?}");
+    s.advance_to_end(&mut never).unwrap();
+    assert_eq!(s.status(), &Status::Done);
+}

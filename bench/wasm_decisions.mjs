@@ -8,7 +8,8 @@
 // output: bench/README.md ("wasm in Node").
 //
 //   node bench/wasm_decisions.mjs [--pkg DIR] [--cases IDS] [--iterations N]
-//        [--seeds N] [--warmup N] [--rounds N] [--native BIN] [--json]
+//        [--seeds N] [--warmup N] [--warmup-ms MS] [--rounds N] [--native BIN]
+//        [--json]
 //
 // With --native BIN (a release build of epike) it also runs
 //   BIN bench --only decisions --cases C --iterations N --seeds S --json
@@ -32,7 +33,7 @@ const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), "..");
 function usage(message) {
   if (message) console.error(`wasm_decisions.mjs: ${message}`);
   console.error(
-    "usage: node bench/wasm_decisions.mjs [--pkg DIR] [--cases IDS] [--iterations N] [--seeds N] [--warmup N] [--rounds N] [--native BIN] [--json]\n" +
+    "usage: node bench/wasm_decisions.mjs [--pkg DIR] [--cases IDS] [--iterations N] [--seeds N] [--warmup N] [--warmup-ms MS] [--rounds N] [--native BIN] [--json]\n" +
       "  IDS: comma-separated registry ids (breakfast/case1) or case files, optionally labelled: LABEL=FILE",
   );
   process.exit(2);
@@ -45,6 +46,7 @@ function parseArgs(argv) {
     iterations: 500,
     seeds: 5,
     warmup: 1,
+    warmupMs: 3000,
     rounds: 1,
     native: null,
     json: false,
@@ -66,6 +68,7 @@ function parseArgs(argv) {
     else if (a === "--iterations") o.iterations = whole(1);
     else if (a === "--seeds") o.seeds = whole(1);
     else if (a === "--warmup") o.warmup = whole(0);
+    else if (a === "--warmup-ms") o.warmupMs = whole(0);
     else if (a === "--rounds") o.rounds = whole(1);
     else if (a === "--native") o.native = resolve(value());
     else if (a === "--json") o.json = true;
@@ -174,7 +177,21 @@ async function main() {
   const { e, target } = await loadBindings(o.pkg);
   if (typeof e.decide !== "function") usage(`${o.pkg}: these bindings have no decide(); rebuild them`);
   const cases = o.cases.map(resolveCase);
-  const out = { node: process.version, bindings: target, version: e.version(), iterations: o.iterations, seeds: o.seeds, warmup: o.warmup, rounds: o.rounds, loadavg: os.loadavg(), rows: [] };
+  const out = { node: process.version, bindings: target, version: e.version(), iterations: o.iterations, seeds: o.seeds, warmup: o.warmup, warmup_ms: o.warmupMs, rounds: o.rounds, loadavg: os.loadavg(), rows: [] };
+
+  // V8 runs a function first as Liftoff (baseline) code and compiles it with
+  // TurboFan in the background once it is hot; until that is done for the
+  // hot functions of a decision, decisions are many times slower (and on a
+  // busy machine that takes hundreds of decisions of a small case). So before
+  // any case is timed, every case is decided in turn (seeds 0, 1, …) until
+  // --warmup-ms of wall time have passed.
+  const warmStart = performance.now();
+  out.warmup_decisions = 0;
+  for (let w = 0; performance.now() - warmStart < o.warmupMs; w++) {
+    for (const c of cases) decide(e, c, o.iterations, w % Math.max(o.seeds, 1));
+    out.warmup_decisions += cases.length;
+  }
+  o.warmupDone = out.warmup_decisions;
 
   for (const c of cases) {
     for (let w = 0; w < o.warmup; w++) decide(e, c, o.iterations, w);
@@ -234,7 +251,7 @@ function printRow(r, o) {
   if (!header) {
     header = true;
     const rounds = o.rounds > 1 ? `, fastest of ${o.rounds} rounds per seed` : "";
-    console.log(`ego's first decision, ${o.iterations} iterations, seeds 0–${o.seeds - 1}${rounds}, after ${o.warmup} warm-up decision(s) per case (Node ${process.version}; load average ${os.loadavg()[0].toFixed(2)})`);
+    console.log(`ego's first decision, ${o.iterations} iterations, seeds 0–${o.seeds - 1}${rounds}, after ${o.warmupMs} ms of warm-up decisions of every case (${o.warmupDone}) and ${o.warmup} more per case (Node ${process.version}; load average ${os.loadavg()[0].toFixed(2)})`);
     console.log(
       `  ${"case".padEnd(34)} ${"wasm ms".padStart(9)} ${"min".padStart(8)} ${"max".padStart(8)} ${"call".padStart(8)}` +
         (o.native ? ` ${"native".padStart(8)} ${"cpu".padStart(8)} ${"ratio".padStart(6)}  same decisions` : "  choices"),

@@ -9,16 +9,19 @@
 #    of every timed decision; SAT calls from `totals.sat_calls`);
 # 2. the same command with `--trace FILE` records every KB query the
 #    reasoner answered itself (the decisions are the same: they depend only on
-#    the seeds);
+#    the seeds), and replays each decision's queries on the project's query
+#    engine alone, timed (CPU): `rows[i].median_replay_ms`,
+#    `decisions.replay.seconds`;
 # 3. bench/z3_replay.py replays the trace on z3, checks every answer, and
 #    reports the time z3 spent in `check` (process time);
-# 4. prints both side by side, with the ratio z3 / project.
+# 4. prints them side by side: z3 over the project's engine on the same
+#    queries (like with like), and z3 over the whole decision.
 #
 # -z SOLVER is z3_replay.py's --solver (smt, the default, or e.g. QF_FD);
 # -k keeps the work directory (the trace and the JSON reports).
 #
-# The project's figure is the whole decision (search, updates, KB queries);
-# z3's is the KB queries alone, so the ratio understates z3's cost.
+# The whole decision (search, updates, KB queries) against z3's KB queries
+# alone understates z3's cost; the engine column compares the same queries.
 # Exit codes: 0 ok; 1 z3 disagreed with an answer of the trace; 2 bad usage
 # or a failed step.
 set -euo pipefail
@@ -73,10 +76,12 @@ if [ "$replay" -eq 2 ]; then
   exit 2
 fi
 
-python3 - "$work/project.json" "$work/z3.json" "$binary" <<'EOF'
+python3 - "$work/project.json" "$work/z3.json" "$binary" "$work/traced.json" <<'EOF'
 import json, re, sys
 project = json.load(open(sys.argv[1]))
 z3 = json.load(open(sys.argv[2]))
+traced = json.load(open(sys.argv[4]))["decisions"]
+replay_ms = {(r["case"], r["iterations"]): r.get("median_replay_ms") for r in traced["rows"]}
 d = project["decisions"]
 rows = {}
 for s in z3["sections"]:
@@ -86,23 +91,32 @@ for s in z3["sections"]:
         r["z3"] += s["z3_seconds"]; r["checks"] += s["checks"]; r["queries"] += s["queries"]; r["n"] += 1
 print(f"project: {sys.argv[3]} · {project['machine']}")
 print(f"z3 {z3['z3_version']} ({z3['solver']})")
-print(f"{'case':<34} {'iters':>6} {'seeds':>5} {'project ms':>11} {'z3 ms':>10} {'ratio':>7} {'SAT calls':>10} {'z3 checks':>10} {'z3 µs/q':>8}")
-print(f"{'':<34} {'':>6} {'':>5} {'(median)':>11} {'(mean)':>10}")
+print(f"{'case':<34} {'iters':>6} {'seeds':>5} {'decision':>9} {'engine':>9} {'z3 ms':>10} {'z3/engine':>10} {'z3/decision':>12} {'SAT calls':>10} {'z3 checks':>10} {'z3 µs/q':>8}")
+print(f"{'':<34} {'':>6} {'':>5} {'ms, med.':>9} {'ms, med.':>9} {'(mean)':>10}")
 for row in d["rows"]:
     r = rows.get((row["case"], row["iterations"]))
     if r is None:
         continue
     z3_ms = 1000 * r["z3"] / max(r["n"], 1)
     ratio = z3_ms / row["median_ms"] if row["median_ms"] else float("nan")
+    engine = replay_ms.get((row["case"], row["iterations"]))
+    engine_ratio = z3_ms / engine if engine else float("nan")
     us = 1e6 * r["z3"] / r["queries"] if r["queries"] else 0.0
-    print(f"{row['case'][:34]:<34} {row['iterations']:>6} {row['seeds']:>5} {row['median_ms']:>11.2f} {z3_ms:>10.2f} "
-          f"{ratio:>6.1f}× {row['totals']['sat_calls']:>10} {r['checks']:>10} {us:>8.1f}")
+    print(f"{row['case'][:34]:<34} {row['iterations']:>6} {row['seeds']:>5} {row['median_ms']:>9.2f} {engine or float('nan'):>9.3f} {z3_ms:>10.2f} "
+          f"{engine_ratio:>9.1f}× {ratio:>11.1f}× {row['totals']['sat_calls']:>10} {r['checks']:>10} {us:>8.1f}")
 t = z3["total"]
 ps = d["decision_seconds"]
+rp = traced.get("replay") or {}
+es = rp.get("seconds", 0.0)
 print(f"total: project {ps:.3f} s for {d['totals']['decisions']} decisions (whole decisions, no trace); "
-      f"z3 {t['z3_seconds']:.3f} s in check for their {t['queries']} traced queries "
+      f"the project's query engine {es * 1000:.3f} ms on their {rp.get('queries', 0)} traced queries "
+      f"({1e6 * es / rp['queries'] if rp.get('queries') else 0.0:.2f} µs per query); "
+      f"z3 {t['z3_seconds']:.3f} s in check on the same queries "
       f"({t['checks']} checks, {t['us_per_query']:.1f} µs per query); "
-      f"ratio z3 / project {t['z3_seconds'] / ps if ps else float('nan'):.1f}×")
+      f"z3 / engine {t['z3_seconds'] / es if es else float('nan'):.1f}×, "
+      f"z3 / whole decisions {t['z3_seconds'] / ps if ps else float('nan'):.1f}×")
+if rp.get("disagreements"):
+    print(f"note: the project's replay of the trace gave {rp['disagreements']} other answers")
 if d["totals"]["sat_calls"] != t["checks"]:
     print(f"note: the project made {d['totals']['sat_calls']} SAT calls and z3 {t['checks']} checks")
 print("answers: " + ("every answer agrees" if z3["agree"] else f"{t['disagreements']} DISAGREE (z3_replay.py for the lines)"))

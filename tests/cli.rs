@@ -563,6 +563,8 @@ fn cli_bench_tiny_runs_every_part_and_writes_the_trace() {
         "Sweep: 2 seeds × 1 cases",
         "peak memory (VmHWM): ",
         "KB query trace: ",
+        "replay of the traced queries on the query engine alone: ",
+        "every answer as traced",
     ] {
         assert!(out.contains(key), "{key:?} missing in {out}");
     }
@@ -586,6 +588,56 @@ fn cli_bench_tiny_runs_every_part_and_writes_the_trace() {
             + j["sweep"]["rows"][0]["epike"]["hang"].as_u64().unwrap(),
         2
     );
+}
+
+#[test]
+fn cli_bench_replays_the_traced_queries_on_the_engine_with_the_same_answers() {
+    // A random task (the witness engine: witnesses, cores, repairs and the
+    // solver) and Breakfast (the exact engine): the replay of each decision's
+    // traced queries on a fresh reasoner gives every traced answer.
+    for (case, engine) in [("random/v6-d2-o10-c6-diff2-s1", "witness"), ("breakfast/case1", "exact")] {
+        let trace = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+            "cli-{}-replay-{}.txt",
+            std::process::id(),
+            case.replace('/', "-")
+        ));
+        let o = epike(
+            &[
+                "bench",
+                "--only",
+                "decisions",
+                "--cases",
+                case,
+                "--iterations",
+                "40",
+                "--seeds",
+                "2",
+                "--trace",
+                trace.to_str().unwrap(),
+                "--json",
+            ],
+            None,
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let j = json_of(&o);
+        assert_eq!(j["decisions"]["rows"][0]["resolved_engine"], engine);
+        let text = std::fs::read_to_string(&trace).expect("trace written");
+        let traced = text.lines().filter(|l| l.starts_with("query kb=")).count() as u64;
+        let replay = &j["decisions"]["replay"];
+        assert!(traced > 0, "{text}");
+        assert_eq!(replay["queries"].as_u64(), Some(traced), "{replay}");
+        assert_eq!(replay["disagreements"].as_u64(), Some(0), "{replay}");
+        assert!(j["decisions"]["rows"][0]["median_replay_ms"].is_number());
+        let _ = std::fs::remove_file(&trace);
+    }
+    // Without a trace there is no replay.
+    let o = epike(
+        &["bench", "--only", "decisions", "--cases", "breakfast/case1", "--iterations", "20", "--seeds", "1", "--json"],
+        None,
+    );
+    let j = json_of(&o);
+    assert!(j["decisions"].get("replay").is_none());
+    assert!(j["decisions"]["rows"][0].get("median_replay_ms").is_none());
 }
 
 #[test]

@@ -10,7 +10,8 @@ use crate::cli::Env;
 use epike::agents::{AgentKind, RunOptions, Simulation};
 use epike::cases::Case;
 use epike::error::Result;
-use epike::kb::Engine;
+use epike::kb::{Engine, Reasoner, TraceEntry, TracedQuery};
+use epike::logic::Language;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use std::fmt::Write;
@@ -124,6 +125,11 @@ pub struct DecisionRow {
     pub median_solver_ms: f64,
     /// Summed counters over the seeds.
     pub totals: Counters,
+    /// With `--trace`: the median time per decision of the project's query
+    /// engine alone on the decision's traced queries, replayed ([`replay`]),
+    /// ms (CPU where the platform has a CPU clock, else wall).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub median_replay_ms: Option<f64>,
 }
 
 /// Two engines on the same case and budget, side by side.
@@ -156,6 +162,22 @@ pub struct DecisionReport {
     pub totals: Counters,
     /// Wall time of every timed decision, s.
     pub decision_seconds: f64,
+    /// With `--trace`: the replays of every decision's traced queries
+    /// ([`replay`]), summed: their time in s and the answers that differed
+    /// from the traced ones (always 0 unless there is a bug).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replay: Option<ReplayTotals>,
+}
+
+/// The replays of the traced queries, summed over the decisions.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct ReplayTotals {
+    /// Traced queries replayed (once per decision).
+    pub queries: u64,
+    /// Time of the query engine on them, s (the median repetition of each decision).
+    pub seconds: f64,
+    /// Answers that differed from the trace's.
+    pub disagreements: u64,
 }
 
 fn median(sorted: &[f64]) -> f64 {
@@ -178,6 +200,61 @@ struct Timed {
     choice: String,
     fingerprint: Fingerprint,
     resolved: Engine,
+    /// With the trace: the replay of the decision's traced queries.
+    replay: Option<Replayed>,
+}
+
+/// The replay of one decision's traced queries.
+#[derive(Clone, Copy, Debug)]
+struct Replayed {
+    queries: u64,
+    ms: f64,
+    disagreements: u64,
+}
+
+/// Repetitions of a replay of fewer than this many queries (the median is kept).
+const REPLAY_REPEATS: usize = 5;
+const REPLAY_SMALL: usize = 20_000;
+
+/// The project's query engine alone on a decision's traced queries — what
+/// `bench/z3_replay.py` times on z3: a fresh reasoner with the same engine
+/// over the same language, the traced KBs interned first (not timed, as z3's
+/// assumption lists are built outside its timing), then every traced query
+/// asked in the trace's order (timed). The trace holds the cache misses of
+/// the decision, sub-queries first (consistency before any query, the
+/// executed time points before `suc`), so the fresh reasoner meets them as
+/// misses in the same order, and the ones it answers on the way (the other
+/// time points of an executed row) come back from its cache. Small traces
+/// are replayed [`REPLAY_REPEATS`] times, each on a fresh reasoner, and the
+/// median kept. Every answer is checked against the trace's.
+fn replay(language: &Language, traced: &Reasoner, entries: &[TraceEntry], env: &Env<'_>) -> Result<Replayed> {
+    let engine = traced.engine();
+    let repeats = if entries.len() < REPLAY_SMALL { REPLAY_REPEATS } else { 1 };
+    let mut times = Vec::with_capacity(repeats);
+    let mut disagreements = 0;
+    for _ in 0..repeats {
+        let mut r = Reasoner::with_engine(language, engine)?;
+        let kbs: Vec<_> = entries.iter().map(|e| r.kb(traced.constraints(e.kb).iter().copied())).collect();
+        let mut wrong = 0;
+        let cpu0 = (env.cpu)();
+        let start = (env.now)();
+        for (e, &kb) in entries.iter().zip(&kbs) {
+            let a = match &e.query {
+                TracedQuery::Query(q) => r.ask(language, kb, *q),
+                TracedQuery::SatisfiableWith(a) => r.satisfiable_with(language, kb, a),
+            };
+            wrong += u64::from(a != e.answer);
+        }
+        let wall = (env.now)() - start;
+        let ms = match (cpu0, (env.cpu)()) {
+            (Some(a), Some(b)) => (b - a).as_secs_f64() * 1000.0,
+            _ => wall.as_secs_f64() * 1000.0,
+        };
+        times.push(ms);
+        disagreements = disagreements.max(wrong);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(Replayed { queries: entries.len() as u64, ms: median(&times), disagreements })
 }
 
 /// Time the ego's first decision of an EPike team on `load()`'s case, with
@@ -197,6 +274,7 @@ pub fn bench_decisions(
     let mut comparisons = Vec::new();
     let mut totals = Counters::default();
     let mut decision_seconds = 0.0;
+    let mut replay: Option<ReplayTotals> = None;
     for id in cases {
         for &iterations in budgets {
             // runs[engine][seed]
@@ -212,6 +290,12 @@ pub fn bench_decisions(
                     let t = if k == 0 { trace.as_deref_mut() } else { None };
                     let timed = one_decision(case, iterations, seed, env, t, id)?;
                     decision_seconds += timed.wall_ms / 1000.0;
+                    if let Some(r) = timed.replay {
+                        let t = replay.get_or_insert_with(ReplayTotals::default);
+                        t.queries += r.queries;
+                        t.seconds += r.ms / 1000.0;
+                        t.disagreements += r.disagreements;
+                    }
                     runs[k].push(timed);
                 }
             }
@@ -239,7 +323,7 @@ pub fn bench_decisions(
             }
         }
     }
-    Ok(DecisionReport { rows, comparisons, totals, decision_seconds })
+    Ok(DecisionReport { rows, comparisons, totals, decision_seconds, replay })
 }
 
 fn summarize(id: &str, iterations: u32, seeds: u64, engine: Engine, runs: &[Timed]) -> DecisionRow {
@@ -276,6 +360,11 @@ fn summarize(id: &str, iterations: u32, seeds: u64, engine: Engine, runs: &[Time
         median_cpu_ms: median(&sorted(&|r| r.cpu_ms)),
         median_solver_ms: median(&sorted(&|r| r.counters.solver_nanos as f64 / 1e6)),
         totals,
+        median_replay_ms: runs
+            .iter()
+            .all(|r| r.replay.is_some())
+            .then(|| median(&sorted(&|r| r.replay.map_or(0.0, |x| x.ms))))
+            .filter(|_| !runs.is_empty()),
     }
 }
 
@@ -323,6 +412,7 @@ fn one_decision(
         exact_answers: r1.exact_answers - r0.exact_answers,
         solver_nanos: r1.solver_nanos - r0.solver_nanos,
     };
+    let mut replayed = None;
     if let Some(t) = trace {
         let entries = sim.ws.reasoner.take_trace();
         t.section(
@@ -331,12 +421,22 @@ fn one_decision(
             &sim.ws.reasoner,
             &entries,
         );
+        replayed = Some(replay(&sim.ws.language, &sim.ws.reasoner, &entries, env)?);
     }
     let goal = d.goal.map_or("none".to_string(), |g| format!("{g:?}"));
     let choice = d.act.as_ref().map_or("wait".to_string(), |a| a.text(&sim.ws.language));
     let fingerprint =
         (choice.clone(), d.root.iter().map(|r| (r.action.clone(), r.score.to_bits(), r.visits)).collect());
-    Ok(Timed { wall_ms, cpu_ms, counters, goal, choice, fingerprint, resolved: sim.ws.reasoner.engine() })
+    Ok(Timed {
+        wall_ms,
+        cpu_ms,
+        counters,
+        goal,
+        choice,
+        fingerprint,
+        resolved: sim.ws.reasoner.engine(),
+        replay: replayed,
+    })
 }
 
 /// The decision benchmark as text.
@@ -426,6 +526,15 @@ pub fn decisions_text(r: &DecisionReport, seeds: u64) -> String {
                 if c.same_decisions { "yes" } else { "NO — the engines disagree" }
             );
         }
+    }
+    if let Some(p) = &r.replay {
+        let _ = writeln!(
+            out,
+            "  replay of the traced queries on the query engine alone: {} queries in {:.3} ms (median repetition per decision, summed), {}",
+            p.queries,
+            p.seconds * 1000.0,
+            if p.disagreements == 0 { "every answer as traced".to_string() } else { format!("{} ANSWERS DIFFER", p.disagreements) }
+        );
     }
     let t = &r.totals;
     let _ = writeln!(

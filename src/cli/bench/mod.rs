@@ -58,7 +58,10 @@ The peak memory (VmHWM, Linux) and the machine are reported at the end.
 query a reasoner answered itself (not from its cache) with the KB's
 constraints, the query and the answer, one line each, per reasoner a section
 with the vocabulary and the constraint table (format: docs/cli.md). Timings
-then include the recording.
+then include the recording. Each decision's traced queries are then replayed
+on a fresh reasoner with the same engine and timed: the query engine alone on
+exactly the queries a replay on another solver answers (every answer is
+checked against the trace).
 
 --json prints the reports as one JSON object.
 

@@ -269,6 +269,7 @@ impl<'w> Mcts<'w> {
 
     /// `s ⊨ done` or `s ⊨ suc`, asked of the workspace once per state and
     /// search (remembered only once answered).
+    #[inline(never)]
     fn holds_remembered(&mut self, s: StateId, which: Truth, clock: &mut Clock<'_>) -> Result<bool, Cut> {
         let i = s.0 as usize;
         if self.truths.len() <= i {
@@ -290,6 +291,37 @@ impl<'w> Mcts<'w> {
     fn iterate(&mut self, clock: &mut Clock<'_>) -> Step {
         self.ln_table.cover(self.tree.nodes[0].visits + 1);
         let mut path = std::mem::take(&mut self.path);
+        let descent = self.descend(&mut path, clock);
+        let step = match descent {
+            None => Step::Interrupted,
+            Some(expanded) => {
+                self.back_up(&path);
+                let exhausted = if self.config.skip_settled {
+                    // Settled, or nothing to expand and no live action: every later
+                    // iteration would do the same nothing.
+                    self.tree.nodes[0].settled || (path.len() == 1 && !expanded)
+                } else {
+                    path.len() == 1 && self.tree.nodes[0].terminal
+                };
+                if exhausted {
+                    Step::Exhausted
+                } else {
+                    Step::Done
+                }
+            }
+        };
+        self.path = path;
+        step
+    }
+
+    /// The tree policy of one iteration: from the root down to the node
+    /// where it expands something or stops, each node visited pushed on
+    /// `path` (cleared first). Whether it expanded something; `None` if the
+    /// clock stopped it (or the workspace is full). A function of its own
+    /// (not inlined), like the other phases of an iteration, so that a
+    /// profile by symbol shows the phases apart.
+    #[inline(never)]
+    fn descend(&mut self, path: &mut Vec<NodeId>, clock: &mut Clock<'_>) -> Option<bool> {
         path.clear();
         path.push(0);
         let mut node = 0;
@@ -298,13 +330,11 @@ impl<'w> Mcts<'w> {
             match self.tree.nodes[node].kind {
                 NodeKind::RootDecision | NodeKind::Decision => {
                     if self.prepare(node, clock).is_err() {
-                        self.path = path;
-                        return Step::Interrupted;
+                        return None;
                     }
                     if let Some(pos) = self.next_expandable(node) {
                         if !self.expand_action(node, pos, clock) {
-                            self.path = path;
-                            return Step::Interrupted;
+                            return None;
                         }
                         expanded = true;
                         break;
@@ -338,11 +368,16 @@ impl<'w> Mcts<'w> {
             }
             path.push(node);
         }
-        // Back up. Only the last two nodes of the path can have new children
-        // or actions; above them a node's score is a function of its
-        // children's scores (and noop probabilities), so once a rescore
-        // changes nothing, nothing above it can change either and only the
-        // visits are counted (`skip_settled` needs every node re-settled).
+        Some(expanded)
+    }
+
+    /// Back up. Only the last two nodes of the path can have new children
+    /// or actions; above them a node's score is a function of its
+    /// children's scores (and noop probabilities), so once a rescore
+    /// changes nothing, nothing above it can change either and only the
+    /// visits are counted (`skip_settled` needs every node re-settled).
+    #[inline(never)]
+    fn back_up(&mut self, path: &[NodeId]) {
         let mut changed = true;
         for (i, &id) in path.iter().enumerate().rev() {
             self.tree.nodes[id].visits += 1;
@@ -353,19 +388,6 @@ impl<'w> Mcts<'w> {
                 let after = (self.tree.nodes[id].score.to_bits(), self.tree.nodes[id].p_noop.to_bits());
                 changed = before != after || i + 2 >= path.len();
             }
-        }
-        let exhausted = if self.config.skip_settled {
-            // Settled, or nothing to expand and no live action: every later
-            // iteration would do the same nothing.
-            self.tree.nodes[0].settled || (path.len() == 1 && !expanded)
-        } else {
-            path.len() == 1 && self.tree.nodes[0].terminal
-        };
-        self.path = path;
-        if exhausted {
-            Step::Exhausted
-        } else {
-            Step::Done
         }
     }
 
@@ -415,6 +437,12 @@ impl<'w> Mcts<'w> {
         if self.tree.nodes[id].ready {
             return Ok(());
         }
+        self.prepare_candidates(id, clock)
+    }
+
+    /// [`Self::prepare`] for a node that is not ready yet.
+    #[inline(never)]
+    fn prepare_candidates(&mut self, id: NodeId, clock: &mut Clock<'_>) -> Result<(), Cut> {
         let n = &self.tree.nodes[id];
         let (state, agent) = (n.state, n.agent.unwrap_or(self.config.ego));
         let types = self.config.actions_of(agent);
@@ -434,6 +462,15 @@ impl<'w> Mcts<'w> {
     /// communications are skipped while an expanded action scores strictly
     /// above their penalty.
     fn next_expandable(&self, id: NodeId) -> Option<usize> {
+        if self.tree.nodes[id].pending.is_empty() {
+            return None;
+        }
+        self.next_pending(id)
+    }
+
+    /// [`Self::next_expandable`] for a node with candidates left.
+    #[inline(never)]
+    fn next_pending(&self, id: NodeId) -> Option<usize> {
         let best = self.tree.nodes[id]
             .actions
             .iter()
@@ -451,6 +488,7 @@ impl<'w> Mcts<'w> {
     /// Expand the candidate at `pos` of a root or decision node: its split
     /// node(s). False, with the tree as it was, if the clock stopped it or
     /// the workspace is full.
+    #[inline(never)]
     fn expand_action(&mut self, id: NodeId, pos: usize, clock: &mut Clock<'_>) -> bool {
         if self.cut(clock) {
             return false;
@@ -563,6 +601,7 @@ impl<'w> Mcts<'w> {
     }
 
     /// Create the decision nodes of a predict node: one per agent who may act here.
+    #[inline(never)]
     fn expand_predict(&mut self, id: NodeId) {
         let n = &self.tree.nodes[id];
         let (state, waiter, horizon, depth) = (n.state, n.waiter, n.horizon, n.depth);
@@ -592,6 +631,7 @@ impl<'w> Mcts<'w> {
     /// then the less visited of the two views; with `skip_settled`, actions
     /// and views that are settled (or do not matter, like noop's objective
     /// view) are passed over.
+    #[inline(never)]
     fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
         let nodes = &self.tree.nodes;
@@ -751,6 +791,7 @@ impl<'w> Mcts<'w> {
     }
 
     /// [`Self::rollout`] with the scratch list of movers `order`.
+    #[inline(never)]
     fn rollout_with(
         &mut self,
         order: &mut Vec<AgentId>,

@@ -481,6 +481,33 @@ fn library_truth_matches_the_paper_semantics() {
     }
 }
 
+/// `B_a φ` (the evaluator's unconditional path: rank-0 worlds of the classes
+/// asked) and `B_a^⊤ φ` (its general conditional path) have the same
+/// extension, on small states and on models past 64 and 128 worlds.
+#[test]
+fn unconditional_belief_equals_belief_conditioned_on_true() {
+    let mut rng = StdRng::seed_from_u64(0xa1_0011);
+    let s = setup();
+    let lang = &s.b.lang;
+    let mut r = Reasoner::new(lang);
+    let mut states: Vec<State> = (0..60).map(|_| random_world_state(&mut rng, &s, &mut r)).collect();
+    for n in [65, 129, 200] {
+        states.push(random_state(&mut rng, &mut r, &s.pool, AGENTS, n));
+    }
+    for state in &states {
+        for _ in 0..8 {
+            let depth = rng.random_range(1..=4);
+            let body = random_formula(&mut rng, &s.atoms, AGENTS, depth);
+            let agent = AgentId(rng.random_range(0..AGENTS as u8));
+            let plain = Formula::Believes { agent, condition: None, body: Box::new(body.clone()) };
+            let on_true = Formula::Believes { agent, condition: Some(Box::new(Formula::True)), body: Box::new(body) };
+            let a = epike::model::Truth::new(state.model()).extension(lang, &mut r, &plain);
+            let b = epike::model::Truth::new(state.model()).extension(lang, &mut r, &on_true);
+            assert_eq!(a, b, "{}", plain.display(lang));
+        }
+    }
+}
+
 /// Truth at each world of `state` equals truth at its image in the contraction.
 fn check_contraction_preserves_truth(
     rng: &mut StdRng,

@@ -296,6 +296,7 @@ impl Eval<'_> {
 
     /// The worlds of `at` (none of them known yet) where `id` holds; `None`
     /// if `poll` stopped it.
+    #[inline(never)]
     fn compute_on(
         &self,
         reasoner: &mut Reasoner,
@@ -373,6 +374,7 @@ impl Eval<'_> {
     /// The worlds of `at` where `B_a^ψ φ` holds: per class of `a` met by
     /// `at`, `ψ` on the class, then `φ` on its least-ranked `ψ`-worlds.
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn believes_on(
         &self,
         reasoner: &mut Reasoner,
@@ -395,34 +397,50 @@ impl Eval<'_> {
         for w in at.iter() {
             asked.insert(class[w] as usize);
         }
-        let mut scope = WorldSet::empty(n);
-        for (w, &k) in class.iter().enumerate() {
-            if asked.contains(k as usize) {
-                scope.insert(w);
+        let most = match condition {
+            // Ranks are dense from 0 in every class (`Plausibility`), so
+            // without a condition the least-ranked worlds of a class are
+            // its rank-0 worlds: one pass, no scope and no minimum per class.
+            // The same worlds as the general case below with `ψ = ⊤`
+            // (`B[a | true] φ`), which the tests compare.
+            None => {
+                let mut most = WorldSet::empty(n);
+                for w in 0..n {
+                    if rank[w] == 0 && asked.contains(class[w] as usize) {
+                        most.insert(w);
+                    }
+                }
+                most
             }
-        }
-        let cond = match condition {
-            Some(c) => self.on(reasoner, memo, c, &scope, poll)?,
-            None => scope,
-        };
-        let mut stack = [u32::MAX; STACK_CLASSES];
-        let mut heap = Vec::new();
-        let best: &mut [u32] = if classes <= STACK_CLASSES {
-            &mut stack[..classes]
-        } else {
-            heap.resize(classes, u32::MAX);
-            &mut heap
-        };
-        for w in cond.iter() {
-            let k = class[w] as usize;
-            best[k] = best[k].min(rank[w]);
-        }
-        let mut most = WorldSet::empty(n);
-        for w in cond.iter() {
-            if rank[w] == best[class[w] as usize] {
-                most.insert(w);
+            Some(c) => {
+                let mut scope = WorldSet::empty(n);
+                for (w, &k) in class.iter().enumerate() {
+                    if asked.contains(k as usize) {
+                        scope.insert(w);
+                    }
+                }
+                let cond = self.on(reasoner, memo, c, &scope, poll)?;
+                let mut stack = [u32::MAX; STACK_CLASSES];
+                let mut heap = Vec::new();
+                let best: &mut [u32] = if classes <= STACK_CLASSES {
+                    &mut stack[..classes]
+                } else {
+                    heap.resize(classes, u32::MAX);
+                    &mut heap
+                };
+                for w in cond.iter() {
+                    let k = class[w] as usize;
+                    best[k] = best[k].min(rank[w]);
+                }
+                let mut most = WorldSet::empty(n);
+                for w in cond.iter() {
+                    if rank[w] == best[class[w] as usize] {
+                        most.insert(w);
+                    }
+                }
+                most
             }
-        }
+        };
         let holds = self.on(reasoner, memo, body, &most, poll)?;
         let mut bad = WorldSet::empty(classes);
         for w in most.iter() {

@@ -314,7 +314,7 @@ fn run(case: usize, limit: Option<usize>) -> (RunRecord, usize) {
         sim.ws.max_stored = start + l;
     }
     sim.run(&mut |_| false).expect("the run completes");
-    (sim.record, sim.ws.stored() - start)
+    (sim.record, sim.ws.stored().saturating_sub(start))
 }
 
 #[test]

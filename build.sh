@@ -5,14 +5,16 @@
 #                            clippy, wasm-bindgen-cli pinned to Cargo.lock,
 #                            cargo-fuzz pinned in this file, npm ci in web/,
 #                            Debian's chromium)
-#   ./build.sh test          setup + fmt, clippy (native and wasm32), native
-#                            tests, wasm32 release build, wasm32 tests (Node),
-#                            web bundle, browser tests (headless Chromium),
+#   ./build.sh test          setup + fmt, clippy (native and wasm32), the
+#                            page's unit tests (Node), native tests, wasm32
+#                            release build, wasm32 tests (Node), web
+#                            bundle, browser tests (headless Chromium),
 #                            fuzz smoke (each fuzz target for a few seconds)
 #   ./build.sh web           build the page: web/pkg (wasm-bindgen --target
 #                            web), web/vendor (Graphviz), web/domains (copy)
 #   ./build.sh browser-test  only the browser tests (after ./build.sh web);
 #                            screenshots in target/screenshots/
+#   ./build.sh web-unit-test only the page's unit tests (tests/web/, Node)
 #   ./build.sh serve [PORT]  web + serve web/ on http://127.0.0.1:PORT/
 #   ./build.sh bench [ARGS]  cargo run --release -- bench [ARGS]
 #   ./build.sh fuzz [SECONDS [TARGET...]]
@@ -309,6 +311,13 @@ browser_tests() {
     info "screenshots: $(find "$SCREENSHOTS" -name '*.png' | wc -l) in ${SCREENSHOTS#"$ROOT/"}/"
 }
 
+# The page's pure modules (web/lib, the worker protocol, sanitizeSvg, the
+# batch tallies) under node's test runner: tests/web/*.test.mjs, no browser
+# and no build needed.
+web_unit_tests() {
+    node --test --test-reporter=spec "$ROOT/tests/web/"
+}
+
 cmd_web() {
     cmd_setup --for-web
     banner "web: web/pkg (wasm-bindgen --target web), web/vendor, web/domains"
@@ -456,6 +465,7 @@ TEST_STEPS=(
     "fmt|cargo fmt --check"
     "clippy (native)|cargo clippy --all-targets -- -D warnings"
     "clippy (wasm32)|cargo clippy --target $WASM_TARGET --lib -- -D warnings"
+    "web unit tests (Node)|web_unit_tests"
     "test (native)|cargo test"
     "build (wasm32 release)|cargo build --lib --target $WASM_TARGET --release"
     # --tests: lib, bin and integration-test targets, no doc tests. Doc tests
@@ -545,6 +555,7 @@ main() {
         test)  cmd_test ;;
         web)   cmd_web ;;
         browser-test) cmd_browser_test ;;
+        web-unit-test) banner "web unit tests (Node)"; web_unit_tests ;;
         serve) cmd_serve "$@" ;;
         bench) cmd_bench "$@" ;;
         fuzz)  cmd_fuzz "$@" ;;

@@ -1,0 +1,31 @@
+// web/lib/store.js: settings checked in one place, the store notifies.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { createStore, settingsFrom, sameRun, clampInt, initialState, DEFAULT_SETTINGS } from "../../web/lib/store.js";
+
+test("settings from inputs: bad parts fall back to their defaults", () => {
+  assert.deepEqual(settingsFrom({ team: ["epike"], iterations: "250", seed: " 42 ", max_steps: "7", timeLimit: "100" }), { team: ["epike"], iterations: 250, seed: "42", max_steps: 7, timeLimit: 100 });
+  const bad = settingsFrom({ team: "x", iterations: "1.5", seed: "-1", max_steps: "1001", timeLimit: "" });
+  assert.deepEqual(bad, { ...DEFAULT_SETTINGS, team: [] });
+  assert.equal(settingsFrom({ seed: "123456789012345678901" }).seed, "0");
+  assert.equal(clampInt("", 0, 5, 3), 3);
+  assert.equal(clampInt(0, 0, 5, 3), 0);
+});
+
+test("sameRun: a person is 'me' in the settings and 'human' in the run", () => {
+  const run = { team: ["epike", "human"], iterations: 1000, seed: "0", max_steps: 40 };
+  assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40 }, run), true);
+  assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "1", max_steps: 40 }, run), false);
+  assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40 }, null), false);
+});
+
+test("update notifies every listener with the patch; unsubscribe stops it", () => {
+  const store = createStore(initialState());
+  const seen = [];
+  const off = store.subscribe((state, patch) => seen.push([state.position, Object.keys(patch)]));
+  store.update({ position: 3 });
+  off();
+  store.update({ position: 4 });
+  assert.deepEqual(seen, [[3, ["position"]]]);
+  assert.equal(store.state.position, 4);
+});

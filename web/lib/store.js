@@ -1,0 +1,76 @@
+// The page's one state store: which case or model is open, the run
+// settings, the open run and the position shown, the state shown, the tab,
+// the batch. Inputs in the page show the settings and write them back
+// here; the URL is derived from it (lib/url.js). Pure: no DOM.
+
+/** A whole number in [lo, hi], else `fallback`. */
+export function clampInt(v, lo, hi, fallback) {
+  const n = typeof v === "string" && v.trim() === "" ? NaN : Number(v);
+  return Number.isInteger(n) && n >= lo && n <= hi ? n : fallback;
+}
+
+/** The run settings' defaults (the inputs' initial values in index.html). */
+export const DEFAULT_SETTINGS = Object.freeze({ team: [], iterations: 1000, seed: "0", max_steps: 40, timeLimit: 0 });
+
+/** Run settings from what inputs say (strings or numbers): each part checked, a bad one its default. */
+export function settingsFrom(raw) {
+  const seed = String(raw.seed ?? "").trim();
+  return {
+    team: Array.isArray(raw.team) ? raw.team.map(String) : [],
+    iterations: clampInt(raw.iterations, 1, 1000000, DEFAULT_SETTINGS.iterations),
+    seed: /^\d{1,20}$/.test(seed) ? seed : DEFAULT_SETTINGS.seed,
+    max_steps: clampInt(raw.max_steps, 1, 1000, DEFAULT_SETTINGS.max_steps),
+    timeLimit: clampInt(raw.timeLimit, 0, 3600000, DEFAULT_SETTINGS.timeLimit),
+  };
+}
+
+/** The settings the core's open_run takes. */
+export function runConfig(settings) {
+  return { team: settings.team, iterations: settings.iterations, seed: settings.seed, max_steps: settings.max_steps };
+}
+
+/** Do the settings still say what the open run is? (The core names a person "human".) */
+export function sameRun(settings, run) {
+  if (!run) return false;
+  const team = run.team.map((k) => (k === "human" ? "me" : k));
+  return settings.team.join(",") === team.join(",") && settings.iterations === run.iterations && settings.seed === run.seed && settings.max_steps === run.max_steps;
+}
+
+/** A store: `state` (read it freely), `update(patch)` (then every listener runs), `subscribe(fn)`. */
+export function createStore(initial) {
+  const state = { ...initial };
+  const listeners = new Set();
+  return {
+    state,
+    update(patch) {
+      Object.assign(state, patch);
+      for (const f of listeners) f(state, patch);
+    },
+    subscribe(f) {
+      listeners.add(f);
+      return () => listeners.delete(f);
+    },
+  };
+}
+
+/** The page's state when it starts. */
+export function initialState() {
+  return {
+    families: [], // [{id, name, description}]
+    cases: new Map(), // id -> {id, family, file, text, info, error, registered}
+    models: [], // domains/models/index.json entries
+    randomLimits: null,
+    mode: null, // "case" | "model"
+    caseId: null,
+    modelEntry: null,
+    settings: { ...DEFAULT_SETTINGS },
+    run: null, // the open run's data
+    position: 0, // the step shown (0: the start)
+    target: { of: "truth" }, // {of: truth} | {of: agent, agent} | {of: node, decision, node}
+    perspective: [], // the model view's chain
+    tab: "run",
+    batch: null, // the batch of seeds on the compare tab
+    restoring: false, // replaying after a restart: the URL stays as it was
+    editorBase: null,
+  };
+}

@@ -1,0 +1,106 @@
+// The page's link: what the URL says, as plain data, and back. Pure: no
+// DOM, no `location`; main.js derives the URL from the store with
+// `encode` and reads the link it was opened with through `decode`.
+//
+//   ?model=FILE                            a model file of domains/models/
+//   ?case=ID&team=K,K&it=N&seed=S[&cap=N]&step=N
+//        [&events=JSON]                    a person's moves (replayed)
+//        [&show=agent:A | &show=node&decision=N&node=N]
+//        [&view=A.B]                       the perspective chain
+//        [&tab=TAB]                        the left panel's tab
+//   &embed=1 (kept as it is)               just the model and the stepper
+
+/** The step cap a link leaves out (the core's default). */
+export const DEFAULT_MAX_STEPS = 40;
+/** A seed as the core takes it: up to 20 decimal digits. */
+export const SEED = /^\d{1,20}$/;
+/** A random task's id (the generator's parameters). */
+const RANDOM_ID = /^random\/v(\d+)-d(\d+)-o(\d+)-c(\d+)-diff(\d+)-s(\d+)$/;
+
+/** The generator's parameters named by a random task's id, or null. */
+export function randomParams(id) {
+  const m = RANDOM_ID.exec(String(id ?? ""));
+  if (!m) return null;
+  const [v, d, o, c, diff, seed] = m.slice(1);
+  return { variables: Number(v), domain: Number(d), orderings: Number(o), constraints: Number(c), diff: Number(diff), seed };
+}
+
+/**
+ * The query string (with its "?", or "" for none) of a link. `link`:
+ * {model} or {caseId, settings: {team, iterations, seed, max_steps},
+ * position, events (null: none), target, perspective, tab}; anything else
+ * (or a missing case) gives a link without a case. `previous` is the
+ * current query string: its `embed` is kept.
+ */
+export function encode(link, previous = "") {
+  const before = new URLSearchParams(previous);
+  const q = new URLSearchParams();
+  if (before.has("embed")) q.set("embed", before.get("embed"));
+  if (link && link.model) {
+    q.set("model", link.model);
+  } else if (link && link.caseId && link.settings) {
+    const s = link.settings;
+    q.set("case", link.caseId);
+    q.set("team", s.team.join(","));
+    q.set("it", String(s.iterations));
+    q.set("seed", s.seed);
+    if (s.max_steps !== DEFAULT_MAX_STEPS) q.set("cap", String(s.max_steps));
+    q.set("step", String(link.position ?? 0));
+    if (link.events) q.set("events", JSON.stringify(link.events));
+    const t = link.target || { of: "truth" };
+    if (t.of === "agent") q.set("show", `agent:${t.agent}`);
+    if (t.of === "node") {
+      q.set("show", "node");
+      q.set("decision", String(t.decision));
+      q.set("node", String(t.node));
+    }
+    if (link.perspective && link.perspective.length) q.set("view", link.perspective.join("."));
+    if (link.tab && link.tab !== "run") q.set("tab", link.tab);
+  }
+  const text = q.toString();
+  return text ? `?${text}` : "";
+}
+
+/**
+ * What a query string asks for: {embed, model, caseId, random (the
+ * generator's parameters if the id is a random task's), team, iterations,
+ * seed, maxSteps, events, position, decision, target, perspective, tab,
+ * problems}. Malformed parts are left out (null); `problems` lists the
+ * ones worth telling the person ({title, detail}). Never throws.
+ */
+export function decode(search) {
+  const p = new URLSearchParams(typeof search === "string" ? search : "");
+  const num = (k) => (p.has(k) && /^\d+$/.test(p.get(k)) ? Number(p.get(k)) : null);
+  const problems = [];
+  const show = p.get("show") || "truth";
+  let target = { of: "truth" };
+  if (show.startsWith("agent:")) target = { of: "agent", agent: show.slice(6) };
+  if (show === "node" && num("decision") !== null && num("node") !== null) target = { of: "node", decision: num("decision"), node: num("node") };
+  let events = null;
+  if (p.has("events")) {
+    try {
+      events = JSON.parse(p.get("events"));
+    } catch {
+      problems.push({ title: "The link's events are not JSON", detail: p.get("events").slice(0, 80) });
+    }
+  }
+  const view = p.get("view");
+  const caseId = p.get("case") || null;
+  return {
+    embed: p.get("embed") === "1",
+    model: p.get("model") || null,
+    caseId,
+    random: caseId ? randomParams(caseId) : null,
+    team: (p.get("team") || "").split(",").filter(Boolean),
+    iterations: num("it"),
+    seed: p.has("seed") && SEED.test(p.get("seed")) ? p.get("seed") : null,
+    maxSteps: num("cap"),
+    events,
+    position: num("step"),
+    decision: target.of === "node" ? target.decision : null,
+    target,
+    perspective: view ? view.split(".").filter(Boolean) : null,
+    tab: p.get("tab") || null,
+    problems,
+  };
+}

@@ -65,19 +65,3 @@ export function serve(methods, init) {
     })
     .catch((e) => postMessage({ ready: false, error: errorOf(e, true) }));
 }
-
-// A stand-in for a long computation, to exercise progress and cancel before
-// the search exists: blocks the worker for `ms` milliseconds, posting
-// progress `steps` times.
-export function busy([ms = 1000, steps = 10] = [], ctx) {
-  const total = Math.max(1, Math.min(1000, steps | 0));
-  const slice = Math.max(0, Math.min(600000, Number(ms) || 0)) / total;
-  for (let i = 0; i < total; i++) {
-    const until = performance.now() + slice;
-    while (performance.now() < until) {
-      /* busy on purpose: nothing else can run in this worker */
-    }
-    ctx.progress({ done: i + 1, total });
-  }
-  return { done: total };
-}

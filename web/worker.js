@@ -5,7 +5,7 @@
 // deterministic).
 
 import init, * as epike from "./pkg/epike.js";
-import { serve, busy } from "./protocol.js";
+import { serve } from "./protocol.js";
 
 // A handle is what the bindings returned: a u32. Anything else is refused
 // here, so that `undefined` cannot silently become handle 0.
@@ -103,12 +103,6 @@ const methods = {
     epike.run_tree_dot(handleOf(handle), count(decision, 0), count(maxNodes, 300), count(minVisits, 1)),
   close_run: ([handle]) => epike.close_run(handleOf(handle)),
   open_runs: () => epike.open_runs(),
-
-  busy,
-  // What a Rust panic looks like from here (a wasm trap), to test recovery.
-  selftest_trap: () => {
-    throw new WebAssembly.RuntimeError("unreachable (self-test)");
-  },
 };
 
 serve(methods, async () => {

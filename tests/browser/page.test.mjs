@@ -14,6 +14,7 @@ import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
 import { ROOT, WEB, missingBuild, serve, launch, screenshot } from "./harness.mjs";
+import { installHooks } from "./hooks.mjs";
 
 const missing = missingBuild();
 const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
@@ -35,6 +36,8 @@ before(async () => {
     problems.push(`request outside the page's origin: ${url}`);
     return route.abort();
   });
+  // window.epikePage and the core's selftest_trap: test-only, not in web/.
+  await installHooks(browser.context);
   page = await newPage();
 });
 
@@ -65,11 +68,12 @@ function takeProblems() {
 async function openPage(query = "", p = page) {
   await p.goto(server.url + query);
   await p.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  await p.waitForFunction(() => window.epikePage, null, { timeout: 10000 });
 }
 
 /** Wait until no call to the workers is running and the picture is drawn. */
 async function settled(p = page) {
-  await p.waitForFunction(() => !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+  await p.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
   await p.waitForSelector("#picture svg", { timeout: 30000 });
 }
 

@@ -3,6 +3,19 @@
 
 export const $ = (id) => document.getElementById(id);
 
+/**
+ * A view's parts: `part(name)` is the element marked `data-part="name"`
+ * inside `root` (so a view works on any copy of its markup, not on
+ * global ids). A missing part is an error that names it.
+ */
+export function parts(root) {
+  return (name) => {
+    const el = root.querySelector(`[data-part="${name}"]`);
+    if (!el) throw new Error(`the view's markup lacks its part "${name}"`);
+    return el;
+  };
+}
+
 /** Replace the children of `el` (strings become text nodes; null, undefined and false are left out). */
 export function fill(el, ...children) {
   el.replaceChildren(...children.flat(Infinity).filter((c) => c !== null && c !== undefined && c !== false));

@@ -71,6 +71,7 @@ export function initialState() {
     tab: "run",
     batch: null, // the batch of seeds on the compare tab
     restoring: false, // replaying after a restart: the URL stays as it was
-    editorBase: null,
+    editorBase: null, // the case the editor's text started from
+    cancelNote: null, // what a cancel stopped, when it was not a search of the open run
   };
 }

@@ -5,7 +5,7 @@
 // as text; and the outcome of every seed as a table, a click opening it.
 // Team names and every other text go in as text nodes (lib/dom.js).
 
-import { h, s } from "../lib/dom.js";
+import { h, s, parts } from "../lib/dom.js";
 
 /** The parts of a bar, in order: what it counts, its colour, its words. */
 export const PARTS = [
@@ -209,4 +209,68 @@ export function seedTables(teams, total, open) {
     );
   }
   return h("div", { class: "seed-tables" }, tables);
+}
+
+/**
+ * The batch's controls and result, drawn into `root` (its parts marked
+ * `data-part`: size, start, cancel, bar, progress, result). `batch`:
+ * {caseName, n, config: {iterations, max_steps}, limit, teams, state, seed,
+ * team}; `open(team, seed)` opens one seed's run.
+ */
+export class BatchView {
+  constructor(root) {
+    this.root = root;
+    this.part = parts(root);
+  }
+
+  /** The batch size chosen (seeds 0 .. n-1). */
+  size() {
+    const n = Number(this.part("size").value);
+    return Number.isInteger(n) && n >= 1 && n <= 1000 ? n : 20;
+  }
+
+  /** The start button says which seeds it runs. */
+  label() {
+    const n = this.size();
+    this.part("start").textContent = `Seeds 0–${n - 1}`;
+    this.part("start").title = `Run both teams with seeds 0 to ${n - 1}`;
+  }
+
+  render(batch, open) {
+    const running = batch.state === "running";
+    this.part("start").disabled = running;
+    this.part("size").disabled = running;
+    this.part("cancel").hidden = !running;
+    const bar = this.part("bar");
+    bar.hidden = !running;
+    bar.max = batch.n * batch.teams.length;
+    bar.value = batch.teams.reduce((k, t) => k + t.results.length, 0);
+    const finished = Math.min(...batch.teams.map((t) => t.results.length));
+    const progress = this.part("progress");
+    progress.dataset.state = batch.state;
+    progress.textContent = {
+      running: `Seed ${batch.seed + 1} of ${batch.n}: ${batch.teams[batch.team].name} running…`,
+      done: `Done: ${batch.n} seeds for each team.`,
+      cancelled: `Cancelled at seed ${batch.seed + 1} of ${batch.n}: ${finished} seed${finished === 1 ? "" : "s"} finished for both teams.`,
+      failed: `Stopped at seed ${batch.seed + 1} of ${batch.n} by an error.`,
+    }[batch.state];
+    const c = batch.config;
+    // The chart's width: the result area's, less the frame (640 while the tab is hidden).
+    const w = this.part("result").clientWidth;
+    this.part("result").replaceChildren(
+      h("h4", { class: "batch-title", title: batch.caseName }, `Seeds 0–${batch.n - 1}, ${c.iterations} iterations per decision, step cap ${c.max_steps}${batch.limit ? `, at most ${batch.limit} ms per search` : ""}`),
+      h("div", { class: "batch-chart-frame" }, batchChart(batch.teams, batch.n, w > 0 ? w - 30 : 640)),
+      h("p", { class: "hint" }, "✓ success, ✗ failure (on stripes: every agent believes it failed), … hang (nobody acts). Click one to open that run."),
+      seedTables(batch.teams, batch.n, open),
+    );
+  }
+
+  clear() {
+    this.part("start").disabled = false;
+    this.part("size").disabled = false;
+    this.part("cancel").hidden = true;
+    this.part("bar").hidden = true;
+    this.part("progress").textContent = "";
+    this.part("result").replaceChildren();
+  }
 }

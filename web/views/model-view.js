@@ -4,7 +4,8 @@
 // on demand, and the formula box. Pictures: the core's DOT, laid out by
 // Graphviz in the layout worker, sanitized (render/model.js).
 
-import { $, h, fill, download, safeName, thinks } from "../lib/dom.js";
+import { Session } from "../lib/session.js";
+import { parts, h, fill, download, safeName, thinks } from "../lib/dom.js";
 import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.js";
 
 /** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
@@ -14,10 +15,14 @@ const MIN_FIT = 0.75;
 
 export class ModelView {
   /**
-   * `core`, `layout`: WorkerClients; `showError(title, err)`; `onChange()`:
-   * called when the perspective changes (for the URL).
+   * `root`: the element holding the view's markup (its parts marked
+   * `data-part`, see index.html); `core`, `layout`: WorkerClients;
+   * `showError(title, err)`; `onChange()`: called when the perspective
+   * changes (for the URL).
    */
-  constructor({ core, layout, showError, onChange }) {
+  constructor(root, { core, layout, showError, onChange }) {
+    this.root = root;
+    this.part = parts(root);
     this.core = core;
     this.layout = layout;
     this.showError = showError;
@@ -31,30 +36,30 @@ export class ModelView {
     this.formulaText = "";
     this.evaluation = null;
     this.formulas = [];
-    this.seq = 0;
+    this.session = new Session(); // late replies of calls for an earlier model are dropped
     this.#wire();
   }
 
   #wire() {
-    $("zoom-in").addEventListener("click", () => this.#zoomBy(1.25));
-    $("zoom-out").addEventListener("click", () => this.#zoomBy(1 / 1.25));
-    $("zoom-fit").addEventListener("click", () => {
+    this.part("zoom-in").addEventListener("click", () => this.#zoomBy(1.25));
+    this.part("zoom-out").addEventListener("click", () => this.#zoomBy(1 / 1.25));
+    this.part("zoom-fit").addEventListener("click", () => {
       this.zoom = null;
       this.#applyZoom();
     });
     window.addEventListener("resize", () => {
       if (this.zoom === null) this.#applyZoom();
     });
-    $("formula-form").addEventListener("submit", (event) => {
+    this.part("formula-form").addEventListener("submit", (event) => {
       event.preventDefault();
-      const text = $("formula").value;
+      const text = this.part("formula").value;
       if (text.trim()) this.evaluate(text);
     });
-    $("download-svg").addEventListener("click", () => this.#exportSvg());
-    $("download-dot").addEventListener("click", () => {
+    this.part("download-svg").addEventListener("click", () => this.#exportSvg());
+    this.part("download-dot").addEventListener("click", () => {
       if (this.view && this.view.dot) download(`${this.#baseName()}.dot`, "text/vnd.graphviz", this.view.dot);
     });
-    $("download-model").addEventListener("click", async () => {
+    this.part("download-model").addEventListener("click", async () => {
       if (!this.current) return;
       try {
         const text = await this.core.call("model_file", [this.current.handle]);
@@ -81,19 +86,19 @@ export class ModelView {
    * chain the state is already in, for people), name (for files)}.
    */
   async show(data, source, { perspective = [], keepFormula = true } = {}) {
-    const seq = ++this.seq;
+    const t = this.session.begin();
     const previous = this.current;
     this.current = { handle: data.handle, data, source };
     if (previous) this.core.call("drop_model", [previous.handle]).catch(() => {});
     if (!keepFormula) {
       this.formulaText = "";
-      $("formula-result").replaceChildren();
-      $("formula-caret").hidden = true;
+      this.part("formula-result").replaceChildren();
+      this.part("formula-caret").hidden = true;
     }
     this.evaluation = null;
-    $("model-title").textContent = source.title || "Belief model";
-    $("model-description").textContent = source.description || "";
-    for (const id of ["download-svg", "download-dot", "download-model"]) $(id).disabled = false;
+    this.part("model-title").textContent = source.title || "Belief model";
+    this.part("model-description").textContent = source.description || "";
+    for (const id of ["download-svg", "download-dot", "download-model"]) this.part(id).disabled = false;
     let view = data.view;
     this.perspective = [];
     if (perspective.length) {
@@ -104,8 +109,8 @@ export class ModelView {
         view = data.view;
       }
     }
-    if (seq !== this.seq) return false;
-    await this.#showView(view, seq);
+    if (!t.live()) return false;
+    await this.#showView(view, t);
     if (this.formulaText) await this.evaluate(this.formulaText);
     this.renderFormulas();
     return true;
@@ -113,38 +118,38 @@ export class ModelView {
 
   /** Forget the shown model (and drop it). */
   clear() {
-    this.seq++;
+    this.session.begin();
     if (this.current) this.core.call("drop_model", [this.current.handle]).catch(() => {});
     this.current = null;
     this.view = null;
     this.svg = null;
-    $("picture").replaceChildren();
-    $("worlds").replaceChildren();
-    $("legend").replaceChildren();
-    $("perspective-chain").replaceChildren();
-    $("perspective-buttons").replaceChildren();
-    $("view-caption").textContent = "";
+    this.part("picture").replaceChildren();
+    this.part("worlds").replaceChildren();
+    this.part("legend").replaceChildren();
+    this.part("perspective-chain").replaceChildren();
+    this.part("perspective-buttons").replaceChildren();
+    this.part("view-caption").textContent = "";
   }
 
   /** The shown model's worker died: its handle is gone. */
   forget() {
-    this.seq++;
+    this.session.begin();
     this.current = null;
   }
 
   async setPerspective(chain) {
     if (!this.current) return;
-    const seq = ++this.seq;
+    const t = this.session.begin();
     try {
       const view = await this.core.call("model_view", [this.current.handle, chain]);
-      if (seq !== this.seq) return;
+      if (!t.live()) return;
       this.perspective = view.perspective;
       this.evaluation = null;
-      await this.#showView(view, seq);
+      await this.#showView(view, t);
       if (this.formulaText) await this.evaluate(this.formulaText);
       this.onChange();
     } catch (e) {
-      if (seq === this.seq) this.showError("Cannot show this view", e);
+      if (t.live()) this.showError("Cannot show this view", e);
     }
   }
 
@@ -184,7 +189,7 @@ export class ModelView {
       if (agent) b.style.borderColor = agent.colour;
       items.push(h("li", {}, b));
     });
-    $("perspective-chain").replaceChildren(...items);
+    this.part("perspective-chain").replaceChildren(...items);
 
     const buttons = [];
     if (chain.length < MAX_CHAIN) {
@@ -205,7 +210,7 @@ export class ModelView {
         buttons.push(b);
       }
     }
-    $("perspective-buttons").replaceChildren(...buttons);
+    this.part("perspective-buttons").replaceChildren(...buttons);
 
     const names = this.view.graph.worlds.map((w) => w.name);
     const des = this.view.designated.map((w) => names[w]).join(", ");
@@ -222,7 +227,7 @@ export class ModelView {
         `What ${thinks(labels.slice(0, -1))}${labels.length > 1 ? " " : ""}${last} believes: bold worlds (${des}) are the most plausible ones for ${last}; ` +
         `faded worlds are ones ${last} rules out. A formula φ holds at all bold worlds exactly when ${prefix}φ holds at the state shown.`;
     }
-    $("view-caption").textContent = caption;
+    this.part("view-caption").textContent = caption;
   }
 
   #renderLegend() {
@@ -240,7 +245,7 @@ export class ModelView {
       );
     }
     const trueWorld = this.view.true_world !== null && this.view.true_world !== undefined;
-    $("legend").replaceChildren(
+    this.part("legend").replaceChildren(
       arrows,
       h(
         "ul",
@@ -299,7 +304,7 @@ export class ModelView {
         plans,
       );
     });
-    $("worlds").replaceChildren(...cards);
+    this.part("worlds").replaceChildren(...cards);
   }
 
   async #subplans(world, box, button) {
@@ -330,35 +335,33 @@ export class ModelView {
     }
   }
 
-  async #showView(view, seq) {
+  async #showView(view, t) {
     this.view = view;
     this.#renderPerspective();
     this.#renderLegend();
     this.#renderWorlds();
-    $("download-svg").disabled = $("download-dot").disabled = Boolean(view.no_picture);
+    this.part("download-svg").disabled = this.part("download-dot").disabled = Boolean(view.no_picture);
     if (view.no_picture) {
       this.svg = null;
-      $("picture").replaceChildren(h("p", { class: "hint no-picture" }, view.no_picture));
-      document.body.dataset.modelShown = String(Date.now());
-      return;
+      this.part("picture").replaceChildren(h("p", { class: "hint no-picture" }, view.no_picture));
+        return;
     }
     let svg;
     try {
       const text = await this.layout.call("render_svg", [view.picture_dot]);
-      if (seq !== this.seq || this.view !== view) return;
+      if (!t.live() || this.view !== view) return;
       svg = svgFromText(text);
     } catch (e) {
-      if (seq === this.seq) this.showError("Cannot draw the model", e);
+      if (t.live()) this.showError("Cannot draw the model", e);
       return;
     }
     svg.setAttribute("role", "img");
     svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.name).join(", ")}`);
     this.svg = svg;
-    $("picture").replaceChildren(svg);
+    this.part("picture").replaceChildren(svg);
     fitLabels(svg);
     this.#applyZoom();
     this.#applyDecorations();
-    document.body.dataset.modelShown = String(Date.now());
   }
 
   #naturalSize(svg) {
@@ -379,12 +382,12 @@ export class ModelView {
     const { width, height } = this.#naturalSize(svg);
     let scale = this.zoom;
     if (scale === null || scale === undefined) {
-      const room = $("picture").clientWidth - 16;
+      const room = this.part("picture").clientWidth - 16;
       scale = Math.max(MIN_FIT, Math.min(1, room / width));
     }
     svg.style.width = `${(width * scale).toFixed(1)}px`;
     svg.style.height = `${(height * scale).toFixed(1)}px`;
-    $("zoom-level").textContent = `${Math.round(scale * 100)}%${this.zoom === null ? " (fit)" : ""}`;
+    this.part("zoom-level").textContent = `${Math.round(scale * 100)}%${this.zoom === null ? " (fit)" : ""}`;
     this.scale = scale;
   }
 
@@ -404,12 +407,12 @@ export class ModelView {
       trueWorld: this.view.true_world,
     });
     const match = ev ? new Set(ev.matching) : null;
-    for (const card of document.querySelectorAll("#worlds .world")) {
+    for (const card of this.part("worlds").querySelectorAll(".world")) {
       const w = Number(card.dataset.world);
       card.classList.toggle("match", match !== null && match.has(w));
       card.classList.toggle("no-match", match !== null && !match.has(w));
     }
-    $("picture").dataset.worlds = String(this.view.graph.worlds.length);
+    this.part("picture").dataset.worlds = String(this.view.graph.worlds.length);
   }
 
   // ---------------------------------------------------------------- formulas --
@@ -417,17 +420,17 @@ export class ModelView {
   /** The formulas offered under the box: [{text, description, note}] (clicking evaluates). */
   setFormulas(list, title = "Formulas") {
     this.formulas = list || [];
-    $("file-formulas-title").textContent = title;
+    this.part("file-formulas-title").textContent = title;
     this.renderFormulas();
   }
 
   renderFormulas() {
-    const list = $("file-formulas");
-    $("file-formulas-box").hidden = this.formulas.length === 0;
+    const list = this.part("file-formulas");
+    this.part("file-formulas-box").hidden = this.formulas.length === 0;
     list.replaceChildren(
       ...this.formulas.map((f) => {
         const choose = () => {
-          $("formula").value = f.text;
+          this.part("formula").value = f.text;
           this.evaluate(f.text);
         };
         return h(
@@ -443,14 +446,14 @@ export class ModelView {
 
   async evaluate(text) {
     if (!this.current) return;
-    const seq = this.seq;
-    const result = $("formula-result");
-    const caret = $("formula-caret");
+    const t = this.session.ticket();
+    const result = this.part("formula-result");
+    const caret = this.part("formula-caret");
     let r;
     try {
       r = await this.core.call("evaluate", [this.current.handle, text, this.perspective]);
     } catch (e) {
-      if (seq !== this.seq) return;
+      if (!t.live()) return;
       this.formulaText = "";
       this.evaluation = null;
       this.#applyDecorations();
@@ -469,7 +472,7 @@ export class ModelView {
       }
       return;
     }
-    if (seq !== this.seq) return;
+    if (!t.live()) return;
     caret.hidden = true;
     this.formulaText = text;
     this.evaluation = r;

@@ -9,7 +9,8 @@
 // shows its state and unfolds its children; clicking it again folds them.
 
 import { tree as d3tree, hierarchy } from "../vendor/d3-hierarchy.mjs";
-import { $, h, s, download, score } from "../lib/dom.js";
+import { Session } from "../lib/session.js";
+import { parts, h, s, download, score } from "../lib/dom.js";
 
 const ROW = 40; // vertical distance between sibling nodes (px)
 const COL = 250; // horizontal distance between depths (px)
@@ -58,8 +59,14 @@ function shape(kind, colour, selected) {
 }
 
 export class TreeView {
-  /** `onSelect(node)`: a node was clicked (its state should be shown). */
-  constructor({ core, showError, onSelect, onChange }) {
+  /**
+   * `root`: the element holding the view's markup (parts marked
+   * `data-part`, see index.html); `onSelect(node)`: a node was clicked
+   * (its state should be shown); `onChange()`: the view changed (for the URL).
+   */
+  constructor(root, { core, showError, onSelect, onChange }) {
+    this.root = root;
+    this.part = parts(root);
     this.core = core;
     this.showError = showError;
     this.onSelect = onSelect;
@@ -70,14 +77,14 @@ export class TreeView {
     this.selected = null;
     this.agents = [];
     this.run = null;
-    this.seq = 0;
-    $("tree-expand").addEventListener("click", () => this.expandMore());
-    $("tree-collapse").addEventListener("click", () => {
+    this.session = new Session(); // late replies of calls for an earlier model are dropped
+    this.part("tree-expand").addEventListener("click", () => this.expandMore());
+    this.part("tree-collapse").addEventListener("click", () => {
       this.#initialExpansion();
       this.render();
     });
-    $("tree-svg").addEventListener("click", () => this.#exportSvg());
-    $("tree-dot").addEventListener("click", () => this.#exportDot());
+    this.part("tree-svg").addEventListener("click", () => this.#exportSvg());
+    this.part("tree-dot").addEventListener("click", () => this.#exportDot());
     this.#renderLegend();
   }
 
@@ -93,22 +100,22 @@ export class TreeView {
 
   /** Show the tree of `decision` of the run `run` ({handle, ...}); `select`: a node id. */
   async open(run, decision, { agents, minVisits = 1, select = null } = {}) {
-    const seq = ++this.seq;
+    const t = this.session.begin();
     this.agents = agents || [];
     let data;
     try {
       data = await this.core.call("run_tree", [run.handle, decision, TREE_NODES, minVisits]);
     } catch (e) {
-      if (seq !== this.seq) return false;
+      if (!t.live()) return false;
       this.data = null;
-      $("tree").replaceChildren(h("p", { class: "hint" }, e.message));
-      $("tree-caption").textContent = "";
-      $("tree-why").replaceChildren();
-      $("tree-node").replaceChildren();
+      this.part("tree").replaceChildren(h("p", { class: "hint" }, e.message));
+      this.part("tree-caption").textContent = "";
+      this.part("tree-why").replaceChildren();
+      this.part("tree-node").replaceChildren();
       if (e.kind !== "invalid" && e.kind !== "limit" && e.kind !== "cancelled") this.showError("Cannot show the tree", e);
       return false;
     }
-    if (seq !== this.seq) return false;
+    if (!t.live()) return false;
     this.run = run;
     this.data = data;
     this.byId = new Map(data.nodes.map((n) => [n.id, n]));
@@ -124,13 +131,13 @@ export class TreeView {
   }
 
   clear() {
-    this.seq++;
+    this.session.begin();
     this.data = null;
     this.selected = null;
-    $("tree").replaceChildren(h("p", { class: "hint" }, "Open a decision's search tree from the transcript (“Open its search tree”)."));
-    $("tree-caption").textContent = "";
-    $("tree-why").replaceChildren();
-    $("tree-node").replaceChildren();
+    this.part("tree").replaceChildren(h("p", { class: "hint" }, "Open a decision's search tree from the transcript (“Open its search tree”)."));
+    this.part("tree-caption").textContent = "";
+    this.part("tree-why").replaceChildren();
+    this.part("tree-node").replaceChildren();
   }
 
   /** The root, its actions, and the most visited path below each, three levels deep. */
@@ -196,7 +203,7 @@ export class TreeView {
   }
 
   render() {
-    const box = $("tree");
+    const box = this.part("tree");
     if (!this.data || !this.data.nodes.length) {
       box.replaceChildren(h("p", { class: "hint" }, "This tree is empty."));
       return;
@@ -309,7 +316,7 @@ export class TreeView {
         s("svg", { width: 30, height: 10, "aria-hidden": "true" }, line(w, w > 2 ? "#333" : "#888"), both ? line(1, "#fff") : null),
         text,
       );
-    $("tree-legend").replaceChildren(
+    this.part("tree-legend").replaceChildren(
       item("root_decision", "root: the agent's decision"),
       item("split", "split: after an action"),
       item("predict", "predict: one possible situation"),
@@ -324,7 +331,7 @@ export class TreeView {
     const d = this.data;
     const r = d.record;
     const shown = d.nodes.length;
-    $("tree-caption").textContent =
+    this.part("tree-caption").textContent =
       `Decision #${d.decision}: ${r.agent} searched ${r.iterations} iterations` +
       `${r.subroutine ? ` (${r.subroutine})` : ""} and chose ${r.action ? `“${r.action}”` : "to wait"}. ` +
       `The tree has ${d.total_nodes} nodes${shown < d.total_nodes ? `; the ${shown} most visited are here` : ""}. ` +
@@ -351,7 +358,7 @@ export class TreeView {
         h("td", { class: "bar" }, h("span", { style: { width: `${((100 * r.visits) / max).toFixed(1)}%` } })),
       ),
     );
-    $("tree-why").replaceChildren(
+    this.part("tree-why").replaceChildren(
       rows.length
         ? h(
             "table",
@@ -365,7 +372,7 @@ export class TreeView {
   }
 
   #renderNode() {
-    const box = $("tree-node");
+    const box = this.part("tree-node");
     const n = this.selected !== null ? this.byId.get(this.selected) : null;
     if (!n) {
       box.replaceChildren(h("p", { class: "hint" }, "No node selected: click one to see its state on the right."));
@@ -399,7 +406,7 @@ export class TreeView {
   }
 
   #exportSvg() {
-    const svg = $("tree").querySelector("svg");
+    const svg = this.part("tree").querySelector("svg");
     if (!svg) return;
     const copy = svg.cloneNode(true);
     download(`tree-decision-${this.data ? this.data.decision : 0}.svg`, "image/svg+xml", new XMLSerializer().serializeToString(copy));

@@ -1,0 +1,150 @@
+// The case chooser: the registry's families and cases (each with its
+// description and expected behaviour), the random task generator's form
+// (family "random"), and the model files of domains/models/.
+
+import { $, h } from "../lib/dom.js";
+import { core, store, fetchText, CASE_INDEX, MODEL_INDEX } from "./app.js";
+import { chooseCase, openModelFile, openRandom } from "./open.js";
+
+/** Fetch the case index, every case (checked by the core) and the model index; draw the chooser. */
+export async function loadIndex() {
+  const app = store.state;
+  const text = await fetchText(CASE_INDEX);
+  const index = await core.call("case_index", [text, CASE_INDEX]);
+  const families = index.families;
+  const loaded = await Promise.all(
+    index.cases.map(async (c) => {
+      const entry = { ...c, text: null, info: null, error: null, registered: true };
+      try {
+        entry.text = await fetchText(`domains/${c.file.split("/").map(encodeURIComponent).join("/")}`);
+        entry.info = await core.call("case_info", [entry.text, c.file, c.id]);
+      } catch (e) {
+        entry.error = e;
+      }
+      return entry;
+    }),
+  );
+  for (const e of loaded) app.cases.set(e.id, e);
+  let randomLimits = null;
+  try {
+    randomLimits = await core.call("random_limits", []);
+  } catch {
+    /* no generator form */
+  }
+  let models = [];
+  try {
+    const index = JSON.parse(await fetchText(MODEL_INDEX));
+    models = Array.isArray(index.models) ? index.models : [];
+  } catch {
+    /* no model files */
+  }
+  store.update({ families, randomLimits, models });
+  renderChooser();
+}
+
+export function renderChooser() {
+  const app = store.state;
+  const sections = app.families.map((f) => {
+    const cases = [...app.cases.values()].filter((c) => c.family === f.id && c.registered);
+    const random = f.id === "random" && app.randomLimits ? randomForm() : null;
+    return h(
+      "section",
+      { class: "family", dataset: { family: f.id } },
+      h("h3", {}, f.name),
+      h("p", { class: "family-description" }, f.description),
+      random,
+      cases.length
+        ? h("ul", { class: "case-list" }, cases.map((c) => h("li", {}, caseCard(c))))
+        : random
+          ? null
+          : h("p", { class: "hint" }, "No cases in this family yet."),
+    );
+  });
+  if (app.models.length) {
+    sections.push(
+      h(
+        "section",
+        { class: "family", dataset: { family: "models" } },
+        h("h3", {}, "Belief models (pictures only)"),
+        h("p", { class: "family-description" }, "Model files of docs/formats.md: one state to look at and ask about, no team to run."),
+        h(
+          "ul",
+          { class: "case-list models" },
+          app.models.map((m) =>
+            h(
+              "li",
+              {},
+              h(
+                "button",
+                { type: "button", class: "case-choice model-choice", dataset: { file: m.file }, onclick: () => openModelFile(m) },
+                h("span", { class: "title" }, m.title || m.file),
+                h("span", { class: "file" }, m.file),
+              ),
+            ),
+          ),
+        ),
+      ),
+    );
+  }
+  $("families").replaceChildren(...sections);
+}
+
+/** The random task generator's parameters, as a form. */
+function randomForm() {
+  const L = store.state.randomLimits;
+  const d = L.defaults;
+  const field = (name, label, value, lo, hi, title) =>
+    h("label", { title }, `${label} `, h("input", { type: "number", id: `random-${name}`, min: lo, max: hi, value: String(value), required: true }));
+  const form = h(
+    "form",
+    { class: "random-form", id: "random-form" },
+    field("variables", "steps V", d.variables, L.variables[0], L.variables[1], "decision variables, one per step"),
+    field("domain", "options per step", d.domain, L.domain[0], L.domain[1], "values per variable"),
+    field("orderings", "orderings O", d.orderings, 0, 1000, "ordering constraints between time points of consecutive steps"),
+    field("constraints", "constraints C", d.constraints, L.constraints[0], L.constraints[1], "constraints over pairs of steps"),
+    field("diff", "differ on (Diff)", d.diff, L.diff[0], L.diff[1], "how many constraints the agents disagree on"),
+    h("label", {}, "seed ", h("input", { type: "text", id: "random-seed", value: String(d.seed), size: 6, inputmode: "numeric" })),
+    h("button", { type: "submit", class: "primary" }, "Generate and open"),
+  );
+  form.addEventListener("submit", (event) => {
+    event.preventDefault();
+    const v = (k) => Number($(`random-${k}`).value);
+    openRandom({ variables: v("variables"), domain: v("domain"), orderings: v("orderings"), constraints: v("constraints"), diff: v("diff"), seed: $("random-seed").value.trim() || "0" }, {});
+  });
+  return form;
+}
+
+function caseCard(c) {
+  const info = c.info;
+  if (!info) {
+    return h(
+      "div",
+      { class: "case-card" },
+      h("button", { type: "button", class: "case-choice", dataset: { case: c.id }, disabled: true }, h("span", { class: "title" }, c.id), h("span", { class: "paragraph error-text" }, `Cannot load: ${c.error ? c.error.message : "?"}`)),
+    );
+  }
+  const [first, ...rest] = info.description;
+  return h(
+    "div",
+    { class: "case-card" },
+    h(
+      "button",
+      { type: "button", class: "case-choice", dataset: { case: c.id }, onclick: () => chooseCase(c.id, {}) },
+      h("span", { class: "title" }, info.name),
+      first ? h("span", { class: "paragraph" }, first) : null,
+      info.expected_behaviour ? h("span", { class: "expected" }, h("strong", {}, "Expected: "), info.expected_behaviour) : null,
+      h("span", { class: "file" }, c.id),
+    ),
+    rest.length ? h("details", { class: "more" }, h("summary", {}, "More about this case"), rest.map((p) => h("p", {}, p))) : null,
+  );
+}
+
+/** Mark the chosen case or model file in the chooser. */
+export function markChosen() {
+  const app = store.state;
+  for (const b of document.querySelectorAll(".case-choice")) {
+    const on = app.mode === "case" ? b.dataset.case === app.caseId : app.modelEntry && b.dataset.file === app.modelEntry.file;
+    if (on) b.setAttribute("aria-current", "true");
+    else b.removeAttribute("aria-current");
+  }
+}

@@ -1,0 +1,207 @@
+// The open run: start it (or replay it from its events), step, go back,
+// run to the end, a person's moves, continue from an earlier step; which
+// state the model view shows (the truth, an agent's, a tree node's) and the
+// search tree of a decision. Every reply of the core is taken through the
+// session's ticket (lib/session.js): a reply for a run the page has left is
+// dropped in one place.
+
+import { $ } from "../lib/dom.js";
+import { clampInt } from "../lib/store.js";
+import { isStale } from "../lib/session.js";
+import { core, store, session, views, currentCase, config } from "./app.js";
+import { showError } from "./errors.js";
+import { renderRun, renderStateButtons, fillTreeSelect } from "./run-panel.js";
+import { setTab } from "./tabs.js";
+
+const app = store.state;
+
+export function isPersonTurn(run) {
+  return run && (run.status === "human_turn" || run.status === "needs_answer");
+}
+
+const limit = () => app.settings.timeLimit;
+
+/** Show an error unless the reply was stale (the page moved on). */
+function failed(title, e) {
+  if (!isStale(e)) showError(title, e);
+}
+
+/** Close the open run (if any) and open a new one with the settings of the store. */
+export async function startRun({ events = null, position = null, decision = null, node = null, keepTarget = false, target = null, perspective = null }) {
+  const c = currentCase();
+  if (!c) return;
+  const t = session.begin();
+  if (app.run) {
+    const old = app.run.handle;
+    store.update({ run: null });
+    core.call("close_run", [old]).catch(() => {});
+  }
+  let run;
+  try {
+    run = await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()]));
+    // A link asks for a step (or a decision) not reached yet: step on to it.
+    while (!run.done && !isPersonTurn(run) && ((position !== null && run.steps < position) || (decision !== null && run.record.decisions.length <= decision))) {
+      run = await t.reply(core.call("run_advance", [run.handle, false, limit()]));
+    }
+  } catch (e) {
+    failed(`Cannot run ${c.id}`, e);
+    return;
+  }
+  let shown = keepTarget ? app.target : target || { of: "truth" };
+  if (shown.of === "node" && !run.trees.includes(shown.decision)) shown = { of: "truth" };
+  store.update({ run, position: position === null ? 0 : Math.min(position, run.steps), target: shown });
+  renderRun();
+  if (shown.of === "node") {
+    await openTree(shown.decision, { select: shown.node, perspective });
+  } else {
+    views.tree.clear();
+    fillTreeSelect();
+    await showTarget({ perspective });
+  }
+}
+
+/** Call `method` on the open run and take its new data; then `more(run)` may call again. */
+async function runCall(title, method, args, more = null) {
+  const run = app.run;
+  if (!run) return false;
+  const t = session.ticket();
+  try {
+    const next = await t.reply(core.call(method, [run.handle, ...args]));
+    store.update({ run: next });
+    const again = more && more(next);
+    if (again) store.update({ run: await t.reply(core.call(...again)) });
+    return true;
+  } catch (e) {
+    failed(title, e);
+    return !isStale(e);
+  }
+}
+
+export async function advance(toEnd) {
+  const run = app.run;
+  if (!run) return;
+  if (!toEnd && app.position < run.steps) return goTo(app.position + 1);
+  if (run.done || isPersonTurn(run)) return goTo(run.steps);
+  const t = session.ticket();
+  try {
+    store.update({ run: await t.reply(core.call("run_advance", [run.handle, toEnd, limit()])) });
+  } catch (e) {
+    failed("The step failed", e);
+    return;
+  }
+  await goTo(app.run.steps);
+}
+
+export async function goTo(p) {
+  if (!app.run) return;
+  store.update({ position: Math.max(0, Math.min(p, app.run.steps)) });
+  renderRun();
+  // Stepping keeps the view (e.g. "what Robot believes") on the new state.
+  if (app.target.of !== "node") await showTarget({ perspective: views.model.perspective.length ? views.model.perspective : null });
+}
+
+/** A person's move (`run_act` or `run_answer`), then the automated agents' reply. */
+async function personMoves(method, args, failure) {
+  const handle = app.run.handle;
+  const live = await runCall(failure, method, args, (next) => (next.done ? null : ["run_advance", [handle, true, limit()]]));
+  if (live) await goTo(app.run.steps);
+}
+
+/** A person's action (`action` null: wait), then the team goes on until the person's next turn. */
+export function personActs(agent, action) {
+  return personMoves("run_act", [agent, action], "Cannot take this action");
+}
+
+export function personAnswers(answer) {
+  return personMoves("run_answer", [answer], "Cannot answer");
+}
+
+/** Drop the steps after the shown one, and go on from there. */
+export async function continueHere() {
+  const handle = app.run.handle;
+  const live = await runCall("Cannot go on from here", "run_truncate", [app.position], (next) =>
+    next.done || isPersonTurn(next) ? null : ["run_advance", [handle, false, limit()]],
+  );
+  if (live) await goTo(app.position);
+}
+
+export async function setTarget(target) {
+  store.update({ target });
+  renderStateButtons();
+  await showTarget({});
+}
+
+/** Show the state the store's target names (at its position) in the model view. */
+export async function showTarget({ perspective = null }) {
+  const run = app.run;
+  if (!run) return;
+  const target = app.target;
+  const spec = target.of === "node" ? { of: "node", decision: target.decision, node: target.node } : { of: target.of, agent: target.agent, step: app.position };
+  // Stale also when another state was asked for meanwhile; a late model is dropped.
+  const t = session.ticket(() => app.target === target);
+  let data;
+  try {
+    data = await t.reply(core.call("run_state", [run.handle, spec]), (late) => core.call("drop_model", [late.handle]).catch(() => {}));
+  } catch (e) {
+    failed("Cannot show this state", e);
+    return;
+  }
+  const info = currentCase().info;
+  const when = app.position === 0 ? "at the start" : `after step ${app.position}`;
+  let source;
+  if (target.of === "truth") {
+    source = {
+      title: `The real situation ${when}`,
+      description: "What is actually the case: the true world is marked. Each agent's arrows show which worlds it finds plausible; follow an agent's view to see what it believes.",
+      name: `${info.id}-truth-${app.position}`,
+    };
+  } else if (target.of === "agent") {
+    const a = info.agents.find((x) => x.name === target.agent);
+    source = {
+      title: `${a ? a.label : target.agent}'s beliefs ${when}`,
+      description:
+        run.team[info.agents.indexOf(a)] === "pike"
+          ? `${a.label} runs Pike: it assumes everybody shares its own most plausible beliefs, so its model is one class of equally plausible worlds.`
+          : `The model ${a ? a.label : target.agent} keeps: every world it cannot rule out, and what it thinks the others believe.`,
+      name: `${info.id}-${target.agent}-${app.position}`,
+    };
+  } else {
+    source = {
+      title: `Search tree node #${target.node} of decision #${target.decision}`,
+      description: `A situation imagined during the search${data.node && data.node.words ? ` (after “${data.node.words}”)` : ""}, seen as ${data.node ? data.node.chain_words : ""} …`,
+      baseLabels: data.chain_labels,
+      name: `${info.id}-decision${target.decision}-node${target.node}`,
+    };
+  }
+  const chain = perspective || (target.of === "agent" ? data.suggested_perspective : []);
+  await views.model.show(data, source, { perspective: chain });
+  store.update({ perspective: views.model.perspective });
+  document.body.dataset.target = target.of === "node" ? `node:${target.decision}:${target.node}` : target.of === "agent" ? `agent:${target.agent}` : "truth";
+}
+
+/** Open the search tree of `decision` on the tree tab (and show node `select`'s state). */
+export async function openTree(decision, { select = null, perspective = null } = {}) {
+  setTab("tree");
+  fillTreeSelect();
+  $("tree-decision").value = String(decision);
+  const info = currentCase().info;
+  const ok = await views.tree.open(app.run, decision, {
+    agents: info.agents,
+    minVisits: clampInt($("tree-min-visits").value, 1, 1e9, 1),
+    select,
+  });
+  if (ok && select !== null) {
+    store.update({ target: { of: "node", decision, node: select } });
+    renderStateButtons();
+    await showTarget({ perspective });
+  }
+  return ok;
+}
+
+/** A node of the shown tree was clicked: show its state. */
+export async function selectNode(n) {
+  if (!views.tree.data) return;
+  store.update({ target: { of: "node", decision: views.tree.data.decision, node: n.id } });
+  renderStateButtons();
+  await showTarget({});
+}

@@ -1,0 +1,73 @@
+// The status line: ready, or (after a moment) "Working…" with the search's
+// or the batch's progress and a Cancel; a short note after a cancel.
+
+import { $ } from "../lib/dom.js";
+import { core, layout, store } from "./app.js";
+
+/** How long a call runs before the page offers to cancel it (ms). */
+const SHOW_BUSY_AFTER = 300;
+
+let busyTimer = null;
+
+/** The batch of seeds while it runs (it is busy between its calls too), else null. */
+export function runningBatch() {
+  const batch = store.state.batch;
+  return batch && batch.state === "running" ? batch : null;
+}
+
+export function updateStatus() {
+  const batch = runningBatch();
+  const busy = core.busy || layout.busy || batch !== null;
+  const progress = core.progress || layout.progress;
+  const bar = $("progress");
+  const text = $("progress-text");
+  if (batch) {
+    // The bar counts the batch's runs; the text says which and how far its search is.
+    bar.max = batch.n * batch.teams.length;
+    bar.value = batch.teams.reduce((k, t) => k + t.results.length, 0);
+    const search = progress && progress.total > 0 && progress.phase !== "replay" ? ` · ${progress.done}/${progress.total} iterations` : "";
+    text.textContent = `Batch: seed ${batch.seed + 1} of ${batch.n}, ${batch.teams[batch.team].name}${search}`;
+  } else if (progress && Number.isFinite(progress.total) && progress.total > 0) {
+    bar.max = progress.total;
+    bar.value = progress.done ?? 0;
+    const what = progress.phase === "replay" ? "Replaying" : "Searching";
+    text.textContent = `${what}: step ${(progress.steps ?? 0) + 1}, decision #${progress.decision ?? 0}, ${progress.done}/${progress.total} iterations`;
+  } else {
+    bar.removeAttribute("value");
+    text.textContent = "";
+  }
+  if (busy && !busyTimer) {
+    busyTimer = setTimeout(() => {
+      if (core.busy || layout.busy || runningBatch()) {
+        $("status").textContent = "Working…";
+        bar.hidden = false;
+        text.hidden = false;
+        $("cancel").hidden = false;
+        document.body.dataset.busy = "true";
+      }
+    }, SHOW_BUSY_AFTER);
+  }
+  if (!busy) {
+    clearTimeout(busyTimer);
+    busyTimer = null;
+    bar.hidden = true;
+    text.hidden = true;
+    $("cancel").hidden = true;
+    delete document.body.dataset.busy;
+    $("status").textContent = readyText();
+  }
+}
+
+function readyText() {
+  if (!core.ready || !layout.ready) return "Starting…";
+  const v = core.info && core.info.version ? `epike ${core.info.version}` : "epike";
+  const g = layout.info && layout.info.graphviz ? ` · Graphviz ${layout.info.graphviz}` : "";
+  return `${v} (WebAssembly)${g} · ready`;
+}
+
+/** A note in the status line for a few seconds. */
+export function flash(text) {
+  $("position").dataset.flash = text;
+  $("status").textContent = text;
+  setTimeout(() => updateStatus(), 3000);
+}

@@ -53,7 +53,8 @@ function link() {
 /** The URL from the store now (not while a run is replayed after a restart). */
 function writeUrlNow() {
   urlQueued = false;
-  if (app.restoring || !followed) return;
+  // While a run opens (or after it failed to), the URL keeps the last run's link.
+  if (app.restoring || !followed || (app.mode === "case" && !app.run)) return;
   const u = new URL(location.href);
   u.search = encode(link(), u.search);
   if (u.href !== location.href) history.replaceState(null, "", u);

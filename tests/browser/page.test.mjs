@@ -632,3 +632,16 @@ test("a crash of the core (a wasm trap) restarts its worker and brings the run b
   assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
   assert.deepEqual(takeProblems(), []);
 });
+
+test("a bad link says what is wrong and the page goes on: an unknown case, events that are not JSON", { skip }, async () => {
+  await openPage("?case=nope&it=abc");
+  assert.match(await page.textContent("#errors .error"), /The link names an unknown case/);
+  await openPage("?case=breakfast/case1&events=%7Bbad&seed=123456789012345678901&step=-1");
+  await settled();
+  assert.match(await page.textContent("#errors"), /The link's events are not JSON/);
+  const q = new URL(page.url()).searchParams;
+  assert.equal(q.get("seed"), "0", "a seed of 21 digits is not taken");
+  assert.equal(q.get("step"), "0");
+  assert.equal(q.get("events"), null);
+  assert.deepEqual(takeProblems(), []);
+});

@@ -153,7 +153,6 @@ export async function followUrl(search) {
     showError("The link names an unknown case", new Error(id));
     return false;
   }
-  for (const p of link.problems) showError(p.title, new Error(p.detail));
   const opts = {
     team: link.team,
     iterations: link.iterations,
@@ -166,6 +165,8 @@ export async function followUrl(search) {
     perspective: link.perspective,
   };
   const ok = !app.cases.has(id) && link.random ? await openRandom(link.random, opts) : await chooseCase(id, opts);
+  // After the case is open (opening one clears the errors shown).
+  for (const p of link.problems) showError(p.title, new Error(p.detail));
   if (ok && link.tab && link.tab !== "tree" && link.tab !== app.tab) setTab(link.tab);
   return ok;
 }

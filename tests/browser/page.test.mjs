@@ -14,6 +14,7 @@ import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
 import { ROOT, WEB, missingBuild, serve, launch, screenshot } from "./harness.mjs";
+import { installHooks } from "./hooks.mjs";
 
 const missing = missingBuild();
 const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
@@ -35,6 +36,8 @@ before(async () => {
     problems.push(`request outside the page's origin: ${url}`);
     return route.abort();
   });
+  // window.epikePage and the core's selftest_trap: test-only, not in web/.
+  await installHooks(browser.context);
   page = await newPage();
 });
 
@@ -65,11 +68,12 @@ function takeProblems() {
 async function openPage(query = "", p = page) {
   await p.goto(server.url + query);
   await p.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  await p.waitForFunction(() => window.epikePage, null, { timeout: 10000 });
 }
 
 /** Wait until no call to the workers is running and the picture is drawn. */
 async function settled(p = page) {
-  await p.waitForFunction(() => !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+  await p.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
   await p.waitForSelector("#picture svg", { timeout: 30000 });
 }
 
@@ -626,5 +630,18 @@ test("a crash of the core (a wasm trap) restarts its worker and brings the run b
   await settled();
   assert.equal(await page.getAttribute("body", "data-position"), "1");
   assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
+  assert.deepEqual(takeProblems(), []);
+});
+
+test("a bad link says what is wrong and the page goes on: an unknown case, events that are not JSON", { skip }, async () => {
+  await openPage("?case=nope&it=abc");
+  assert.match(await page.textContent("#errors .error"), /The link names an unknown case/);
+  await openPage("?case=breakfast/case1&events=%7Bbad&seed=123456789012345678901&step=-1");
+  await settled();
+  assert.match(await page.textContent("#errors"), /The link's events are not JSON/);
+  const q = new URL(page.url()).searchParams;
+  assert.equal(q.get("seed"), "0", "a seed of 21 digits is not taken");
+  assert.equal(q.get("step"), "0");
+  assert.equal(q.get("events"), null);
   assert.deepEqual(takeProblems(), []);
 });

@@ -5,14 +5,15 @@
 
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions};
 use epike::cases::{
-    load_case, Case, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN, MAX_RANDOM_VARIABLES,
+    load_case, Case, Knower, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN,
+    MAX_RANDOM_VARIABLES,
 };
 use epike::error::ErrorKind;
 use epike::logic::parse_formula;
 use epike::plan::feasible_subplans;
 
 fn task(variables: u32, domain: u32, orderings: u32, constraints: u32, diff: u32, seed: u64) -> RandomTask {
-    RandomTask { variables, domain, orderings, constraints, diff, seed }
+    RandomTask { variables, domain, orderings, constraints, diff, seed, knower: Knower::Random }
 }
 
 /// A spread of parameter settings, including the extremes of each range.
@@ -310,4 +311,64 @@ fn generator_at_the_new_limits_different_seeds_differ() {
     let texts: std::collections::BTreeSet<String> =
         (0..4).map(|seed| task(30, 4, 100, 32, 5, seed).generate().unwrap()).collect();
     assert_eq!(texts.len(), 4);
+}
+
+#[test]
+fn generator_knower_default_keeps_the_old_ids_and_text() {
+    // An id without a knower part is the knower `random`, the first procedure.
+    let t = RandomTask::from_id("random/v8-d3-o14-c8-diff3-s0").unwrap();
+    assert_eq!(t.knower, Knower::Random);
+    assert_eq!(t.id(), "random/v8-d3-o14-c8-diff3-s0");
+    assert!(!t.name().contains("knower"));
+    assert!(!t.generate().unwrap().contains("(knower "));
+}
+
+#[test]
+fn generator_knower_ego_and_other_fix_who_knows_and_nothing_else() {
+    for seed in 0..4 {
+        let base = task(6, 3, 10, 6, 3, seed);
+        let ego = RandomTask { knower: Knower::Ego, ..base };
+        let other = RandomTask { knower: Knower::Other, ..base };
+        assert_eq!(ego.id(), format!("random/v6-d3-o10-c6-diff3-kego-s{seed}"));
+        assert_eq!(other.id(), format!("random/v6-d3-o10-c6-diff3-kother-s{seed}"));
+        for t in [ego, other] {
+            assert_eq!(RandomTask::from_id(&t.id()), Ok(t));
+            let text = t.generate().unwrap();
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            let knower = if t.knower == Knower::Ego { "R" } else { "H" };
+            let mut private = 0;
+            for b in v["beliefs"].as_array().unwrap() {
+                if let Some(p) = b.get("private") {
+                    private += 1;
+                    assert_eq!(p["knowers"], serde_json::json!([knower]), "{}", t.id());
+                }
+            }
+            assert_eq!(private, 3);
+            // The same constraints and orderings as the random reading of the seed.
+            let r: serde_json::Value = serde_json::from_str(&base.generate().unwrap()).unwrap();
+            assert_eq!(v["constraints"], r["constraints"]);
+            assert_eq!(v["orderings"], r["orderings"]);
+            let holds = |x: &serde_json::Value| -> Vec<bool> {
+                x["beliefs"].as_array().unwrap().iter().filter_map(|b| b.get("private")).map(|p| p["holds"].as_bool().unwrap()).collect()
+            };
+            assert_eq!(holds(&v), holds(&r));
+            // Its checks (who believes what) hold.
+            let mut case = t.load().unwrap();
+            for r in case.run_checks() {
+                assert_eq!(r.actual, r.expect, "{}: {}", t.id(), r.formula);
+            }
+        }
+    }
+}
+
+#[test]
+fn generator_knower_bad_parts_name_the_knower() {
+    for (id, needle) in [
+        ("random/v8-d3-o14-c8-diff3-krandom-s0", "knower random is the default"),
+        ("random/v8-d3-o14-c8-diff3-kboth-s0", "kego or kother"),
+        ("random/v8-d3-o14-c8-diff3-s0-kego", "7 with a knower"),
+    ] {
+        let e = RandomTask::from_id(id).expect_err(id);
+        assert!(e.to_string().contains(needle), "{id}: {e}");
+    }
 }

@@ -34,6 +34,41 @@ pub const MAX_RANDOM_DIFF: u32 = 6;
 /// Draws tried for one constraint before the generator gives up.
 pub const CONSTRAINT_TRIES: u32 = 1000;
 
+/// Which agent knows the truth about each private constraint of a random task.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Knower {
+    /// A fair coin per private constraint: the robot or the human (the
+    /// generator's first procedure; ids without a knower part mean this).
+    #[default]
+    Random,
+    /// The ego (the robot, asked first) knows every private constraint.
+    Ego,
+    /// The other agent (the human) knows every private constraint.
+    Other,
+}
+
+impl Knower {
+    /// `random`, `ego` or `other`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Knower::Random => "random",
+            Knower::Ego => "ego",
+            Knower::Other => "other",
+        }
+    }
+
+    /// Parse `random`, `ego` or `other`.
+    pub fn parse(s: &str) -> Option<Knower> {
+        match s {
+            "random" => Some(Knower::Random),
+            "ego" => Some(Knower::Ego),
+            "other" => Some(Knower::Other),
+            _ => None,
+        }
+    }
+}
+
 /// The parameters of a random sequential task, and its seed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct RandomTask {
@@ -49,11 +84,14 @@ pub struct RandomTask {
     pub diff: u32,
     /// The seed of the draws.
     pub seed: u64,
+    /// Who knows the private constraints (default [`Knower::Random`]).
+    #[serde(default)]
+    pub knower: Knower,
 }
 
 impl Default for RandomTask {
     fn default() -> Self {
-        RandomTask { variables: 3, domain: 2, orderings: 4, constraints: 3, diff: 1, seed: 0 }
+        RandomTask { variables: 3, domain: 2, orderings: 4, constraints: 3, diff: 1, seed: 0, knower: Knower::Random }
     }
 }
 
@@ -62,7 +100,7 @@ const ID_PARTS: [(&str, &str); 6] =
     [("v", "variables"), ("d", "domain"), ("o", "orderings"), ("c", "constraints"), ("diff", "diff"), ("s", "seed")];
 
 /// The form of a random task id, for error messages.
-const ID_FORM: &str = "random/v{V}-d{domain}-o{O}-c{C}-diff{Diff}-s{seed}";
+const ID_FORM: &str = "random/v{V}-d{domain}-o{O}-c{C}-diff{Diff}[-k{ego|other}]-s{seed}";
 
 /// The three shapes a random constraint over steps `i < j` can take.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -197,9 +235,15 @@ impl RandomTask {
     }
 
     /// The case id, e.g. `random/v3-d2-o4-c3-diff1-s0`.
+    /// A knower other than `random` is the part `k{ego|other}` before the seed:
+    /// `random/v3-d2-o4-c3-diff1-kego-s0`.
     pub fn id(&self) -> String {
+        let knower = match self.knower {
+            Knower::Random => String::new(),
+            k => format!("-k{}", k.name()),
+        };
         format!(
-            "random/v{}-d{}-o{}-c{}-diff{}-s{}",
+            "random/v{}-d{}-o{}-c{}-diff{}{knower}-s{}",
             self.variables, self.domain, self.orderings, self.constraints, self.diff, self.seed
         )
     }
@@ -216,10 +260,28 @@ impl RandomTask {
         let Some(rest) = id.strip_prefix("random/") else {
             return Err(bad(format!("a random task id starts with \"random/\" (the form is {ID_FORM})")));
         };
-        let parts: Vec<&str> = rest.split('-').collect();
+        let mut parts: Vec<&str> = rest.split('-').collect();
+        let mut knower = Knower::Random;
+        if parts.len() == ID_PARTS.len() + 1 && parts[ID_PARTS.len() - 1].starts_with('k') {
+            let part = parts.remove(ID_PARTS.len() - 1);
+            knower = match part.strip_prefix('k').and_then(Knower::parse) {
+                Some(Knower::Random) => {
+                    return Err(bad(format!(
+                        "{part:?}: knower random is the default and is written without a part (the form is {ID_FORM})"
+                    )))
+                }
+                Some(k) => k,
+                None => {
+                    return Err(bad(format!(
+                        "part {} is {part:?} but the knower must be kego or kother (the form is {ID_FORM})",
+                        ID_PARTS.len()
+                    )))
+                }
+            };
+        }
         if parts.len() != ID_PARTS.len() {
             return Err(bad(format!(
-                "a random task id has {} parts separated by '-', not {} (the form is {ID_FORM})",
+                "a random task id has {} parts separated by '-' (7 with a knower), not {} (the form is {ID_FORM})",
                 ID_PARTS.len(),
                 parts.len()
             )));
@@ -253,6 +315,7 @@ impl RandomTask {
             constraints: narrow(3),
             diff: narrow(4),
             seed: values[5],
+            knower,
         };
         task.validate().map_err(|e| {
             let k = ID_PARTS.iter().position(|&(_, name)| name == e.location).unwrap_or(0);
@@ -267,8 +330,12 @@ impl RandomTask {
 
     /// The case's title, stating the parameters and the seed.
     pub fn name(&self) -> String {
+        let knower = match self.knower {
+            Knower::Random => String::new(),
+            k => format!(", knower {}", k.name()),
+        };
         format!(
-            "Random task: V={}, domain {}, O={}, C={}, Diff={} (seed {})",
+            "Random task: V={}, domain {}, O={}, C={}, Diff={}{knower} (seed {})",
             self.variables, self.domain, self.orderings, self.constraints, self.diff, self.seed
         )
     }
@@ -292,7 +359,14 @@ impl RandomTask {
         let secrets: Vec<Secret> = choose(&mut rng, self.constraints, self.diff)
             .into_iter()
             .map(|index| {
-                let knower = rng.random_range(0..2u32) as usize;
+                // The coin is drawn whatever the knower, so the tasks of one seed
+                // differ only in who knows (agent 0, the robot, is the ego).
+                let coin = rng.random_range(0..2u32) as usize;
+                let knower = match self.knower {
+                    Knower::Random => coin,
+                    Knower::Ego => 0,
+                    Knower::Other => 1,
+                };
                 let holds = rng.random_range(0..2u32) == 0;
                 Secret { index: index as usize, knower, holds }
             })
@@ -401,6 +475,15 @@ impl RandomTask {
                 })
                 .collect();
             sentences.push("The other constraints hold and are common knowledge.".to_string());
+            match self.knower {
+                Knower::Random => {}
+                Knower::Ego => {
+                    sentences.push("The robot, the ego, knows every private constraint (knower ego).".into())
+                }
+                Knower::Other => {
+                    sentences.push("The human, not the ego, knows every private constraint (knower other).".into())
+                }
+            }
             description.push(sentences.join(" "));
         }
         description.push(

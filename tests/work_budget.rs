@@ -307,7 +307,7 @@ fn a_full_workspace_stops_the_search_which_decides_with_what_it_searched() {
 
 /// A run of EPike agents on [`private_case`] with `limit` estimated bytes, or the default.
 fn run(case: usize, limit: Option<usize>) -> (RunRecord, usize) {
-    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: None };
+    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: None, patience: None };
     let mut sim = Simulation::new(private_case(case), &[AgentKind::Epike, AgentKind::Epike], options).unwrap();
     let start = sim.ws.stored();
     if let Some(l) = limit {

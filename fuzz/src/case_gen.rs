@@ -528,6 +528,7 @@ impl CaseSpec {
             seed: self.seed,
             max_steps: 1 + u32::from(self.max_steps) % MAX_SIM_STEPS,
             keep_tree: None,
+            patience: None,
         }
     }
 

@@ -118,6 +118,21 @@ impl TeamAgent {
         keep_tree: bool,
         stop: &mut dyn FnMut(u32) -> bool,
     ) -> Decision {
+        self.decide_with(ws, iterations, rng, keep_tree, true, stop)
+    }
+
+    /// [`TeamAgent::decide`], with noop offered at the root of the search or
+    /// not: an agent out of patience (`RunOptions::patience`) searches without
+    /// it and so takes its best other action with a positive score, if any.
+    pub fn decide_with(
+        &self,
+        ws: &mut Workspace,
+        iterations: u32,
+        rng: StdRng,
+        keep_tree: bool,
+        root_noop: bool,
+        stop: &mut dyn FnMut(u32) -> bool,
+    ) -> Decision {
         let a = self.me;
         let failure = ws.failure().clone();
         let everyone = |f: &Formula| Formula::all(ws.language.agent_ids().map(|i| f.clone().believed_by(i)).collect());
@@ -146,6 +161,7 @@ impl TeamAgent {
             AgentKind::Pike | AgentKind::Human => MctsConfig::pike(goal, a),
         };
         config.iterations = iterations;
+        config.root_noop = root_noop;
         let root = {
             let believed = ws.state(s).believed_by(a);
             ws.intern(&believed)

@@ -8,6 +8,6 @@ mod words;
 pub use agent::{AgentKind, Decision, TeamAgent};
 pub use simulator::{
     run_team, Advance, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord,
-    DEFAULT_MAX_STEPS, MAX_STEPS,
+    DEFAULT_MAX_STEPS, MAX_PATIENCE, MAX_STEPS,
 };
 pub use words::{act_words, constraint_words, formula_words};

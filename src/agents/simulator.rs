@@ -41,11 +41,20 @@ pub struct RunOptions {
     pub max_steps: u32,
     /// Keep the search tree of the decision with this index (0-based), if any.
     pub keep_tree: Option<usize>,
+    /// Patience (an extension beyond the paper; `docs/algorithm.md`, "Patience"):
+    /// when nobody acts, everyone is asked again instead of ending the run, and
+    /// an agent that has waited this many callbacks in a row while nobody acted
+    /// takes its best non-wait action. `None` (the default): the paper's agents.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub patience: Option<u32>,
 }
+
+/// Most patience a run may be given (callbacks waited in a row).
+pub const MAX_PATIENCE: u32 = 100;
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { iterations: 1000, seed: 0, max_steps: DEFAULT_MAX_STEPS, keep_tree: None }
+        RunOptions { iterations: 1000, seed: 0, max_steps: DEFAULT_MAX_STEPS, keep_tree: None, patience: None }
     }
 }
 
@@ -90,6 +99,10 @@ pub struct DecisionRecord {
     pub iterations: u32,
     /// Why the search stopped.
     pub stop: Option<StopReason>,
+    /// The agent had run out of patience and took its best non-wait action
+    /// instead of waiting (only with `RunOptions::patience`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub impatient: bool,
 }
 
 /// A belief of one agent that changed with a step.
@@ -167,6 +180,10 @@ pub struct Simulation {
     keep_all_trees: bool,
     done: bool,
     pending: Option<(AgentId, Act, Vec<usize>)>,
+    /// Per agent: callbacks waited in a row while nobody acted (patience).
+    waited: Vec<u32>,
+    /// Rounds in which nobody acted since the last action (patience).
+    round: u32,
 }
 
 impl Simulation {
@@ -183,6 +200,9 @@ impl Simulation {
         }
         if options.max_steps == 0 || options.max_steps > MAX_STEPS {
             return Err(Error::invalid("max_steps", format!("between 1 and {MAX_STEPS}")));
+        }
+        if options.patience.is_some_and(|p| p == 0 || p > MAX_PATIENCE) {
+            return Err(Error::invalid("patience", format!("between 1 and {MAX_PATIENCE}")));
         }
         let mut ws = Workspace::new(case.language, case.reasoner, case.library)?;
         let truth = ws.intern(&case.initial);
@@ -215,6 +235,8 @@ impl Simulation {
             keep_all_trees: false,
             done: false,
             pending: None,
+            waited: vec![0; team.len()],
+            round: 0,
         })
     }
 
@@ -238,6 +260,8 @@ impl Simulation {
         let step = self.record.steps.len() as u64;
         let mix = self.record.options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
             ^ (step << 8 | agent.0 as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        // A round of asking again (patience) is a new callback: a new search.
+        let mix = if self.round == 0 { mix } else { mix ^ u64::from(self.round).wrapping_mul(0x94d0_49bb_1331_11eb) };
         StdRng::seed_from_u64(mix)
     }
 
@@ -255,7 +279,12 @@ impl Simulation {
             let index = self.record.decisions.len();
             let keep = self.keep_all_trees || self.record.options.keep_tree == Some(index);
             let rng = self.rng(a);
-            let mut d = self.agents[a.0 as usize].decide(&mut self.ws, self.record.options.iterations, rng, keep, stop);
+            // Out of patience: search without waiting at the root.
+            let out_of_patience = self.record.options.patience.is_some_and(|p| self.waited[a.0 as usize] >= p);
+            let iterations = self.record.options.iterations;
+            let mut d =
+                self.agents[a.0 as usize].decide_with(&mut self.ws, iterations, rng, keep, !out_of_patience, stop);
+            let impatient = out_of_patience && d.act.is_some();
             self.record.decisions.push(DecisionRecord {
                 index,
                 agent: self.text.agent(a).to_string(),
@@ -264,6 +293,7 @@ impl Simulation {
                 root: d.root.clone(),
                 iterations: d.iterations,
                 stop: d.stop,
+                impatient,
             });
             asked.push(index);
             let act = d.act.clone();
@@ -323,6 +353,8 @@ impl Simulation {
     }
 
     fn apply_answered(&mut self, actor: AgentId, act: Act, decisions: Vec<usize>, given: Option<u8>) -> Result<()> {
+        self.waited.iter_mut().for_each(|w| *w = 0);
+        self.round = 0;
         let mut topics = self.topics();
         let before = self.beliefs(&topics);
         let mut observed = vec![(actor, act.clone())];
@@ -424,12 +456,34 @@ impl Simulation {
                 self.apply(a, act, asked)?;
                 Ok(true)
             }
+            None if self.ask_again() => Ok(true),
             None => {
                 self.record.transcript.push("(Nobody acts.)".to_string());
                 self.finish();
                 Ok(false)
             }
         }
+    }
+
+    /// Nobody acted: with patience, count a wait for every automated agent
+    /// and ask everyone again (true), unless nobody searched in this round or
+    /// every one of them had already run out of patience and still found
+    /// nothing to do.
+    fn ask_again(&mut self) -> bool {
+        let Some(patience) = self.record.options.patience else { return false };
+        let automated: Vec<usize> =
+            self.agents.iter().enumerate().filter(|(_, x)| x.kind != AgentKind::Human).map(|(i, _)| i).collect();
+        // A round in which nobody searched (nothing to decide, e.g. after success) ends the run.
+        let searched = self.record.decisions.iter().rev().take(automated.len()).any(|d| d.iterations > 0);
+        if !searched || automated.iter().all(|&i| self.waited[i] >= patience) {
+            return false;
+        }
+        for &i in &automated {
+            self.waited[i] += 1;
+        }
+        self.round += 1;
+        self.record.transcript.push(format!("(Nobody acts; everyone is asked again, {} of {}.)", self.round, patience));
+        true
     }
 
     /// One step for a page where people may play: automated agents decide
@@ -474,7 +528,9 @@ impl Simulation {
                     .filter(|x| x.kind == AgentKind::Human)
                     .map(|x| self.text.agent(x.me).to_string())
                     .collect();
-                if people.is_empty() {
+                if people.is_empty() && self.ask_again() {
+                    self.advance(stop)
+                } else if people.is_empty() {
                     self.record.transcript.push("(Nobody acts.)".to_string());
                     self.finish();
                     Ok(Advance::Done)

@@ -5,7 +5,7 @@
 use super::args::Args;
 use super::source::{index_path, load_case_arg};
 use super::{usage, Env, Failure, Outcome, EXIT_FALSE, EXIT_OK};
-use epike::agents::{AgentKind, Outcome as RunOutcome, RunOptions, RunRecord, Simulation, MAX_STEPS};
+use epike::agents::{AgentKind, Outcome as RunOutcome, RunOptions, RunRecord, Simulation, MAX_PATIENCE, MAX_STEPS};
 use epike::cases::Case;
 use epike::search::{StopReason, DEFAULT_ITERATIONS, MAX_ITERATIONS};
 use std::fmt::Write;
@@ -15,7 +15,7 @@ const HELP: &str = "\
 epike run — run a team on a case
 
 Usage: epike run CASE [--team KINDS] [--iterations N] [--seed S] [--max-steps K]
-                      [--timeout-ms T] [--json] [--index PATH]
+                      [--timeout-ms T] [--patience N] [--json] [--index PATH]
 
 Each agent of the case starts from its own state (M, cc_a(w*)); after every
 action the ego is asked first, then the others; the run ends when nobody acts
@@ -34,6 +34,11 @@ hang), and each decision's subroutine, choice and best-scored root actions.
                      search stops early when it is reached, within a few
                      milliseconds even inside a slow update (runs are then no
                      longer reproducible)
+  --patience N       beyond the paper: when nobody acts, ask everyone again
+                     (a new search each) instead of ending the run, and let an
+                     agent that has waited N callbacks in a row while nobody
+                     acted take its best non-wait action, 1 to 100 (default:
+                     none, the paper's agents)
   --json             the full run record as JSON: the options, every step,
                      every decision with the root's actions, scores and visits,
                      the outcome and the transcript
@@ -93,6 +98,10 @@ pub(super) fn run_options(a: &Args, command: &'static str) -> Result<RunOptions,
         seed: a.number("--seed", defaults.seed, 0, u64::MAX).map_err(u)?,
         max_steps: a.number("--max-steps", defaults.max_steps as u64, 1, MAX_STEPS as u64).map_err(u)? as u32,
         keep_tree: None,
+        patience: match a.value("--patience") {
+            None => None,
+            Some(_) => Some(a.number("--patience", 1, 1, MAX_PATIENCE as u64).map_err(u)? as u32),
+        },
     })
 }
 
@@ -148,11 +157,12 @@ fn run_text(case_name: &str, record: &RunRecord, agents: &[String], names: &[Str
     let _ = writeln!(out, "{case_name} ({})", record.case);
     let _ = writeln!(
         out,
-        "Team: {} · {} iterations per decision · seed {} · step cap {}\n",
+        "Team: {} · {} iterations per decision · seed {} · step cap {}{}\n",
         team.join(", "),
         o.iterations,
         o.seed,
-        o.max_steps
+        o.max_steps,
+        o.patience.map_or(String::new(), |p| format!(" · patience {p}"))
     );
     for line in &record.transcript {
         let _ = writeln!(out, "{line}");
@@ -176,6 +186,7 @@ fn run_text(case_name: &str, record: &RunRecord, agents: &[String], names: &[Str
             _ => String::new(),
         };
         let tail = if best.is_empty() { String::new() } else { format!(" [{}]", best.join(", ")) };
+        let cut = if d.impatient { format!("{cut} (out of patience: the best non-wait action)") } else { cut };
         let _ = writeln!(out, "  #{} {}: {what} → {choice}{cut}{tail}", d.index, d.agent);
     }
     out
@@ -184,7 +195,11 @@ fn run_text(case_name: &str, record: &RunRecord, agents: &[String], names: &[Str
 /// Run `epike run` with the arguments after the command name.
 pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let a = usage(
-        Args::parse(args, &["--json"], &["--team", "--iterations", "--seed", "--max-steps", "--timeout-ms", "--index"]),
+        Args::parse(
+            args,
+            &["--json"],
+            &["--team", "--iterations", "--seed", "--max-steps", "--timeout-ms", "--patience", "--index"],
+        ),
         "run",
     )?;
     if a.help {

@@ -17,7 +17,7 @@ epike tree — the search tree of one decision of a run
 
 Usage: epike tree CASE --step K [--team KINDS] [--seed S] [--iterations N]
                   [--max-steps K] [--max-nodes N] [--min-visits V]
-                  [--json | --dot] [--index PATH]
+                  [--timeout-ms T] [--patience N] [--json | --dot] [--index PATH]
 
 Runs the team on the case as `epike run` does (same options, same seed, same
 run) until decision K is made — K counts every decision asked for in the
@@ -110,6 +110,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
                 "--max-nodes",
                 "--min-visits",
                 "--timeout-ms",
+                "--patience",
                 "--index",
             ],
         ),

@@ -59,6 +59,11 @@ pub struct MctsConfig {
     /// longer change any score (`docs/algorithm.md`, "Visits that change
     /// nothing"). Off by default: the paper's UCB1 over every child.
     pub skip_settled: bool,
+    /// Offer noop at the root. On by default; off for an agent that has run
+    /// out of patience (`RunOptions::patience`), whose search then scores its
+    /// other actions even when waiting would have kept them unexpanded.
+    #[serde(skip)]
+    pub root_noop: bool,
 }
 
 impl MctsConfig {
@@ -93,6 +98,7 @@ impl MctsConfig {
             iterations: DEFAULT_ITERATIONS,
             max_nodes: DEFAULT_MAX_NODES,
             skip_settled: false,
+            root_noop: true,
         }
     }
 

@@ -424,6 +424,9 @@ impl<'w> Mcts<'w> {
         if self.tree.nodes[id].depth >= self.config.max_depth {
             pending.retain(|a| *a == Act::Noop);
         }
+        if !self.config.root_noop && self.tree.nodes[id].kind == NodeKind::RootDecision {
+            pending.retain(|a| *a != Act::Noop);
+        }
         let n = &mut self.tree.nodes[id];
         n.pending = pending;
         n.ready = true;

@@ -620,6 +620,67 @@ fn cli_experiment_quick_writes_csv_plots_and_tables() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+#[test]
+fn cli_experiment_shards_merge_to_the_unsharded_tables_and_plots() {
+    let root = std::env::temp_dir().join(format!("epike-shards-{}", std::process::id()));
+    let dir = |name: &str| root.join(name).to_str().unwrap().to_string();
+    // The tiny grid, two readings of who knows; iteration budgets only, so every run is reproducible.
+    let grid = |extra: &[&str], out: &str| {
+        let mut args = vec!["experiment", "grid", "--smoke", "--knower", "ego,other", "--fresh", "--out", out];
+        args.extend_from_slice(extra);
+        let o = epike(&args, None);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let whole = dir("whole");
+    grid(&["--threads", "2"], &whole);
+    let parts: Vec<String> = (1..=3).map(|k| dir(&format!("part{k}"))).collect();
+    for (k, part) in parts.iter().enumerate() {
+        grid(&["--threads", "1", "--shard", &format!("{}/3", k + 1)], part);
+    }
+    let merged = dir("merged");
+    let mut args = vec!["experiment", "merge"];
+    args.extend(parts.iter().map(String::as_str));
+    args.extend(["--out", merged.as_str()]);
+    let o = epike(&args, None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The parts are disjoint and together hold every run, with the same outcomes.
+    let runs = |d: &str| -> Vec<String> {
+        let text = std::fs::read_to_string(Path::new(d).join("grid.csv")).unwrap();
+        let mut rows: Vec<String> =
+            text.lines().skip(1).map(|l| l.split(',').take(21).collect::<Vec<_>>().join(",")).collect();
+        rows.sort();
+        rows
+    };
+    let all = runs(&whole);
+    assert_eq!(all.len(), 2 * 2 * 2 * 2 * 2 * 2, "runs of the tiny grid: knowers, V, Diff, budgets, tasks, teams");
+    let sizes: Vec<usize> = parts.iter().map(|p| runs(p).len()).collect();
+    assert_eq!(sizes.iter().sum::<usize>(), all.len(), "{sizes:?}");
+    assert!(sizes.iter().all(|&n| n > 0), "{sizes:?}");
+    assert_eq!(runs(&merged), all);
+    // The tables and the plots are the unsharded run's, byte for byte.
+    for file in ["grid.md", "grid_ego.svg", "grid_other.svg"] {
+        let a = std::fs::read_to_string(Path::new(&whole).join(file)).unwrap();
+        let b = std::fs::read_to_string(Path::new(&merged).join(file)).unwrap();
+        assert_eq!(a, b, "{file}");
+    }
+    let md = std::fs::read_to_string(Path::new(&merged).join("grid.md")).unwrap();
+    assert!(md.contains("| knower ego, no patience |") && md.contains("| knower other, no patience |"), "{md}");
+    // Bad input names the option.
+    for (args, needle) in [
+        (vec!["experiment", "grid", "--smoke", "--shard", "4/3"], "--shard"),
+        (vec!["experiment", "grid", "--smoke", "--shard", "x"], "--shard"),
+        (vec!["experiment", "grid", "--smoke", "--knower", "both"], "--knower"),
+        (vec!["experiment", "grid", "--smoke", "--patience", "0"], "--patience"),
+        (vec!["experiment", "success", "--knower", "ego"], "--knower"),
+        (vec!["experiment", "merge", "/nonexistent-epike-dir"], "merge"),
+    ] {
+        let o = epike(&args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
 const RANDOM_ID: &str = "random/v8-d3-o14-c8-diff3-s0";
 
 #[test]

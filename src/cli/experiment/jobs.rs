@@ -46,12 +46,15 @@ pub struct Job {
     pub seed: u64,
     /// Budget.
     pub budget: Budget,
+    /// Patience (`RunOptions::patience`), if any.
+    pub patience: Option<u32>,
 }
 
 impl Job {
     /// The key identifying the job's row (for resuming).
     pub fn key(&self) -> String {
-        format!("{}|{}|{:?}|{}|{}", self.condition, self.case_id(), self.team, self.seed, self.budget.label())
+        let patience = self.patience.map_or(String::new(), |p| format!("|patience{p}"));
+        format!("{}|{}|{:?}|{}|{}{patience}", self.condition, self.case_id(), self.team, self.seed, self.budget.label())
     }
 
     /// The case id.
@@ -76,17 +79,49 @@ pub struct JobResult {
     pub searches: usize,
     /// Wall time of those callbacks, in seconds.
     pub search_seconds: f64,
+    /// CPU time of the whole run on its thread, in seconds (0 where unknown).
+    pub cpu_seconds: f64,
+    /// Decisions taken out of patience.
+    pub impatient: usize,
+}
+
+/// CPU time of the calling thread.
+fn thread_cpu() -> f64 {
+    #[cfg(unix)]
+    {
+        let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: clock_gettime writes one timespec into the valid pointer it is given.
+        if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
+            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
+        }
+    }
+    0.0
+}
+
+/// CPU time of the whole process (user and system), in seconds (0 where unknown).
+pub fn process_cpu() -> f64 {
+    #[cfg(unix)]
+    {
+        let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: as above.
+        if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } == 0 {
+            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
+        }
+    }
+    0.0
 }
 
 /// Run one job (its own case, reasoner and workspace), timing each callback.
 pub fn run_job(job: &Job) -> Result<JobResult, String> {
+    let cpu0 = thread_cpu();
     let case = match &job.source {
         CaseSource::Registry { id, text, .. } => load_case(text, id, id),
         CaseSource::Random(t) => t.load(),
     }
     .map_err(|e| e.report())?;
     let team = vec![job.team; case.language.agents().len()];
-    let options = RunOptions { iterations: job.budget.iterations, seed: job.seed, ..Default::default() };
+    let options =
+        RunOptions { iterations: job.budget.iterations, seed: job.seed, patience: job.patience, ..Default::default() };
     let mut sim = Simulation::new(case, &team, options).map_err(|e| e.report())?;
     let timeout = job.budget.timeout_ms.map(Duration::from_millis);
     let mut started = Instant::now();
@@ -122,5 +157,7 @@ pub fn run_job(job: &Job) -> Result<JobResult, String> {
         steps: r.steps.len(),
         searches,
         search_seconds,
+        cpu_seconds: thread_cpu() - cpu0,
+        impatient: r.decisions.iter().filter(|d| d.impatient).count(),
     })
 }

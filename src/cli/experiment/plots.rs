@@ -1,18 +1,43 @@
-//! SVG plots of the experiments, drawn with the `plotters` crate.
+//! SVG plots of the experiments, written by hand (no plotting crate): line
+//! panels with 95% Wilson intervals as error bars, and stacked bars. The text
+//! depends only on the data (fixed number formatting), so the same rows give
+//! the same bytes.
 
-use plotters::prelude::*;
+use std::fmt::Write as _;
 use std::path::Path;
 
-/// One line of a panel: a name, a colour index, dashed or not, and its points.
+/// How a line is stroked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stroke {
+    /// Success rates, runtimes.
+    Solid,
+    /// Failure rates.
+    Dashed,
+    /// Hang rates.
+    Dotted,
+}
+
+/// One point: x position, value and, for a rate, its interval.
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
+    /// x position (0, 1, 2, … index into the panel's labels).
+    pub x: f64,
+    /// Value.
+    pub y: f64,
+    /// Lower and upper end of the interval, if any.
+    pub interval: Option<(f64, f64)>,
+}
+
+/// One line of a panel.
 pub struct Line {
     /// Legend text.
     pub name: String,
     /// Colour index (0 EPike, 1 Pike, …).
     pub colour: usize,
-    /// Dashed (failure rates).
-    pub dashed: bool,
-    /// (x, y) points.
-    pub points: Vec<(f64, f64)>,
+    /// Stroke.
+    pub stroke: Stroke,
+    /// The points.
+    pub points: Vec<Point>,
 }
 
 /// One panel: a title, axis names, tick labels for x, and its lines.
@@ -31,93 +56,184 @@ pub struct Panel {
     pub lines: Vec<Line>,
 }
 
-const COLOURS: [RGBColor; 4] =
-    [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+const COLOURS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
+const LIGHT: [&str; 4] = ["#a6c8e4", "#f0a9a9", "#abdaab", "#d4c4e5"];
 
-/// Draw panels side by side into an SVG file.
-pub fn draw(path: &Path, panels: &[Panel]) -> Result<(), String> {
-    let width = 420 * panels.len().max(1) as u32;
-    let root = SVGBackend::new(path, (width, 360)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
-        let n = panel.x_labels.len().max(1);
-        let labels = panel.x_labels.clone();
-        let mut chart = ChartBuilder::on(area)
-            .caption(&panel.title, ("sans-serif", 16))
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(48)
-            .build_cartesian_2d(-0.3f64..(n as f64 - 0.7), 0f64..panel.y_max)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_name.as_str())
-            .y_desc(panel.y_name.as_str())
-            .x_labels(n)
-            .x_label_formatter(&|x| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
-                    labels[i as usize].clone()
-                } else {
-                    String::new()
-                }
-            })
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for line in &panel.lines {
-            let colour = COLOURS[line.colour % COLOURS.len()];
-            let style = ShapeStyle { color: colour.to_rgba(), filled: false, stroke_width: 2 };
-            let series = chart
-                .draw_series(if line.dashed {
-                    dashed(&line.points, style)
-                } else {
-                    vec![PathElement::new(line.points.clone(), style)]
-                })
-                .map_err(|e| e.to_string())?;
-            let legend_dashed = line.dashed;
-            series.label(line.name.as_str()).legend(move |(x, y)| {
-                if legend_dashed {
-                    PathElement::new(vec![(x, y), (x + 6, y)], style)
-                } else {
-                    PathElement::new(vec![(x, y), (x + 18, y)], style)
-                }
-            });
-            chart
-                .draw_series(line.points.iter().map(|&(x, y)| Circle::new((x, y), 3, colour.filled())))
-                .map_err(|e| e.to_string())?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::MiddleRight)
-            .draw()
-            .map_err(|e| e.to_string())?;
+/// The 95% Wilson score interval of `k` successes in `n` trials.
+pub fn wilson(k: u32, n: u32) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
     }
-    root.present().map_err(|e| e.to_string())?;
-    Ok(())
+    let (z, n, p) = (1.959_963_984_540_054_f64, f64::from(n), f64::from(k) / f64::from(n));
+    let z2 = z * z;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
+    ((centre - half).max(0.0), (centre + half).min(1.0))
 }
 
-/// A dashed polyline as short path segments.
-fn dashed(points: &[(f64, f64)], style: ShapeStyle) -> Vec<PathElement<(f64, f64)>> {
-    let mut out = Vec::new();
-    for w in points.windows(2) {
-        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
-        for k in 0..10 {
-            if k % 2 == 0 {
-                let (a, b) = (k as f64 / 10.0, (k + 1) as f64 / 10.0);
-                out.push(PathElement::new(
-                    vec![(x0 + (x1 - x0) * a, y0 + (y1 - y0) * a), (x0 + (x1 - x0) * b, y0 + (y1 - y0) * b)],
-                    style,
-                ));
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn dash(stroke: Stroke) -> &'static str {
+    match stroke {
+        Stroke::Solid => "",
+        Stroke::Dashed => " stroke-dasharray=\"7 4\"",
+        Stroke::Dotted => " stroke-dasharray=\"2 3\"",
+    }
+}
+
+/// A "nice" step for about five ticks up to `max`.
+fn tick_step(max: f64) -> f64 {
+    let raw = (max / 5.0).max(1e-9);
+    let mag = 10f64.powf(raw.log10().floor());
+    let f = raw / mag;
+    mag * if f <= 1.0 {
+        1.0
+    } else if f <= 2.0 {
+        2.0
+    } else if f <= 2.5 {
+        2.5
+    } else if f <= 5.0 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+const PW: f64 = 400.0; // panel width
+const PH: f64 = 330.0; // panel height
+const LEGEND: f64 = 22.0; // height of one legend row
+
+/// The SVG text of panels laid out in rows of `columns`, each with its legend below.
+pub fn svg(panels: &[Panel], columns: usize) -> String {
+    let columns = columns.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(columns).max(1);
+    let legend_rows = panels.iter().map(|p| p.lines.len().div_ceil(2)).max().unwrap_or(0) as f64;
+    let cell_h = PH + legend_rows * LEGEND;
+    let (w, h) = (PW * columns as f64, cell_h * rows as f64);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.0} {h:.0}\" \
+         font-family=\"sans-serif\" font-size=\"12\">"
+    );
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    for (i, p) in panels.iter().enumerate() {
+        let (ox, oy) = (PW * (i % columns) as f64, cell_h * (i / columns) as f64);
+        panel(&mut s, p, ox, oy);
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn panel(s: &mut String, p: &Panel, ox: f64, oy: f64) {
+    let (left, right, top, bottom) = (ox + 58.0, ox + PW - 14.0, oy + 34.0, oy + PH - 48.0);
+    let n = p.x_labels.len().max(1) as f64;
+    let x_of = |x: f64| left + (right - left) * (x + 0.5) / n;
+    let y_max = if p.y_max > 0.0 { p.y_max } else { 1.0 };
+    let y_of = |y: f64| bottom - (bottom - top) * (y / y_max).clamp(0.0, 1.0);
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"14\">{}</text>",
+        (left + right) / 2.0,
+        oy + 20.0,
+        escape(&p.title)
+    );
+    // Grid and y ticks.
+    let step = tick_step(y_max);
+    let mut t = 0.0;
+    while t <= y_max + 1e-9 {
+        let y = y_of(t);
+        let _ =
+            writeln!(s, "<line x1=\"{left:.1}\" y1=\"{y:.1}\" x2=\"{right:.1}\" y2=\"{y:.1}\" stroke=\"#e4e4e4\"/>");
+        let label = if step < 1.0 { format!("{t:.2}") } else { format!("{t:.0}") };
+        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>", left - 5.0, y + 4.0);
+        t += step;
+    }
+    let _ = writeln!(
+        s,
+        "<rect x=\"{left:.1}\" y=\"{top:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"black\"/>",
+        right - left,
+        bottom - top
+    );
+    for (k, label) in p.x_labels.iter().enumerate() {
+        let x = x_of(k as f64);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x:.1}\" y1=\"{bottom:.1}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"black\"/>",
+            bottom + 4.0
+        );
+        let _ = writeln!(
+            s,
+            "<text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
+            bottom + 17.0,
+            escape(label)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
+        (left + right) / 2.0,
+        bottom + 34.0,
+        escape(&p.x_name)
+    );
+    let (yx, yy) = (ox + 14.0, (top + bottom) / 2.0);
+    let _ = writeln!(
+        s,
+        "<text x=\"{yx:.1}\" y=\"{yy:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {yx:.1} {yy:.1})\">{}</text>",
+        escape(&p.y_name)
+    );
+    // Lines, slightly offset sideways so that their error bars do not overlap.
+    let count = p.lines.len().max(1) as f64;
+    for (li, line) in p.lines.iter().enumerate() {
+        let colour = COLOURS[line.colour % COLOURS.len()];
+        let shift = (li as f64 - (count - 1.0) / 2.0) * 3.0;
+        let pts: Vec<(f64, f64)> = line.points.iter().map(|q| (x_of(q.x) + shift, y_of(q.y))).collect();
+        for (q, &(x, _)) in line.points.iter().zip(&pts) {
+            if let Some((lo, hi)) = q.interval {
+                let (a, b) = (y_of(lo), y_of(hi));
+                let _ = writeln!(
+                    s,
+                    "<path d=\"M{:.1} {a:.1}H{:.1}M{x:.1} {a:.1}V{b:.1}M{:.1} {b:.1}H{:.1}\" stroke=\"{colour}\" \
+                     stroke-opacity=\"0.55\" fill=\"none\"/>",
+                    x - 3.0,
+                    x + 3.0,
+                    x - 3.0,
+                    x + 3.0
+                );
             }
         }
+        if pts.len() > 1 {
+            let d: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+            let _ = writeln!(
+                s,
+                "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{}/>",
+                d.join(" "),
+                dash(line.stroke)
+            );
+        }
+        for &(x, y) in &pts {
+            let _ = writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{colour}\"/>");
+        }
+        // Legend below the axes, two entries a row.
+        let (lx, ly) = (ox + 20.0 + (li % 2) as f64 * (PW / 2.0 - 10.0), oy + PH - 4.0 + (li / 2) as f64 * LEGEND);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{lx:.1}\" y1=\"{ly:.1}\" x2=\"{:.1}\" y2=\"{ly:.1}\" stroke=\"{colour}\" stroke-width=\"2\"{}/>",
+            lx + 26.0,
+            dash(line.stroke)
+        );
+        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\">{}</text>", lx + 32.0, ly + 4.0, escape(&line.name));
     }
-    out
 }
 
-/// One row of a bar chart: a label and, per team, (success, failure, hang) rates.
+/// Draw panels into an SVG file, `columns` a row.
+pub fn draw(path: &Path, panels: &[Panel], columns: usize) -> Result<(), String> {
+    std::fs::write(path, svg(panels, columns)).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// One row of a bar chart: a label and, per team, (name, success, failure, hang) rates.
 pub struct BarRow {
     /// Row label (a case).
     pub label: String,
@@ -125,76 +241,113 @@ pub struct BarRow {
     pub teams: Vec<(String, f64, f64, f64)>,
 }
 
-/// Horizontal stacked bars (success, failure, hang) per row and team, into an SVG file.
-pub fn draw_bars(path: &Path, title: &str, rows: &[BarRow]) -> Result<(), String> {
-    let n = rows.len().max(1);
+/// Horizontal stacked bars (success dark, failure light, hang grey) per row and team, as SVG text.
+pub fn bars_svg(title: &str, rows: &[BarRow]) -> String {
     let teams = rows.first().map_or(1, |r| r.teams.len().max(1));
-    let height = 90 + 26 * teams as u32 * n as u32;
-    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let labels: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(14)
-        .x_label_area_size(36)
-        .y_label_area_size(300)
-        .build_cartesian_2d(0f64..1f64, -0.5f64..(n as f64 - 0.5))
-        .map_err(|e| e.to_string())?;
-    chart
-        .configure_mesh()
-        .disable_y_mesh()
-        .x_desc("share of runs: success (dark), failure (light), hang (grey)")
-        .y_labels(n)
-        .y_label_formatter(&|y| {
-            let i = y.round();
-            if (y - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
-                labels[labels.len() - 1 - i as usize].clone()
-            } else {
-                String::new()
-            }
-        })
-        .draw()
-        .map_err(|e| e.to_string())?;
-    let band = 0.8 / teams as f64;
+    let band = 12.0;
+    let row_h = band * teams as f64 + 8.0;
+    let (left, width, top) = (300.0, 560.0, 44.0);
+    let h = top + row_h * rows.len() as f64 + 70.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"900\" height=\"{h:.0}\" viewBox=\"0 0 900 {h:.0}\" \
+         font-family=\"sans-serif\" font-size=\"12\">"
+    );
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let _ = writeln!(s, "<text x=\"450\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">{}</text>", escape(title));
     for (r, row) in rows.iter().enumerate() {
-        let y = (n - 1 - r) as f64;
-        for (t, (name, s, f, h)) in row.teams.iter().enumerate() {
-            let colour = COLOURS[t % COLOURS.len()];
-            let top = y + 0.4 - band * t as f64;
-            let bottom = top - band * 0.9;
-            let parts = [
-                (0.0, *s, colour.filled()),
-                (*s, s + f, colour.mix(0.35).filled()),
-                (s + f, s + f + h, RGBColor(170, 170, 170).filled()),
-            ];
-            chart
-                .draw_series(
-                    parts
-                        .iter()
-                        .filter(|p| p.1 > p.0)
-                        .map(|&(a, b, style)| Rectangle::new([(a, bottom), (b, top)], style)),
-                )
-                .map_err(|e| e.to_string())?;
-            if r == 0 {
-                let _ = name;
+        let y0 = top + row_h * r as f64;
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
+            left - 8.0,
+            y0 + row_h / 2.0 + 2.0,
+            escape(&row.label)
+        );
+        for (t, (_, sr, fr, hr)) in row.teams.iter().enumerate() {
+            let y = y0 + 4.0 + band * t as f64;
+            let mut x = left;
+            for (rate, fill) in [(*sr, COLOURS[t % 4]), (*fr, LIGHT[t % 4]), (*hr, "#aaaaaa")] {
+                if rate > 0.0 {
+                    let w = width * rate;
+                    let _ = writeln!(
+                        s,
+                        "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{:.1}\" fill=\"{fill}\"/>",
+                        band - 2.0
+                    );
+                    x += w;
+                }
             }
         }
     }
-    for (t, (name, ..)) in rows.first().map(|r| r.teams.clone()).unwrap_or_default().iter().enumerate() {
-        let colour = COLOURS[t % COLOURS.len()];
-        chart
-            .draw_series(std::iter::once(Rectangle::new([(0.0, -0.5), (0.0, -0.5)], colour.filled())))
-            .map_err(|e| e.to_string())?
-            .label(name.as_str())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
+    let bottom = top + row_h * rows.len() as f64;
+    for k in 0..=4 {
+        let x = left + width * k as f64 / 4.0;
+        let _ =
+            writeln!(s, "<line x1=\"{x:.1}\" y1=\"{top:.1}\" x2=\"{x:.1}\" y2=\"{bottom:.1}\" stroke=\"#cccccc\"/>");
+        let _ = writeln!(
+            s,
+            "<text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{:.2}</text>",
+            bottom + 16.0,
+            k as f64 / 4.0
+        );
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())?;
-    Ok(())
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">share of runs: success (dark), failure (light), hang (grey)</text>",
+        left + width / 2.0,
+        bottom + 34.0
+    );
+    for (t, (name, ..)) in rows.first().map(|r| r.teams.clone()).unwrap_or_default().iter().enumerate() {
+        let x = left + 140.0 * t as f64;
+        let y = bottom + 48.0;
+        let _ = writeln!(s, "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"14\" height=\"10\" fill=\"{}\"/>", COLOURS[t % 4]);
+        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\">{}</text>", x + 20.0, y + 9.0, escape(name));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Draw the bars into an SVG file.
+pub fn draw_bars(path: &Path, title: &str, rows: &[BarRow]) -> Result<(), String> {
+    std::fs::write(path, bars_svg(title, rows)).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_known_values() {
+        // 8 of 10: (0.490, 0.943); 0 of 20: (0, 0.161).
+        let (lo, hi) = wilson(8, 10);
+        assert!((lo - 0.4902).abs() < 1e-3 && (hi - 0.9433).abs() < 1e-3, "{lo} {hi}");
+        let (lo, hi) = wilson(0, 20);
+        assert!(lo == 0.0 && (hi - 0.1611).abs() < 1e-3, "{hi}");
+        assert_eq!(wilson(0, 0), (0.0, 1.0));
+    }
+
+    #[test]
+    fn svg_escapes_text_and_is_deterministic() {
+        let p = Panel {
+            title: "a < b & c".into(),
+            x_name: "x".into(),
+            y_name: "y".into(),
+            x_labels: vec!["1".into(), "2".into()],
+            y_max: 1.0,
+            lines: vec![Line {
+                name: "EPike".into(),
+                colour: 0,
+                stroke: Stroke::Dashed,
+                points: vec![
+                    Point { x: 0.0, y: 0.5, interval: Some(wilson(5, 10)) },
+                    Point { x: 1.0, y: 1.0, interval: None },
+                ],
+            }],
+        };
+        let a = svg(&[p], 1);
+        assert!(a.contains("a &lt; b &amp; c") && a.contains("stroke-dasharray") && a.ends_with("</svg>\n"));
+        assert!(!a.contains("a < b"));
+    }
 }

@@ -50,10 +50,10 @@
 //! `wasm-bindgen --target web --out-dir web/pkg ...`); test these bindings
 //! with `cargo test --target wasm32-unknown-unknown` (runs in Node).
 
-use crate::agents::{act_words, constraint_words, Advance, AgentKind, RunOptions, Simulation, MAX_STEPS};
+use crate::agents::{act_words, constraint_words, Advance, AgentKind, RunOptions, Simulation, MAX_PATIENCE, MAX_STEPS};
 use crate::cases::{
-    load_case, Case, CaseIndex, CaseText, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN,
-    MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
+    load_case, Case, CaseIndex, CaseText, Knower, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF,
+    MAX_RANDOM_DOMAIN, MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
 };
 use crate::error::{Error, ErrorKind};
 use crate::files::{load_model as load_model_file_text, write_model, LoadedModel};
@@ -840,6 +840,9 @@ struct RandomTaskConfig {
     diff: u32,
     #[serde(default)]
     seed: Option<SeedValue>,
+    /// `random` (default), `ego` or `other`.
+    #[serde(default)]
+    knower: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -878,7 +881,7 @@ pub fn random_limits() -> JsValue {
 }
 
 /// Generate a random sequential task (`{variables, domain, orderings,
-/// constraints, diff, seed}`, seed a number or decimal string): `{ok, id,
+/// constraints, diff, seed, knower}`, seed a number or decimal string): `{ok, id,
 /// name, text, max_orderings}`, the same text for the same parameters, or
 /// the error naming the parameter.
 #[wasm_bindgen]
@@ -892,6 +895,11 @@ pub fn generate_case(params: JsValue) -> JsValue {
                 .parse::<u64>()
                 .map_err(|_| Error::invalid("seed", format!("{t:?} is not a whole number from 0 to 2^64 − 1")))?,
         };
+        let knower = match p.knower.as_deref() {
+            None | Some("") => Knower::Random,
+            Some(k) => Knower::parse(k)
+                .ok_or_else(|| Error::invalid("knower", format!("must be random, ego or other (got {k:?})")))?,
+        };
         let task = RandomTask {
             variables: p.variables,
             domain: p.domain,
@@ -899,6 +907,7 @@ pub fn generate_case(params: JsValue) -> JsValue {
             constraints: p.constraints,
             diff: p.diff,
             seed,
+            knower,
         };
         let text = task.generate()?;
         Ok(GeneratedCase { id: task.id(), name: task.name(), text, max_orderings: task.max_orderings() })
@@ -1000,6 +1009,9 @@ struct RunConfig {
     seed: Option<SeedValue>,
     #[serde(default)]
     max_steps: Option<u32>,
+    /// Patience (`RunOptions::patience`); absent or null: none.
+    #[serde(default)]
+    patience: Option<u32>,
 }
 
 #[derive(Deserialize)]
@@ -1027,7 +1039,10 @@ fn run_options(c: &RunConfig) -> Result<RunOptions, Error> {
     if max_steps == 0 || max_steps > MAX_STEPS {
         return Err(Error::invalid("max_steps", format!("between 1 and {MAX_STEPS}, not {max_steps}")));
     }
-    Ok(RunOptions { iterations, seed, max_steps, keep_tree: None })
+    if let Some(p) = c.patience.filter(|&p| p == 0 || p > MAX_PATIENCE) {
+        return Err(Error::invalid("patience", format!("between 1 and {MAX_PATIENCE}, not {p}")));
+    }
+    Ok(RunOptions { iterations, seed, max_steps, keep_tree: None, patience: c.patience })
 }
 
 fn team_of(c: &RunConfig, agents: &[String]) -> Result<Vec<AgentKind>, Error> {
@@ -1307,6 +1322,9 @@ struct RunData<'a> {
     seed: String,
     iterations: u32,
     max_steps: u32,
+    /// Patience (`RunOptions::patience`), absent when none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    patience: Option<u32>,
     steps: usize,
     done: bool,
     #[serde(flatten)]
@@ -1332,6 +1350,7 @@ fn run_data(handle: u32, run: &RunEntry) -> RunData<'_> {
         seed: o.seed.to_string(),
         iterations: o.iterations,
         max_steps: o.max_steps,
+        patience: o.patience,
         steps: run.steps(),
         done: run.sim.is_done(),
         status: &run.status,
@@ -1453,6 +1472,7 @@ pub fn run_truncate(handle: u32, steps: u32, progress: JsValue) -> JsValue {
             iterations: Some(run.sim.record.options.iterations),
             seed: Some(SeedValue::Number(run.sim.record.options.seed)),
             max_steps: Some(run.sim.record.options.max_steps),
+            patience: run.sim.record.options.patience,
         };
         let mut fresh = RunEntry::new(run.text.clone(), run.file.clone(), run.case.id.clone(), &config)?;
         let events = run.events.clone();
@@ -1546,8 +1566,13 @@ pub fn decide(text: String, file: Option<String>, id: Option<String>, config: Js
         } else {
             from_js(config, "config")?
         };
-        let options =
-            run_options(&RunConfig { team: Vec::new(), iterations: c.iterations, seed: c.seed, max_steps: None })?;
+        let options = run_options(&RunConfig {
+            team: Vec::new(),
+            iterations: c.iterations,
+            seed: c.seed,
+            max_steps: None,
+            patience: None,
+        })?;
         let (iterations, seed) = (options.iterations, options.seed);
         let case = load_case(&text, &file, &id)?;
         let ego = case.ego;

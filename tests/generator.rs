@@ -349,7 +349,13 @@ fn generator_knower_ego_and_other_fix_who_knows_and_nothing_else() {
             assert_eq!(v["constraints"], r["constraints"]);
             assert_eq!(v["orderings"], r["orderings"]);
             let holds = |x: &serde_json::Value| -> Vec<bool> {
-                x["beliefs"].as_array().unwrap().iter().filter_map(|b| b.get("private")).map(|p| p["holds"].as_bool().unwrap()).collect()
+                x["beliefs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter_map(|b| b.get("private"))
+                    .map(|p| p["holds"].as_bool().unwrap())
+                    .collect()
             };
             assert_eq!(holds(&v), holds(&r));
             // Its checks (who believes what) hold.

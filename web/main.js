@@ -290,18 +290,24 @@ function randomForm() {
     field("orderings", "orderings O", d.orderings, 0, 1000, "ordering constraints between time points of consecutive steps"),
     field("constraints", "constraints C", d.constraints, L.constraints[0], L.constraints[1], "constraints over pairs of steps"),
     field("diff", "differ on (Diff)", d.diff, L.diff[0], L.diff[1], "how many constraints the agents disagree on"),
+    h(
+      "label",
+      { title: "who knows the truth about each constraint the agents differ on" },
+      "knower ",
+      h("select", { id: "random-knower" }, ...["random", "ego", "other"].map((k) => h("option", { value: k }, k))),
+    ),
     h("label", {}, "seed ", h("input", { type: "text", id: "random-seed", value: String(d.seed), size: 6, inputmode: "numeric" })),
     h("button", { type: "submit", class: "primary" }, "Generate and open"),
   );
   form.addEventListener("submit", (event) => {
     event.preventDefault();
     const v = (k) => Number($(`random-${k}`).value);
-    openRandom({ variables: v("variables"), domain: v("domain"), orderings: v("orderings"), constraints: v("constraints"), diff: v("diff"), seed: $("random-seed").value.trim() || "0" }, {});
+    openRandom({ variables: v("variables"), domain: v("domain"), orderings: v("orderings"), constraints: v("constraints"), diff: v("diff"), knower: $("random-knower").value, seed: $("random-seed").value.trim() || "0" }, {});
   });
   return form;
 }
 
-const RANDOM_ID = /^random\/v(\d+)-d(\d+)-o(\d+)-c(\d+)-diff(\d+)-s(\d+)$/;
+const RANDOM_ID = /^random\/v(\d+)-d(\d+)-o(\d+)-c(\d+)-diff(\d+)(?:-k(ego|other))?-s(\d+)$/;
 
 /** Generate a random task and open it (`opts` as for chooseCase). */
 async function openRandom(params, opts) {
@@ -419,6 +425,7 @@ function readConfig() {
     iterations: clampInt($("iterations").value, 1, 1000000, 1000),
     seed: /^\d{1,20}$/.test($("seed").value.trim()) ? $("seed").value.trim() : "0",
     max_steps: clampInt($("max-steps").value, 1, 1000, 40),
+    ...(clampInt($("patience").value, 0, 100, 0) ? { patience: clampInt($("patience").value, 0, 100, 0) } : {}),
   };
 }
 
@@ -437,7 +444,7 @@ function settingsChanged() {
   if (run) {
     const c = readConfig();
     const team = run.team.map((k) => (k === "human" ? "me" : k));
-    if (c.team.join(",") === team.join(",") && c.iterations === run.iterations && c.seed === run.seed && c.max_steps === run.max_steps) return;
+    if (c.team.join(",") === team.join(",") && c.iterations === run.iterations && c.seed === run.seed && c.max_steps === run.max_steps && (c.patience ?? null) === (run.patience ?? null)) return;
   }
   startRun({});
 }
@@ -609,7 +616,7 @@ $("to-end").addEventListener("click", () => advance(true));
 $("back").addEventListener("click", () => goTo(app.position - 1));
 $("to-start").addEventListener("click", () => goTo(0));
 $("reset").addEventListener("click", () => startRun({}));
-for (const id of ["iterations", "seed", "max-steps"]) $(id).addEventListener("change", () => settingsChanged());
+for (const id of ["iterations", "seed", "max-steps", "patience"]) $(id).addEventListener("change", () => settingsChanged());
 
 function renderRun() {
   const run = app.run;
@@ -1411,8 +1418,8 @@ async function followUrl() {
   };
   let ok;
   if (!app.cases.has(id) && random) {
-    const [v, d, o, c, diff, seed] = random.slice(1);
-    ok = await openRandom({ variables: Number(v), domain: Number(d), orderings: Number(o), constraints: Number(c), diff: Number(diff), seed }, opts);
+    const [v, d, o, c, diff, knower, seed] = random.slice(1);
+    ok = await openRandom({ variables: Number(v), domain: Number(d), orderings: Number(o), constraints: Number(c), diff: Number(diff), knower: knower || "random", seed }, opts);
   } else {
     ok = await chooseCase(id, opts);
   }

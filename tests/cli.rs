@@ -613,7 +613,7 @@ fn cli_experiment_quick_writes_csv_plots_and_tables() {
     assert_eq!(first, second);
     let o = epike(&["experiment", "runtime", "--quick", "--fresh", "--out", dir], None);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("| Diff | EPike ms/callback | Pike ms/callback |"));
+    assert!(stdout(&o).contains("| Diff | EPike CPU ms (wall) | Pike CPU ms (wall) |"));
     assert!(std::fs::read_to_string(out.join("runtime.svg")).unwrap().contains("Runtime vs Diff"));
     let bad = epike(&["experiment", "sideways"], None);
     assert_eq!(bad.status.code(), Some(2));

@@ -444,6 +444,7 @@ struct Tally {
     impatient_runs: u32,
     searches: u64,
     seconds: f64,
+    cpu: f64,
 }
 
 impl Tally {
@@ -461,6 +462,7 @@ impl Tally {
         }
         self.searches += r[col("searches")].parse::<u64>().unwrap_or(0);
         self.seconds += r[col("search_seconds")].parse::<f64>().unwrap_or(0.0);
+        self.cpu += r[col("cpu_seconds")].parse::<f64>().unwrap_or(0.0);
     }
     fn plus(mut self, o: Tally) -> Tally {
         self.s += o.s;
@@ -470,6 +472,7 @@ impl Tally {
         self.impatient_runs += o.impatient_runs;
         self.searches += o.searches;
         self.seconds += o.seconds;
+        self.cpu += o.cpu;
         self
     }
     fn n(&self) -> u32 {
@@ -486,11 +489,21 @@ impl Tally {
     fn point(&self, x: f64, k: u32) -> Point {
         Point { x, y: self.rate(k), interval: (self.n() > 0).then(|| plots::wilson(k, self.n())) }
     }
+    /// Wall time of the searches per callback that searched, in ms.
     fn ms_per_callback(&self) -> f64 {
         if self.searches == 0 {
             0.0
         } else {
             1000.0 * self.seconds / self.searches as f64
+        }
+    }
+    /// CPU time of the runs per callback that searched, in ms (the runs'
+    /// other work — set-up, observing — is small and counted in).
+    fn cpu_ms_per_callback(&self) -> f64 {
+        if self.searches == 0 {
+            0.0
+        } else {
+            1000.0 * self.cpu / self.searches as f64
         }
     }
     fn sfh(&self) -> String {
@@ -647,7 +660,10 @@ fn success_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
 }
 
 fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
-    let mut text = String::from("## Time per callback (ms, 500 iterations), mean over tasks\n\n");
+    let mut text = String::from(
+        "## Time per callback (500 iterations): CPU ms of the run's thread per callback that searched, \
+         and in brackets the searches' wall ms (which the machine's load inflates)\n\n",
+    );
     let mut per: BTreeMap<(String, u32, String), Tally> = BTreeMap::new();
     for r in rows.values() {
         let Some((param, value)) = r[col("condition")].strip_prefix("runtime ").and_then(|c| c.split_once('=')) else {
@@ -661,7 +677,7 @@ fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
         if values.is_empty() {
             continue;
         }
-        let _ = writeln!(text, "| {title} | EPike ms/callback | Pike ms/callback |\n|---|---|---|");
+        let _ = writeln!(text, "| {title} | EPike CPU ms (wall) | Pike CPU ms (wall) |\n|---|---|---|");
         let mut lines = Vec::new();
         let mut y_max: f64 = 0.1;
         for (i, team) in ["EPike", "Pike"].iter().enumerate() {
@@ -670,20 +686,29 @@ fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
                 .enumerate()
                 .map(|(x, v)| {
                     let t = per.get(&(param.to_string(), *v, team.to_string())).copied().unwrap_or_default();
-                    Point { x: x as f64, y: t.ms_per_callback(), interval: None }
+                    Point { x: x as f64, y: t.cpu_ms_per_callback(), interval: None }
                 })
                 .collect();
             y_max = points.iter().fold(y_max, |m, p| m.max(p.y * 1.15));
             lines.push(Line { name: team.to_string(), colour: i, stroke: Stroke::Solid, points });
         }
-        for (x, v) in values.iter().enumerate() {
-            let _ = writeln!(text, "| {v} | {:.2} | {:.2} |", lines[0].points[x].y, lines[1].points[x].y);
+        for v in &values {
+            let t = |team: &str| per.get(&(param.to_string(), *v, team.to_string())).copied().unwrap_or_default();
+            let (e, p) = (t("EPike"), t("Pike"));
+            let _ = writeln!(
+                text,
+                "| {v} | {:.2} ({:.2}) | {:.2} ({:.2}) |",
+                e.cpu_ms_per_callback(),
+                e.ms_per_callback(),
+                p.cpu_ms_per_callback(),
+                p.ms_per_callback()
+            );
         }
         text.push('\n');
         panels.push(Panel {
             title: format!("Runtime vs {title}"),
             x_name: title.to_string(),
-            y_name: "ms per callback".into(),
+            y_name: "CPU ms per callback".into(),
             x_labels: values.iter().map(u32::to_string).collect(),
             y_max,
             lines,

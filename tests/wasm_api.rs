@@ -685,6 +685,13 @@ mod wasm_tests {
         assert_eq!(a["id"], json!("random/v3-d2-o2-c2-diff1-s5"));
         let b = js(wasm::generate_case(jsv(&params)));
         assert_eq!(a["text"], b["text"], "same parameters, same case");
+        let ego = json!({"variables": 3, "domain": 2, "orderings": 2, "constraints": 2, "diff": 1, "seed": "5", "knower": "ego"});
+        let e = js(wasm::generate_case(jsv(&ego)));
+        assert_eq!(e["id"], json!("random/v3-d2-o2-c2-diff1-kego-s5"), "{e}");
+        let bad = json!({"variables": 3, "domain": 2, "orderings": 2, "constraints": 2, "diff": 1, "knower": "both"});
+        let e = js(wasm::generate_case(jsv(&bad)));
+        assert_eq!(e["ok"], json!(false));
+        assert!(e["error"]["location"].as_str().unwrap_or("").contains("knower"), "{e}");
         let id = a["id"].as_str().unwrap();
         let r = open(a["text"].as_str().unwrap(), id, &["epike", "epike"], 0, JsValue::UNDEFINED);
         let end = to_end(handle(&r));

@@ -568,6 +568,32 @@ test("exports: the run's JSON, the model's SVG and DOT, the tree's SVG and DOT",
   assert.deepEqual(takeProblems(), []);
 });
 
+test("the generator's knower goes into the id, and patience springs a wait trap", { skip }, async () => {
+  await openPage();
+  await page.fill("#random-variables", "4");
+  await page.fill("#random-diff", "2");
+  await page.selectOption("#random-knower", "ego");
+  await page.click("#random-form button[type='submit']");
+  await page.waitForFunction(() => /case=random%2Fv4-d2-o\d+-c\d+-diff2-kego-s0|case=random\/v4-d2-o\d+-c\d+-diff2-kego-s0/.test(location.search));
+  await settled();
+  assert.match(await page.textContent("#case-title"), /Random task: V=4.*knower ego/);
+  // The link opens the same task again.
+  await openPage(new URL(page.url()).search);
+  await settled();
+  assert.match(await page.textContent("#case-title"), /knower ego/);
+  // A wait trap: the paper's agents hang; with patience 2 the team succeeds.
+  await openPage("?case=breakfast/wait_trap&it=100");
+  await settled();
+  await runToEnd();
+  assert.match(await page.textContent("#outcome"), /Hang|Nobody acts/);
+  await page.fill("#patience", "2");
+  await page.dispatchEvent("#patience", "change");
+  await settled();
+  await runToEnd();
+  assert.match(await page.textContent("#outcome"), /Success/);
+  assert.deepEqual(takeProblems(), []);
+});
+
 test("a random task from the generator's parameters runs", { skip }, async () => {
   await openPage();
   await page.fill("#random-variables", "3");

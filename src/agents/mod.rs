@@ -10,6 +10,6 @@ pub use agent::{AgentKind, Decision, TeamAgent};
 pub use session::{ActionChoice, Person, Progress, RunEvent, RunSession, Status, MAX_KEPT_TREE_NODES, MAX_RUN_EVENTS};
 pub use simulator::{
     run_team, Advance, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord,
-    StepStates, DEFAULT_MAX_STEPS, MAX_STEPS,
+    StepStates, DEFAULT_MAX_STEPS, MAX_PATIENCE, MAX_STEPS,
 };
 pub use words::{act_words, constraint_words, formula_words};

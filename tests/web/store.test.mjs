@@ -1,10 +1,12 @@
 // web/lib/store.js: settings checked in one place, the store notifies.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { createStore, settingsFrom, sameRun, clampInt, initialState, DEFAULT_SETTINGS } from "../../web/lib/store.js";
+import { createStore, settingsFrom, sameRun, clampInt, initialState, DEFAULT_SETTINGS, runConfig } from "../../web/lib/store.js";
 
 test("settings from inputs: bad parts fall back to their defaults", () => {
-  assert.deepEqual(settingsFrom({ team: ["epike"], iterations: "250", seed: " 42 ", max_steps: "7", timeLimit: "100" }), { team: ["epike"], iterations: 250, seed: "42", max_steps: 7, timeLimit: 100 });
+  assert.deepEqual(settingsFrom({ team: ["epike"], iterations: "250", seed: " 42 ", max_steps: "7", timeLimit: "100" }), { team: ["epike"], iterations: 250, seed: "42", max_steps: 7, patience: 0, timeLimit: 100 });
+  assert.equal(settingsFrom({ patience: "3" }).patience, 3);
+  assert.equal(settingsFrom({ patience: "101" }).patience, 0);
   const bad = settingsFrom({ team: "x", iterations: "1.5", seed: "-1", max_steps: "1001", timeLimit: "" });
   assert.deepEqual(bad, { ...DEFAULT_SETTINGS, team: [] });
   assert.equal(settingsFrom({ seed: "123456789012345678901" }).seed, "0");
@@ -17,6 +19,16 @@ test("sameRun: a person is 'me' in the settings and 'human' in the run", () => {
   assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40 }, run), true);
   assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "1", max_steps: 40 }, run), false);
   assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40 }, null), false);
+  // Patience 0 is a run without patience (the core leaves it out).
+  assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40, patience: 0 }, run), true);
+  assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40, patience: 2 }, run), false);
+  assert.equal(sameRun({ team: ["epike", "me"], iterations: 1000, seed: "0", max_steps: 40, patience: 2 }, { ...run, patience: 2 }), true);
+});
+
+test("runConfig leaves patience 0 out, as the paper's agents", () => {
+  const s = settingsFrom({ team: ["epike", "pike"], iterations: "10", seed: "1", max_steps: "5" });
+  assert.equal("patience" in runConfig(s), false);
+  assert.equal(runConfig({ ...s, patience: 4 }).patience, 4);
 });
 
 test("update notifies every listener with the patch; unsubscribe stops it", () => {

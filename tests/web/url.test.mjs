@@ -67,7 +67,10 @@ test("bad links: numbers that are not, a seed too long, events not JSON, a half 
 });
 
 test("random task ids name the generator's parameters", () => {
-  assert.deepEqual(randomParams("random/v3-d2-o1-c4-diff1-s7"), { variables: 3, domain: 2, orderings: 1, constraints: 4, diff: 1, seed: "7" });
+  assert.deepEqual(randomParams("random/v3-d2-o1-c4-diff1-s7"), { variables: 3, domain: 2, orderings: 1, constraints: 4, diff: 1, knower: "random", seed: "7" });
+  assert.equal(randomParams("random/v3-d2-o1-c4-diff1-kego-s7").knower, "ego");
+  assert.equal(randomParams("random/v3-d2-o1-c4-diff1-kother-s7").knower, "other");
+  assert.equal(randomParams("random/v3-d2-o1-c4-diff1-krandom-s7"), null, "the default knower is left out of ids");
   assert.deepEqual(decode("?case=random/v3-d2-o1-c4-diff1-s7").random.variables, 3);
   for (const bad of ["random/v3-d2", "breakfast/case1", "random/v3-d2-o1-c4-diff1-s7x", "", null]) assert.equal(randomParams(bad), null, String(bad));
 });

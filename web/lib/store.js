@@ -10,7 +10,7 @@ export function clampInt(v, lo, hi, fallback) {
 }
 
 /** The run settings' defaults (the inputs' initial values in index.html). */
-export const DEFAULT_SETTINGS = Object.freeze({ team: [], iterations: 1000, seed: "0", max_steps: 40, timeLimit: 0 });
+export const DEFAULT_SETTINGS = Object.freeze({ team: [], iterations: 1000, seed: "0", max_steps: 40, patience: 0, timeLimit: 0 });
 
 /** Run settings from what inputs say (strings or numbers): each part checked, a bad one its default. */
 export function settingsFrom(raw) {
@@ -20,20 +20,23 @@ export function settingsFrom(raw) {
     iterations: clampInt(raw.iterations, 1, 1000000, DEFAULT_SETTINGS.iterations),
     seed: /^\d{1,20}$/.test(seed) ? seed : DEFAULT_SETTINGS.seed,
     max_steps: clampInt(raw.max_steps, 1, 1000, DEFAULT_SETTINGS.max_steps),
+    patience: clampInt(raw.patience, 0, 100, DEFAULT_SETTINGS.patience),
     timeLimit: clampInt(raw.timeLimit, 0, 3600000, DEFAULT_SETTINGS.timeLimit),
   };
 }
 
 /** The settings the core's open_run takes. */
 export function runConfig(settings) {
-  return { team: settings.team, iterations: settings.iterations, seed: settings.seed, max_steps: settings.max_steps };
+  const config = { team: settings.team, iterations: settings.iterations, seed: settings.seed, max_steps: settings.max_steps };
+  // Patience 0 is the paper's agents: left out, as the core leaves it out of a run's options.
+  return settings.patience ? { ...config, patience: settings.patience } : config;
 }
 
 /** Do the settings still say what the open run is? (The core names a person "human".) */
 export function sameRun(settings, run) {
   if (!run) return false;
   const team = run.team.map((k) => (k === "human" ? "me" : k));
-  return settings.team.join(",") === team.join(",") && settings.iterations === run.iterations && settings.seed === run.seed && settings.max_steps === run.max_steps;
+  return settings.team.join(",") === team.join(",") && settings.iterations === run.iterations && settings.seed === run.seed && settings.max_steps === run.max_steps && (settings.patience || null) === (run.patience ?? null);
 }
 
 /** A store: `state` (read it freely), `update(patch)` (then every listener runs), `subscribe(fn)`. */

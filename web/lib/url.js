@@ -15,14 +15,14 @@ export const DEFAULT_MAX_STEPS = 40;
 /** A seed as the core takes it: up to 20 decimal digits. */
 export const SEED = /^\d{1,20}$/;
 /** A random task's id (the generator's parameters). */
-const RANDOM_ID = /^random\/v(\d+)-d(\d+)-o(\d+)-c(\d+)-diff(\d+)-s(\d+)$/;
+const RANDOM_ID = /^random\/v(\d+)-d(\d+)-o(\d+)-c(\d+)-diff(\d+)(?:-k(ego|other))?-s(\d+)$/;
 
 /** The generator's parameters named by a random task's id, or null. */
 export function randomParams(id) {
   const m = RANDOM_ID.exec(String(id ?? ""));
   if (!m) return null;
-  const [v, d, o, c, diff, seed] = m.slice(1);
-  return { variables: Number(v), domain: Number(d), orderings: Number(o), constraints: Number(c), diff: Number(diff), seed };
+  const [v, d, o, c, diff, knower, seed] = m.slice(1);
+  return { variables: Number(v), domain: Number(d), orderings: Number(o), constraints: Number(c), diff: Number(diff), knower: knower || "random", seed };
 }
 
 /**

@@ -103,13 +103,19 @@ function randomForm() {
     field("orderings", "orderings O", d.orderings, 0, 1000, "ordering constraints between time points of consecutive steps"),
     field("constraints", "constraints C", d.constraints, L.constraints[0], L.constraints[1], "constraints over pairs of steps"),
     field("diff", "differ on (Diff)", d.diff, L.diff[0], L.diff[1], "how many constraints the agents disagree on"),
+    h(
+      "label",
+      { title: "who knows the truth about each constraint the agents differ on" },
+      "knower ",
+      h("select", { id: "random-knower" }, ...L.knowers.map((k) => h("option", { value: k }, k))),
+    ),
     h("label", {}, "seed ", h("input", { type: "text", id: "random-seed", value: String(d.seed), size: 6, inputmode: "numeric" })),
     h("button", { type: "submit", class: "primary" }, "Generate and open"),
   );
   form.addEventListener("submit", (event) => {
     event.preventDefault();
     const v = (k) => Number($(`random-${k}`).value);
-    openRandom({ variables: v("variables"), domain: v("domain"), orderings: v("orderings"), constraints: v("constraints"), diff: v("diff"), seed: $("random-seed").value.trim() || "0" }, {});
+    openRandom({ variables: v("variables"), domain: v("domain"), orderings: v("orderings"), constraints: v("constraints"), diff: v("diff"), knower: $("random-knower").value, seed: $("random-seed").value.trim() || "0" }, {});
   });
   return form;
 }

@@ -8,7 +8,7 @@ import { store, currentCase } from "./app.js";
 import { startRun } from "./run.js";
 
 const app = store.state;
-const INPUTS = { iterations: "iterations", seed: "seed", max_steps: "max-steps", timeLimit: "time-limit" };
+const INPUTS = { iterations: "iterations", seed: "seed", max_steps: "max-steps", patience: "patience", timeLimit: "time-limit" };
 
 /** The inputs → the store (each part checked; a bad one counts as its default). */
 export function readSettings() {

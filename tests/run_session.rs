@@ -14,7 +14,7 @@ fn case(id: &str) -> Case {
 }
 
 fn options(seed: u64) -> RunOptions {
-    RunOptions { iterations: 200, seed, max_steps: 12, keep_tree: None }
+    RunOptions { iterations: 200, seed, max_steps: 12, ..RunOptions::default() }
 }
 
 fn never(_: epike::agents::Progress) -> bool {

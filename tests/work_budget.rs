@@ -341,7 +341,7 @@ fn a_run_whose_workspace_fills_up_is_compacted_and_goes_on_to_its_end() {
 
 /// The record of a run of `team` on `case`, compacting the workspace before every step or never.
 fn stepped(case: Case, team: &[AgentKind], seed: u64, compact: bool) -> RunRecord {
-    let options = RunOptions { iterations: 200, seed, max_steps: 12, keep_tree: None };
+    let options = RunOptions { iterations: 200, seed, max_steps: 12, ..RunOptions::default() };
     let mut sim = Simulation::new(case, team, options).unwrap();
     loop {
         if compact {
@@ -389,7 +389,7 @@ fn compacting_before_every_step_changes_no_record() {
 
 #[test]
 fn a_run_that_keeps_every_tree_lets_them_go_when_they_fill_the_storage() {
-    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: None };
+    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, ..RunOptions::default() };
     let team = [AgentKind::Epike, AgentKind::Epike];
     let plain = Simulation::new(private_case(8), &team, options).unwrap();
     let start = plain.ws.stored();

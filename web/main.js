@@ -117,7 +117,7 @@ $("back").addEventListener("click", () => goTo(app.position - 1));
 $("to-start").addEventListener("click", () => goTo(0));
 $("reset").addEventListener("click", () => startRun({}));
 for (const id of ["iterations", "seed", "max-steps", "time-limit"]) $(id).addEventListener("input", () => readSettings());
-for (const id of ["iterations", "seed", "max-steps"]) $(id).addEventListener("change", () => settingsChanged());
+for (const id of ["iterations", "seed", "max-steps", "patience"]) $(id).addEventListener("change", () => settingsChanged());
 
 $("tree-decision").addEventListener("change", () => {
   const v = $("tree-decision").value;

@@ -3,15 +3,9 @@
 //! rewinding replays a prefix, and a wrong move is an error that names it.
 
 use epike::agents::{AgentKind, RunEvent, RunOptions, RunSession, Status};
-use epike::cases::{load_case_file, Case, CaseIndex};
-use std::path::Path;
+use runs::registered as case;
 
-fn case(id: &str) -> Case {
-    let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
-    let index = CaseIndex::read(&index_path).unwrap();
-    let entry = index.find(id).unwrap_or_else(|| panic!("{id} is registered"));
-    load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap()
-}
+mod runs;
 
 fn options(seed: u64) -> RunOptions {
     RunOptions { iterations: 200, seed, max_steps: 12, ..RunOptions::default() }

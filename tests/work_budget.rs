@@ -10,7 +10,7 @@
 #![cfg(not(target_arch = "wasm32"))] // large models: native only
 
 use epike::agents::{AgentKind, RunOptions, RunRecord, Simulation};
-use epike::cases::{load_case, load_case_file, Case, CaseIndex};
+use epike::cases::{load_case, Case, CaseIndex};
 use epike::logic::{AgentId, ConstraintId, Formula};
 use epike::model::WorldSet;
 use epike::search::{
@@ -19,6 +19,8 @@ use epike::search::{
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use serde_json::json;
+
+mod runs;
 
 /// Constraints over the Breakfast task's container and drink, pairwise different.
 const CONSTRAINTS: [&str; 12] = [
@@ -76,13 +78,7 @@ fn private_case(n: usize) -> Case {
 /// A workspace on [`private_case`] and the root of the ego's search, as a
 /// team agent builds it.
 fn setup(n: usize) -> (Workspace, StateId, AgentId) {
-    let case = private_case(n);
-    let (ego, initial) = (case.ego, case.initial.clone());
-    let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
-    let own = ws.intern(&initial.local(ego));
-    let believed = ws.state(own).believed_by(ego);
-    let root = ws.intern(&believed);
-    (ws, root, ego)
+    runs::search_root_of(private_case(n))
 }
 
 fn config(ego: AgentId, iterations: u32) -> MctsConfig {
@@ -360,11 +356,10 @@ fn stepped(case: Case, team: &[AgentKind], seed: u64, compact: bool) -> RunRecor
 #[test]
 fn compacting_before_every_step_changes_no_record() {
     let index_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
-    let index = CaseIndex::read(&index_path).unwrap();
     let mut compared = 0;
-    for entry in &index.cases {
+    for entry in &CaseIndex::read(&index_path).unwrap().cases {
         let id = &entry.id;
-        let load = || load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap();
+        let load = || runs::registered(id);
         let n = load().language.agents().len();
         for kind in [AgentKind::Epike, AgentKind::Pike] {
             let team = vec![kind; n];

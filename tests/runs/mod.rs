@@ -19,7 +19,11 @@ pub fn registered(id: &str) -> Case {
 /// A workspace on a registered case and the root of the ego's search, built
 /// as a team agent builds it: `(M, min_a(cc_a(w*)))`.
 pub fn search_root(id: &str) -> (Workspace, StateId, AgentId) {
-    let case = registered(id);
+    search_root_of(registered(id))
+}
+
+/// [`search_root`] on a case given whole.
+pub fn search_root_of(case: Case) -> (Workspace, StateId, AgentId) {
     let (ego, initial) = (case.ego, case.initial.clone());
     let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
     let own = ws.intern(&initial.local(ego));

@@ -533,6 +533,26 @@ fn num(r: &Row, c: &str) -> u32 {
     r[col(c)].parse().unwrap_or(0)
 }
 
+/// An outcome's name, its line's stroke, and its count in a tally.
+type Rate = (&'static str, Stroke, fn(&Tally) -> u32);
+
+/// One team's success and failure lines (and hang, with `hang`) over the
+/// budgets of a panel, one tally per budget.
+fn rate_lines(team: &str, colour: usize, tallies: &[Tally], hang: bool) -> Vec<Line> {
+    let rates: [Rate; 3] =
+        [("success", Stroke::Solid, |t| t.s), ("failure", Stroke::Dashed, |t| t.f), ("hang", Stroke::Dotted, |t| t.h)];
+    let kinds = if hang { &rates[..] } else { &rates[..2] };
+    kinds
+        .iter()
+        .map(|&(what, stroke, k)| Line {
+            name: format!("{team} {what}"),
+            colour,
+            stroke,
+            points: tallies.iter().enumerate().map(|(x, t)| t.point(x as f64, k(t))).collect(),
+        })
+        .collect()
+}
+
 fn plot_err(e: String) -> Failure {
     Failure::Usage(e, "experiment")
 }
@@ -612,21 +632,8 @@ fn success_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
         let t = |b: &String, team: &str| per.get(&(v, b.clone(), team.to_string())).copied().unwrap_or_default();
         let mut lines = Vec::new();
         for (i, team) in ["EPike", "Pike"].iter().enumerate() {
-            let pts = |k: fn(&Tally) -> u32| {
-                labels.iter().enumerate().map(|(x, b)| t(b, team).point(x as f64, k(&t(b, team)))).collect()
-            };
-            lines.push(Line {
-                name: format!("{team} success"),
-                colour: i,
-                stroke: Stroke::Solid,
-                points: pts(|t| t.s),
-            });
-            lines.push(Line {
-                name: format!("{team} failure"),
-                colour: i,
-                stroke: Stroke::Dashed,
-                points: pts(|t| t.f),
-            });
+            let tallies: Vec<Tally> = labels.iter().map(|b| t(b, team)).collect();
+            lines.extend(rate_lines(team, i, &tallies, false));
         }
         for b in &labels {
             let (e, p) = (t(b, "EPike"), t(b, "Pike"));
@@ -805,27 +812,8 @@ fn grid_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
                     |b: &String, team: &str| per.get(&(v, b.clone(), team.to_string())).copied().unwrap_or_default();
                 let mut lines = Vec::new();
                 for (i, team) in ["EPike", "Pike"].iter().enumerate() {
-                    let pts = |k: fn(&Tally) -> u32| {
-                        group.iter().enumerate().map(|(x, b)| t(b, team).point(x as f64, k(&t(b, team)))).collect()
-                    };
-                    lines.push(Line {
-                        name: format!("{team} success"),
-                        colour: i,
-                        stroke: Stroke::Solid,
-                        points: pts(|t| t.s),
-                    });
-                    lines.push(Line {
-                        name: format!("{team} failure"),
-                        colour: i,
-                        stroke: Stroke::Dashed,
-                        points: pts(|t| t.f),
-                    });
-                    lines.push(Line {
-                        name: format!("{team} hang"),
-                        colour: i,
-                        stroke: Stroke::Dotted,
-                        points: pts(|t| t.h),
-                    });
+                    let tallies: Vec<Tally> = group.iter().map(|b| t(b, team)).collect();
+                    lines.extend(rate_lines(team, i, &tallies, true));
                 }
                 let timed_group = group.first().is_some_and(|l| l.ends_with("ms"));
                 panels.push(Panel {

@@ -276,17 +276,23 @@ web_build() {
 }
 
 # The layout libraries' browser builds (ES modules): Graphviz (its wasm
-# inside) for the belief models, d3-hierarchy's tidy tree for search trees.
+# inside) for the belief models; d3-hierarchy's tidy tree and d3-zoom's
+# pan and zoom for search trees, with the d3 modules d3-zoom imports by name
+# (index.html's import map resolves the names to these files).
+D3_MODULES=(d3-color d3-dispatch d3-drag d3-ease d3-hierarchy d3-interpolate d3-selection d3-timer d3-transition d3-zoom)
 web_vendor() {
-    local src="$WEB/node_modules/@viz-js/viz"
+    local src="$WEB/node_modules/@viz-js/viz" m
     [[ -f "$src/dist/viz.js" ]] || die "missing $src/dist/viz.js: run ./build.sh setup (npm ci in web/)"
     mkdir -p "$WEB/vendor"
     cp "$src/dist/viz.js" "$WEB/vendor/viz.js"
     cp "$src/package.json" "$WEB/vendor/viz.package.json"
-    src="$WEB/node_modules/d3-hierarchy"
-    [[ -f "$src/dist/d3-hierarchy.mjs" ]] || die "missing $src/dist/d3-hierarchy.mjs: run ./build.sh setup (npm ci in web/)"
-    cp "$src/dist/d3-hierarchy.mjs" "$WEB/vendor/d3-hierarchy.mjs"
-    cp "$src/package.json" "$WEB/vendor/d3-hierarchy.package.json"
+    for m in "${D3_MODULES[@]}"; do
+        src="$WEB/node_modules/$m"
+        [[ -f "$src/dist/$m.mjs" ]] || die "missing $src/dist/$m.mjs: run ./build.sh setup (npm ci in web/)"
+        cp "$src/dist/$m.mjs" "$WEB/vendor/$m.mjs"
+        cp "$src/package.json" "$WEB/vendor/$m.package.json"
+        grep -q "\"$m\":\"./vendor/$m.mjs\"" "$WEB/index.html" || die "web/index.html's import map lacks $m"
+    done
 }
 
 web_domains() {
@@ -299,8 +305,8 @@ web_domains() {
 # web/ on loopback, drive Debian's Chromium with playwright-core, save
 # screenshots to target/screenshots/.
 browser_tests() {
-    local f missing=()
-    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js vendor/d3-hierarchy.mjs domains/index.json domains/models/index.json; do
+    local f missing=() d3=("${D3_MODULES[@]/#/vendor/}")
+    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js "${d3[@]/%/.mjs}" domains/index.json domains/models/index.json; do
         [[ -e "$WEB/$f" ]] || missing+=("web/$f")
     done
     (( ${#missing[@]} == 0 )) || die "not built: ${missing[*]}; run ./build.sh web first"

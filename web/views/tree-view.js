@@ -1,62 +1,33 @@
 // The search-tree explorer: the tree of one decision (the core's run_tree
-// data), laid out with d3-hierarchy's tidy tree and drawn as SVG with the
-// paper's node shapes (root decision: bold circle, split: diamond,
-// predict: square, decision: circle) and edges (thick: subjective, thin:
-// objective, thick with a thin white core: both — one split node that is
-// the acting agent's view and the parent's, as they are the same state).
-// Only the unfolded part is drawn, most visited children
-// first, so trees of thousands of nodes stay readable: clicking a node
-// shows its state and unfolds its children; clicking it again folds them.
+// data, docs/formats.md "Search trees"), laid out with d3-hierarchy's tidy
+// tree (tree-layout.js) and drawn only where it is visible: the nodes in
+// the viewport as SVG groups (focusable, clickable, with labels) when they
+// are few, else the whole visible part on a canvas (tree-draw.js), with an
+// overview (tree-minimap.js). d3-zoom pans and zooms; fit, focus on a node,
+// breadcrumbs of the path from the root, search by action or agent
+// (tree-search.js) and unfolding by visits (tree-unfold.js) keep trees of
+// 10^4–10^5 nodes usable. Shapes and edges are the paper's (Fig. 2):
+// root decision a bold circle, split a diamond, predict a square,
+// decision a circle; thick subjective, thin objective edges.
 
-import { tree as d3tree, hierarchy } from "../vendor/d3-hierarchy.mjs";
+import { zoom as d3zoom, zoomIdentity } from "d3-zoom";
+import { select } from "d3-selection";
 import { Session } from "../lib/session.js";
 import { parts, h, s, download, score } from "../lib/dom.js";
+import { layoutTree, COL, BOX } from "./tree-layout.js";
+import { KIND_NAMES, shape, nodeElement, edgeElements, drawCanvas, titleOf, short } from "./tree-draw.js";
+import { pathTo, reveal, initialExpansion, mostVisitedPath, expansionByVisits, expansionAll, expandOneLevel } from "./tree-unfold.js";
+import { search, searchIndex, nextHit } from "./tree-search.js";
+import { Minimap } from "./tree-minimap.js";
 
-const ROW = 40; // vertical distance between sibling nodes (px)
-const COL = 250; // horizontal distance between depths (px)
-const LABEL_CHARS = 34;
-/** Most nodes the core is asked for (breadth-first, most visited first). */
-export const TREE_NODES = 4000;
-
-const KIND_NAMES = {
-  root_decision: "root decision",
-  split: "split",
-  predict: "predict",
-  decision: "decision",
-};
-
-// A label's font, with a halo of the background's colour under its glyphs:
-// the edges leaving a node pass under its label (a thick or both edge would
-// cross the text out otherwise).
-function halo(selected) {
-  return {
-    "font-family": "Helvetica, Arial, sans-serif",
-    stroke: selected ? "#fff5cc" : "#fff",
-    "stroke-width": 3,
-    "stroke-linejoin": "round",
-    "paint-order": "stroke",
-  };
-}
-
-function short(text, n = LABEL_CHARS) {
-  return text.length > n ? text.slice(0, n - 1) + "…" : text;
-}
-
-/** The shape of a node kind, centred at 0,0. */
-function shape(kind, colour, selected) {
-  const stroke = selected ? "#000" : colour;
-  const common = { stroke, fill: "#fff", class: "shape" };
-  switch (kind) {
-    case "root_decision":
-      return s("circle", { ...common, r: 11, "stroke-width": selected ? 5 : 4 });
-    case "split":
-      return s("polygon", { ...common, points: "0,-10 10,0 0,10 -10,0", "stroke-width": selected ? 3 : 1.6 });
-    case "predict":
-      return s("rect", { ...common, x: -8, y: -8, width: 16, height: 16, "stroke-width": selected ? 3 : 1.6 });
-    default:
-      return s("circle", { ...common, r: 8, "stroke-width": selected ? 3 : 1.6 });
-  }
-}
+/** Most nodes the core is asked for (breadth-first, most visited first); the core's own cap (MAX_TREE_VIEW_NODES). */
+export const TREE_NODES = 20000;
+/** At most this many nodes in view are drawn as SVG groups; more go on the canvas. */
+export const DOM_BUDGET = 400;
+/** The zoom's range (screen px per layout px). */
+const MAX_SCALE = 4;
+/** The scale a focused node is shown at (at least). */
+const FOCUS_SCALE = 1;
 
 export class TreeView {
   /**
@@ -77,15 +48,24 @@ export class TreeView {
     this.selected = null;
     this.agents = [];
     this.run = null;
+    this.layout = null;
+    this.hits = [];
+    this.hitSet = new Set();
+    this.hit = null; // the current search hit's id
+    this.mode = "svg";
+    this.drawn = { nodes: [], edges: [] };
+    /** Milliseconds of the last layout, overview and draw (for the benchmark). */
+    this.timing = { layout: 0, overview: 0, draw: 0 };
+    this.transform = zoomIdentity;
     this.session = new Session(); // late replies of calls for an earlier model are dropped
-    this.part("tree-expand").addEventListener("click", () => this.expandMore());
-    this.part("tree-collapse").addEventListener("click", () => {
-      this.#initialExpansion();
-      this.render();
-    });
-    this.part("tree-svg").addEventListener("click", () => this.#exportSvg());
-    this.part("tree-dot").addEventListener("click", () => this.#exportDot());
+    this.frame = this.part("tree-frame");
+    this.canvas = this.part("tree-canvas");
+    this.layer = this.part("tree");
+    this.minimap = new Minimap(this.part("tree-minimap"), (x, y) => this.centreOn(x, y, this.transform.k));
+    this.#wireZoom();
+    this.#wireControls();
     this.#renderLegend();
+    if (typeof ResizeObserver === "function") new ResizeObserver(() => this.#resized()).observe(this.frame);
   }
 
   colourOf(name) {
@@ -108,10 +88,7 @@ export class TreeView {
     } catch (e) {
       if (!t.live()) return false;
       this.data = null;
-      this.part("tree").replaceChildren(h("p", { class: "hint" }, e.message));
-      this.part("tree-caption").textContent = "";
-      this.part("tree-why").replaceChildren();
-      this.part("tree-node").replaceChildren();
+      this.#empty(e.message);
       if (e.kind !== "invalid" && e.kind !== "limit" && e.kind !== "cancelled") this.showError("Cannot show the tree", e);
       return false;
     }
@@ -119,14 +96,18 @@ export class TreeView {
     this.run = run;
     this.data = data;
     this.byId = new Map(data.nodes.map((n) => [n.id, n]));
-    this.selected = null;
-    this.#initialExpansion();
-    if (select !== null && this.byId.has(select)) this.#reveal(select);
+    this.searchIndex = searchIndex(data.nodes);
     this.selected = select !== null && this.byId.has(select) ? select : null;
-    this.render();
+    this.expanded = initialExpansion(data.nodes, this.byId);
+    if (this.selected !== null) reveal(this.expanded, this.byId, this.selected);
+    this.#fillAgents();
+    this.#runSearch();
+    this.#relayout();
+    this.#home();
     this.#renderCaption();
     this.#renderWhy();
     this.#renderNode();
+    this.#renderCrumbs();
     return true;
   }
 
@@ -134,175 +115,516 @@ export class TreeView {
     this.session.begin();
     this.data = null;
     this.selected = null;
-    this.part("tree").replaceChildren(h("p", { class: "hint" }, "Open a decision's search tree from the transcript (“Open its search tree”)."));
+    this.#empty("Open a decision's search tree from the transcript (“Open its search tree”).");
+  }
+
+  #empty(message) {
+    this.layout = null;
+    this.layer.replaceChildren(h("p", { class: "hint" }, message));
+    this.layer.dataset.drawn = "0";
+    this.#clearCanvas();
+    this.minimap.clear();
     this.part("tree-caption").textContent = "";
     this.part("tree-why").replaceChildren();
     this.part("tree-node").replaceChildren();
+    this.part("tree-crumbs").replaceChildren();
+    this.part("tree-status").textContent = "";
+    this.part("tree-hits").textContent = "";
   }
 
-  /** The root, its actions, and the most visited path below each, three levels deep. */
-  #initialExpansion() {
-    this.expanded = new Set();
-    if (!this.data || !this.data.nodes.length) return;
-    const root = this.data.nodes[0];
-    this.expanded.add(root.id);
-    for (const c of root.children) {
-      let at = this.byId.get(c);
-      for (let depth = 0; at && depth < 3; depth++) {
-        this.expanded.add(at.id);
-        at = this.byId.get(at.children[0]);
-      }
-    }
-  }
+  // ------------------------------------------------------------ unfolding --
 
-  /** Unfold the ancestors of a node. */
-  #reveal(id) {
-    let at = this.byId.get(id);
-    while (at && at.parent !== null && at.parent !== undefined) {
-      this.expanded.add(at.parent);
-      at = this.byId.get(at.parent);
-    }
-  }
-
-  /** Every drawn leaf that has children unfolds its most visited child. */
+  /** Every drawn leaf that has children unfolds them (one level deeper). */
   expandMore() {
     if (!this.data) return;
-    const leaves = [...this.#visible()].filter((n) => !this.expanded.has(n.id) && n.children.length);
-    for (const n of leaves) this.expanded.add(n.id);
-    this.render();
+    this.expanded = expandOneLevel(this.data.nodes, this.byId, this.expanded);
+    this.#relayout();
+    this.#draw();
   }
 
-  *#visible() {
-    if (!this.data || !this.data.nodes.length) return;
-    const stack = [this.data.nodes[0]];
-    while (stack.length) {
-      const n = stack.pop();
-      yield n;
-      if (this.expanded.has(n.id)) for (const c of n.children) if (this.byId.has(c)) stack.push(this.byId.get(c));
+  /** Back to the first view's unfolding. */
+  collapse() {
+    if (!this.data) return;
+    this.expanded = initialExpansion(this.data.nodes, this.byId);
+    if (this.selected !== null) reveal(this.expanded, this.byId, this.selected);
+    this.#relayout();
+    this.#home();
+  }
+
+  /** Unfold the tree of the nodes with at least `min` visits (and what leads to the selection). */
+  unfoldByVisits(min) {
+    if (!this.data) return;
+    this.expanded = expansionByVisits(this.data.nodes, this.byId, min);
+    if (this.data.nodes.length) this.expanded.add(this.data.nodes[0].id);
+    if (this.selected !== null) reveal(this.expanded, this.byId, this.selected);
+    this.#relayout();
+    this.fit();
+  }
+
+  /** Unfold every node that was sent. */
+  unfoldAll() {
+    if (!this.data) return;
+    this.expanded = expansionAll(this.data.nodes);
+    this.#relayout();
+    this.fit();
+  }
+
+  /** Unfold the most visited path below the selected node (or the root), select and focus its end. */
+  mostVisited() {
+    if (!this.data || !this.data.nodes.length) return null;
+    const from = this.selected !== null ? this.selected : this.data.nodes[0].id;
+    const path = mostVisitedPath(this.byId, from);
+    for (const n of path.slice(0, -1)) this.expanded.add(n.id);
+    this.#relayout();
+    const end = path[path.length - 1];
+    this.#choose(end.id, { focus: true });
+    return end.id;
+  }
+
+  // ----------------------------------------------------------- navigation --
+
+  /** Select a node by id (e.g. from a link): unfold to it, show it, and centre it. */
+  select(id) {
+    if (!this.byId.has(id)) return false;
+    this.#choose(id, { focus: true });
+    return true;
+  }
+
+  /** Centre node `id` (unfolding to it) at a readable scale. */
+  focus(id = this.selected) {
+    if (id === null || !this.byId.has(id)) return false;
+    const before = this.expanded.size;
+    reveal(this.expanded, this.byId, id);
+    if (this.expanded.size !== before) this.#relayout();
+    const i = this.layout.indexOf(id);
+    this.centreOn(this.layout.x[i], this.layout.y[i], Math.max(this.transform.k, FOCUS_SCALE));
+    return true;
+  }
+
+  /** The whole unfolded tree in the frame (not larger than 1:1). */
+  fit() {
+    if (!this.layout) return;
+    const { w, h } = this.#size();
+    const b = this.layout.bounds;
+    const pad = 12;
+    const k = Math.min(1, (w - 2 * pad) / Math.max(1, b.x1 - b.x0), (h - 2 * pad) / Math.max(1, b.y1 - b.y0));
+    this.#setTransform(zoomIdentity.translate((w - k * (b.x0 + b.x1)) / 2, (h - k * (b.y0 + b.y1)) / 2).scale(k));
+  }
+
+  /** Zoom by `factor` around the frame's centre. */
+  zoomBy(factor) {
+    if (!this.layout) return;
+    const { w, h } = this.#size();
+    this.zoom.scaleBy(select(this.frame), factor, [w / 2, h / 2]);
+  }
+
+  /** Move the view by (dx, dy) screen pixels. */
+  panBy(dx, dy) {
+    if (!this.layout) return;
+    this.#setTransform(this.transform.translate(dx / this.transform.k, dy / this.transform.k));
+  }
+
+  /** Centre layout point (x, y) in the frame at scale `k`. */
+  centreOn(x, y, k) {
+    if (!this.layout) return;
+    const { w, h } = this.#size();
+    const kk = Math.min(MAX_SCALE, Math.max(this.#minScale(), k));
+    this.#setTransform(zoomIdentity.translate(w / 2 - kk * x, h / 2 - kk * y).scale(kk));
+  }
+
+  /** Where node `id` is on the screen, relative to the frame ({x, y}), or null when not laid out. */
+  screenOf(id) {
+    const i = this.layout ? this.layout.indexOf(id) : -1;
+    if (i < 0) return null;
+    return { x: this.transform.applyX(this.layout.x[i]), y: this.transform.applyY(this.layout.y[i]) };
+  }
+
+  /** The viewport in layout coordinates: [x0, y0, x1, y1]. */
+  viewport() {
+    const { w, h } = this.#size();
+    const t = this.transform;
+    return [t.invertX(0), t.invertY(0), t.invertX(w), t.invertY(h)];
+  }
+
+  // --------------------------------------------------------------- search --
+
+  /** Search nodes by action words and agent; the first hit becomes current (not yet shown). */
+  find(text, agent = "") {
+    this.part("tree-search").value = text;
+    this.part("tree-agent").value = agent;
+    this.#runSearch();
+    this.#draw();
+    return this.hits.slice();
+  }
+
+  /** Go to the next (step 1) or previous (step -1) search hit: unfold to it, select and centre it. */
+  nextMatch(step = 1) {
+    if (!this.hits.length) return null;
+    this.hit = this.hits[nextHit(this.hits, this.hit, step)];
+    this.#choose(this.hit, { focus: true });
+    return this.hit;
+  }
+
+  /** Unfold the paths to every search hit. */
+  unfoldMatches() {
+    if (!this.hits.length) return;
+    for (const id of this.hits) reveal(this.expanded, this.byId, id);
+    this.#relayout();
+    this.fit();
+  }
+
+  #runSearch() {
+    const text = this.part("tree-search").value;
+    const agent = this.part("tree-agent").value;
+    this.hits = this.data ? search(this.data.nodes, { text, agent }, this.searchIndex) : [];
+    this.hitSet = new Set(this.hits);
+    if (!this.hitSet.has(this.hit)) this.hit = null;
+    this.#renderHits();
+  }
+
+  #renderHits() {
+    const el = this.part("tree-hits");
+    if (!this.hits.length) {
+      const active = this.part("tree-search").value.trim() || this.part("tree-agent").value;
+      el.textContent = active ? "no match" : "";
+      return;
     }
+    const at = this.hits.indexOf(this.hit);
+    el.textContent = `${at >= 0 ? `${at + 1} of ` : ""}${this.hits.length} match${this.hits.length === 1 ? "" : "es"}`;
   }
 
-  #click(id) {
+  #fillAgents() {
+    const sel = this.part("tree-agent");
+    const names = [...new Set(this.data.nodes.map((n) => n.agent).filter(Boolean))];
+    const keep = sel.value;
+    sel.replaceChildren(h("option", { value: "" }, "any agent"), ...names.map((a) => h("option", { value: a }, this.labelOf(a))));
+    sel.value = names.includes(keep) ? keep : "";
+  }
+
+  // -------------------------------------------------------------- drawing --
+
+  #relayout() {
+    const t0 = performance.now();
+    this.layout = layoutTree(this.data && this.data.nodes[0], this.byId, this.expanded);
+    const t1 = performance.now();
+    this.timing.layout = t1 - t0;
+    this.zoom.scaleExtent([this.#minScale(), MAX_SCALE]);
+    this.minimap.setLayout(this.layout, (n) => (n.kind === "predict" ? "#666" : this.colourOf(n.agent)));
+    this.timing.overview = performance.now() - t1;
+    this.#renderCaption();
+  }
+
+  /** The smallest scale: a little below the one that fits the whole tree. */
+  #minScale() {
+    if (!this.layout) return 0.01;
+    const { w, h } = this.#size();
+    const b = this.layout.bounds;
+    const fit = Math.min((w - 24) / Math.max(1, b.x1 - b.x0), (h - 24) / Math.max(1, b.y1 - b.y0));
+    return Math.max(1e-4, Math.min(0.5, fit / 2));
+  }
+
+  /**
+   * The first view: the whole tree if it is readable so, else the root at
+   * the left and its first three levels across the frame (not below 45%).
+   */
+  #home() {
+    if (!this.layout || !this.layout.count) return this.#draw();
+    if (this.selected !== null) return this.focus(this.selected);
+    const { w, h } = this.#size();
+    const b = this.layout.bounds;
+    const fits = Math.min((w - 24) / (b.x1 - b.x0), (h - 24) / (b.y1 - b.y0));
+    if (fits >= 0.6) return this.fit();
+    const k = Math.max(0.45, Math.min(1, (w - 24) / (3 * COL + BOX.right - BOX.left)));
+    this.#setTransform(zoomIdentity.translate(12 - k * b.x0, h / 2 - k * this.layout.y[0]).scale(k));
+  }
+
+  /** The frame's size, read once per resize (reading it after a redraw would force a page layout). */
+  #size() {
+    if (!this.size || !this.size.w) this.size = { w: this.frame.clientWidth, h: this.frame.clientHeight };
+    return { w: this.size.w || 600, h: this.size.h || 400 };
+  }
+
+  #resized() {
+    this.size = null;
+    if (this.layout) {
+      this.zoom.scaleExtent([this.#minScale(), MAX_SCALE]);
+      this.minimap.setLayout(this.layout, (n) => (n.kind === "predict" ? "#666" : this.colourOf(n.agent)));
+    }
+    this.#draw();
+  }
+
+  #setTransform(t) {
+    this.zoom.transform(select(this.frame), t); // fires the zoom event, which draws
+  }
+
+  #wireZoom() {
+    this.zoom = d3zoom()
+      .scaleExtent([0.01, MAX_SCALE])
+      .on("zoom", (e) => {
+        this.transform = e.transform;
+        if (e.sourceEvent) this.#schedule();
+        else this.#draw();
+      });
+    select(this.frame).call(this.zoom).on("dblclick.zoom", null);
+  }
+
+  #schedule() {
+    if (this.raf) return;
+    this.raf = requestAnimationFrame(() => {
+      this.raf = 0;
+      this.#draw();
+    });
+  }
+
+  #clearCanvas() {
+    const ctx = this.canvas.getContext("2d");
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+  }
+
+  /** Draw what is in the viewport: SVG groups when few, else the canvas. */
+  #draw() {
+    if (this.raf) {
+      cancelAnimationFrame(this.raf);
+      this.raf = 0;
+    }
+    if (!this.layout) return;
+    const t0 = performance.now();
+    const { w, h: height } = this.#size();
+    const dpr = globalThis.devicePixelRatio || 1;
+    if (this.canvas.width !== Math.round(w * dpr) || this.canvas.height !== Math.round(height * dpr)) {
+      this.canvas.width = Math.round(w * dpr);
+      this.canvas.height = Math.round(height * dpr);
+      this.canvas.style.width = `${w}px`;
+      this.canvas.style.height = `${height}px`;
+    }
+    const t = this.transform;
+    const [x0, y0, x1, y1] = this.viewport();
+    const nodes = this.layout.nodesIn(x0, y0, x1, y1);
+    const edges = this.layout.edgesIn(x0, y0, x1, y1);
+    this.drawn = { nodes, edges };
+    const opts = this.#drawOptions();
+    this.#clearCanvas();
+    const svg = s("svg", { xmlns: "http://www.w3.org/2000/svg", width: w, height, class: "tree-svg", role: "group", "aria-label": "Search tree nodes in view" });
+    if (nodes.length <= DOM_BUDGET) {
+      this.mode = "svg";
+      const g = s("g", { transform: `translate(${t.x},${t.y}) scale(${t.k})` });
+      const eg = s("g", { class: "edges", fill: "none" });
+      for (const c of edges) eg.append(...edgeElements(this.layout, c));
+      const ng = s("g", { class: "nodes" });
+      for (const i of nodes) ng.append(this.#nodeElement(i, opts, true));
+      g.append(eg, ng);
+      svg.append(g);
+    } else {
+      this.mode = "canvas";
+      const ctx = this.canvas.getContext("2d");
+      ctx.setTransform(dpr * t.k, 0, 0, dpr * t.k, dpr * t.x, dpr * t.y);
+      drawCanvas(ctx, this.layout, edges, nodes, t, opts);
+    }
+    const focused = this.layer.contains(document.activeElement) ? document.activeElement.dataset.id : null;
+    this.layer.replaceChildren(svg);
+    if (focused !== undefined && focused !== null) {
+      const again = svg.querySelector(`g.node[data-id="${focused}"]`);
+      if (again) again.focus({ preventScroll: true });
+    }
+    this.layer.dataset.drawn = String(nodes.length);
+    this.layer.dataset.mode = this.mode;
+    this.minimap.draw(x0, y0, x1, y1);
+    this.timing.draw = performance.now() - t0;
+    this.#renderStatus();
+  }
+
+  #drawOptions() {
+    return {
+      selected: this.selected,
+      hits: this.hitSet,
+      current: this.hit,
+      expanded: this.expanded,
+      colourOf: (a) => this.colourOf(a),
+      labelOf: (a) => this.labelOf(a),
+    };
+  }
+
+  #nodeElement(i, opts, focusable) {
+    const id = this.layout.nodes[i].id;
+    return nodeElement(this.layout, i, { ...opts, match: opts.hits.has(id), current: opts.current === id, focusable });
+  }
+
+  #renderStatus() {
+    const d = this.data;
+    if (!d) return;
+    const k = this.transform.k;
+    this.part("tree-zoom-level").textContent = `${Math.round(100 * k)}%`;
+    this.part("tree-status").textContent =
+      `${this.layout.count} of ${d.nodes.length} loaded nodes unfolded; ${this.drawn.nodes.length} in view` +
+      `${this.mode === "canvas" ? " (overview: zoom in or click a node to work with it)" : ""}.`;
+  }
+
+  // ----------------------------------------------------------- selection --
+
+  /** Make `id` the selected node: unfold to it, redraw, show its state; `focus`: centre it. */
+  #choose(id, { focus = false, toggle = false } = {}) {
     const n = this.byId.get(id);
     if (!n) return;
-    if (this.selected === id && this.expanded.has(id)) this.expanded.delete(id);
-    else if (n.children.length) this.expanded.add(id);
+    let changed = false;
+    if (toggle && this.selected === id && this.expanded.has(id)) {
+      this.expanded.delete(id);
+      changed = true;
+    } else if (toggle && n.children.length && !this.expanded.has(id)) {
+      this.expanded.add(id);
+      changed = true;
+    }
+    const before = this.expanded.size;
+    reveal(this.expanded, this.byId, id);
+    if (this.expanded.size !== before || this.layout.indexOf(id) < 0) changed = true;
     this.selected = id;
-    this.render();
+    if (this.hitSet.has(id)) this.hit = id;
+    this.#renderHits();
+    if (changed) this.#relayout();
+    if (focus) this.focus(id);
+    else this.#draw();
     this.#renderNode();
+    this.#renderCrumbs();
     this.onSelect(n);
     this.onChange();
   }
 
-  /** Select a node by id (e.g. from a link). */
-  select(id) {
-    if (!this.byId.has(id)) return false;
-    this.#reveal(id);
-    this.#click(id);
+  /** A click on the frame: a node's group (SVG), or the nearest node (canvas). */
+  #clicked(e) {
+    if (!this.layout) return;
+    const g = e.target.closest && e.target.closest("g.node");
+    if (g && this.layer.contains(g)) {
+      this.#choose(Number(g.dataset.id), { toggle: true });
+      return;
+    }
+    if (this.mode !== "canvas") return;
+    const r = this.frame.getBoundingClientRect();
+    const t = this.transform;
+    const lx = t.invertX(e.clientX - r.left);
+    const ly = t.invertY(e.clientY - r.top);
+    const reach = Math.max(14, 6 / t.k);
+    let best = -1;
+    let bestD = Infinity;
+    for (const i of this.layout.nodesIn(lx - reach, ly - reach, lx + reach, ly + reach)) {
+      const d = Math.hypot(this.layout.x[i] - lx, this.layout.y[i] - ly);
+      if (d < bestD && d <= reach) {
+        bestD = d;
+        best = i;
+      }
+    }
+    if (best >= 0) this.#choose(this.layout.nodes[best].id, { focus: true });
+  }
+
+  /** Keys on a focused node: Enter/Space select (and fold/unfold), arrows move along the tree. */
+  #nodeKey(e, id) {
+    const i = this.layout.indexOf(id);
+    if (i < 0) return false;
+    let to = null;
+    if (e.key === "Enter" || e.key === " ") {
+      this.#choose(id, { toggle: true });
+      return true;
+    }
+    if (e.key === "ArrowLeft" && this.layout.parent[i] >= 0) to = this.layout.nodes[this.layout.parent[i]].id;
+    else if (e.key === "ArrowRight") {
+      const n = this.layout.nodes[i];
+      const first = n.children.find((c) => this.byId.has(c));
+      if (first !== undefined) to = first;
+    } else if (e.key === "ArrowUp" || e.key === "ArrowDown") {
+      const { start, end } = this.layout.columns[this.layout.depth[i]];
+      const at = i + (e.key === "ArrowUp" ? -1 : 1);
+      if (at >= start && at < end) to = this.layout.nodes[at].id;
+    } else return false;
+    if (to !== null) {
+      this.#choose(to, { focus: true });
+      const g = this.layer.querySelector(`g.node[data-id="${to}"]`);
+      if (g) g.focus({ preventScroll: true });
+    }
     return true;
   }
 
-  render() {
-    const box = this.part("tree");
-    if (!this.data || !this.data.nodes.length) {
-      box.replaceChildren(h("p", { class: "hint" }, "This tree is empty."));
+  #frameKey(e) {
+    const node = e.target.closest && e.target.closest("g.node");
+    if (node && this.#nodeKey(e, Number(node.dataset.id))) {
+      e.preventDefault();
       return;
     }
-    const root = hierarchy(this.data.nodes[0], (n) =>
-      this.expanded.has(n.id) ? n.children.map((c) => this.byId.get(c)).filter(Boolean) : null,
-    );
-    d3tree().nodeSize([ROW, COL]).separation((a, b) => (a.parent === b.parent ? 1 : 1.25))(root);
-    let minX = Infinity;
-    let maxX = -Infinity;
-    let maxY = 0;
-    root.each((d) => {
-      minX = Math.min(minX, d.x);
-      maxX = Math.max(maxX, d.x);
-      maxY = Math.max(maxY, d.y);
-    });
-    const pad = 24;
-    const width = maxY + COL + pad * 2;
-    const height = maxX - minX + ROW + pad * 2;
-    const dx = pad + 14;
-    const dy = pad - minX + ROW / 2;
-    const edges = s("g", { class: "edges", fill: "none" });
-    const nodes = s("g", { class: "nodes" });
-    for (const link of root.links()) {
-      const { source: a, target: b } = link;
-      const view = b.data.view;
-      const thick = view === "subjective" || view === "both";
-      const width = thick ? 4 : view === "objective" ? 1 : view === "root" ? 2 : 1.2;
-      const x1 = a.y + dx;
-      const y1 = a.x + dy;
-      const x2 = b.y + dx;
-      const y2 = b.x + dy;
-      const mid = (x1 + x2) / 2;
-      const d = `M${x1},${y1}C${mid},${y1} ${mid},${y2} ${x2},${y2}`;
-      edges.append(
-        s("path", {
-          d,
-          stroke: thick ? "#333" : "#888",
-          "stroke-width": width,
-          class: `edge ${view || "inner"}`,
-          "data-to": b.data.id,
-        }),
-      );
-      // Both views in one edge: the thick line with a thin white core.
-      if (view === "both") edges.append(s("path", { d, stroke: "#fff", "stroke-width": 1, class: "edge-core" }));
+    if (e.target !== this.frame) return;
+    const pan = 60;
+    const keys = {
+      "+": () => this.zoomBy(1.25),
+      "=": () => this.zoomBy(1.25),
+      "-": () => this.zoomBy(0.8),
+      f: () => this.fit(),
+      c: () => this.focus(),
+      ArrowLeft: () => this.panBy(pan, 0),
+      ArrowRight: () => this.panBy(-pan, 0),
+      ArrowUp: () => this.panBy(0, pan),
+      ArrowDown: () => this.panBy(0, -pan),
+    };
+    if (keys[e.key]) {
+      e.preventDefault();
+      keys[e.key]();
     }
-    root.each((d) => {
-      const n = d.data;
-      const selected = this.selected === n.id;
-      const colour = n.kind === "predict" ? "#666" : this.colourOf(n.agent);
-      const hidden = n.children.length && !this.expanded.has(n.id) ? n.children.length : 0;
-      const more = n.child_count > n.children.length ? n.child_count - n.children.length : 0;
-      let title;
-      if (n.kind === "root_decision") title = `${this.labelOf(n.agent)} decides`;
-      else if (n.kind === "decision") title = `${this.labelOf(n.agent)} decides`;
-      else if (n.kind === "predict") title = "what happens next";
-      else title = n.words || n.action || "";
-      const sub = `${score(n.score)} · ${n.visits} visit${n.visits === 1 ? "" : "s"}${n.terminal ? " · terminal" : ""}${n.revision ? " · belief revision" : ""}`;
-      const g = s(
-        "g",
-        {
-          class: `node ${n.kind}${selected ? " selected" : ""}`,
-          transform: `translate(${(d.y + dx).toFixed(1)},${(d.x + dy).toFixed(1)})`,
-          tabindex: 0,
-          role: "button",
-          "data-id": n.id,
-          "data-kind": n.kind,
-          "aria-label": `${KIND_NAMES[n.kind]} node ${n.id}: ${title}; score ${score(n.score)}, ${n.visits} visits`,
-          onclick: () => this.#click(n.id),
-          onkeydown: (e) => {
-            if (e.key === "Enter" || e.key === " ") {
-              e.preventDefault();
-              this.#click(n.id);
-            }
-          },
-        },
-        s("title", {}, `${KIND_NAMES[n.kind]} #${n.id}${n.chain_words ? " — " + n.chain_words + " …" : ""}\n${title}\n${sub}`),
-        selected ? s("rect", { x: -16, y: -17, width: COL - 20, height: 34, rx: 5, fill: "#fff5cc", stroke: "#e0b400" }) : null,
-        shape(n.kind, colour, selected),
-        s("text", { x: 16, y: -3, "font-size": 12, fill: "#1d232b", ...halo(selected) }, short(title)),
-        s(
-          "text",
-          { x: 16, y: 11, "font-size": 10.5, fill: n.revision ? "#a12a2a" : "#5b6470", ...halo(selected) },
-          sub + (hidden ? `  ▸ ${hidden} more` : more ? `  (${more} more not shown)` : ""),
-        ),
-      );
-      nodes.append(g);
+  }
+
+  #wireControls() {
+    const on = (name, f) => this.part(name).addEventListener("click", f);
+    on("tree-expand", () => this.expandMore());
+    on("tree-collapse", () => this.collapse());
+    on("tree-path", () => this.mostVisited());
+    on("tree-unfold", () => this.unfoldByVisits(Math.max(1, Number(this.part("tree-unfold-visits").value) || 1)));
+    on("tree-all", () => this.unfoldAll());
+    on("tree-svg", () => this.#exportSvg());
+    on("tree-dot", () => this.#exportDot());
+    on("tree-zoom-in", () => this.zoomBy(1.25));
+    on("tree-zoom-out", () => this.zoomBy(0.8));
+    on("tree-fit", () => this.fit());
+    on("tree-focus", () => this.focus());
+    on("tree-prev", () => this.nextMatch(-1));
+    on("tree-unfold-hits", () => this.unfoldMatches());
+    this.part("tree-search-form").addEventListener("submit", (e) => {
+      e.preventDefault();
+      this.nextMatch(1);
     });
-    const svg = s(
-      "svg",
-      { xmlns: "http://www.w3.org/2000/svg", width, height, viewBox: `0 0 ${width} ${height}`, class: "tree-svg" },
-      s("rect", { x: 0, y: 0, width, height, fill: "#fff" }),
-      edges,
-      nodes,
+    const searchNow = () => {
+      this.#runSearch();
+      this.#draw();
+    };
+    this.part("tree-search").addEventListener("input", searchNow);
+    this.part("tree-agent").addEventListener("change", searchNow);
+    this.frame.addEventListener("click", (e) => this.#clicked(e));
+    this.frame.addEventListener("keydown", (e) => this.#frameKey(e));
+  }
+
+  // --------------------------------------------------------------- panels --
+
+  #renderCrumbs() {
+    const ol = this.part("tree-crumbs");
+    if (this.selected === null) {
+      ol.replaceChildren(h("li", { class: "hint" }, "Select a node to see its path from the root."));
+      return;
+    }
+    const path = pathTo(this.byId, this.selected);
+    ol.replaceChildren(
+      ...path.map((n, i) =>
+        h(
+          "li",
+          {},
+          h(
+            "button",
+            {
+              type: "button",
+              class: `crumb ${n.kind}`,
+              dataset: { id: String(n.id) },
+              "aria-current": i === path.length - 1 ? "true" : null,
+              title: `${KIND_NAMES[n.kind]} #${n.id}`,
+              onclick: () => this.#choose(n.id, { focus: true }),
+            },
+            short(titleOf(n, (a) => this.labelOf(a)), 28),
+          ),
+        ),
+      ),
     );
-    box.replaceChildren(svg);
-    box.dataset.drawn = String(root.descendants().length);
-    const sel = this.selected !== null ? svg.querySelector(`g.node[data-id="${this.selected}"]`) : null;
-    if (sel && typeof sel.scrollIntoView === "function") sel.scrollIntoView({ block: "nearest", inline: "nearest" });
   }
 
   #renderLegend() {
@@ -329,13 +651,15 @@ export class TreeView {
 
   #renderCaption() {
     const d = this.data;
+    if (!d) return;
     const r = d.record;
-    const shown = d.nodes.length;
+    const loaded = d.nodes.length;
+    const unfolded = this.layout ? this.layout.count : 0;
     this.part("tree-caption").textContent =
       `Decision #${d.decision}: ${r.agent} searched ${r.iterations} iterations` +
       `${r.subroutine ? ` (${r.subroutine})` : ""} and chose ${r.action ? `“${r.action}”` : "to wait"}. ` +
-      `The tree has ${d.total_nodes} nodes${shown < d.total_nodes ? `; the ${shown} most visited are here` : ""}. ` +
-      "Click a node to see its state in the belief model; click it again to fold it.";
+      `The tree has ${d.total_nodes} nodes${loaded < d.total_nodes ? `; the ${loaded} most visited are loaded` : ""}, ${unfolded} of them unfolded. ` +
+      "Drag to pan, wheel to zoom; click a node to see its state in the belief model, click it again to fold it.";
   }
 
   #renderWhy() {
@@ -343,7 +667,7 @@ export class TreeView {
     const rec = d.record;
     const root = d.nodes[0];
     const words = new Map();
-    for (const c of root.children) {
+    for (const c of root ? root.children : []) {
       const n = this.byId.get(c);
       if (n && n.action) words.set(n.action, n.words || n.action);
     }
@@ -395,6 +719,8 @@ export class TreeView {
     );
   }
 
+  // -------------------------------------------------------------- exports --
+
   async #exportDot() {
     if (!this.data || !this.run) return;
     try {
@@ -405,10 +731,32 @@ export class TreeView {
     }
   }
 
+  /** The unfolded tree (every unfolded node, not only those in view) as a standalone SVG document. */
+  svgDocument() {
+    if (!this.layout) return null;
+    const b = this.layout.bounds;
+    const pad = 12;
+    const width = Math.ceil(b.x1 - b.x0 + 2 * pad);
+    const height = Math.ceil(b.y1 - b.y0 + 2 * pad);
+    const opts = this.#drawOptions();
+    const eg = s("g", { class: "edges", fill: "none" });
+    const ng = s("g", { class: "nodes" });
+    for (let i = 0; i < this.layout.count; i++) {
+      if (this.layout.parent[i] >= 0) eg.append(...edgeElements(this.layout, i));
+      ng.append(this.#nodeElement(i, opts, false));
+    }
+    const svg = s(
+      "svg",
+      { xmlns: "http://www.w3.org/2000/svg", width, height, viewBox: `0 0 ${width} ${height}`, class: "tree-svg" },
+      s("rect", { x: 0, y: 0, width, height, fill: "#fff" }),
+      s("g", { transform: `translate(${pad - b.x0},${pad - b.y0})` }, eg, ng),
+    );
+    return new XMLSerializer().serializeToString(svg);
+  }
+
   #exportSvg() {
-    const svg = this.part("tree").querySelector("svg");
-    if (!svg) return;
-    const copy = svg.cloneNode(true);
-    download(`tree-decision-${this.data ? this.data.decision : 0}.svg`, "image/svg+xml", new XMLSerializer().serializeToString(copy));
+    const text = this.svgDocument();
+    if (text) download(`tree-decision-${this.data ? this.data.decision : 0}.svg`, "image/svg+xml", text);
   }
 }
+

@@ -55,7 +55,7 @@ async function idle() {
 async function shot(name) {
   await mkdir(SCREENS, { recursive: true });
   const path = join(SCREENS, `${name}.png`);
-  await page.screenshot({ path, fullPage: false });
+  await page.locator("section.left").screenshot({ path }); // the tree's panel
   return path;
 }
 
@@ -183,7 +183,23 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   v = await view();
   assert.ok(near(v.tx, p0.tx + 40, 1e-6) && near(v.ty, p0.ty, 1e-6), "pan by 40 px");
   await bench("pan", "t.panBy(-13, 17)");
-  await page.evaluate(() => window.epikePage.treeView.zoomBy(8));
+  await page.evaluate(() => {
+    const t = window.epikePage.treeView;
+    // The overview's shapes where the tree is densest: the middle of its largest column.
+    const col = t.layout.columns.reduce((a, c) => (c.end - c.start > a.end - a.start ? c : a));
+    const mid = (col.start + col.end) >> 1;
+    t.centreOn(t.layout.x[mid] - 1000, t.layout.y[mid], 0.025);
+  });
+  v = await view();
+  assert.equal(v.mode, "canvas");
+  assert.ok(v.drawn > 400 && v.drawn < v.laidOut, `zoomed: ${v.drawn} of ${v.laidOut} in view`);
+  const outside = await page.evaluate(() => {
+    const t = window.epikePage.treeView;
+    const [x0, y0, x1, y1] = t.viewport();
+    const L = t.layout;
+    return t.drawn.nodes.filter((i) => L.x[i] + 214 < x0 || L.x[i] - 16 > x1 || L.y[i] + 17 < y0 || L.y[i] - 17 > y1).length;
+  });
+  assert.equal(outside, 0, "only nodes in view are drawn");
   await shot("tree-zoomed");
   await bench("zoom step (zoomed in)", "t.zoomBy(1.25), t.zoomBy(0.8)");
   await bench("pan (zoomed in)", "t.panBy(-31, 23)");
@@ -243,7 +259,7 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   const word = await page.evaluate(() => {
     const t = window.epikePage.treeView;
     const n = t.data.nodes.find((x) => x.depth >= 2 && x.action && x.action !== "noop");
-    return n.action.split(/[^A-Za-z0-9]+/).filter((s) => s.length > 2)[0];
+    return n.action.split(/[^A-Za-z0-9_]+/).filter((s) => s.length > 2).pop();
   });
   await page.fill("#tree-search", word);
   const want = await page.evaluate(
@@ -267,6 +283,7 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   assert.equal((await view()).selected, hits[1 % hits.length]);
   await page.click("#tree-prev");
   assert.equal((await view()).selected, hits[0]);
+  await page.evaluate(() => window.epikePage.treeView.zoomBy(0.5));
   await shot("tree-search");
   await bench("search (type a word)", `t.find(${JSON.stringify(word)})`);
   await bench("next match", "t.nextMatch(1)");

@@ -277,8 +277,10 @@ web_build() {
 
 # The layout libraries' browser builds (ES modules): Graphviz (its wasm
 # inside) for the belief models; d3-hierarchy's tidy tree and d3-zoom's
-# pan and zoom for search trees, with the d3 modules d3-zoom imports by name
-# (index.html's import map resolves the names to these files).
+# pan and zoom for search trees, with the d3 modules d3-zoom imports. Those
+# import each other by bare name ('d3-selection'), which a browser cannot
+# resolve without an import map (an inline script, which the page's policy
+# refuses): the copies import the files next to them instead.
 D3_MODULES=(d3-color d3-dispatch d3-drag d3-ease d3-hierarchy d3-interpolate d3-selection d3-timer d3-transition d3-zoom)
 web_vendor() {
     local src="$WEB/node_modules/@viz-js/viz" m
@@ -289,9 +291,16 @@ web_vendor() {
     for m in "${D3_MODULES[@]}"; do
         src="$WEB/node_modules/$m"
         [[ -f "$src/dist/$m.mjs" ]] || die "missing $src/dist/$m.mjs: run ./build.sh setup (npm ci in web/)"
-        cp "$src/dist/$m.mjs" "$WEB/vendor/$m.mjs"
+        sed -E "s#(from|import) '(d3-[a-z]+)'#\\1 './\\2.mjs'#g" "$src/dist/$m.mjs" > "$WEB/vendor/$m.mjs"
         cp "$src/package.json" "$WEB/vendor/$m.package.json"
-        grep -q "\"$m\":\"./vendor/$m.mjs\"" "$WEB/index.html" || die "web/index.html's import map lacks $m"
+    done
+    local bare dep
+    for m in "${D3_MODULES[@]}"; do
+        bare="$(grep -Eo "(from|import) ['\"][^'\"./][^'\"]*['\"]" "$WEB/vendor/$m.mjs" | head -n1)"
+        [[ -z "$bare" ]] || die "web/vendor/$m.mjs still imports by a bare name: $bare"
+        while read -r dep; do
+            [[ -f "$WEB/vendor/$dep" ]] || die "web/vendor/$m.mjs imports ./$dep, which is not vendored: add it to D3_MODULES"
+        done < <(grep -Eo "'\./d3-[a-z]+\.mjs'" "$WEB/vendor/$m.mjs" | tr -d "'" | sed 's#^\./##' | sort -u)
     done
 }
 

@@ -4,7 +4,11 @@
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { layoutTree, BOX, COL, ROW } from "../../web/views/tree-layout.js";
+import { layoutTree as layout, BOX, COL, ROW } from "../../web/views/tree-layout.js";
+// The npm package the page's copy in web/vendor is made from (no build needed).
+import { hierarchy, tree } from "../../web/node_modules/d3-hierarchy/dist/d3-hierarchy.mjs";
+
+const layoutTree = (root, byId, expanded) => layout(root, byId, expanded, { hierarchy, tree });
 
 /** A deterministic generator (mulberry32). */
 function rng(seed) {

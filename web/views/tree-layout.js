@@ -3,9 +3,9 @@
 // split, predict and decision nodes) placed with d3-hierarchy's tidy tree,
 // depth from left to right, as flat typed arrays, with an index for asking
 // which nodes and edges lie in a rectangle (the viewport) in
-// O(log n + visible) time. Pure: no DOM, so it is unit-tested in Node.
-
-import { tree as d3tree, hierarchy } from "d3-hierarchy";
+// O(log n + visible) time. Pure: no DOM, so it is unit-tested in Node;
+// d3-hierarchy comes from the caller (the page's vendored copy, or the npm
+// package in the tests).
 
 /** Vertical distance between sibling nodes (layout px). */
 export const ROW = 40;
@@ -131,8 +131,9 @@ export class Layout {
  * node ids) unfolds: the children of an unfolded node are drawn in the
  * core's order (most visited first), those of a folded node are not.
  * `byId` maps an id to its node; a child id it lacks (not sent) is left out.
+ * `d3`: d3-hierarchy's `hierarchy` and `tree`.
  */
-export function layoutTree(root, byId, expanded) {
+export function layoutTree(root, byId, expanded, { hierarchy, tree: d3tree }) {
   if (!root) return new Layout([], new Float64Array(0), new Float64Array(0), new Int32Array(0), new Int32Array(0));
   const h = hierarchy(root, (n) => (expanded.has(n.id) ? n.children.map((c) => byId.get(c)).filter(Boolean) : null));
   d3tree()

@@ -10,8 +10,9 @@
 // root decision a bold circle, split a diamond, predict a square,
 // decision a circle; thick subjective, thin objective edges.
 
-import { zoom as d3zoom, zoomIdentity } from "d3-zoom";
-import { select } from "d3-selection";
+import { zoom as d3zoom, zoomIdentity } from "../vendor/d3-zoom.mjs";
+import { select } from "../vendor/d3-selection.mjs";
+import { hierarchy, tree } from "../vendor/d3-hierarchy.mjs";
 import { Session } from "../lib/session.js";
 import { parts, h, s, download, score } from "../lib/dom.js";
 import { layoutTree, COL, BOX } from "./tree-layout.js";
@@ -305,7 +306,7 @@ export class TreeView {
 
   #relayout() {
     const t0 = performance.now();
-    this.layout = layoutTree(this.data && this.data.nodes[0], this.byId, this.expanded);
+    this.layout = layoutTree(this.data && this.data.nodes[0], this.byId, this.expanded, { hierarchy, tree });
     const t1 = performance.now();
     this.timing.layout = t1 - t0;
     this.zoom.scaleExtent([this.#minScale(), MAX_SCALE]);

@@ -58,6 +58,10 @@ export class TreeView {
     /** Milliseconds of the last layout, overview and draw (for the benchmark). */
     this.timing = { layout: 0, overview: 0, draw: 0 };
     this.transform = zoomIdentity;
+    this.size = null; // the frame's size, read once per resize
+    this.guessed = false; // the view was made while the frame was hidden
+    this.raf = 0; // a redraw asked for the next frame
+    this.searchIndex = [];
     this.session = new Session(); // late replies of calls for an earlier model are dropped
     this.frame = this.part("tree-frame");
     this.canvas = this.part("tree-canvas");
@@ -342,14 +346,19 @@ export class TreeView {
   /** The frame's size, read once per resize (reading it after a redraw would force a page layout). */
   #size() {
     if (!this.size || !this.size.w) this.size = { w: this.frame.clientWidth, h: this.frame.clientHeight };
+    if (!this.size.w) this.guessed = true; // hidden: a view made now is redone when the frame shows
     return { w: this.size.w || 600, h: this.size.h || 400 };
   }
 
   #resized() {
     this.size = null;
+    if (!this.frame.clientWidth) return; // the tab is hidden
+    const guessed = this.guessed;
+    this.guessed = false;
     if (this.layout) {
       this.zoom.scaleExtent([this.#minScale(), MAX_SCALE]);
       this.minimap.setLayout(this.layout, (n) => (n.kind === "predict" ? "#666" : this.colourOf(n.agent)));
+      if (guessed) return this.#home();
     }
     this.#draw();
   }
@@ -390,6 +399,11 @@ export class TreeView {
       this.raf = 0;
     }
     if (!this.layout) return;
+    if (!this.layout.count) {
+      this.layer.replaceChildren(h("p", { class: "hint" }, "This tree is empty."));
+      this.layer.dataset.drawn = "0";
+      return;
+    }
     const t0 = performance.now();
     const { w, h: height } = this.#size();
     const dpr = globalThis.devicePixelRatio || 1;

@@ -25,6 +25,8 @@ import { Minimap } from "./tree-minimap.js";
 export const TREE_NODES = 20000;
 /** At most this many nodes in view are drawn as SVG groups; more go on the canvas. */
 export const DOM_BUDGET = 400;
+/** The SVG export builds this many nodes at a time. */
+const EXPORT_SLICE = 500;
 /** The zoom's range (screen px per layout px). */
 const MAX_SCALE = 4;
 /** The scale a focused node is shown at (at least). */
@@ -460,9 +462,9 @@ export class TreeView {
     };
   }
 
-  #nodeElement(i, opts, focusable) {
-    const id = this.layout.nodes[i].id;
-    return nodeElement(this.layout, i, { ...opts, match: opts.hits.has(id), current: opts.current === id, focusable });
+  #nodeElement(i, opts, focusable, layout = this.layout) {
+    const id = layout.nodes[i].id;
+    return nodeElement(layout, i, { ...opts, match: opts.hits.has(id), current: opts.current === id, focusable });
   }
 
   #renderStatus() {
@@ -746,32 +748,56 @@ export class TreeView {
     }
   }
 
-  /** The unfolded tree (every unfolded node, not only those in view) as a standalone SVG document. */
-  svgDocument() {
+  /**
+   * The unfolded tree (every unfolded node, not only those in view) as a
+   * standalone SVG document. Made in slices of EXPORT_SLICE nodes with a
+   * pause between them, so a tree of 10^4 nodes (seconds of work) does not
+   * freeze the page; each slice is a group of its own.
+   */
+  async svgDocument() {
     if (!this.layout) return null;
-    const b = this.layout.bounds;
+    const layout = this.layout;
+    const b = layout.bounds;
     const pad = 12;
     const width = Math.ceil(b.x1 - b.x0 + 2 * pad);
     const height = Math.ceil(b.y1 - b.y0 + 2 * pad);
     const opts = this.#drawOptions();
-    const eg = s("g", { class: "edges", fill: "none" });
-    const ng = s("g", { class: "nodes" });
-    for (let i = 0; i < this.layout.count; i++) {
-      if (this.layout.parent[i] >= 0) eg.append(...edgeElements(this.layout, i));
-      ng.append(this.#nodeElement(i, opts, false));
-    }
-    const svg = s(
-      "svg",
-      { xmlns: "http://www.w3.org/2000/svg", width, height, viewBox: `0 0 ${width} ${height}`, class: "tree-svg" },
-      s("rect", { x: 0, y: 0, width, height, fill: "#fff" }),
-      s("g", { transform: `translate(${pad - b.x0},${pad - b.y0})` }, eg, ng),
+    const xml = new XMLSerializer();
+    const pause = () => new Promise((r) => setTimeout(r, 0));
+    const slices = async (make) => {
+      const out = [];
+      for (let start = 0; start < layout.count; start += EXPORT_SLICE) {
+        const g = s("g", {});
+        for (let i = start; i < Math.min(layout.count, start + EXPORT_SLICE); i++) make(g, i);
+        out.push(xml.serializeToString(g));
+        await pause();
+      }
+      return out.join("\n");
+    };
+    const edges = await slices((g, i) => {
+      if (layout.parent[i] >= 0) g.append(...edgeElements(layout, i));
+    });
+    const nodes = await slices((g, i) => g.append(this.#nodeElement(i, opts, false, layout)));
+    const shell = xml.serializeToString(
+      s(
+        "svg",
+        { xmlns: "http://www.w3.org/2000/svg", width, height, viewBox: `0 0 ${width} ${height}`, class: "tree-svg" },
+        s("rect", { x: 0, y: 0, width, height, fill: "#fff" }),
+        s("g", { transform: `translate(${pad - b.x0},${pad - b.y0})` }, s("g", { class: "edges", fill: "none" }, "EDGES"), s("g", { class: "nodes" }, "NODES")),
+      ),
     );
-    return new XMLSerializer().serializeToString(svg);
+    return shell.replace("EDGES", () => edges).replace("NODES", () => nodes);
   }
 
-  #exportSvg() {
-    const text = this.svgDocument();
-    if (text) download(`tree-decision-${this.data ? this.data.decision : 0}.svg`, "image/svg+xml", text);
+  async #exportSvg() {
+    const button = this.part("tree-svg");
+    button.disabled = true;
+    try {
+      const text = await this.svgDocument();
+      if (text) download(`tree-decision-${this.data ? this.data.decision : 0}.svg`, "image/svg+xml", text);
+    } finally {
+      button.disabled = false;
+    }
   }
 }
 

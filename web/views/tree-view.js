@@ -255,7 +255,7 @@ export class TreeView {
 
   // --------------------------------------------------------------- search --
 
-  /** Search nodes by action words and agent; the first hit becomes current (not yet shown). */
+  /** Search nodes by action words and agent, highlight the hits, and return their ids (nextMatch goes to them). */
   find(text, agent = "") {
     this.part("tree-search").value = text;
     this.part("tree-agent").value = agent;

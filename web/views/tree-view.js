@@ -25,6 +25,8 @@ import { Minimap } from "./tree-minimap.js";
 export const TREE_NODES = 20000;
 /** At most this many nodes in view are drawn as SVG groups; more go on the canvas. */
 export const DOM_BUDGET = 400;
+/** Below this scale labels cannot be read: the canvas draws the view. */
+export const SVG_MIN_SCALE = 0.3;
 /** The SVG export builds this many nodes at a time. */
 const EXPORT_SLICE = 500;
 /** The zoom's range (screen px per layout px). */
@@ -64,6 +66,8 @@ export class TreeView {
     this.guessed = false; // the view was made while the frame was hidden
     this.raf = 0; // a redraw asked for the next frame
     this.searchIndex = [];
+    this.version = 0; // bumped when what a node looks like changes (layout, selection, search)
+    this.groups = { version: -1, nodes: new Map(), edges: new Map() }; // the SVG elements drawn, by layout index
     this.session = new Session(); // late replies of calls for an earlier model are dropped
     this.frame = this.part("tree-frame");
     this.canvas = this.part("tree-canvas");
@@ -286,6 +290,7 @@ export class TreeView {
     this.hits = this.data ? search(this.data.nodes, { text, agent }, this.searchIndex) : [];
     this.hitSet = new Set(this.hits);
     if (!this.hitSet.has(this.hit)) this.hit = null;
+    this.version++;
     this.#renderHits();
   }
 
@@ -311,6 +316,7 @@ export class TreeView {
   // -------------------------------------------------------------- drawing --
 
   #relayout() {
+    this.version++;
     const t0 = performance.now();
     this.layout = layoutTree(this.data && this.data.nodes[0], this.byId, this.expanded, { hierarchy, tree });
     const t1 = performance.now();
@@ -422,33 +428,74 @@ export class TreeView {
     this.drawn = { nodes, edges };
     const opts = this.#drawOptions();
     this.#clearCanvas();
-    const svg = s("svg", { xmlns: "http://www.w3.org/2000/svg", width: w, height, class: "tree-svg", role: "group", "aria-label": "Search tree nodes in view" });
-    if (nodes.length <= DOM_BUDGET) {
+    const svgMode = nodes.length <= DOM_BUDGET && t.k >= SVG_MIN_SCALE;
+    const layers = this.#svgLayers(w, height, !svgMode);
+    if (svgMode) {
       this.mode = "svg";
-      const g = s("g", { transform: `translate(${t.x},${t.y}) scale(${t.k})` });
-      const eg = s("g", { class: "edges", fill: "none" });
-      for (const c of edges) eg.append(...edgeElements(this.layout, c));
-      const ng = s("g", { class: "nodes" });
-      for (const i of nodes) ng.append(this.#nodeElement(i, opts, true));
-      g.append(eg, ng);
-      svg.append(g);
+      layers.view.setAttribute("transform", `translate(${t.x},${t.y}) scale(${t.k})`);
+      // Keep the groups still in view, add the new ones, drop the rest.
+      const sync = (cache, wanted, parent, make) => {
+        const keep = new Set(wanted);
+        for (const [i, els] of cache) {
+          if (keep.has(i)) continue;
+          for (const el of els) el.remove();
+          cache.delete(i);
+        }
+        for (const i of wanted) {
+          if (cache.has(i)) continue;
+          const els = make(i);
+          parent.append(...els);
+          cache.set(i, els);
+        }
+      };
+      sync(this.groups.edges, edges, layers.edges, (c) => edgeElements(this.layout, c));
+      sync(this.groups.nodes, nodes, layers.nodes, (i) => [this.#nodeElement(i, opts, true)]);
     } else {
       this.mode = "canvas";
       const ctx = this.canvas.getContext("2d");
       ctx.setTransform(dpr * t.k, 0, 0, dpr * t.k, dpr * t.x, dpr * t.y);
       drawCanvas(ctx, this.layout, edges, nodes, t, opts);
     }
-    const focused = this.layer.contains(document.activeElement) ? document.activeElement.dataset.id : null;
-    this.layer.replaceChildren(svg);
-    if (focused !== undefined && focused !== null) {
-      const again = svg.querySelector(`g.node[data-id="${focused}"]`);
-      if (again) again.focus({ preventScroll: true });
-    }
+    this.#refocus();
     this.layer.dataset.drawn = String(nodes.length);
     this.layer.dataset.mode = this.mode;
     this.minimap.draw(x0, y0, x1, y1);
     this.timing.draw = performance.now() - t0;
     this.#renderStatus();
+  }
+
+  /**
+   * The SVG layer (an svg with a viewport group holding the edges and the
+   * nodes), made anew when what nodes look like changed or `empty`; the
+   * keyboard focus stays on the node it was on.
+   */
+  #svgLayers(w, height, empty) {
+    let svg = this.layer.firstElementChild;
+    const stale = this.groups.version !== this.version || empty || !svg || svg.tagName !== "svg";
+    if (!stale) {
+      if (svg.getAttribute("width") !== String(w) || svg.getAttribute("height") !== String(height)) {
+        svg.setAttribute("width", w);
+        svg.setAttribute("height", height);
+      }
+      return this.groups.layers;
+    }
+    const focused = this.layer.contains(document.activeElement) ? document.activeElement.dataset.id : undefined;
+    const edges = s("g", { class: "edges", fill: "none" });
+    const nodes = s("g", { class: "nodes" });
+    const view = s("g", {}, edges, nodes);
+    svg = s("svg", { xmlns: "http://www.w3.org/2000/svg", width: w, height, class: "tree-svg", role: "group", "aria-label": "Search tree nodes in view" }, view);
+    this.layer.replaceChildren(svg);
+    this.groups = { version: this.version, nodes: new Map(), edges: new Map(), layers: { svg, view, edges, nodes }, focused };
+    return this.groups.layers;
+  }
+
+  /** Give the keyboard focus back to the node that had it before the layer was made anew. */
+  #refocus() {
+    const id = this.groups.focused;
+    if (id === undefined) return;
+    this.groups.focused = undefined;
+    const again = this.layer.querySelector(`g.node[data-id="${id}"]`);
+    if (again) again.focus({ preventScroll: true });
   }
 
   #drawOptions() {
@@ -496,6 +543,7 @@ export class TreeView {
     if (this.expanded.size !== before || this.layout.indexOf(id) < 0) changed = true;
     this.selected = id;
     if (this.hitSet.has(id)) this.hit = id;
+    this.version++;
     this.#renderHits();
     if (changed) this.#relayout();
     if (focus) this.focus(id);

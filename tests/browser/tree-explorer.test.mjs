@@ -248,6 +248,11 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   await page.keyboard.press("ArrowRight");
   const firstChild = await page.evaluate((id) => window.epikePage.treeView.byId.get(id).children[0], path[0]);
   assert.equal((await view()).selected, firstChild);
+  // From the frame, Enter goes into the tree at the selected node.
+  await page.evaluate(() => window.epikePage.treeView.fit());
+  await page.focus("#tree-frame");
+  await page.keyboard.press("Enter");
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.id), String(firstChild), "Enter on the frame focuses the selected node");
   // A click on a node group selects it (and shows its state).
   await page.evaluate(() => window.epikePage.treeView.zoomBy(0.6));
   const vk = await view();

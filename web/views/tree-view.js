@@ -616,6 +616,13 @@ export class TreeView {
     if (e.target !== this.frame) return;
     const pan = 60;
     const keys = {
+      // Into the tree: the selected node (or the root), centred, its group focused.
+      Enter: () => {
+        const id = this.selected !== null ? this.selected : this.data && this.data.nodes.length ? this.data.nodes[0].id : null;
+        if (id === null || !this.focus(id)) return;
+        const g = this.layer.querySelector(`g.node[data-id="${id}"]`);
+        if (g) g.focus({ preventScroll: true });
+      },
       "+": () => this.zoomBy(1.25),
       "=": () => this.zoomBy(1.25),
       "-": () => this.zoomBy(0.8),

@@ -290,6 +290,15 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   assert.equal((await view()).selected, hits[0]);
   await page.evaluate(() => window.epikePage.treeView.zoomBy(0.5));
   await shot("tree-search");
+  // Show all matches: the paths to every hit unfold, and the view fits them.
+  await page.click("#tree-collapse");
+  await page.click("#tree-unfold-hits");
+  const shown = await page.evaluate(() => {
+    const t = window.epikePage.treeView;
+    return t.hits.filter((id) => t.layout.indexOf(id) < 0).length;
+  });
+  assert.equal(shown, 0, "every match is unfolded");
+  await shot("tree-search-all");
   await bench("search (type a word)", `t.find(${JSON.stringify(word)})`);
   await bench("next match", "t.nextMatch(1)");
   // By agent: only that agent's nodes.

@@ -238,8 +238,8 @@ export function drawCanvas(ctx, layout, edges, nodes, t, o) {
   // Matches and the selection on top, as rings that stay visible when small.
   const ring = (i, colour, width) => {
     ctx.beginPath();
-    ctx.arc(x[i], y[i], Math.max(15, 6 * px), 0, 2 * Math.PI);
-    ctx.lineWidth = Math.max(width, 2 * px);
+    ctx.arc(x[i], y[i], Math.max(15, 4 * px), 0, 2 * Math.PI);
+    ctx.lineWidth = Math.max(width, 1.5 * px);
     ctx.strokeStyle = colour;
     ctx.stroke();
   };

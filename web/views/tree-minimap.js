@@ -10,6 +10,7 @@ export class Minimap {
     this.layout = null;
     this.cache = null;
     this.map = { kx: 1, ky: 1, x: 0, y: 0 };
+    this.marks = [];
     const go = (e) => {
       if (!this.layout) return;
       const r = canvas.getBoundingClientRect();
@@ -89,7 +90,13 @@ export class Minimap {
     this.cache = off;
   }
 
-  /** Draw the overview and the viewport [x0,x1]×[y0,y1] (layout coordinates). */
+  /** Mark these layout indices (the search's hits) on the overview; `current`: the one to stand out. */
+  setMarks(indices, current = -1) {
+    this.marks = indices;
+    this.current = current;
+  }
+
+  /** Draw the overview, the marks, and the viewport [x0,x1]×[y0,y1] (layout coordinates). */
   draw(x0, y0, x1, y1) {
     const ctx = this.canvas.getContext("2d");
     ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -99,6 +106,15 @@ export class Minimap {
     const dpr = globalThis.devicePixelRatio || 1;
     ctx.scale(dpr, dpr);
     const { kx, ky, x, y } = this.map;
+    if (this.marks.length) {
+      const L = this.layout;
+      ctx.fillStyle = "#f59f00";
+      for (const i of this.marks) ctx.fillRect(x + L.x[i] * kx - 2, y + L.y[i] * ky - 1, 4, 2);
+      if (this.current >= 0) {
+        ctx.fillStyle = "#d9480f";
+        ctx.fillRect(x + L.x[this.current] * kx - 3, y + L.y[this.current] * ky - 2, 6, 4);
+      }
+    }
     const rx = x + x0 * kx;
     const ry = y + y0 * ky;
     const rw = Math.max(3, (x1 - x0) * kx);
@@ -114,6 +130,7 @@ export class Minimap {
   clear() {
     this.layout = null;
     this.cache = null;
+    this.marks = [];
     this.draw(0, 0, 0, 0);
   }
 }

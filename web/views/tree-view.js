@@ -66,6 +66,7 @@ export class TreeView {
     this.guessed = false; // the view was made while the frame was hidden
     this.raf = 0; // a redraw asked for the next frame
     this.searchIndex = [];
+    this.marked = -1; // the version whose hits the overview marks
     this.version = 0; // bumped when what a node looks like changes (layout, selection, search)
     this.groups = { version: -1, nodes: new Map(), edges: new Map() }; // the SVG elements drawn, by layout index
     this.session = new Session(); // late replies of calls for an earlier model are dropped
@@ -459,6 +460,16 @@ export class TreeView {
     this.#refocus();
     this.layer.dataset.drawn = String(nodes.length);
     this.layer.dataset.mode = this.mode;
+    if (this.marked !== this.version) {
+      // The hits that are unfolded, marked on the overview (made again only when they change).
+      this.marked = this.version;
+      const marks = [];
+      for (const id of this.hits) {
+        const i = this.layout.indexOf(id);
+        if (i >= 0) marks.push(i);
+      }
+      this.minimap.setMarks(marks, this.hit === null ? -1 : this.layout.indexOf(this.hit));
+    }
     this.minimap.draw(x0, y0, x1, y1);
     this.timing.draw = performance.now() - t0;
     this.#renderStatus();

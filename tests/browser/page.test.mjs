@@ -318,7 +318,8 @@ test("a decision's search tree: click a node, see its state as Robot thinks Huma
     return n ? n.id : null;
   });
   assert.notEqual(target, null, "the tree has a node seen as R thinks H thinks");
-  for (let i = 0; i < 12 && !(await page.$(`#tree g.node[data-id='${target}']`)); i++) await page.click("#tree-expand");
+  // Only the nodes in view are drawn: unfold to the target and centre it.
+  await page.evaluate((id) => window.epikePage.treeView.focus(id), target);
   await page.click(`#tree g.node[data-id='${target}']`);
   await page.waitForFunction((n) => document.body.dataset.target?.endsWith(`:${n}`), target);
   await settled();

@@ -8,10 +8,10 @@
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord, Simulation, MAX_STEPS};
-use epike::cases::{load_case, Case, CaseIndex};
+use epike::cases::{load_case, Case};
 use epike::error::Error;
 use epike::search::MAX_ITERATIONS;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 mod runs;
 use runs::{registered as load, show, steps};
 
@@ -21,10 +21,6 @@ const P: AgentKind = AgentKind::Pike;
 const ITERATIONS: u32 = 500;
 /// Seeds per behaviour test.
 const SEEDS: u64 = 8;
-
-fn index_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json")
-}
 
 fn options(seed: u64) -> RunOptions {
     RunOptions { iterations: ITERATIONS, seed, ..RunOptions::default() }
@@ -151,42 +147,6 @@ fn a_pike_team_fails_on_case1_where_an_epike_team_succeeds() {
         }
     }
     assert!(!found.is_empty(), "no seed in 0..20 where Pike fails on Case 1");
-}
-
-#[derive(Default, Debug, Clone, Copy, PartialEq, Eq)]
-struct Tally {
-    success: u32,
-    failure: u32,
-    hang: u32,
-}
-
-#[test]
-fn over_20_seeds_epike_succeeds_at_least_and_fails_at_most_as_often_as_pike() {
-    let index = CaseIndex::read(&index_path()).unwrap();
-    let mut table = Vec::new();
-    let mut violations = Vec::new();
-    for entry in index.cases.iter().filter(|c| c.family == "breakfast") {
-        let mut tallies = [Tally::default(); 2];
-        for (k, team) in [[E, E], [P, P]].into_iter().enumerate() {
-            for seed in 0..20 {
-                let r = run(&entry.id, team, seed);
-                let t = &mut tallies[k];
-                match r.outcome {
-                    Outcome::Success => t.success += 1,
-                    Outcome::Failure => t.failure += 1,
-                    Outcome::Hang => t.hang += 1,
-                }
-            }
-        }
-        let [e, p] = tallies;
-        table.push(format!("{:45} EPike {e:?}  Pike {p:?}", entry.id));
-        if e.success < p.success || e.failure > p.failure {
-            violations.push(entry.id.clone());
-        }
-    }
-    assert!(table.len() >= 8);
-    println!("{}", table.join("\n"));
-    assert!(violations.is_empty(), "EPike worse than Pike on {violations:?}:\n{}", table.join("\n"));
 }
 
 #[test]

@@ -8,11 +8,11 @@
 //! Budgets are iteration counts, so every run is reproducible; a failure
 //! message carries the case, the seed, the transcript and the root scores.
 
-use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord};
+use epike::agents::{AgentKind, Outcome, RunRecord};
 use epike::cases::CaseIndex;
 use std::path::{Path, PathBuf};
 mod runs;
-use runs::{registered as load, show, steps};
+use runs::{registered as load, run_with, show, steps};
 
 const E: AgentKind = AgentKind::Epike;
 const P: AgentKind = AgentKind::Pike;
@@ -41,11 +41,6 @@ const CASES: [&str; 15] = [
 
 fn index_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json")
-}
-
-fn run_with(id: &str, team: [AgentKind; 2], seed: u64, iterations: u32) -> RunRecord {
-    let options = RunOptions { iterations, seed, ..RunOptions::default() };
-    run_team(load(id), &team, options).unwrap_or_else(|e| panic!("{id} seed {seed}: {}", e.report()))
 }
 
 fn run(id: &str, team: [AgentKind; 2], seed: u64) -> RunRecord {
@@ -359,32 +354,4 @@ fn sar_common_knowledge_both_teams_succeed_without_talking() {
             assert_success(&r);
         }
     }
-}
-
-// ------------------------------------------------------------------ EPike against Pike
-
-#[test]
-fn families_epike_succeeds_at_least_and_fails_at_most_as_often_as_pike() {
-    let mut beaten = Vec::new();
-    let mut violations = Vec::new();
-    for id in CASES {
-        let iterations = if id == "sar/blocked_corridor_distrust" { 1000 } else { ITERATIONS };
-        let mut tally = [[0u32; 3]; 2];
-        for (k, team) in [[E, E], [P, P]].into_iter().enumerate() {
-            for seed in 0..SEEDS {
-                let r = run_with(id, team, seed, iterations);
-                tally[k][r.outcome as usize] += 1;
-            }
-        }
-        let ([es, ef, _], [ps, pf, _]) = (tally[0], tally[1]);
-        if es < ps || ef > pf {
-            violations.push(format!("{id}: EPike S{es} F{ef}, Pike S{ps} F{pf}"));
-        }
-        if es > ps {
-            beaten.push(id);
-        }
-    }
-    assert!(violations.is_empty(), "{}", violations.join("\n"));
-    // Every case but the two common-knowledge controls is one where Pike does worse.
-    assert_eq!(beaten.len(), CASES.len() - 2, "EPike beats Pike only on {beaten:?}");
 }

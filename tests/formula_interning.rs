@@ -1,5 +1,5 @@
 //! Interned formulas and the truth cache keyed by formula id
-//! (`docs/algorithm.md`, "The workspace"): equal formulas built apart get one
+//! (`docs/algorithm.md`, "Performance Optimization — the workspace"): equal formulas built apart get one
 //! id and distinct formulas distinct ids; truth evaluated by id — with one
 //! memo shared by many models, and through a workspace's cache — equals the
 //! paper's semantics as `common::Oracle` evaluates it.

@@ -410,7 +410,7 @@ fn names_are_checked() {
 #[test]
 fn round_trip_holds_up_to_the_depth_limit() {
     // Formulas and constraints whose depth is within MAX_FORMULA_DEPTH print
-    // to text that parses back (`docs/algorithm.md`: "Printing and parsing round-trip").
+    // to text that parses back (`docs/formats.md`, "Formula syntax": the depth limit).
     let mut b = breakfast();
     let n = MAX_FORMULA_DEPTH;
     // ¬(suc → ¬(suc → …)): parentheses under a negation, nesting on the right.

@@ -1,8 +1,9 @@
-//! Helpers shared by the behaviour and search tests: a registered case, the
-//! root of the ego's search on it, a run for people, and its steps.
+//! Helpers shared by the behaviour and search tests: a registered case, a
+//! team's run on it, the root of the ego's search on it, a run for people,
+//! and its steps.
 #![allow(dead_code)]
 
-use epike::agents::RunRecord;
+use epike::agents::{run_team, AgentKind, RunOptions, RunRecord};
 use epike::cases::{load_case_file, Case, CaseIndex};
 use epike::logic::AgentId;
 use epike::search::{StateId, Workspace};
@@ -14,6 +15,14 @@ pub fn registered(id: &str) -> Case {
     let index = CaseIndex::read(&index_path).unwrap();
     let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
     load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
+}
+
+/// A run of `team` on the registered case `id` with `iterations` per decision
+/// and run seed `seed` (every other option the default); a failure to run
+/// panics with the case, the seed and the error.
+pub fn run_with(id: &str, team: [AgentKind; 2], seed: u64, iterations: u32) -> RunRecord {
+    let options = RunOptions { iterations, seed, ..RunOptions::default() };
+    run_team(registered(id), &team, options).unwrap_or_else(|e| panic!("{id} seed {seed}: {}", e.report()))
 }
 
 /// A workspace on a registered case and the root of the ego's search, built

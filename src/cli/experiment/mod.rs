@@ -662,9 +662,30 @@ fn success_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
         let g = |team: &str| per_diff.get(&(d, team.to_string())).copied().unwrap_or_default();
         let _ = writeln!(text, "| {d} | {} | {} |", g("EPike").sfh(), g("Pike").sfh());
     }
-    plots::draw(&out.join("success_random.svg"), &panels, panels.len()).map_err(plot_err)?;
+    plots::draw(&out.join("success_random.svg"), &panels, panels.len(), "").map_err(plot_err)?;
     Ok(text)
 }
+
+/// The `q`-quantile (0 ≤ q ≤ 1) of ascending `sorted` values, interpolated
+/// linearly between the two nearest ranks (`q·(n − 1)`, R's default "type 7");
+/// 0 for no values.
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let Some(last) = sorted.len().checked_sub(1) else { return 0.0 };
+    let at = q.clamp(0.0, 1.0) * last as f64;
+    let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (at - lo as f64)
+}
+
+/// Median and interquartile range (25th, 75th percentile) of `values`.
+fn median_iqr(values: &[f64]) -> (f64, (f64, f64)) {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    (quantile(&v, 0.5), (quantile(&v, 0.25), quantile(&v, 0.75)))
+}
+
+/// What the runtime plot's points and error bars are (its caption and the table's heading).
+const RUNTIME_CAPTION: &str = "Points: median over the runs of a run's CPU ms per callback that searched; \
+                               bars: interquartile range (25th to 75th percentile) of the runs";
 
 fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
     let mut text = String::from(
@@ -672,14 +693,26 @@ fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
          and in brackets the searches' wall ms (which the machine's load inflates)\n\n",
     );
     let mut per: BTreeMap<(String, u32, String), Tally> = BTreeMap::new();
+    // Per condition and team: each run's CPU ms per callback that searched
+    // (runs that never searched have no time per callback and are left out).
+    let mut per_run: BTreeMap<(String, u32, String), Vec<f64>> = BTreeMap::new();
     for r in rows.values() {
         let Some((param, value)) = r[col("condition")].strip_prefix("runtime ").and_then(|c| c.split_once('=')) else {
             continue;
         };
-        per.entry((param.to_string(), value.parse().unwrap_or(0), r[col("team")].clone())).or_default().add(r);
+        let key = (param.to_string(), value.parse().unwrap_or(0), r[col("team")].clone());
+        let mut one = Tally::default();
+        one.add(r);
+        if one.searches > 0 {
+            per_run.entry(key.clone()).or_default().push(one.cpu_ms_per_callback());
+        }
+        per.entry(key).or_default().add(r);
     }
+    let spread = |key: &(String, u32, String)| per_run.get(key).map(|v| median_iqr(v));
+    let params = [("diff", "Diff"), ("variables", "V"), ("orderings", "O"), ("constraints", "C")];
     let mut panels = Vec::new();
-    for (param, title) in [("diff", "Diff"), ("variables", "V"), ("orderings", "O"), ("constraints", "C")] {
+    let mut spreads = String::new();
+    for (param, title) in params {
         let values = distinct(per.keys().filter(|k| k.0 == param).map(|k| k.1));
         if values.is_empty() {
             continue;
@@ -691,16 +724,17 @@ fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
             let points: Vec<Point> = values
                 .iter()
                 .enumerate()
-                .map(|(x, v)| {
-                    let t = per.get(&(param.to_string(), *v, team.to_string())).copied().unwrap_or_default();
-                    Point { x: x as f64, y: t.cpu_ms_per_callback(), interval: None }
+                .filter_map(|(x, v)| {
+                    let (median, iqr) = spread(&(param.to_string(), *v, team.to_string()))?;
+                    Some(Point { x: x as f64, y: median, interval: Some(iqr) })
                 })
                 .collect();
-            y_max = points.iter().fold(y_max, |m, p| m.max(p.y * 1.15));
+            y_max = points.iter().fold(y_max, |m, p| m.max(p.interval.map_or(p.y, |i| i.1) * 1.15));
             lines.push(Line { name: team.to_string(), colour: i, stroke: Stroke::Solid, points });
         }
         for v in &values {
-            let t = |team: &str| per.get(&(param.to_string(), *v, team.to_string())).copied().unwrap_or_default();
+            let key = |team: &str| (param.to_string(), *v, team.to_string());
+            let t = |team: &str| per.get(&key(team)).copied().unwrap_or_default();
             let (e, p) = (t("EPike"), t("Pike"));
             let _ = writeln!(
                 text,
@@ -710,18 +744,37 @@ fn runtime_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
                 p.cpu_ms_per_callback(),
                 p.ms_per_callback()
             );
+            let run = |team: &str| {
+                spread(&key(team)).map_or("—".to_string(), |(m, (lo, hi))| format!("{m:.2} [{lo:.2}–{hi:.2}]"))
+            };
+            let n = |team: &str| per_run.get(&key(team)).map_or(0, Vec::len);
+            let _ = writeln!(
+                spreads,
+                "| {title} = {v} | {} | {} | {} |",
+                run("EPike"),
+                run("Pike"),
+                n("EPike").max(n("Pike"))
+            );
         }
         text.push('\n');
         panels.push(Panel {
             title: format!("Runtime vs {title}"),
             x_name: title.to_string(),
-            y_name: "CPU ms per callback".into(),
+            y_name: "CPU ms per callback (median, IQR)".into(),
             x_labels: values.iter().map(u32::to_string).collect(),
             y_max,
             lines,
         });
     }
-    plots::draw(&out.join("runtime.svg"), &panels, panels.len()).map_err(plot_err)?;
+    if !spreads.is_empty() {
+        let _ = writeln!(
+            text,
+            "The plot's points and error bars: per run, its CPU ms per callback that searched; the median \
+             over the runs and, in brackets, their interquartile range (25th–75th percentile).\n\n\
+             | condition | EPike median [IQR] | Pike median [IQR] | runs |\n|---|---|---|---|\n{spreads}"
+        );
+    }
+    plots::draw(&out.join("runtime.svg"), &panels, panels.len(), RUNTIME_CAPTION).map_err(plot_err)?;
     Ok(text)
 }
 
@@ -866,7 +919,7 @@ fn grid_report(rows: &Rows, out: &Path) -> Result<String, Failure> {
             let _ = writeln!(text, "| {v} | {} |", cells.join(" | "));
         }
         text.push('\n');
-        plots::draw(&out.join(reading_file(rd)), &panels, vs.len().max(1)).map_err(plot_err)?;
+        plots::draw(&out.join(reading_file(rd)), &panels, vs.len().max(1), "").map_err(plot_err)?;
     }
     Ok(text)
 }
@@ -1034,4 +1087,63 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         (env.machine)(),
         dir = out.display(),
     )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_interpolate_between_ranks() {
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert_eq!(quantile(&v, 1.0), 4.0);
+        assert!((quantile(&v, 0.5) - 2.5).abs() < 1e-12);
+        assert!((quantile(&v, 0.25) - 1.75).abs() < 1e-12);
+        assert_eq!(quantile(&[7.0], 0.75), 7.0);
+        assert_eq!(quantile(&[], 0.5), 0.0);
+        // Unsorted input is sorted first.
+        assert_eq!(median_iqr(&[3.0, 1.0, 2.0]), (2.0, (1.5, 2.5)));
+    }
+
+    /// A runtime row: `searches` callbacks that searched in `cpu` seconds.
+    fn runtime_row(seed: u32, team: &str, searches: u32, cpu: f64) -> Row {
+        let mut r: Row = COLUMNS.iter().map(|_| String::new()).collect();
+        r[col("key")] = format!("runtime diff=1 {team} {seed}");
+        r[col("condition")] = "runtime diff=1".into();
+        r[col("team")] = team.into();
+        r[col("outcome")] = "success".into();
+        r[col("all_believe_failure")] = "false".into();
+        r[col("impatient")] = "0".into();
+        r[col("searches")] = searches.to_string();
+        r[col("search_seconds")] = format!("{cpu:.6}");
+        r[col("cpu_seconds")] = format!("{cpu:.6}");
+        r
+    }
+
+    #[test]
+    fn runtime_report_plots_medians_with_interquartile_bars() {
+        // EPike: runs at 1, 2, 3 and 12 ms per callback, and one that never
+        // searched (no time per callback: left out of the spread, its CPU
+        // time counted in the pooled figure: 48 ms / 8 callbacks = 6.00 ms).
+        let epike = [(2, 0.002), (1, 0.002), (2, 0.006), (3, 0.036), (0, 0.002)];
+        let mut rows = Rows::new();
+        for (seed, (searches, cpu)) in epike.into_iter().enumerate() {
+            let r = runtime_row(seed as u32, "EPike", searches, cpu);
+            rows.insert(r[0].clone(), r);
+        }
+        let r = runtime_row(0, "Pike", 4, 0.004);
+        rows.insert(r[0].clone(), r);
+        let out = std::env::temp_dir().join(format!("epike-runtime-report-{}", std::process::id()));
+        std::fs::create_dir_all(&out).unwrap();
+        let Ok(text) = runtime_report(&rows, &out) else { panic!("runtime_report failed") };
+        // Pooled mean, then median [25th–75th]: sorted 1, 2, 3, 12 → 2.5 [1.75–5.25].
+        assert!(text.contains("| 1 | 6.00 (6.00) | 1.00 (1.00) |"), "{text}");
+        assert!(text.contains("| Diff = 1 | 2.50 [1.75–5.25] | 1.00 [1.00–1.00] | 4 |"), "{text}");
+        let svg = std::fs::read_to_string(out.join("runtime.svg")).unwrap();
+        std::fs::remove_dir_all(&out).unwrap();
+        assert!(svg.contains(RUNTIME_CAPTION.split(';').next().unwrap()), "the caption says what the points are");
+        // One error bar per team (a path with the bar's whiskers), drawn in the team's colour.
+        assert_eq!(svg.matches("stroke-opacity=\"0.55\"").count(), 2, "{svg}");
+    }
 }

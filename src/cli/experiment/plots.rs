@@ -1,7 +1,8 @@
-//! SVG plots of the experiments, written by hand (no plotting crate): line
-//! panels with 95% Wilson intervals as error bars, and stacked bars. The text
-//! depends only on the data (fixed number formatting), so the same rows give
-//! the same bytes.
+//! SVG plots of the experiments (`docs/results.md`), written by hand (no
+//! plotting crate): line panels with error bars (95% Wilson intervals on
+//! rates, interquartile ranges on runtimes) and an optional caption, and
+//! stacked bars. The text depends only on the data (fixed number
+//! formatting), so the same rows give the same bytes.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -104,14 +105,17 @@ fn tick_step(max: f64) -> f64 {
 const PW: f64 = 400.0; // panel width
 const PH: f64 = 330.0; // panel height
 const LEGEND: f64 = 22.0; // height of one legend row
+const CAPTION: f64 = 24.0; // height of the caption line
 
-/// The SVG text of panels laid out in rows of `columns`, each with its legend below.
-pub fn svg(panels: &[Panel], columns: usize) -> String {
+/// The SVG text of panels laid out in rows of `columns`, each with its legend
+/// below, and `caption` (if not empty) as one line under them all.
+pub fn svg(panels: &[Panel], columns: usize, caption: &str) -> String {
     let columns = columns.clamp(1, panels.len().max(1));
     let rows = panels.len().div_ceil(columns).max(1);
     let legend_rows = panels.iter().map(|p| p.lines.len().div_ceil(2)).max().unwrap_or(0) as f64;
     let cell_h = PH + legend_rows * LEGEND;
-    let (w, h) = (PW * columns as f64, cell_h * rows as f64);
+    let caption_h = if caption.is_empty() { 0.0 } else { CAPTION };
+    let (w, h) = (PW * columns as f64, cell_h * rows as f64 + caption_h);
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -122,6 +126,15 @@ pub fn svg(panels: &[Panel], columns: usize) -> String {
     for (i, p) in panels.iter().enumerate() {
         let (ox, oy) = (PW * (i % columns) as f64, cell_h * (i / columns) as f64);
         panel(&mut s, p, ox, oy);
+    }
+    if !caption.is_empty() {
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"13\">{}</text>",
+            w / 2.0,
+            h - 8.0,
+            escape(caption)
+        );
     }
     s.push_str("</svg>\n");
     s
@@ -228,9 +241,9 @@ fn panel(s: &mut String, p: &Panel, ox: f64, oy: f64) {
     }
 }
 
-/// Draw panels into an SVG file, `columns` a row.
-pub fn draw(path: &Path, panels: &[Panel], columns: usize) -> Result<(), String> {
-    std::fs::write(path, svg(panels, columns)).map_err(|e| format!("cannot write {}: {e}", path.display()))
+/// Draw panels into an SVG file, `columns` a row, with `caption` ("" for none) under them.
+pub fn draw(path: &Path, panels: &[Panel], columns: usize, caption: &str) -> Result<(), String> {
+    std::fs::write(path, svg(panels, columns, caption)).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 /// One row of a bar chart: a label and, per team, (name, success, failure, hang) rates.
@@ -346,8 +359,14 @@ mod tests {
                 ],
             }],
         };
-        let a = svg(&[p], 1);
+        let a = svg(std::slice::from_ref(&p), 1, "");
         assert!(a.contains("a &lt; b &amp; c") && a.contains("stroke-dasharray") && a.ends_with("</svg>\n"));
         assert!(!a.contains("a < b"));
+        assert_eq!(a, svg(std::slice::from_ref(&p), 1, ""), "the same panels give the same bytes");
+        // A caption is one more line at the bottom, escaped, and makes the picture taller.
+        let c = svg(&[p], 1, "bars: 25th to 75th percentile & more");
+        assert!(c.contains(">bars: 25th to 75th percentile &amp; more</text>"));
+        let height = |s: &str| s.split("height=\"").nth(1).and_then(|h| h.split('"').next()).unwrap().to_string();
+        assert_eq!(height(&a).parse::<f64>().unwrap() + CAPTION, height(&c).parse::<f64>().unwrap());
     }
 }

@@ -478,10 +478,10 @@ cmd_fuzz() {
 # Each step: "name|command". Run in order; the first failure stops the run.
 TEST_STEPS=(
     "fmt|cargo fmt --check"
-    "clippy (native)|cargo clippy --all-targets -- -D warnings"
+    "clippy (native)|cargo clippy --all-targets --features slow-tests -- -D warnings"
     "clippy (wasm32)|cargo clippy --target $WASM_TARGET --lib -- -D warnings"
     "web unit tests (Node)|web_unit_tests"
-    "test (native)|cargo test"
+    "test (native, quick and slow tiers)|cargo test --features slow-tests"
     "build (wasm32 release)|cargo build --lib --target $WASM_TARGET --release"
     # --tests: lib, bin and integration-test targets, no doc tests. Doc tests
     # cross-compiled to wasm32 are reported "ok" even when they fail (checked

@@ -1,5 +1,5 @@
 //! Fuzz target: the formula parser and printer (`docs/formats.md`,
-//! "Formulas"; paper, "Conditional Doxastic Logic on Knowledge Bases").
+//! "Formula syntax"; paper, "Conditional Doxastic Logic on Knowledge Bases").
 //! The input is formula text, parsed in the language of every fixture
 //! (`epike_fuzz::fixtures`). Parsing never panics; a formula that parses
 //! prints as text that parses back to the same formula, and printing that

@@ -51,26 +51,27 @@
 //! with `cargo test --target wasm32-unknown-unknown` (runs in Node).
 
 use crate::agents::{
-    act_words, constraint_words, AgentKind, Person, Progress, RunEvent, RunOptions, RunSession, Simulation, Status,
+    act_words, AgentKind, Person, Progress, RunEvent, RunOptions, RunSession, Simulation, StateWords, Status,
     MAX_KEPT_TREE_NODES, MAX_PATIENCE, MAX_STEPS,
 };
 use crate::cases::{
-    load_case, Case, CaseIndex, CaseText, Knower, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF,
-    MAX_RANDOM_DOMAIN, MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
+    load_case, CaseIndex, CaseSummary, Knower, RandomTask, MAX_RANDOM_CONSTRAINTS, MAX_RANDOM_DIFF, MAX_RANDOM_DOMAIN,
+    MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
 };
 use crate::error::{Error, ErrorKind};
 use crate::files::{load_model as load_model_file_text, write_model, LoadedModel};
-use crate::logic::{parse_formula_at, AgentId, ConstraintId, ConstraintKind, Expr, Language};
-use crate::model::{State, Truth};
+use crate::logic::{parse_formula_at, Language};
+use crate::model::Truth;
 use crate::plan::feasible_subplans;
 use crate::search::{tree_dot, NodeView, RootAction, StopReason, Tree, MAX_ITERATIONS};
-use crate::view::{agent_colour, dot_escape, EdgeKind, ModelGraph, MAX_DRAWN_WORLDS};
+use crate::view::{
+    agent_colour, chain_without_repeats, chain_words, DotOptions, ModelGraph, Perspective, MAX_DRAWN_WORLDS,
+};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
-use std::collections::{BTreeMap, HashMap};
-use std::fmt::Write;
+use std::collections::BTreeMap;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -98,24 +99,11 @@ pub fn version() -> String {
 
 // ------------------------------------------------------------ registry --
 
-/// People's words for a run's state, carried into the model opened from it.
-#[derive(Clone, Default)]
-struct Words {
-    /// Constraint as written (`drink=coffee`) → words ("the drink is coffee").
-    constraints: HashMap<String, String>,
-    /// Agent names for people, by agent index.
-    agents: Vec<String>,
-    /// Variable labels, by variable index.
-    variables: Vec<String>,
-    /// Value names, by variable and value index.
-    values: Vec<Vec<String>>,
-}
-
 /// An open model: a model file, or a copy of a run's state.
 struct Opened {
     model: LoadedModel,
     /// For a run's state: people's words (the picture uses them).
-    words: Option<Words>,
+    words: Option<StateWords>,
     /// The true world, when this model is the real situation's.
     true_world: Option<usize>,
 }
@@ -349,57 +337,10 @@ fn perspective_names(value: &JsValue) -> Result<Vec<String>, Error> {
         .map_err(|e| Error::invalid("perspective", format!("a perspective is a list of agent names ({e})")))
 }
 
-/// A view: the state seen along a perspective chain.
-struct View {
-    /// The chain's agents.
-    agents: Vec<AgentId>,
-    /// The state with the view's designated worlds.
-    state: State,
-    /// The worlds the chain's last agent cannot rule out.
-    considered: Vec<usize>,
-}
-
-fn view_state(m: &LoadedModel, chain: &[String]) -> Result<View, Error> {
-    let mut state = m.state.clone();
-    let mut considered: Vec<usize> = (0..state.model().len()).collect();
-    let mut agents = Vec::with_capacity(chain.len());
-    for (i, name) in chain.iter().enumerate() {
-        let Some(a) = m.language.agent(name) else {
-            return Err(Error::invalid(
-                format!("perspective[{i}]"),
-                format!("unknown agent {name:?} (agents: {})", m.language.agents().join(", ")),
-            ));
-        };
-        considered = state.local(a).designated().to_vec();
-        state = state.perspective(a);
-        agents.push(a);
-    }
-    Ok(View { agents, state, considered })
-}
-
-/// The words of each world's constraints (the formula text when there are none).
-fn world_words(graph: &ModelGraph, words: Option<&Words>) -> Vec<Vec<String>> {
-    graph
-        .worlds
-        .iter()
-        .map(|w| {
-            w.constraints
-                .iter()
-                .map(|c| {
-                    if let Some(l) = &c.label {
-                        return l.clone();
-                    }
-                    words.and_then(|x| x.constraints.get(&c.text)).cloned().unwrap_or_else(|| c.text.clone())
-                })
-                .collect()
-        })
-        .collect()
-}
-
 fn view(o: &mut Opened, chain: Vec<String>) -> Result<ViewData, Error> {
-    let View { state, considered, .. } = view_state(&o.model, &chain)?;
+    let Perspective { state, considered, .. } = Perspective::along(&o.model.language, &o.model.state, &chain)?;
     let mut graph = ModelGraph::new(&o.model.language, &mut o.model.reasoner, &state);
-    let words = world_words(&graph, o.words.as_ref());
+    let words = crate::agents::world_words(&graph, o.words.as_ref());
     let worlds = graph.worlds.len();
     let no_picture = (worlds > MAX_DRAWN_WORLDS).then(|| {
         format!(
@@ -410,16 +351,12 @@ fn view(o: &mut Opened, chain: Vec<String>) -> Result<ViewData, Error> {
     if no_picture.is_some() {
         graph.edges = Vec::new();
     }
-    let (dot, picture_dot) = match &o.words {
-        _ if no_picture.is_some() => (String::new(), String::new()),
-        None => {
-            let dot = graph.to_dot();
-            let legend = std::mem::take(&mut graph.legend);
-            let picture_dot = graph.to_dot();
-            graph.legend = legend;
-            (dot, picture_dot)
-        }
-        Some(_) => (words_dot(&graph, &words, o.true_world, true), words_dot(&graph, &words, o.true_world, false)),
+    let (dot, picture_dot) = if no_picture.is_some() {
+        (String::new(), String::new())
+    } else {
+        let words = o.words.as_ref().map(|_| words.as_slice());
+        let options = DotOptions { words, true_world: o.true_world, legend: true };
+        (graph.to_dot_with(&options), graph.to_dot_with(&DotOptions { legend: false, ..options }))
     };
     Ok(ViewData {
         perspective: chain,
@@ -434,122 +371,7 @@ fn view(o: &mut Opened, chain: Vec<String>) -> Result<ViewData, Error> {
     })
 }
 
-/// Text for a Graphviz HTML-like label: `&<>"'` as entities, control characters as spaces.
-fn html_text(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c if c.is_control() => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// `s` broken into lines of at most about `width` characters, at spaces.
-fn wrap(s: &str, width: usize) -> Vec<String> {
-    let mut lines = Vec::new();
-    let mut line = String::new();
-    for word in s.split_whitespace() {
-        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-            lines.push(std::mem::take(&mut line));
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(word);
-    }
-    if !line.is_empty() || lines.is_empty() {
-        lines.push(line);
-    }
-    lines
-}
-
-/// Background of a constraint that is not in every world's knowledge base.
-const DIFFERS_BG: &str = "#fff0b3";
-/// Width of a constraint's lines in a world's box, in characters.
-const WORDS_WIDTH: usize = 40;
-
-/// The picture of a case's state as Graphviz DOT: each world a box (an
-/// HTML-like table) listing its constraints in the case's words, the ones
-/// that differ between worlds marked `*` on a yellow ground, designated
-/// worlds bold, the true world named; arrows as in `src/view/dot.rs`.
-fn words_dot(graph: &ModelGraph, words: &[Vec<String>], true_world: Option<usize>, legend: bool) -> String {
-    let mut out = String::from("digraph model {\n  rankdir=LR;\n  node [shape=plain, fontname=\"Helvetica\", fontsize=12];\n  edge [fontname=\"Helvetica\", fontsize=11];\n");
-    for w in &graph.worlds {
-        let mut rows = String::new();
-        let mut head = format!("<B>{}</B>", html_text(&w.name));
-        if Some(w.index) == true_world {
-            head.push_str("<BR/><FONT POINT-SIZE=\"10\" COLOR=\"#1e7b34\">the true world</FONT>");
-        }
-        let _ = write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{head}</TD></TR>");
-        let mut hidden = 0;
-        let mut shown = 0;
-        for (i, c) in w.constraints.iter().enumerate() {
-            if c.kind == "encoding" && !c.differs {
-                hidden += 1;
-                continue;
-            }
-            shown += 1;
-            let said = words.get(w.index).and_then(|ws| ws.get(i)).cloned().unwrap_or_else(|| c.text.clone());
-            let text = match &c.name {
-                Some(n) => format!("{n}: {said}"),
-                None => said,
-            };
-            let text = if c.differs { format!("* {text}") } else { text };
-            let lines: Vec<String> = wrap(&text, WORDS_WIDTH).iter().map(|l| html_text(l)).collect();
-            let bg = if c.differs { format!(" BGCOLOR=\"{DIFFERS_BG}\"") } else { String::new() };
-            let _ = write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\"{bg}>{}</TD></TR>", lines.join("<BR/>"));
-        }
-        if shown == 0 {
-            rows.push_str("<TR><TD ALIGN=\"LEFT\"><I>no constraints</I></TD></TR>");
-        }
-        if hidden > 0 {
-            let s = if hidden == 1 { "" } else { "s" };
-            let _ = write!(
-                rows,
-                "<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#666666\" POINT-SIZE=\"10\">+ {hidden} plan constraint{s}</FONT></TD></TR>"
-            );
-        }
-        if !w.consistent {
-            rows.push_str("<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#a12a2a\">inconsistent: the plan has failed here</FONT></TD></TR>");
-        }
-        let border = if w.designated { 3 } else { 1 };
-        let _ = writeln!(
-            out,
-            "  w{} [label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
-            w.index
-        );
-    }
-    for e in &graph.edges {
-        let name = graph.agents.get(e.agent).map_or("?", String::as_str);
-        let colour = agent_colour(e.agent);
-        let dir = if e.kind == EdgeKind::EquallyPlausible { ", dir=both" } else { "" };
-        let _ = writeln!(
-            out,
-            "  w{} -> w{} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\", penwidth=1.5{dir}];",
-            e.from,
-            e.to,
-            dot_escape(name)
-        );
-    }
-    if legend {
-        let lines: String = graph.legend.iter().map(|l| format!("{}\\l", dot_escape(l))).collect();
-        let _ = writeln!(
-            out,
-            "  labelloc=b;\n  labeljust=l;\n  fontsize=10;\n  fontname=\"Helvetica\";\n  label=\"{lines}\";"
-        );
-    }
-    out.push_str("}\n");
-    out
-}
-
-fn agents_data(language: &Language, words: Option<&Words>) -> Vec<AgentData> {
+fn agents_data(language: &Language, words: Option<&StateWords>) -> Vec<AgentData> {
     language
         .agents()
         .iter()
@@ -614,9 +436,9 @@ pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
     reply(perspective_names(&perspective).and_then(|chain| {
         with_model(handle, |o| {
             let m = &mut o.model;
-            let View { agents, state, .. } = view_state(m, &chain)?;
+            let view = Perspective::along(&m.language, &m.state, &chain)?;
             let parsed = parse_formula_at(&formula, &mut m.language, "formula")?;
-            let reading = agents.iter().rev().fold(parsed.clone(), |f, &a| f.believed_by(a));
+            let (reading, state) = (view.reading(&parsed), view.state);
             let model = m.state.model();
             let ext = Truth::new(model).extension(&m.language, &mut m.reasoner, &parsed);
             let worlds = (0..model.len()).map(|w| WorldTruth {
@@ -727,88 +549,6 @@ pub fn open_models() -> usize {
 
 // ------------------------------------------------------------ cases --
 
-#[derive(Serialize)]
-struct CaseAgent {
-    /// Name in formulas (`R`).
-    name: String,
-    /// Name for people (`Robot`).
-    label: String,
-    colour: &'static str,
-}
-
-#[derive(Serialize)]
-struct CaseCheck {
-    formula: String,
-    expect: bool,
-    actual: bool,
-    why: Option<String>,
-}
-
-#[derive(Serialize)]
-struct CaseInfo {
-    id: String,
-    name: String,
-    family: String,
-    description: Vec<String>,
-    expected_behaviour: Option<String>,
-    agents: Vec<CaseAgent>,
-    /// The ego's name in formulas.
-    ego: String,
-    /// Named constraints: `{name, label, text}`.
-    constraints: Vec<NamedConstraint>,
-    checks: Vec<CaseCheck>,
-}
-
-#[derive(Serialize)]
-struct NamedConstraint {
-    name: String,
-    label: Option<String>,
-    text: String,
-}
-
-fn case_info_of(case: &mut Case) -> CaseInfo {
-    let results = case.run_checks();
-    let checks = case
-        .checks
-        .iter()
-        .zip(results)
-        .map(|(c, r)| CaseCheck { formula: c.text.clone(), expect: c.expect, actual: r.actual, why: c.why.clone() })
-        .collect();
-    let language = &case.language;
-    let constraints = (0..language.constraint_count() as u32)
-        .map(ConstraintId)
-        .filter_map(|c| {
-            let info = language.constraint(c);
-            let name = info.name.clone()?;
-            Some(NamedConstraint {
-                name,
-                label: info.label.clone(),
-                text: info.expr.display(language.vocabulary()).to_string(),
-            })
-        })
-        .collect();
-    CaseInfo {
-        id: case.id.clone(),
-        name: case.name.clone(),
-        family: case.family.clone(),
-        description: case.description.clone(),
-        expected_behaviour: case.expected_behaviour.clone(),
-        agents: language
-            .agents()
-            .iter()
-            .enumerate()
-            .map(|(a, n)| CaseAgent {
-                name: n.clone(),
-                label: case.text.agents.get(a).cloned().unwrap_or_else(|| n.clone()),
-                colour: agent_colour(a),
-            })
-            .collect(),
-        ego: language.agent_name(case.ego).to_string(),
-        constraints,
-        checks,
-    }
-}
-
 /// Check a case registry (`domains/index.json`): `{ok, families: [{id, name,
 /// description}], cases: [{id, family, file}]}`, or the error naming the field.
 #[wasm_bindgen]
@@ -825,7 +565,7 @@ pub fn case_index(text: String, file: Option<String>) -> JsValue {
 pub fn case_info(text: String, file: Option<String>, id: Option<String>) -> JsValue {
     let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| "case.json".to_string());
     let id = id.filter(|f| !f.is_empty()).unwrap_or_else(|| file.trim_end_matches(".json").to_string());
-    reply(load_case(&text, &file, &id).map(|mut c| case_info_of(&mut c)))
+    reply(load_case(&text, &file, &id).map(|mut c| CaseSummary::of(&mut c)))
 }
 
 /// The parameters of a random task as the page sends them (`docs/generator.md`).
@@ -921,7 +661,7 @@ pub fn generate_case(params: JsValue) -> JsValue {
 struct RunEntry {
     text: String,
     file: String,
-    case: CaseInfo,
+    case: CaseSummary,
     session: RunSession,
 }
 
@@ -991,46 +731,6 @@ fn team_of(c: &RunConfig, agents: &[String]) -> Result<Vec<AgentKind>, Error> {
         .collect()
 }
 
-/// How a constraint reads for people in a run's state.
-fn people_words(language: &Language, text: &CaseText, c: ConstraintId) -> String {
-    let info = language.constraint(c);
-    if info.kind == ConstraintKind::Execution {
-        fn time(e: &Expr) -> Option<crate::logic::TimePointId> {
-            match e {
-                Expr::Time(t) => Some(*t),
-                Expr::And(parts) => parts.iter().find_map(time),
-                _ => None,
-            }
-        }
-        if let Some(t) = time(&info.expr) {
-            if let Some(label) = text.time_points.get(t.0 as usize) {
-                return format!("done: {label}");
-            }
-        }
-    }
-    if info.kind == ConstraintKind::Encoding {
-        return info.expr.display(language.vocabulary()).to_string();
-    }
-    constraint_words(language, text, c)
-}
-
-fn words_for(sim: &Simulation, state: &State) -> Words {
-    let language = &sim.ws.language;
-    let mut constraints = HashMap::new();
-    for &kb in state.model().kbs() {
-        for &c in sim.ws.reasoner.constraints(kb) {
-            let text = language.constraint(c).expr.display(language.vocabulary()).to_string();
-            constraints.entry(text).or_insert_with(|| people_words(language, &sim.text, c));
-        }
-    }
-    Words {
-        constraints,
-        agents: sim.text.agents.clone(),
-        variables: sim.text.variables.clone(),
-        values: sim.text.values.clone(),
-    }
-}
-
 /// The progress callback as a `stop` closure for the searches.
 /// The progress callback `(done, total, steps, decision) → stop?` as the session's progress.
 fn progress_fn(progress: &JsValue) -> impl FnMut(Progress) -> bool + '_ {
@@ -1057,7 +757,7 @@ extern "C" {
 impl RunEntry {
     fn new(text: String, file: String, id: String, config: &RunConfig) -> Result<RunEntry, Error> {
         let mut case = load_case(&text, &file, &id)?;
-        let info = case_info_of(&mut case);
+        let info = CaseSummary::of(&mut case);
         let team = team_of(config, case.language.agents())?;
         let session = RunSession::new(case, &team, run_options(config)?)?;
         Ok(RunEntry { text, file, case: info, session })
@@ -1067,7 +767,7 @@ impl RunEntry {
 #[derive(Serialize)]
 struct RunData<'a> {
     handle: u32,
-    case: &'a CaseInfo,
+    case: &'a CaseSummary,
     /// The team, by agent: `epike`, `pike` or `human`.
     team: &'a [AgentKind],
     /// The seed as a decimal string (exact beyond 2^53).
@@ -1436,7 +1136,8 @@ pub fn run_state(handle: u32, spec: JsValue) -> JsValue {
                 }
                 other => return Err(Error::invalid("of", format!("{other:?} is not truth, agent or node"))),
             };
-            let words = words_for(run.session.sim(), &state);
+            let sim = run.session.sim();
+            let words = StateWords::of(&sim.ws.language, &sim.ws.reasoner, &sim.text, &state);
             let file = write_model(
                 &run.session.sim().ws.language,
                 &run.session.sim().ws.reasoner,
@@ -1499,9 +1200,9 @@ fn decorate_node(run: &RunEntry, tree: &Tree, view: NodeView) -> TreeNodeData {
         (Some(act), Some(a)) => Some(act_words(&run.session.sim().ws.language, &run.session.sim().text, a, act)),
         _ => None,
     };
-    let mut chain = view.perspective.clone();
-    chain.dedup();
-    let chain_words = chain.iter().map(|a| format!("{} thinks", label_of(run, a))).collect::<Vec<_>>().join(" ");
+    let chain = chain_without_repeats(&view.perspective);
+    let labels: Vec<String> = chain.iter().map(|a| label_of(run, a)).collect();
+    let chain_words = chain_words(&labels);
     TreeNodeData { depth: n.depth, child_count: tree.children_of(view.id).len(), words, chain, chain_words, view }
 }
 

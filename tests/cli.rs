@@ -314,6 +314,18 @@ fn cli_show_case1_is_the_papers_figure_two_worlds_h_prefers_no_c1() {
     );
     assert_eq!(j["encoding"]["guards"], 4);
     assert_eq!(j["encoding"]["nogoods"], 0);
+    // The case's summary, in the shape the page's case_info gives (CaseSummary).
+    assert_eq!(j["agents"][0]["name"], "R");
+    assert_eq!(j["agents"][0]["label"], "Robot");
+    assert_eq!(j["agents"][0]["ego"], true);
+    assert_eq!(j["agents"][1]["ego"], false);
+    assert!(j["agents"][1]["colour"].as_str().unwrap().starts_with('#'));
+    assert_eq!(j["ego"], "R");
+    assert_eq!(j["constraints"][0]["name"], "C1");
+    assert_eq!(j["constraints"][0]["kind"], "task");
+    assert_eq!(j["constraints"][0]["text"], "container=mug & drink=coffee | container=glass & drink=juice");
+    let checks = j["checks"].as_array().unwrap();
+    assert!(!checks.is_empty() && checks.iter().all(|c| c["actual"] == c["expect"]), "{j}");
 
     let o = epike(&["show", &cases("breakfast/case1.json"), "--dot"], None);
     let dot = stdout(&o);

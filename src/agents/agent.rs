@@ -31,6 +31,27 @@ impl AgentKind {
             _ => None,
         }
     }
+
+    /// Every kind, in the order of the enum.
+    pub const ALL: [AgentKind; 3] = [AgentKind::Epike, AgentKind::Pike, AgentKind::Human];
+
+    /// The kind's one name on the wire and in records (`epike`, `pike`, `human`).
+    pub fn wire_name(self) -> &'static str {
+        match self {
+            AgentKind::Epike => "epike",
+            AgentKind::Pike => "pike",
+            AgentKind::Human => "human",
+        }
+    }
+
+    /// The kind for people (`EPike`, `Pike`, `human`).
+    pub fn label(self) -> &'static str {
+        match self {
+            AgentKind::Epike => "EPike",
+            AgentKind::Pike => "Pike",
+            AgentKind::Human => "human",
+        }
+    }
 }
 
 /// What an agent decided on one callback, and why.

@@ -12,4 +12,4 @@ pub use simulator::{
     run_team, Advance, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord,
     StepStates, DEFAULT_MAX_STEPS, MAX_PATIENCE, MAX_STEPS,
 };
-pub use words::{act_words, constraint_words, formula_words};
+pub use words::{act_words, constraint_words, formula_words, people_words, world_words, StateWords};

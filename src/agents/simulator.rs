@@ -30,6 +30,29 @@ pub enum Outcome {
     Hang,
 }
 
+impl Outcome {
+    /// Every outcome, in the order of the enum.
+    pub const ALL: [Outcome; 3] = [Outcome::Success, Outcome::Failure, Outcome::Hang];
+
+    /// The outcome's one name on the wire and in run records (`success`, `failure`, `hang`).
+    pub fn wire_name(self) -> &'static str {
+        match self {
+            Outcome::Success => "success",
+            Outcome::Failure => "failure",
+            Outcome::Hang => "hang",
+        }
+    }
+
+    /// The outcome for people (`Success`, `Failure`, `Nobody acts: unfinished`).
+    pub fn label(self) -> &'static str {
+        match self {
+            Outcome::Success => "Success",
+            Outcome::Failure => "Failure",
+            Outcome::Hang => "Nobody acts: unfinished",
+        }
+    }
+}
+
 /// Options of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct RunOptions {

@@ -1,11 +1,12 @@
 //! Cases: case files, their registry, the compact belief description,
-//! loaded cases, and the random task generator (`docs/algorithm.md`, "Cases").
+//! loaded cases, their summary, and the random task generator (`docs/algorithm.md`, "Cases").
 
 mod beliefs;
 mod case;
 mod case_file;
 mod generator;
 mod index;
+mod summary;
 
 pub use beliefs::{product, BeliefPiece, LocalModel, Opinion};
 pub use case::{Case, CaseText, Check, CheckResult};
@@ -15,3 +16,4 @@ pub use generator::{
     MAX_RANDOM_VARIABLES, MIN_RANDOM_DOMAIN, MIN_RANDOM_VARIABLES,
 };
 pub use index::{CaseEntry, CaseIndex, FamilyEntry};
+pub use summary::{CaseAgent, CaseCheck, CaseSummary, NamedConstraint};

@@ -126,15 +126,9 @@ pub(super) fn deadline<'a>(
     }))
 }
 
-/// Why a search stopped, in words (the JSON name with spaces).
+/// Why a search stopped, in words ([`StopReason::label`]).
 pub(super) fn stop_words(r: StopReason) -> &'static str {
-    match r {
-        StopReason::Iterations => "iterations",
-        StopReason::Deadline => "deadline",
-        StopReason::NodeLimit => "node limit",
-        StopReason::StorageLimit => "storage limit",
-        StopReason::Exhausted => "exhausted",
-    }
+    r.label()
 }
 
 /// The transcript and a summary of the decisions, for people.
@@ -146,11 +140,7 @@ fn run_text(case_name: &str, record: &RunRecord, agents: &[String], names: &[Str
         .iter()
         .enumerate()
         .map(|(i, k)| {
-            let kind = match k {
-                AgentKind::Epike => "EPike",
-                AgentKind::Pike => "Pike",
-                AgentKind::Human => "human",
-            };
+            let kind = k.label();
             format!("{} ({}) {kind}", agents[i], names[i])
         })
         .collect();

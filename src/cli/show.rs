@@ -7,7 +7,7 @@ use super::args::Args;
 use super::source::{index_path, load_any, Loaded};
 use super::{usage, Env, Failure, Format, Outcome};
 use epike::agents::act_words;
-use epike::cases::Case;
+use epike::cases::{Case, CaseSummary};
 use epike::error::ErrorKind;
 use epike::files::LoadedModel;
 use epike::logic::{ConstraintId, ConstraintKind, Expr, Language, TimePointId, VarId};
@@ -302,14 +302,11 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
     Ok(())
 }
 
-fn case_json(case: &Case, file: &str, f: &CaseFacts) -> Value {
+/// The case as one JSON object: its [`CaseSummary`] and everything else `show` prints.
+fn case_json(case: &Case, summary: &CaseSummary, file: &str, f: &CaseFacts) -> Value {
     let lang = &case.language;
     let voc = lang.vocabulary();
     let text = &case.text;
-    let agents: Vec<Value> = lang
-        .agent_ids()
-        .map(|a| json!({"id": lang.agent_name(a), "name": text.agent(a), "ego": a == case.ego}))
-        .collect();
     let variables: Vec<Value> = voc
         .variables()
         .iter()
@@ -345,13 +342,6 @@ fn case_json(case: &Case, file: &str, f: &CaseFacts) -> Value {
             })
         })
         .collect();
-    let constraints: Vec<Value> = named_constraints(lang)
-        .into_iter()
-        .map(|c| {
-            let info = lang.constraint(c);
-            json!({"name": info.name, "constraint": info.expr.display(voc).to_string(), "label": info.label})
-        })
-        .collect();
     let encoding: Vec<String> =
         case.library.encoding().iter().map(|&c| lang.constraint(c).expr.display(voc).to_string()).collect();
     let history: Vec<Value> = case
@@ -382,21 +372,15 @@ fn case_json(case: &Case, file: &str, f: &CaseFacts) -> Value {
             })
         })
         .collect();
-    let checks: Vec<Value> =
-        case.checks.iter().map(|c| json!({"formula": c.text, "expect": c.expect, "why": c.why})).collect();
-    json!({
-        "id": case.id,
-        "file": file,
-        "name": case.name,
-        "family": case.family,
-        "description": case.description,
-        "expected_behaviour": case.expected_behaviour,
-        "agents": agents,
-        "ego": lang.agent_name(case.ego),
+    let mut out = match serde_json::to_value(summary) {
+        Ok(Value::Object(m)) => m,
+        _ => serde_json::Map::new(),
+    };
+    out.insert("file".into(), json!(file));
+    let more = json!({
         "variables": variables,
         "time_points": time_points,
         "orderings": orderings,
-        "constraints": constraints,
         "encoding": {"guards": f.guards, "nogoods": f.nogoods, "constraints": encoding},
         "history": history,
         "true_world": case.initial.model().name(f.truth),
@@ -404,8 +388,11 @@ fn case_json(case: &Case, file: &str, f: &CaseFacts) -> Value {
         "feasible_subplans_more_than": if f.too_many { json!(MAX_SUBPLANS) } else { Value::Null },
         "model": f.graph,
         "perspectives": perspectives,
-        "checks": checks,
-    })
+    });
+    if let Value::Object(m) = more {
+        out.extend(m);
+    }
+    Value::Object(out)
 }
 
 /// Run `epike show` with the arguments after the command name.
@@ -426,7 +413,8 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
                 Format::Text => case_text(&case, &file, &f),
                 Format::Dot => f.graph.to_dot(),
                 Format::Json => {
-                    let mut s = serde_json::to_string_pretty(&case_json(&case, &file, &f))
+                    let summary = CaseSummary::of(&mut case);
+                    let mut s = serde_json::to_string_pretty(&case_json(&case, &summary, &file, &f))
                         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
                     s.push('\n');
                     s

@@ -51,12 +51,7 @@ decision that needed no search).
 const DEFAULT_MAX_NODES: u64 = 200;
 
 fn kind_name(k: NodeKind) -> &'static str {
-    match k {
-        NodeKind::RootDecision => "root decision",
-        NodeKind::Split => "split",
-        NodeKind::Predict => "predict",
-        NodeKind::Decision => "decision",
-    }
+    k.label()
 }
 
 /// The shown nodes as an indented outline, depth first.

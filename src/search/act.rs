@@ -23,6 +23,34 @@ pub enum ActKind {
     Intent,
 }
 
+impl ActKind {
+    /// Every kind, in the order a decision node expands them.
+    pub const ALL: [ActKind; 5] =
+        [ActKind::Execution, ActKind::Noop, ActKind::Explanation, ActKind::Question, ActKind::Intent];
+
+    /// The kind's one name on the wire (`execution`, `noop`, `explanation`, `question`, `intent`).
+    pub fn wire_name(self) -> &'static str {
+        match self {
+            ActKind::Execution => "execution",
+            ActKind::Noop => "noop",
+            ActKind::Explanation => "explanation",
+            ActKind::Question => "question",
+            ActKind::Intent => "intent",
+        }
+    }
+
+    /// The kind for people, as a verb (`Do`, `Wait`, `Tell`, `Ask`, `Announce`).
+    pub fn label(self) -> &'static str {
+        match self {
+            ActKind::Execution => "Do",
+            ActKind::Noop => "Wait",
+            ActKind::Explanation => "Tell",
+            ActKind::Question => "Ask",
+            ActKind::Intent => "Announce",
+        }
+    }
+}
+
 /// What an agent does.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Act {

@@ -32,6 +32,31 @@ pub enum Goal {
     ExplainSuccess,
 }
 
+impl Goal {
+    /// Every goal, in the order of the enum.
+    pub const ALL: [Goal; 4] = [Goal::SearchAction, Goal::ExplainFailure, Goal::AskIfFailure, Goal::ExplainSuccess];
+
+    /// The goal's one name on the wire and in run records (`SearchAction`, …: the subroutine's name).
+    pub fn wire_name(self) -> &'static str {
+        match self {
+            Goal::SearchAction => "SearchAction",
+            Goal::ExplainFailure => "ExplainFailure",
+            Goal::AskIfFailure => "AskIfFailure",
+            Goal::ExplainSuccess => "ExplainSuccess",
+        }
+    }
+
+    /// What the subroutine does, for people ("looking for the best next action").
+    pub fn label(self) -> &'static str {
+        match self {
+            Goal::SearchAction => "looking for the best next action",
+            Goal::ExplainFailure => "explaining that the task failed",
+            Goal::AskIfFailure => "asking whether the task failed",
+            Goal::ExplainSuccess => "telling that the task succeeded",
+        }
+    }
+}
+
 /// The configuration of one search.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct MctsConfig {

@@ -33,6 +33,39 @@ pub enum StopReason {
     Exhausted,
 }
 
+impl StopReason {
+    /// Every reason, in the order of the enum.
+    pub const ALL: [StopReason; 5] = [
+        StopReason::Iterations,
+        StopReason::Deadline,
+        StopReason::NodeLimit,
+        StopReason::StorageLimit,
+        StopReason::Exhausted,
+    ];
+
+    /// The reason's one name on the wire and in run records (`iterations`, `node_limit`, …).
+    pub fn wire_name(self) -> &'static str {
+        match self {
+            StopReason::Iterations => "iterations",
+            StopReason::Deadline => "deadline",
+            StopReason::NodeLimit => "node_limit",
+            StopReason::StorageLimit => "storage_limit",
+            StopReason::Exhausted => "exhausted",
+        }
+    }
+
+    /// The reason for people (the wire name with spaces: `node limit`).
+    pub fn label(self) -> &'static str {
+        match self {
+            StopReason::Iterations => "iterations",
+            StopReason::Deadline => "deadline",
+            StopReason::NodeLimit => "node limit",
+            StopReason::StorageLimit => "storage limit",
+            StopReason::Exhausted => "exhausted",
+        }
+    }
+}
+
 /// One of the root's actions with its score and visits: why the agent chose.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct RootAction {

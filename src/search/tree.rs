@@ -23,6 +23,31 @@ pub enum NodeKind {
     Decision,
 }
 
+impl NodeKind {
+    /// Every kind, in the order of the enum.
+    pub const ALL: [NodeKind; 4] = [NodeKind::RootDecision, NodeKind::Split, NodeKind::Predict, NodeKind::Decision];
+
+    /// The kind's one name on the wire (`root_decision`, `split`, `predict`, `decision`).
+    pub fn wire_name(self) -> &'static str {
+        match self {
+            NodeKind::RootDecision => "root_decision",
+            NodeKind::Split => "split",
+            NodeKind::Predict => "predict",
+            NodeKind::Decision => "decision",
+        }
+    }
+
+    /// The kind for people (`root decision`, `split`, `predict`, `decision`).
+    pub fn label(self) -> &'static str {
+        match self {
+            NodeKind::RootDecision => "root decision",
+            NodeKind::Split => "split",
+            NodeKind::Predict => "predict",
+            NodeKind::Decision => "decision",
+        }
+    }
+}
+
 /// How a split node hangs below its decision node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]

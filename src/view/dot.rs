@@ -2,6 +2,9 @@
 //! bases, designated worlds bold, one colour per agent, `dir=both` for
 //! equally plausible worlds (the legend of the paper's Figure 1,
 //! "Background"). Every user string is escaped for DOT's quoted strings.
+//! One writer, with [`DotOptions`]: the formulas (`epike show --dot`), or
+//! people's words per world with the true world named (the page's pictures
+//! of a run's states), with or without the legend.
 //!
 //! The picture grows linearly with the model (`docs/formats.md`, "Limits"):
 //! a world's box lists at most `MAX_BOX_LINES` (12) constraints, a line or a
@@ -57,20 +60,152 @@ pub fn escape(s: &str) -> String {
     out
 }
 
+/// Text for a Graphviz HTML-like label: `&<>"'` as entities, control characters as spaces.
+pub fn html_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `s` broken into lines of at most about `width` characters, at spaces.
+pub fn wrap(s: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in s.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// Background of a constraint that is not in every world's knowledge base (words pictures).
+const DIFFERS_BG: &str = "#fff0b3";
+/// Width of a constraint's lines in a world's box of a words picture, in characters.
+const WORDS_WIDTH: usize = 40;
+
+/// How to draw a [`ModelGraph`] as DOT.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DotOptions<'a> {
+    /// People's words of each world's constraints, in the graph's order
+    /// ([`crate::agents::world_words`]): each world a table of them, the ones
+    /// that differ between worlds marked `*` on a yellow ground. `None`: the
+    /// constraints as formulas.
+    pub words: Option<&'a [Vec<String>]>,
+    /// The true world, named in its box (words pictures only).
+    pub true_world: Option<usize>,
+    /// Write the legend under the picture (the page draws its own).
+    pub legend: bool,
+}
+
+impl Default for DotOptions<'_> {
+    fn default() -> Self {
+        DotOptions { words: None, true_world: None, legend: true }
+    }
+}
+
 impl ModelGraph {
-    /// The picture as a Graphviz `digraph` (render with `dot -Tsvg`).
+    /// The picture as a Graphviz `digraph` (render with `dot -Tsvg`), with its legend.
     pub fn to_dot(&self) -> String {
+        self.to_dot_with(&DotOptions::default())
+    }
+
+    /// The picture as a Graphviz `digraph`, drawn as `options` say.
+    pub fn to_dot_with(&self, options: &DotOptions<'_>) -> String {
         let mut out = String::new();
         // Writing to a String cannot fail.
-        let _ = self.write_dot(&mut out);
+        let _ = self.write_dot(options, &mut out);
         out
     }
 
-    fn write_dot(&self, out: &mut String) -> std::fmt::Result {
+    /// One world's box in a words picture: an HTML-like table.
+    fn write_words_world(
+        &self,
+        w: &super::model_graph::WorldNode,
+        words: &[Vec<String>],
+        true_world: Option<usize>,
+        out: &mut String,
+    ) -> std::fmt::Result {
+        let mut rows = String::new();
+        let mut head = format!("<B>{}</B>", html_text(&w.name));
+        if Some(w.index) == true_world {
+            head.push_str("<BR/><FONT POINT-SIZE=\"10\" COLOR=\"#1e7b34\">the true world</FONT>");
+        }
+        write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{head}</TD></TR>")?;
+        let (mut hidden, mut shown) = (0, 0);
+        for (i, c) in w.constraints.iter().enumerate() {
+            if c.kind == "encoding" && !c.differs {
+                hidden += 1;
+                continue;
+            }
+            shown += 1;
+            let said = words.get(w.index).and_then(|ws| ws.get(i)).cloned().unwrap_or_else(|| c.text.clone());
+            let text = match &c.name {
+                Some(n) => format!("{n}: {said}"),
+                None => said,
+            };
+            let text = if c.differs { format!("* {text}") } else { text };
+            let lines: Vec<String> = wrap(&text, WORDS_WIDTH).iter().map(|l| html_text(l)).collect();
+            let bg = if c.differs { format!(" BGCOLOR=\"{DIFFERS_BG}\"") } else { String::new() };
+            write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\"{bg}>{}</TD></TR>", lines.join("<BR/>"))?;
+        }
+        if shown == 0 {
+            rows.push_str("<TR><TD ALIGN=\"LEFT\"><I>no constraints</I></TD></TR>");
+        }
+        if hidden > 0 {
+            let s = if hidden == 1 { "" } else { "s" };
+            write!(
+                rows,
+                "<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#666666\" POINT-SIZE=\"10\">+ {hidden} plan constraint{s}</FONT></TD></TR>"
+            )?;
+        }
+        if !w.consistent {
+            rows.push_str("<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#a12a2a\">inconsistent: the plan has failed here</FONT></TD></TR>");
+        }
+        let border = if w.designated { 3 } else { 1 };
+        writeln!(
+            out,
+            "  w{} [label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
+            w.index
+        )
+    }
+
+    fn write_dot(&self, options: &DotOptions<'_>, out: &mut String) -> std::fmt::Result {
         writeln!(out, "digraph model {{")?;
         writeln!(out, "  rankdir=LR;")?;
-        writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
-        writeln!(out, "  edge [fontname=\"Helvetica\"];")?;
+        if let Some(words) = options.words {
+            writeln!(out, "  node [shape=plain, fontname=\"Helvetica\", fontsize=12];")?;
+            writeln!(out, "  edge [fontname=\"Helvetica\", fontsize=11];")?;
+            for w in &self.worlds {
+                self.write_words_world(w, words, options.true_world, out)?;
+            }
+        } else {
+            writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
+            writeln!(out, "  edge [fontname=\"Helvetica\"];")?;
+            self.write_formula_worlds(out)?;
+        }
+        self.write_arrows(options, out)
+    }
+
+    /// Every world's box listing its constraints as formulas.
+    fn write_formula_worlds(&self, out: &mut String) -> std::fmt::Result {
         for w in &self.worlds {
             let mut label = escape(&cut(&w.name));
             label.push_str("\\n");
@@ -118,6 +253,11 @@ impl ModelGraph {
             }
             writeln!(out, "  w{} [{attrs}];", w.index)?;
         }
+        Ok(())
+    }
+
+    /// The arrows (through junction dots where many join two rank levels) and the legend.
+    fn write_arrows(&self, options: &DotOptions<'_>, out: &mut String) -> std::fmt::Result {
         // Adjacent rank levels joined by many arrows: (agent, class, rank of the less plausible level).
         let mut place = vec![Vec::new(); self.orders.len()];
         let mut junctions = Vec::new();
@@ -147,9 +287,10 @@ impl ModelGraph {
             }
             let colour = agent_colour(e.agent);
             let dir = if e.kind == EdgeKind::EquallyPlausible { ", dir=both" } else { "" };
+            let pen = if options.words.is_some() { ", penwidth=1.5" } else { "" };
             writeln!(
                 out,
-                "  w{} -> w{} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\"{dir}];",
+                "  w{} -> w{} [label=\"{}\", color=\"{colour}\", fontcolor=\"{colour}\"{pen}{dir}];",
                 e.from,
                 e.to,
                 agent_name(e.agent)
@@ -170,16 +311,23 @@ impl ModelGraph {
                 )?;
             }
         }
-        let mut legend: String = self.legend.iter().map(|l| format!("{}\\l", escape(l))).collect();
+        let lines: &[String] = if options.legend { &self.legend } else { &[] };
+        let mut legend: String = lines.iter().map(|l| format!("{}\\l", escape(l))).collect();
         // A picture drawn without its legend (the page draws its own) gets no line about dots either.
-        if !junctions.is_empty() && !self.legend.is_empty() {
+        if !junctions.is_empty() && !lines.is_empty() {
             legend.push_str(&format!(
                 "Arrows through a dot (more than {JUNCTION_ABOVE} between two rank levels): every world with a line into the dot finds every world the dot points to strictly more plausible.\\l"
             ));
         }
+        if options.words.is_some() && !options.legend {
+            return writeln!(out, "}}");
+        }
         writeln!(out, "  labelloc=b;")?;
         writeln!(out, "  labeljust=l;")?;
         writeln!(out, "  fontsize=10;")?;
+        if options.words.is_some() {
+            writeln!(out, "  fontname=\"Helvetica\";")?;
+        }
         writeln!(out, "  label=\"{legend}\";")?;
         writeln!(out, "}}")
     }
@@ -191,6 +339,34 @@ mod tests {
     use crate::files::load_model;
 
     const FIGURE1: &str = include_str!("../../domains/models/figure1.json");
+
+    #[test]
+    fn dot_with_words_names_the_true_world_and_marks_differing_constraints() {
+        let mut m = load_model(FIGURE1, "figure1.json").unwrap();
+        let graph = ModelGraph::new(&m.language, &mut m.reasoner, &m.state);
+        let words: Vec<Vec<String>> =
+            graph.worlds.iter().map(|w| w.constraints.iter().map(|_| "p & q <b>".to_string()).collect()).collect();
+        let with = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: Some(0), legend: true });
+        assert!(with.contains("shape=plain"), "{with}");
+        assert!(with.contains("the true world"), "{with}");
+        assert!(with.contains(&format!("BGCOLOR=\"{DIFFERS_BG}\">* P: p &amp; q &lt;b&gt;</TD>")), "{with}");
+        assert!(with.contains("<I>no constraints</I>"), "{with}");
+        assert!(with.contains("penwidth=1.5"), "{with}");
+        assert!(with.contains("label=\"") && with.contains("labelloc=b"), "the legend is written");
+        let without = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: None, legend: false });
+        assert!(!without.contains("the true world") && !without.contains("labelloc"), "{without}");
+        // The formula picture without its legend keeps an empty label.
+        let bare = graph.to_dot_with(&DotOptions { legend: false, ..DotOptions::default() });
+        assert!(bare.contains("  label=\"\";"), "{bare}");
+        assert_eq!(graph.to_dot(), graph.to_dot_with(&DotOptions::default()));
+    }
+
+    #[test]
+    fn wrap_breaks_at_spaces_and_html_text_escapes() {
+        assert_eq!(wrap("a bb ccc dddd", 6), ["a bb", "ccc", "dddd"]);
+        assert_eq!(wrap("", 6), [""]);
+        assert_eq!(html_text("<a&'\"\n>"), "&lt;a&amp;&#39;&quot; &gt;");
+    }
 
     #[test]
     fn dot_escape_quotes_backslashes_and_newlines() {

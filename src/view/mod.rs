@@ -1,14 +1,16 @@
 //! Pictures of states as plain data, built and tested natively: the model
 //! graph of the paper's Figure 1 legend ("Background"), its Graphviz DOT, and
-//! a text rendering for terminals.
+//! a text rendering for terminals, and perspectives ("Robot thinks Human thinks").
 
 mod dot;
 mod model_graph;
 mod model_text;
+mod perspective;
 
-pub use dot::{agent_colour, escape as dot_escape};
+pub use dot::{agent_colour, escape as dot_escape, html_text, wrap, DotOptions};
 pub use model_graph::{kind_name, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode};
 pub use model_text::{model_text, worlds_text};
+pub use perspective::{chain_without_repeats, chain_words, Perspective};
 
 /// Most worlds a picture of a model is drawn for: beyond it a layout is
 /// unreadable (and Graphviz in the page runs out of memory near a thousand

@@ -85,13 +85,7 @@ pub struct PlausibilityEdge {
 
 /// The name of a constraint kind in pictures and files.
 pub fn kind_name(kind: ConstraintKind) -> &'static str {
-    match kind {
-        ConstraintKind::Task => "task",
-        ConstraintKind::Intent => "intent",
-        ConstraintKind::Encoding => "encoding",
-        ConstraintKind::Execution => "execution",
-        ConstraintKind::Query => "query",
-    }
+    kind.wire_name()
 }
 
 impl ModelGraph {

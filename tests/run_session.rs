@@ -120,3 +120,66 @@ fn a_stopped_search_reports_its_progress_and_the_session_goes_on() {
     s.advance_to_end(&mut never).unwrap();
     assert_eq!(s.status(), &Status::Done);
 }
+
+/// A reader's copy of a run's lists, kept from [`epike::agents::RunChange`]s.
+#[derive(Default)]
+struct Copy {
+    steps: Vec<serde_json::Value>,
+    decisions: Vec<serde_json::Value>,
+    transcript: Vec<String>,
+    events: Vec<RunEvent>,
+}
+
+impl Copy {
+    fn take(&mut self, c: &epike::agents::RunChange<'_>) {
+        fn merge<T: Clone>(list: &mut Vec<T>, from: usize, new: &[T]) {
+            assert!(from <= list.len(), "a change starts past what the reader has");
+            list.truncate(from);
+            list.extend_from_slice(new);
+        }
+        let json = |x: &[_]| -> Vec<serde_json::Value> { x.iter().map(|v| serde_json::to_value(v).unwrap()).collect() };
+        merge(&mut self.steps, c.steps_from, &json(c.steps));
+        let decisions: Vec<serde_json::Value> = c.decisions.iter().map(|d| serde_json::to_value(d).unwrap()).collect();
+        merge(&mut self.decisions, c.decisions_from, &decisions);
+        merge(&mut self.transcript, c.transcript_from, c.transcript);
+        merge(&mut self.events, c.events_from, c.events);
+    }
+
+    fn is(&self, s: &RunSession) {
+        let r = s.sim().record();
+        assert_eq!(serde_json::to_value(&self.steps).unwrap(), serde_json::to_value(&r.steps).unwrap());
+        assert_eq!(serde_json::to_value(&self.decisions).unwrap(), serde_json::to_value(&r.decisions).unwrap());
+        assert_eq!(self.transcript, r.transcript);
+        assert_eq!(self.events, s.events());
+    }
+}
+
+#[test]
+fn a_reader_kept_up_by_changes_has_the_whole_record_even_after_going_back() {
+    let whole = played("breakfast/case1", 3);
+    let events = whole.events().to_vec();
+    let team = [AgentKind::Epike, AgentKind::Human];
+    let mut s = RunSession::new(case("breakfast/case1"), &team, options(3)).unwrap();
+    let mut cursor = epike::agents::RunCursor::default();
+    let mut copy = Copy::default();
+    copy.take(&s.change_since(&mut cursor));
+    // One event at a time, the reader told each time what changed.
+    for (i, _) in events.iter().enumerate() {
+        let mut fresh = RunSession::new(case("breakfast/case1"), &team, options(3)).unwrap();
+        fresh.replay(&events[..=i], None, &mut never).unwrap();
+        s = fresh;
+        copy.take(&s.change_since(&mut cursor));
+        copy.is(&s);
+    }
+    assert_eq!(s.sim().record(), whole.sim().record());
+    let nothing = s.change_since(&mut cursor);
+    assert!(nothing.steps.is_empty() && nothing.transcript.is_empty() && nothing.events.is_empty());
+    assert_eq!(nothing.outcome_label, nothing.outcome.label());
+    // Back to step 1: the change starts at 1 and the copy is cut there.
+    let fresh = || RunSession::new(case("breakfast/case1"), &team, options(3));
+    s.truncate(1, fresh, &mut never).unwrap();
+    let back = s.change_since(&mut cursor);
+    assert_eq!(back.steps_from, 1);
+    copy.take(&back);
+    copy.is(&s);
+}

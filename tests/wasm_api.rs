@@ -7,59 +7,67 @@
 //! Node is used. The values are read back with serde, as plain JSON — the
 //! shape the page sees.
 //!
-//! Natively, [`native::reference_run_records`] writes the run records of
-//! every registry case (EPike team and Pike team, a few seeds) to
-//! `target/determinism/records.json`; `tests/browser/determinism.test.mjs`
-//! checks that the wasm build gives exactly the same JSON.
+//! Natively, [`native::the_pages_loop_gives_the_clis_records`] checks that
+//! the loop the page drives (a `RunSession`, one step at a time or to the
+//! end) gives, for every registry case, both teams and a few seeds, the same
+//! record as `run_team` and byte for byte the JSON `epike run --json` prints;
+//! `tests/browser/determinism.test.mjs` checks the wasm build against the
+//! command line in the same way.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
-    use epike::agents::{run_team, AgentKind, RunOptions};
+    use epike::agents::{run_team, AgentKind, RunOptions, RunSession};
     use epike::cases::{load_case, CaseIndex};
     use std::path::PathBuf;
+    use std::process::Command;
 
     /// Iterations per decision of the reference runs.
     pub const ITERATIONS: u32 = 300;
     /// Seeds of the reference runs.
     pub const SEEDS: [u64; 2] = [0, 1];
 
-    fn target_dir() -> PathBuf {
-        std::env::var_os("CARGO_TARGET_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
-    }
-
     #[test]
-    fn reference_run_records() {
+    fn the_pages_loop_gives_the_clis_records() {
         let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
         let index_path = root.join("domains/index.json");
         let index = CaseIndex::read(&index_path).unwrap();
-        let mut out = Vec::new();
-        for entry in &index.cases {
+        let mut compared = 0;
+        for (n, entry) in index.cases.iter().enumerate() {
             let path = CaseIndex::path_of(&index_path, entry);
             let text = std::fs::read_to_string(&path).unwrap();
-            let agents = load_case(&text, &entry.file, &entry.id).unwrap().language.agents().len();
+            let load = || load_case(&text, &entry.file, &entry.id).unwrap();
+            let agents = load().language.agents().len();
             for kind in [AgentKind::Epike, AgentKind::Pike] {
                 let team = vec![kind; agents];
                 for seed in SEEDS {
-                    let case = load_case(&text, &entry.file, &entry.id).unwrap();
                     let options = RunOptions { iterations: ITERATIONS, seed, ..RunOptions::default() };
-                    let record = run_team(case, &team, options).unwrap();
-                    out.push(serde_json::json!({
-                        "case": entry.id,
-                        "file": entry.file,
-                        "team": team.iter().map(|k| format!("{k:?}").to_lowercase()).collect::<Vec<_>>(),
-                        "iterations": ITERATIONS,
-                        "seed": seed.to_string(),
-                        "record_json": serde_json::to_string_pretty(&record).unwrap(),
-                    }));
+                    let expected = run_team(load(), &team, options).unwrap();
+                    // The page's way: one step at a time, every tree kept.
+                    let mut stepwise = RunSession::new(load(), &team, options).unwrap();
+                    while !stepwise.sim().is_done() {
+                        stepwise.advance(&mut |_| false).unwrap();
+                    }
+                    assert_eq!(stepwise.sim().record(), &expected, "{} {kind:?} seed {seed}: stepwise", entry.id);
+                    let mut to_end = RunSession::new(load(), &team, options).unwrap();
+                    to_end.advance_to_end(&mut |_| false).unwrap();
+                    let json = serde_json::to_string_pretty(&to_end.into_record()).unwrap() + "\n";
+                    assert_eq!(json, serde_json::to_string_pretty(&expected).unwrap() + "\n");
+                    // The command line, for every third case (it is the same loop; this checks the printing).
+                    if n % 3 == 0 {
+                        let team_arg = vec![kind.wire_name(); agents].join(",");
+                        let out = Command::new(env!("CARGO_BIN_EXE_epike"))
+                            .current_dir(&root)
+                            .args(["run", &entry.id, "--team", &team_arg, "--seed", &seed.to_string()])
+                            .args(["--iterations", &ITERATIONS.to_string(), "--json"])
+                            .output()
+                            .unwrap();
+                        assert_eq!(String::from_utf8_lossy(&out.stdout), json, "{} {team_arg} seed {seed}", entry.id);
+                    }
+                    compared += 1;
                 }
             }
         }
-        assert!(out.len() >= 4 * index.cases.len());
-        let dir = target_dir().join("determinism");
-        std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join("records.json"), serde_json::to_string(&out).unwrap()).unwrap();
+        assert_eq!(compared, 4 * index.cases.len());
     }
 }
 
@@ -368,8 +376,52 @@ mod wasm_tests {
         r["handle"].as_u64().unwrap() as u32
     }
 
+    /// The whole record of a run, as `epike run --json` prints it.
+    fn record_json(h: u32) -> String {
+        let text = wasm::run_record_json(h);
+        assert!(!text.is_empty(), "run {h} is open");
+        text
+    }
+
     fn record(r: &Value) -> Value {
-        serde_json::from_str(r["record_json"].as_str().unwrap()).unwrap()
+        serde_json::from_str(&record_json(handle(r))).unwrap()
+    }
+
+    /// What a page keeps of a run: the lists rebuilt from every reply's `change`.
+    #[derive(Default)]
+    struct Follower {
+        lists: std::collections::BTreeMap<&'static str, Vec<Value>>,
+        outcome: Value,
+    }
+
+    impl Follower {
+        /// Take a run reply's change; the reply, for chaining.
+        fn take(&mut self, r: Value) -> Value {
+            assert_eq!(r["ok"], json!(true), "{r}");
+            let c = &r["change"];
+            for key in ["steps", "decisions", "transcript", "events"] {
+                let from = c[format!("{key}_from")].as_u64().expect("a _from index") as usize;
+                let list = self.lists.entry(key).or_default();
+                assert!(from <= list.len(), "{key}: the change starts past what was sent");
+                list.truncate(from);
+                list.extend(c[key].as_array().expect("a list").iter().cloned());
+            }
+            self.outcome = c["outcome"].clone();
+            r
+        }
+
+        /// The kept lists equal the run's whole record.
+        fn matches(&self, h: u32) {
+            let rec: Value = serde_json::from_str(&record_json(h)).unwrap();
+            for key in ["steps", "decisions", "transcript"] {
+                assert_eq!(json!(self.lists[key]), rec[key], "{key}: the page's copy differs from the record");
+            }
+            assert_eq!(self.outcome, rec["outcome"]);
+        }
+
+        fn events(&self) -> Value {
+            json!(self.lists["events"])
+        }
     }
 
     fn to_end(h: u32) -> Value {
@@ -392,7 +444,17 @@ mod wasm_tests {
         let rec = record(&end);
         assert_eq!(rec["outcome"], json!("success"), "{rec}");
         assert_eq!(rec["case"], json!("breakfast/case1"));
-        assert_eq!(wasm::run_record_json(h), end["record_json"].as_str().unwrap());
+        assert_eq!(end["change"]["outcome_label"], json!("Success"));
+        // The open reply and this one carry the whole run between them.
+        let mut page = Follower::default();
+        page.take(r.clone());
+        page.take(end.clone());
+        page.matches(h);
+        assert!(rec["transcript"].as_array().unwrap().len() > 1);
+        // Nothing new: an empty change.
+        let again = js(wasm::run_data_of(h));
+        assert_eq!(again["change"]["steps"], json!([]));
+        assert_eq!(again["change"]["steps_from"], end["steps"]);
         // One position per step and one at the start; every decision is at one position.
         let positions = end["positions"].as_array().unwrap();
         assert_eq!(positions.len(), end["steps"].as_u64().unwrap() as usize + 1);
@@ -415,37 +477,41 @@ mod wasm_tests {
         let whole =
             open(RUN_CASE1_FIRST, "breakfast/case1_container_first", &["epike", "epike"], 3, JsValue::UNDEFINED);
         let whole_end = to_end(handle(&whole));
-        let expected = whole_end["record_json"].as_str().unwrap().to_string();
+        let expected = record_json(handle(&whole));
         assert!(whole_end["steps"].as_u64().unwrap() >= 2, "{expected}");
 
         // One step at a time, with pictures and formulas asked for in between: the same record.
         let r = open(RUN_CASE1_FIRST, "breakfast/case1_container_first", &["epike", "epike"], 3, JsValue::UNDEFINED);
         let h = handle(&r);
-        let mut last = r;
+        let mut page = Follower::default();
+        let mut last = page.take(r);
         while last["done"] != json!(true) {
-            last = js(wasm::run_advance(h, false, JsValue::UNDEFINED));
-            assert_eq!(last["ok"], json!(true), "{last}");
+            last = page.take(js(wasm::run_advance(h, false, JsValue::UNDEFINED)));
             let s = js(wasm::run_state(h, jsv(&json!({"of": "truth"}))));
             assert_eq!(s["ok"], json!(true), "{s}");
             let m = s["handle"].as_u64().unwrap() as u32;
             assert_eq!(eval(m, "B[R] in(mug & coffee) | sat(glass & juice)", JsValue::UNDEFINED)["ok"], json!(true));
             wasm::drop_model(m);
         }
-        assert_eq!(last["record_json"].as_str().unwrap(), expected);
+        assert_eq!(record_json(h), expected);
+        page.matches(h);
 
         // Replayed from its events in a fresh run: the same record.
-        let events = jsv(&last["events"]);
+        let events = jsv(&page.events());
         let again = open(RUN_CASE1_FIRST, "breakfast/case1_container_first", &["epike", "epike"], 3, events);
-        assert_eq!(again["record_json"].as_str().unwrap(), expected);
-        assert_eq!(again["events"], last["events"]);
+        assert_eq!(record_json(handle(&again)), expected);
+        assert_eq!(again["change"]["events"], page.events());
 
         // Back to step 1 for good, then on to the end: the same record again.
-        let t = js(wasm::run_truncate(h, 1, JsValue::UNDEFINED));
-        assert_eq!(t["ok"], json!(true), "{t}");
+        let t = page.take(js(wasm::run_truncate(h, 1, JsValue::UNDEFINED)));
         assert_eq!(t["steps"], json!(1));
         assert_eq!(t["done"], json!(false));
+        assert_eq!(t["change"]["steps_from"], json!(1), "the page keeps step 1 and drops the rest");
         assert_eq!(record(&t)["steps"].as_array().unwrap().len(), 1);
-        assert_eq!(to_end(h)["record_json"].as_str().unwrap(), expected);
+        page.matches(h);
+        page.take(to_end(h));
+        assert_eq!(record_json(h), expected);
+        page.matches(h);
         for x in [&whole, &again] {
             wasm::close_run(handle(x));
         }
@@ -567,10 +633,14 @@ mod wasm_tests {
         let end = to_end(h);
         let rec = record(&end);
         assert!(rec["transcript"].as_array().unwrap().iter().any(|l| l.as_str().unwrap().contains("Pick up the mug")));
-        // The events replay the person's moves.
-        let events = jsv(&end["events"]);
-        let again = open(RUN_CASE1, "breakfast/case1", &["epike", "me"], 0, events);
-        assert_eq!(again["record_json"], end["record_json"]);
+        // The events replay the person's moves (the open reply carries them all).
+        let mut page = Follower::default();
+        for reply in [&r, &turn, &acted, &end] {
+            page.take(reply.clone());
+        }
+        page.matches(h);
+        let again = open(RUN_CASE1, "breakfast/case1", &["epike", "me"], 0, jsv(&page.events()));
+        assert_eq!(record_json(handle(&again)), record_json(h));
         // Waiting ends the run.
         let w = open(RUN_CASE1, "breakfast/case1", &["epike", "me"], 0, JsValue::UNDEFINED);
         let wh = handle(&w);
@@ -673,6 +743,25 @@ mod wasm_tests {
         let broken = RUN_CASE1.replace("\"ego\": \"R\"", "\"ego\": \"Q\"");
         let e = js(wasm::decide(broken, Some("mine.json".into()), None, JsValue::UNDEFINED));
         assert_eq!(e["error"]["location"], json!("mine.json: ego"), "{e}");
+    }
+
+    #[wasm_bindgen_test]
+    fn limits_and_labels_come_from_the_core() {
+        let l = js(wasm::limits());
+        assert_eq!(l["ok"], json!(true));
+        assert_eq!(l["run"]["defaults"]["iterations"], json!(1000));
+        assert_eq!(l["run"]["max_steps"][1], json!(1000));
+        assert_eq!(l["random"]["knowers"][0], json!("random"));
+        assert_eq!(l["labels"]["outcome"]["hang"], json!("Nobody acts: unfinished"));
+        assert_eq!(l["labels"]["goal"]["SearchAction"], json!("looking for the best next action"));
+        assert_eq!(l["labels"]["act_kind"]["explanation"], json!("Tell"));
+        let p = js(wasm::random_task_of_id("random/v8-d3-o14-c8-diff3-kego-s18446744073709551615".into()));
+        assert_eq!(p["ok"], json!(true), "{p}");
+        assert_eq!((p["variables"].clone(), p["knower"].clone()), (json!(8), json!("ego")));
+        assert_eq!(p["seed"], json!("18446744073709551615"));
+        let bad = js(wasm::random_task_of_id("random/v99-d3-o14-c8-diff3-s0".into()));
+        assert_eq!(bad["ok"], json!(false));
+        assert!(bad["error"]["message"].as_str().unwrap().contains("v99"), "{bad}");
     }
 
     #[wasm_bindgen_test]

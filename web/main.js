@@ -47,7 +47,8 @@ function link() {
   if (app.mode === "model" && app.modelEntry) return { model: app.modelEntry.file };
   if (app.mode !== "case" || !app.caseId || !app.run) return null;
   const moved = app.run.team.includes("human") && app.run.events.some((e) => e.event !== "advance");
-  return { caseId: app.caseId, settings: config(), position: app.position, events: moved ? app.run.events : null, target: app.target, perspective: app.perspective, tab: app.tab };
+  const defaultMaxSteps = app.limits ? app.limits.run.defaults.max_steps : null;
+  return { caseId: app.caseId, settings: config(), defaultMaxSteps, position: app.position, events: moved ? app.run.events : null, target: app.target, perspective: app.perspective, tab: app.tab };
 }
 
 /** The URL from the store now (not while a run is replayed after a restart). */
@@ -152,10 +153,16 @@ $("copy-link").addEventListener("click", async () => {
   }
 });
 
-$("download-run").addEventListener("click", () => {
+$("download-run").addEventListener("click", async () => {
   if (!app.run) return;
   const c = config();
-  download(`${safeName(app.caseId)}-${c.team.join("-")}-seed${c.seed}.json`, "application/json", app.run.record_json + "\n");
+  const name = `${safeName(app.caseId)}-${c.team.join("-")}-seed${c.seed}.json`;
+  try {
+    // The whole record, exactly as `epike run --json` prints it (the page keeps only its parts).
+    download(name, "application/json", (await core.call("run_record_json", [app.run.handle])) + "\n");
+  } catch (e) {
+    showError("Cannot download the run", e);
+  }
 });
 
 // ------------------------------------------------------------ start --

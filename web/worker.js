@@ -40,12 +40,6 @@ function progress(ctx, phase, limitMs) {
   };
 }
 
-// A run's data with its record parsed (record_json stays, for export).
-function withRecord(r) {
-  if (r && r.ok && typeof r.record_json === "string") r.record = JSON.parse(r.record_json);
-  return r;
-}
-
 const methods = {
   version: () => epike.version(),
 
@@ -68,32 +62,35 @@ const methods = {
   case_info: ([text, file, id]) =>
     epike.case_info(String(text ?? ""), file == null ? undefined : String(file), id == null ? undefined : String(id)),
 
+  // () -> {run: {iterations, max_steps, patience, defaults, ...}, random, labels}
+  limits: () => epike.limits(),
   random_limits: () => epike.random_limits(),
+  // (id) -> {variables, domain, orderings, constraints, diff, seed, knower}
+  random_task_of_id: ([id]) => epike.random_task_of_id(String(id ?? "")),
   // ({variables, domain, orderings, constraints, diff, seed}) -> {ok, id, name, text, max_orderings}
   generate_case: ([params]) => epike.generate_case(params ?? {}),
 
   // ---- runs
   // (case text, file, id, {team, iterations, seed, max_steps}, events?, time limit ms) -> run data
+  // (each run reply carries `change`: what changed since the last reply; lib/run-record.js merges it)
   open_run: ([text, file, id, config, events, limitMs], ctx) =>
-    withRecord(
-      epike.open_run(
-        String(text ?? ""),
-        file == null ? undefined : String(file),
-        id == null ? undefined : String(id),
-        config ?? {},
-        events ?? undefined,
-        progress(ctx, events && events.length ? "replay" : "search", limitMs),
-      ),
+    epike.open_run(
+      String(text ?? ""),
+      file == null ? undefined : String(file),
+      id == null ? undefined : String(id),
+      config ?? {},
+      events ?? undefined,
+      progress(ctx, events && events.length ? "replay" : "search", limitMs),
     ),
   // (handle, to the end?, time limit ms) -> run data
   run_advance: ([handle, toEnd, limitMs], ctx) =>
-    withRecord(epike.run_advance(handleOf(handle), Boolean(toEnd), progress(ctx, "search", limitMs))),
+    epike.run_advance(handleOf(handle), Boolean(toEnd), progress(ctx, "search", limitMs)),
   run_act: ([handle, agent, action]) =>
-    withRecord(epike.run_act(handleOf(handle), String(agent ?? ""), action == null ? undefined : String(action))),
-  run_answer: ([handle, answer]) => withRecord(epike.run_answer(handleOf(handle), count(answer, 3))),
+    epike.run_act(handleOf(handle), String(agent ?? ""), action == null ? undefined : String(action)),
+  run_answer: ([handle, answer]) => epike.run_answer(handleOf(handle), count(answer, 3)),
   run_truncate: ([handle, steps], ctx) =>
-    withRecord(epike.run_truncate(handleOf(handle), count(steps, 0), progress(ctx, "replay", 0))),
-  run_data: ([handle]) => withRecord(epike.run_data_of(handleOf(handle))),
+    epike.run_truncate(handleOf(handle), count(steps, 0), progress(ctx, "replay", 0)),
+  run_data: ([handle]) => epike.run_data_of(handleOf(handle)),
   run_record_json: ([handle]) => epike.run_record_json(handleOf(handle)),
   // (handle, {of, step, agent, decision, node}) -> a model (as load_model) plus {of, step, chain, node, ...}
   run_state: ([handle, spec]) => epike.run_state(handleOf(handle), spec ?? {}),

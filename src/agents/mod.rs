@@ -2,11 +2,19 @@
 //! Problem" and "Experiment Results"; `docs/algorithm.md`).
 
 mod agent;
+mod limits;
+mod request;
+mod run_view;
 mod session;
 mod simulator;
 mod words;
 
 pub use agent::{AgentKind, Decision, TeamAgent};
+pub use limits::{Labels, Limits, RandomLimits, RunDefaults, RunLimits};
+pub use request::{RandomTaskParams, RandomTaskRequest, RunRequest, SeedValue};
+pub use run_view::{
+    RunChange, RunCursor, RunStateView, StateRequest, StateSpec, TreeInfo, TreeNodeInfo, MAX_TREE_VIEW_NODES,
+};
 pub use session::{ActionChoice, Person, Progress, RunEvent, RunSession, Status, MAX_KEPT_TREE_NODES, MAX_RUN_EVENTS};
 pub use simulator::{
     run_team, Advance, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord,

@@ -82,6 +82,45 @@ pub enum Status {
     Done,
 }
 
+impl Status {
+    /// Each status's wire name (`status`) and its label for people.
+    pub const LABELS: [(&'static str, &'static str); 5] = [
+        ("ready", "Ready"),
+        ("acted", "Acted"),
+        ("human_turn", "Your turn"),
+        ("needs_answer", "A question waits for your answer"),
+        ("done", "Done"),
+    ];
+
+    /// The status's wire name (`ready`, `acted`, `human_turn`, `needs_answer`, `done`).
+    pub fn wire_name(&self) -> &'static str {
+        let i = match self {
+            Status::Ready => 0,
+            Status::Acted => 1,
+            Status::HumanTurn => 2,
+            Status::NeedsAnswer { .. } => 3,
+            Status::Done => 4,
+        };
+        Status::LABELS[i].0
+    }
+
+    /// The status for people.
+    pub fn label(&self) -> &'static str {
+        Status::LABELS.iter().find(|(w, _)| *w == self.wire_name()).map_or("", |(_, l)| l)
+    }
+}
+
+impl RunEvent {
+    /// The event's wire name (`advance`, `act`, `answer`).
+    pub fn wire_name(&self) -> &'static str {
+        match self {
+            RunEvent::Advance { .. } => "advance",
+            RunEvent::Act { .. } => "act",
+            RunEvent::Answer { .. } => "answer",
+        }
+    }
+}
+
 /// One action a person may take now.
 #[derive(Clone, Debug, Serialize)]
 pub struct ActionChoice {
@@ -122,6 +161,7 @@ pub struct Progress {
 /// A run that people step through and play in, with its events.
 pub struct RunSession {
     sim: Simulation,
+    case_name: String,
     team: Vec<AgentKind>,
     status: Status,
     events: Vec<RunEvent>,
@@ -134,10 +174,12 @@ impl RunSession {
     /// A session of `team` (one kind per agent) on `case`, keeping every
     /// search tree while they fit in [`MAX_KEPT_TREE_NODES`].
     pub fn new(case: Case, team: &[AgentKind], options: RunOptions) -> Result<Self> {
+        let case_name = case.name.clone();
         let mut sim = Simulation::new(case, team, options)?;
         sim.keep_all_trees(true);
         let mut s = RunSession {
             sim,
+            case_name,
             team: team.to_vec(),
             status: Status::Ready,
             events: Vec::new(),
@@ -148,14 +190,30 @@ impl RunSession {
         Ok(s)
     }
 
+    /// Keep every decision's search tree from now on (the default: the page
+    /// shows any of them), or none (`epike run`, which shows none).
+    pub fn keep_trees(&mut self, keep: bool) {
+        self.sim.keep_all_trees(keep);
+    }
+
     /// The simulation (its record, history, trees and workspace).
     pub fn sim(&self) -> &Simulation {
         &self.sim
     }
 
+    /// The run's record, the session consumed.
+    pub fn into_record(self) -> super::simulator::RunRecord {
+        self.sim.into_record()
+    }
+
     /// The simulation, for reading states that need the workspace.
     pub fn sim_mut(&mut self) -> &mut Simulation {
         &mut self.sim
+    }
+
+    /// The case's title for people.
+    pub fn case_name(&self) -> &str {
+        &self.case_name
     }
 
     /// The team, by agent.
@@ -180,23 +238,21 @@ impl RunSession {
 
     /// Steps taken.
     pub fn steps(&self) -> usize {
-        self.sim.record.steps.len()
+        self.sim.record().steps.len()
     }
 
     /// The decisions whose search tree is kept.
     pub fn trees(&self) -> Vec<usize> {
-        (0..self.sim.record.decisions.len()).filter(|&i| self.sim.tree(i).is_some()).collect()
+        (0..self.sim.record().decisions.len()).filter(|&i| self.sim.tree(i).is_some()).collect()
     }
 
     /// After every new step, the number of decisions so far; stop keeping
     /// trees past [`MAX_KEPT_TREE_NODES`].
     fn sync(&mut self) {
         while self.decisions_at.len() <= self.steps() {
-            self.decisions_at.push(self.sim.record.decisions.len());
+            self.decisions_at.push(self.sim.record().decisions.len());
         }
-        let kept: usize =
-            (0..self.sim.record.decisions.len()).filter_map(|i| self.sim.tree(i)).map(|t| t.nodes.len()).sum();
-        if kept > MAX_KEPT_TREE_NODES {
+        if self.sim.kept_tree_nodes() > MAX_KEPT_TREE_NODES {
             self.sim.keep_all_trees(false);
         }
     }
@@ -211,7 +267,11 @@ impl RunSession {
 
     /// The agent called `name` in formulas.
     pub fn agent(&self, name: &str) -> Result<AgentId> {
-        self.sim.ws.language.agent(name).ok_or_else(|| Error::invalid("agent", format!("unknown agent {name:?}")))
+        self.sim
+            .workspace()
+            .language
+            .agent(name)
+            .ok_or_else(|| Error::invalid("agent", format!("unknown agent {name:?}")))
     }
 
     /// Ask the team once ([`Simulation::advance`]); `progress` is asked
@@ -225,8 +285,8 @@ impl RunSession {
         if matches!(self.status, Status::HumanTurn) {
             return Err(Error::invalid("advance", "it is a person's turn: take an action or wait"));
         }
-        let total = self.sim.record.options.iterations;
-        let (steps, decision) = (self.steps(), self.sim.record.decisions.len());
+        let total = self.sim.record().options.iterations;
+        let (steps, decision) = (self.steps(), self.sim.record().decisions.len());
         let mut stop = |done| progress(Progress { done, total, steps, decision });
         let r = self.sim.advance(&mut stop)?;
         self.people.clear();
@@ -263,19 +323,19 @@ impl RunSession {
             }
             let a = AgentId(i as u8);
             let acts = self.sim.human_options(a);
-            let language = &self.sim.ws.language;
+            let language = &self.sim.workspace().language;
             let options = acts
                 .into_iter()
                 .map(|act| ActionChoice {
                     action: act.text(language),
-                    words: act_words(language, &self.sim.text, a, &act),
+                    words: act_words(language, self.sim.text(), a, &act),
                     kind: act.kind(),
                     act,
                 })
                 .collect();
             out.push(Person {
                 agent: language.agent_name(a).to_string(),
-                label: self.sim.text.agent(a).to_string(),
+                label: self.sim.text().agent(a).to_string(),
                 options,
             });
         }
@@ -390,7 +450,7 @@ impl RunSession {
         (0..n)
             .map(|p| {
                 let from = self.decisions_at[p];
-                let to = self.decisions_at.get(p + 1).copied().unwrap_or(self.sim.record.decisions.len());
+                let to = self.decisions_at.get(p + 1).copied().unwrap_or(self.sim.record().decisions.len());
                 (from..to).collect()
             })
             .collect()

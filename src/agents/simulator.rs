@@ -191,24 +191,27 @@ pub struct StepStates {
 }
 
 /// A team on a case: the workspace, the agents, the truth.
+///
+/// Read it through its accessors. `ws`, `agents`, `ego` and `record` are
+/// still public only for the benchmark and experiment commands
+/// (`src/cli/bench/`, `src/cli/experiment/`) and `tests/kb_engines.rs`, which
+/// are to move to [`Simulation::workspace_mut`], [`Simulation::decide_alone`],
+/// [`Simulation::ego`] and [`Simulation::record`].
 pub struct Simulation {
-    /// The shared workspace.
+    /// The shared workspace (read it with [`Simulation::workspace`]).
     pub ws: Workspace,
-    /// The case's words.
-    pub text: CaseText,
-    /// The case id.
-    pub case_id: String,
-    /// The ego.
+    text: CaseText,
+    case_id: String,
+    /// The ego (read it with [`Simulation::ego`]).
     pub ego: AgentId,
-    /// The agents, by agent index.
+    /// The agents, by agent index (read them with [`Simulation::agents`]).
     pub agents: Vec<TeamAgent>,
-    /// The truth `(M, {w*})`.
-    pub truth: StateId,
-    /// Decisions made so far.
-    pub decisions: Vec<(Decision, u32)>,
-    /// The record so far.
+    truth: StateId,
+    /// The record so far (read it with [`Simulation::record`]).
     pub record: RunRecord,
     trees: Vec<(usize, Tree)>,
+    /// Nodes of the kept trees, counted as they are kept.
+    kept_nodes: usize,
     /// The truth and every agent's state before the first step and after each.
     history: Vec<StepStates>,
     keep_all_trees: bool,
@@ -265,9 +268,9 @@ impl Simulation {
             ego: case.ego,
             agents,
             truth,
-            decisions: vec![],
             record,
             trees: vec![],
+            kept_nodes: 0,
             history,
             keep_all_trees: false,
             trees_let_go: false,
@@ -281,6 +284,66 @@ impl Simulation {
     /// Has the run ended?
     pub fn is_done(&self) -> bool {
         self.done
+    }
+
+    /// The run's record so far.
+    pub fn record(&self) -> &RunRecord {
+        &self.record
+    }
+
+    /// The run's record, the simulation consumed.
+    pub fn into_record(self) -> RunRecord {
+        self.record
+    }
+
+    /// The shared workspace: language, reasoner, states.
+    pub fn workspace(&self) -> &Workspace {
+        &self.ws
+    }
+
+    /// The shared workspace, e.g. to set the reasoner's clock for a measurement.
+    pub fn workspace_mut(&mut self) -> &mut Workspace {
+        &mut self.ws
+    }
+
+    /// The case's words.
+    pub fn text(&self) -> &CaseText {
+        &self.text
+    }
+
+    /// The case id.
+    pub fn case_id(&self) -> &str {
+        &self.case_id
+    }
+
+    /// The ego (asked first after every action).
+    pub fn ego(&self) -> AgentId {
+        self.ego
+    }
+
+    /// The agents, by agent index.
+    pub fn agents(&self) -> &[TeamAgent] {
+        &self.agents
+    }
+
+    /// The truth `(M, {w*})` now.
+    pub fn truth(&self) -> StateId {
+        self.truth
+    }
+
+    /// Nodes in the kept search trees (a running count, kept as trees are kept and let go).
+    pub fn kept_tree_nodes(&self) -> usize {
+        self.kept_nodes
+    }
+
+    /// Agent `a`'s decision from its state now, its search seeded with
+    /// `seed` itself and its tree kept in the result, without recording or
+    /// taking a step: the decision `epike bench --only decisions` times.
+    pub fn decide_alone(&mut self, a: AgentId, iterations: u32, seed: u64) -> Result<Decision> {
+        let Some(agent) = self.agents.get(a.0 as usize) else {
+            return Err(Error::invalid("agent", format!("no agent {} in the team", a.0)));
+        };
+        Ok(agent.decide(&mut self.ws, iterations, StdRng::seed_from_u64(seed), true, &mut |_| false))
     }
 
     /// Keep the search tree of every decision from now on (the page shows any
@@ -346,6 +409,7 @@ impl Simulation {
         }
         if self.ws.stored() > half && (!self.trees.is_empty() || self.keep_all_trees) {
             self.trees.clear();
+            self.kept_nodes = 0;
             self.keep_all_trees = false;
             self.trees_let_go = true;
             self.compact();
@@ -399,11 +463,10 @@ impl Simulation {
             });
             asked.push(index);
             let act = d.act.clone();
-            // Kept once, here (not also in `self.decisions`).
             if let Some(t) = d.tree.take() {
+                self.kept_nodes += t.nodes.len();
                 self.trees.push((index, t));
             }
-            self.decisions.push((d, self.record.steps.len() as u32));
             if let Some(act) = act {
                 return Some((a, act, asked));
             }

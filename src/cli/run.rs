@@ -5,7 +5,7 @@
 use super::args::Args;
 use super::source::{index_path, load_case_arg};
 use super::{usage, Env, Failure, Outcome, EXIT_FALSE, EXIT_OK};
-use epike::agents::{AgentKind, Outcome as RunOutcome, RunOptions, RunRecord, Simulation, MAX_PATIENCE, MAX_STEPS};
+use epike::agents::{AgentKind, Outcome as RunOutcome, RunOptions, RunRecord, RunSession, MAX_PATIENCE, MAX_STEPS};
 use epike::cases::Case;
 use epike::search::{StopReason, DEFAULT_ITERATIONS, MAX_ITERATIONS};
 use std::fmt::Write;
@@ -205,9 +205,11 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let name = case.name.clone();
     let agents = case.language.agents().to_vec();
     let names = case.text.agents.clone();
-    let mut sim = Simulation::new(case, &team, options)?;
-    sim.run(&mut *stop)?;
-    let record = sim.record;
+    // The same loop as the page's: a session advanced until the run ends.
+    let mut session = RunSession::new(case, &team, options)?;
+    session.keep_trees(false);
+    session.advance_to_end(&mut |p| stop(p.done))?;
+    let record = session.into_record();
     let code = if record.outcome == RunOutcome::Success { EXIT_OK } else { EXIT_FALSE };
     let out = if a.flag("--json") {
         let mut s = serde_json::to_string_pretty(&record).unwrap_or_default();

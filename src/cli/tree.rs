@@ -131,20 +131,20 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let (case, _) = load_case_arg(path, env, &index_path(&a))?;
     let team = parse_team(a.value("--team"), &case, "tree")?;
     let mut sim = Simulation::new(case, &team, options)?;
-    while sim.record.decisions.len() <= step && sim.step(&mut *stop)? {}
-    let made = sim.record.decisions.len();
+    while sim.record().decisions.len() <= step && sim.step(&mut *stop)? {}
+    let made = sim.record().decisions.len();
     if made <= step {
         return Err(Failure::Usage(
             format!(
                 "--step {step} is out of range: this run made {made} decision{} (0 to {}), then ended in {:?}",
                 if made == 1 { "" } else { "s" },
                 made.saturating_sub(1),
-                sim.record.outcome
+                sim.record().outcome
             ),
             "tree",
         ));
     }
-    let decision = sim.record.decisions[step].clone();
+    let decision = sim.record().decisions[step].clone();
     let Some(tree) = sim.tree(step) else {
         return Err(Failure::Usage(
             format!(
@@ -160,14 +160,14 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
         ));
     };
     let total = tree.nodes.len();
-    let nodes = tree.view(&sim.ws.language, max_nodes, min_visits);
+    let nodes = tree.view(&sim.workspace().language, max_nodes, min_visits);
     let out = match format {
         Format::Dot => tree_dot(&nodes),
         Format::Json => {
             let doc = json!({
-                "case": sim.record.case,
-                "team": sim.record.team,
-                "options": sim.record.options,
+                "case": sim.record().case,
+                "team": sim.record().team,
+                "options": sim.record().options,
                 "decision": decision,
                 "tree_nodes": total,
                 "shown_nodes": nodes.len(),
@@ -185,9 +185,9 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
                 out,
                 "Decision {step} of a run of {} (seed {}, {} iterations per decision): {} by {} → {} \
                  ({} iterations run, stopped by {})",
-                sim.record.case,
-                sim.record.options.seed,
-                sim.record.options.iterations,
+                sim.record().case,
+                sim.record().options.seed,
+                sim.record().options.iterations,
                 decision.subroutine.as_deref().unwrap_or("-"),
                 decision.agent,
                 decision.action.as_deref().unwrap_or("wait"),

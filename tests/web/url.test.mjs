@@ -1,7 +1,7 @@
 // web/lib/url.js: links round-trip, and bad links decode to something safe.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { encode, decode, randomParams, DEFAULT_MAX_STEPS } from "../../web/lib/url.js";
+import { encode, decode, isRandomId } from "../../web/lib/url.js";
 
 const settings = { team: ["epike", "me"], iterations: 500, seed: "12345678901234567890", max_steps: 40 };
 
@@ -24,14 +24,15 @@ test("a case link round-trips: team, budget, seed, step, shown node, view, tab, 
 });
 
 test("defaults stay out of the link: step cap 40, the truth, no view, the run tab", () => {
-  const q = encode({ caseId: "wordpuzzle/case1", settings, position: 0, events: null, target: { of: "truth" }, perspective: [], tab: "run" });
+  const q = encode({ caseId: "wordpuzzle/case1", settings, defaultMaxSteps: 40, position: 0, events: null, target: { of: "truth" }, perspective: [], tab: "run" });
   assert.equal(q, "?case=wordpuzzle%2Fcase1&team=epike%2Cme&it=500&seed=12345678901234567890&step=0");
   const d = decode(q);
   assert.equal(d.maxSteps, null);
   assert.deepEqual(d.target, { of: "truth" });
   assert.equal(d.perspective, null);
   assert.equal(d.tab, null);
-  assert.equal(DEFAULT_MAX_STEPS, 40);
+  // The default is the core's, given with the link.
+  assert.match(encode({ caseId: "w/c", settings, defaultMaxSteps: 20, position: 0 }), /cap=40/);
 });
 
 test("an agent's state and a model file round-trip; embed is kept as it was", () => {
@@ -66,11 +67,9 @@ test("bad links: numbers that are not, a seed too long, events not JSON, a half 
   assert.ok(decode("?events=" + "x".repeat(10000)).problems[0].detail.length <= 80);
 });
 
-test("random task ids name the generator's parameters", () => {
-  assert.deepEqual(randomParams("random/v3-d2-o1-c4-diff1-s7"), { variables: 3, domain: 2, orderings: 1, constraints: 4, diff: 1, knower: "random", seed: "7" });
-  assert.equal(randomParams("random/v3-d2-o1-c4-diff1-kego-s7").knower, "ego");
-  assert.equal(randomParams("random/v3-d2-o1-c4-diff1-kother-s7").knower, "other");
-  assert.equal(randomParams("random/v3-d2-o1-c4-diff1-krandom-s7"), null, "the default knower is left out of ids");
-  assert.deepEqual(decode("?case=random/v3-d2-o1-c4-diff1-s7").random.variables, 3);
-  for (const bad of ["random/v3-d2", "breakfast/case1", "random/v3-d2-o1-c4-diff1-s7x", "", null]) assert.equal(randomParams(bad), null, String(bad));
+test("random task ids are told apart; their parameters are the core's to read", () => {
+  assert.equal(isRandomId("random/v3-d2-o1-c4-diff1-s7"), true);
+  assert.equal(decode("?case=random/v3-d2-o1-c4-diff1-s7").random, true);
+  assert.equal(decode("?case=breakfast/case1").random, false);
+  for (const other of ["breakfast/case1", "randomly", "", null, undefined]) assert.equal(isRandomId(other), false, String(other));
 });

@@ -9,19 +9,34 @@ export function clampInt(v, lo, hi, fallback) {
   return Number.isInteger(n) && n >= lo && n <= hi ? n : fallback;
 }
 
-/** The run settings' defaults (the inputs' initial values in index.html). */
-export const DEFAULT_SETTINGS = Object.freeze({ team: [], iterations: 1000, seed: "0", max_steps: 40, patience: 0, timeLimit: 0 });
+/** Longest time limit of a search, ms (the page's own setting: the core takes no clock). */
+export const MAX_TIME_LIMIT_MS = 3600000;
 
-/** Run settings from what inputs say (strings or numbers): each part checked, a bad one its default. */
-export function settingsFrom(raw) {
+/**
+ * The run settings' defaults, from the core's run limits (`limits().run`:
+ * `{iterations: [min, max], max_steps, patience, defaults: {iterations,
+ * seed, max_steps}}`); null limits (the core not read yet): no defaults.
+ */
+export function defaultSettings(run) {
+  const d = run ? run.defaults : { iterations: null, seed: null, max_steps: null };
+  return { team: [], iterations: d.iterations, seed: d.seed, max_steps: d.max_steps, patience: 0, timeLimit: 0 };
+}
+
+/**
+ * Run settings from what inputs say (strings or numbers): each part checked
+ * against the core's run limits `run`, a bad one its default. Patience 0 is none.
+ */
+export function settingsFrom(raw, run) {
+  if (!run) throw new Error("the core's run limits are needed to check run settings");
+  const d = defaultSettings(run);
   const seed = String(raw.seed ?? "").trim();
   return {
     team: Array.isArray(raw.team) ? raw.team.map(String) : [],
-    iterations: clampInt(raw.iterations, 1, 1000000, DEFAULT_SETTINGS.iterations),
-    seed: /^\d{1,20}$/.test(seed) ? seed : DEFAULT_SETTINGS.seed,
-    max_steps: clampInt(raw.max_steps, 1, 1000, DEFAULT_SETTINGS.max_steps),
-    patience: clampInt(raw.patience, 0, 100, DEFAULT_SETTINGS.patience),
-    timeLimit: clampInt(raw.timeLimit, 0, 3600000, DEFAULT_SETTINGS.timeLimit),
+    iterations: clampInt(raw.iterations, run.iterations[0], run.iterations[1], d.iterations),
+    seed: /^\d{1,20}$/.test(seed) ? seed : d.seed,
+    max_steps: clampInt(raw.max_steps, run.max_steps[0], run.max_steps[1], d.max_steps),
+    patience: clampInt(raw.patience, 0, run.patience[1], d.patience),
+    timeLimit: clampInt(raw.timeLimit, 0, MAX_TIME_LIMIT_MS, d.timeLimit),
   };
 }
 
@@ -62,11 +77,12 @@ export function initialState() {
     families: [], // [{id, name, description}]
     cases: new Map(), // id -> {id, family, file, text, info, error, registered}
     models: [], // domains/models/index.json entries
+    limits: null, // the core's limits, defaults and labels (its `limits`)
     randomLimits: null,
     mode: null, // "case" | "model"
     caseId: null,
     modelEntry: null,
-    settings: { ...DEFAULT_SETTINGS },
+    settings: defaultSettings(null), // the core's defaults once its limits are read
     run: null, // the open run's data
     position: 0, // the step shown (0: the start)
     target: { of: "truth" }, // {of: truth} | {of: agent, agent} | {of: node, decision, node}

@@ -10,25 +10,18 @@
 //        [&tab=TAB]                        the left panel's tab
 //   &embed=1 (kept as it is)               just the model and the stepper
 
-/** The step cap a link leaves out (the core's default). */
-export const DEFAULT_MAX_STEPS = 40;
 /** A seed as the core takes it: up to 20 decimal digits. */
 export const SEED = /^\d{1,20}$/;
-/** A random task's id (the generator's parameters). */
-const RANDOM_ID = /^random\/v(\d+)-d(\d+)-o(\d+)-c(\d+)-diff(\d+)(?:-k(ego|other))?-s(\d+)$/;
-
-/** The generator's parameters named by a random task's id, or null. */
-export function randomParams(id) {
-  const m = RANDOM_ID.exec(String(id ?? ""));
-  if (!m) return null;
-  const [v, d, o, c, diff, knower, seed] = m.slice(1);
-  return { variables: Number(v), domain: Number(d), orderings: Number(o), constraints: Number(c), diff: Number(diff), knower: knower || "random", seed };
+/** Does the id name a random task (family `random`)? Its parameters are the core's to read (`random_task_of_id`). */
+export function isRandomId(id) {
+  return String(id ?? "").startsWith("random/");
 }
 
 /**
  * The query string (with its "?", or "" for none) of a link. `link`:
  * {model} or {caseId, settings: {team, iterations, seed, max_steps},
- * position, events (null: none), target, perspective, tab}; anything else
+ * defaultMaxSteps (the core's; left out of the link), position, events
+ * (null: none), target, perspective, tab}; anything else
  * (or a missing case) gives a link without a case. `previous` is the
  * current query string: its `embed` is kept.
  */
@@ -44,7 +37,7 @@ export function encode(link, previous = "") {
     q.set("team", s.team.join(","));
     q.set("it", String(s.iterations));
     q.set("seed", s.seed);
-    if (s.max_steps !== DEFAULT_MAX_STEPS) q.set("cap", String(s.max_steps));
+    if (s.max_steps !== link.defaultMaxSteps) q.set("cap", String(s.max_steps));
     q.set("step", String(link.position ?? 0));
     if (link.events) q.set("events", JSON.stringify(link.events));
     const t = link.target || { of: "truth" };
@@ -62,8 +55,8 @@ export function encode(link, previous = "") {
 }
 
 /**
- * What a query string asks for: {embed, model, caseId, random (the
- * generator's parameters if the id is a random task's), team, iterations,
+ * What a query string asks for: {embed, model, caseId, random (true if the
+ * id is a random task's: the core reads its parameters), team, iterations,
  * seed, maxSteps, events, position, decision, target, perspective, tab,
  * problems}. Malformed parts are left out (null); `problems` lists the
  * ones worth telling the person ({title, detail}). Never throws.
@@ -90,7 +83,7 @@ export function decode(search) {
     embed: p.get("embed") === "1",
     model: p.get("model") || null,
     caseId,
-    random: caseId ? randomParams(caseId) : null,
+    random: isRandomId(caseId),
     team: (p.get("team") || "").split(",").filter(Boolean),
     iterations: num("it"),
     seed: p.has("seed") && SEED.test(p.get("seed")) ? p.get("seed") : null,

@@ -3,6 +3,7 @@
 // (family "random"), and the model files of domains/models/.
 
 import { $, h } from "../lib/dom.js";
+import { defaultSettings } from "../lib/store.js";
 import { core, store, fetchText, CASE_INDEX, MODEL_INDEX } from "./app.js";
 import { chooseCase, openModelFile, openRandom } from "./open.js";
 
@@ -25,12 +26,14 @@ export async function loadIndex() {
     }),
   );
   for (const e of loaded) app.cases.set(e.id, e);
-  let randomLimits = null;
+  // The core's limits, defaults and labels (the page copies none of them).
+  let limits = null;
   try {
-    randomLimits = await core.call("random_limits", []);
+    limits = await core.call("limits", []);
   } catch {
-    /* no generator form */
+    /* no generator form, names instead of labels */
   }
+  const randomLimits = limits ? limits.random : null;
   let models = [];
   try {
     const index = JSON.parse(await fetchText(MODEL_INDEX));
@@ -38,7 +41,9 @@ export async function loadIndex() {
   } catch {
     /* no model files */
   }
-  store.update({ families, randomLimits, models });
+  // The settings start at the core's defaults (a link may change them).
+  const settings = limits ? { ...defaultSettings(limits.run), team: app.settings.team, timeLimit: app.settings.timeLimit } : app.settings;
+  store.update({ families, limits, randomLimits, models, settings });
   renderChooser();
 }
 

@@ -5,6 +5,7 @@
 import { $, h } from "../lib/dom.js";
 import { settingsFrom } from "../lib/store.js";
 import { Session, isStale } from "../lib/session.js";
+import { follow } from "../lib/run-record.js";
 import { core, store, session, views, currentCase, config } from "./app.js";
 import { showError } from "./errors.js";
 import { updateStatus } from "./status.js";
@@ -17,9 +18,9 @@ const batches = new Session();
 
 /** One team's whole run (opened, run to the end, closed). */
 async function runTeam(c, team, settings, limit) {
-  const run = await core.call("open_run", [c.text, c.file, c.id, { ...settings, team }, null, limit]);
+  const run = follow(null, await core.call("open_run", [c.text, c.file, c.id, { ...settings, team }, null, limit]));
   try {
-    return await core.call("run_advance", [run.handle, true, limit]);
+    return follow(run, await core.call("run_advance", [run.handle, true, limit]));
   } finally {
     core.call("close_run", [run.handle]).catch(() => {});
   }
@@ -39,8 +40,7 @@ function chosenTeam(id) {
 }
 
 function outcomeBadge(rec) {
-  const text = { success: "Success", failure: "Failure", hang: "Unfinished" }[rec.outcome] || rec.outcome;
-  return h("span", { class: `outcome ${rec.outcome}` }, text);
+  return h("span", { class: `outcome ${rec.outcome}` }, rec.outcome_label);
 }
 
 /** Both compare teams on the run's settings, side by side. */
@@ -139,7 +139,7 @@ export function forgetCompare() {
 /** Open one run of a batch, with the batch's settings. */
 async function openSeed(batch, t, seed) {
   if (currentCase() !== app.cases.get(batch.caseId)) return;
-  store.update({ settings: settingsFrom({ ...batch.config, team: batch.teams[t].kinds, seed: String(seed), timeLimit: batch.limit }) });
+  store.update({ settings: settingsFrom({ ...batch.config, team: batch.teams[t].kinds, seed: String(seed), timeLimit: batch.limit }, app.limits.run) });
   showSettings();
   setTab("run");
   await startRun({});

@@ -59,7 +59,7 @@ export async function chooseCase(id, opts) {
     iterations: opts.iterations || s.iterations,
     seed: opts.seed !== undefined && opts.seed !== null ? opts.seed : s.seed,
     max_steps: opts.maxSteps || s.max_steps,
-  });
+  }, app.limits.run);
   store.update({ mode: "case", modelEntry: null, caseId: id, settings });
   document.body.dataset.mode = "case";
   $("runbar").hidden = false;
@@ -164,7 +164,20 @@ export async function followUrl(search) {
     target: link.target,
     perspective: link.perspective,
   };
-  const ok = !app.cases.has(id) && link.random ? await openRandom(link.random, opts) : await chooseCase(id, opts);
+  let ok;
+  if (!app.cases.has(id) && link.random) {
+    // The core reads the generator's parameters from the id (a bad id is its error, naming the part).
+    let params;
+    try {
+      params = await core.call("random_task_of_id", [id]);
+    } catch (e) {
+      showError("The link names a random task that cannot be made", e);
+      return false;
+    }
+    ok = await openRandom(params, opts);
+  } else {
+    ok = await chooseCase(id, opts);
+  }
   // After the case is open (opening one clears the errors shown).
   for (const p of link.problems) showError(p.title, new Error(p.detail));
   if (ok && link.tab && link.tab !== "tree" && link.tab !== app.tab) setTab(link.tab);

@@ -30,7 +30,7 @@ export function renderRun() {
   const out = $("outcome");
   if (run.done) {
     const o = rec.outcome;
-    const text = { success: "Success", failure: "Failure", hang: "Nobody acts: unfinished" }[o] || o;
+    const text = rec.outcome_label;
     const agree = rec.all_believe_success ? " · everybody knows" : rec.all_believe_failure ? " · everybody knows it failed" : "";
     out.textContent = `${text}${rec.step_cap_hit ? " (step cap)" : ""}${agree}`;
     out.className = `outcome ${o}`;
@@ -77,7 +77,11 @@ export function renderTranscript() {
   if (cur && typeof cur.scrollIntoView === "function" && !document.body.classList.contains("embed")) cur.scrollIntoView({ block: "nearest" });
 }
 
-const KIND_TITLES = { execution: "Do", explanation: "Tell", question: "Ask", intent: "Announce" };
+/** The core's label of a wire name (`kind`: outcome, goal, act_kind, stop_reason, …), else the name. */
+function label(kind, name) {
+  const labels = app.limits && app.limits.labels[kind];
+  return (labels && labels[name]) || name;
+}
 
 function renderTurn() {
   const run = app.run;
@@ -128,7 +132,7 @@ function renderTurn() {
         h(
           "div",
           { class: "option-group" },
-          h("span", { class: "label" }, KIND_TITLES[kind] || kind),
+          h("span", { class: "label" }, label("act_kind", kind)),
           h(
             "span",
             { class: "options" },
@@ -149,17 +153,6 @@ function renderTurn() {
     );
   }
   box.replaceChildren(...parts);
-}
-
-function subroutineWords(s) {
-  return (
-    {
-      SearchAction: "looking for the best next action",
-      ExplainFailure: "explaining that the task failed",
-      AskIfFailure: "asking whether the task failed",
-      ExplainSuccess: "telling that the task succeeded",
-    }[s] || s
-  );
 }
 
 function renderDecisions() {
@@ -183,7 +176,7 @@ function renderDecisions() {
         "h4",
         {},
         `#${i} ${d.agent}: `,
-        d.subroutine ? `${subroutineWords(d.subroutine)} (${d.iterations} iterations${d.stop && d.stop !== "iterations" ? `, stopped: ${d.stop.replace("_", " ")}` : ""})` : "nothing to search",
+        d.subroutine ? `${label("goal", d.subroutine)} (${d.iterations} iterations${d.stop && d.stop !== "iterations" ? `, stopped: ${label("stop_reason", d.stop)}` : ""})` : "nothing to search",
         " → ",
         h("strong", {}, d.action ? d.action : "wait"),
       ),

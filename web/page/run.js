@@ -8,6 +8,7 @@
 import { $ } from "../lib/dom.js";
 import { clampInt } from "../lib/store.js";
 import { isStale } from "../lib/session.js";
+import { follow } from "../lib/run-record.js";
 import { core, store, session, views, currentCase, config } from "./app.js";
 import { showError } from "./errors.js";
 import { renderRun, renderStateButtons, fillTreeSelect } from "./run-panel.js";
@@ -38,10 +39,10 @@ export async function startRun({ events = null, position = null, decision = null
   }
   let run;
   try {
-    run = await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()]));
+    run = follow(null, await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()])));
     // A link asks for a step (or a decision) not reached yet: step on to it.
     while (!run.done && !isPersonTurn(run) && ((position !== null && run.steps < position) || (decision !== null && run.record.decisions.length <= decision))) {
-      run = await t.reply(core.call("run_advance", [run.handle, false, limit()]));
+      run = follow(run, await t.reply(core.call("run_advance", [run.handle, false, limit()])));
     }
   } catch (e) {
     failed(`Cannot run ${c.id}`, e);
@@ -66,10 +67,10 @@ async function runCall(title, method, args, more = null) {
   if (!run) return false;
   const t = session.ticket();
   try {
-    const next = await t.reply(core.call(method, [run.handle, ...args]));
+    const next = follow(run, await t.reply(core.call(method, [run.handle, ...args])));
     store.update({ run: next });
     const again = more && more(next);
-    if (again) store.update({ run: await t.reply(core.call(...again)) });
+    if (again) store.update({ run: follow(next, await t.reply(core.call(...again))) });
     return true;
   } catch (e) {
     failed(title, e);
@@ -84,7 +85,7 @@ export async function advance(toEnd) {
   if (run.done || isPersonTurn(run)) return goTo(run.steps);
   const t = session.ticket();
   try {
-    store.update({ run: await t.reply(core.call("run_advance", [run.handle, toEnd, limit()])) });
+    store.update({ run: follow(run, await t.reply(core.call("run_advance", [run.handle, toEnd, limit()]))) });
   } catch (e) {
     failed("The step failed", e);
     return;

@@ -16,7 +16,7 @@ export function readSettings() {
   const team = info ? info.agents.map((a) => ($(`team-${a.name}`) ? $(`team-${a.name}`).value : "epike")) : app.settings.team;
   const raw = { team };
   for (const [k, id] of Object.entries(INPUTS)) raw[k] = $(id).value;
-  store.update({ settings: settingsFrom(raw) });
+  store.update({ settings: settingsFrom(raw, app.limits.run) });
 }
 
 /** The store → the inputs. */

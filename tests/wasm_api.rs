@@ -410,11 +410,21 @@ mod wasm_tests {
             r
         }
 
-        /// The kept lists equal the run's whole record.
+        /// The kept lists equal the run's whole record (numbers compared as
+        /// numbers: JavaScript has no `0.0` apart from `0`).
         fn matches(&self, h: u32) {
+            fn numbers(v: &Value) -> Value {
+                match v {
+                    Value::Number(n) => json!(n.as_f64()),
+                    Value::Array(a) => Value::Array(a.iter().map(numbers).collect()),
+                    Value::Object(o) => Value::Object(o.iter().map(|(k, x)| (k.clone(), numbers(x))).collect()),
+                    other => other.clone(),
+                }
+            }
             let rec: Value = serde_json::from_str(&record_json(h)).unwrap();
             for key in ["steps", "decisions", "transcript"] {
-                assert_eq!(json!(self.lists[key]), rec[key], "{key}: the page's copy differs from the record");
+                let copy = numbers(&json!(self.lists[key]));
+                assert_eq!(copy, numbers(&rec[key]), "{key}: the page's copy differs from the record");
             }
             assert_eq!(self.outcome, rec["outcome"]);
         }

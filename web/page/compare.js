@@ -102,7 +102,7 @@ export async function runBatch() {
         renderBatch(batch);
         const r = await t.reply(runTeam(c, batch.teams[k].kinds, { ...batch.config, seed: String(seed) }, batch.limit));
         if (batch.state !== "running") return;
-        batch.teams[k].results.push({ outcome: r.record.outcome, believed: r.record.all_believe_failure });
+        batch.teams[k].results.push({ outcome: r.record.outcome, label: r.record.outcome_label, believed: r.record.all_believe_failure });
       }
     }
     batch.state = "done";

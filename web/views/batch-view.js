@@ -163,7 +163,6 @@ export function batchChart(teams, total, width = 640) {
 }
 
 const MARK = { success: "✓", failure: "✗", hang: "…" };
-const WORDS = { success: "success", failure: "failure", hang: "hang (nobody acts)" };
 /** Seeds per table row: the tables stay narrower than the panel. */
 const PER_ROW = 20;
 
@@ -197,7 +196,7 @@ export function seedTables(teams, total, open) {
                   { class: `${r.outcome}${r.outcome === "failure" && r.believed ? " believed" : ""}`, dataset: { seed: String(sd), outcome: r.outcome } },
                   h(
                     "button",
-                    { type: "button", class: "seed-link", title: `seed ${sd}: ${WORDS[r.outcome] || r.outcome}${extra} — open this run`, onclick: () => open(t, sd) },
+                    { type: "button", class: "seed-link", title: `seed ${sd}: ${r.label || r.outcome}${extra} — open this run`, onclick: () => open(t, sd) },
                     MARK[r.outcome] || r.outcome,
                   ),
                 );

@@ -282,8 +282,38 @@ web_build() {
 # resolve without an import map (an inline script, which the page's policy
 # refuses): the copies import the files next to them instead.
 D3_MODULES=(d3-color d3-dispatch d3-drag d3-ease d3-hierarchy d3-interpolate d3-selection d3-timer d3-transition d3-zoom)
+
+# The case editor's CodeMirror 6 (its packages, the @lezer parser and the
+# small libraries they import), as PACKAGE:ENTRY (the ES module the package
+# exports). Each becomes web/vendor/NAME.mjs, NAME the package name without
+# `@` and with `/` as `-` (`@codemirror/state` -> codemirror-state.mjs), and
+# its bare imports point at those files.
+CM_MODULES=(
+    @codemirror/state:dist/index.js @codemirror/view:dist/index.js
+    @codemirror/language:dist/index.js @codemirror/lang-json:dist/index.js
+    @codemirror/lint:dist/index.js @codemirror/commands:dist/index.js
+    @codemirror/streamparser:dist/index.js
+    @lezer/common:dist/index.js @lezer/highlight:dist/index.js
+    @lezer/lr:dist/index.js @lezer/json:dist/index.js
+    @marijn/find-cluster-break:src/index.js
+    style-mod:src/style-mod.js w3c-keyname:index.js crelt:index.js
+)
+
+# web/vendor/NAME.mjs for a package name (see CM_MODULES).
+vendor_name() {
+    local n="${1#@}"
+    printf '%s.mjs' "${n//\//-}"
+}
+
+# The vendored ES modules, for the check after vendoring and browser_tests.
+vendored_modules() {
+    local m
+    for m in "${D3_MODULES[@]}"; do printf '%s.mjs\n' "$m"; done
+    for m in "${CM_MODULES[@]}"; do vendor_name "${m%%:*}"; printf '\n'; done
+}
+
 web_vendor() {
-    local src="$WEB/node_modules/@viz-js/viz" m
+    local src="$WEB/node_modules/@viz-js/viz" m pkg entry
     [[ -f "$src/dist/viz.js" ]] || die "missing $src/dist/viz.js: run ./build.sh setup (npm ci in web/)"
     mkdir -p "$WEB/vendor"
     cp "$src/dist/viz.js" "$WEB/vendor/viz.js"
@@ -294,14 +324,35 @@ web_vendor() {
         sed -E "s#(from|import) '(d3-[a-z]+)'#\\1 './\\2.mjs'#g" "$src/dist/$m.mjs" > "$WEB/vendor/$m.mjs"
         cp "$src/package.json" "$WEB/vendor/$m.package.json"
     done
-    local bare dep
-    for m in "${D3_MODULES[@]}"; do
-        bare="$(grep -Eo "(from|import) ['\"][^'\"./][^'\"]*['\"]" "$WEB/vendor/$m.mjs" | head -n1)"
-        [[ -z "$bare" ]] || die "web/vendor/$m.mjs still imports by a bare name: $bare"
-        while read -r dep; do
-            [[ -f "$WEB/vendor/$dep" ]] || die "web/vendor/$m.mjs imports ./$dep, which is not vendored: add it to D3_MODULES"
-        done < <(grep -Eo "'\./d3-[a-z]+\.mjs'" "$WEB/vendor/$m.mjs" | tr -d "'" | sed 's#^\./##' | sort -u)
+    # Only import and export lines are rewritten (a comment may say `from "x"`):
+    # `from '@scope/name'` -> `from './scope-name.mjs'`, `from 'name'` -> `from './name.mjs'`.
+    for m in "${CM_MODULES[@]}"; do
+        pkg="${m%%:*}" entry="${m#*:}"
+        src="$WEB/node_modules/$pkg"
+        [[ -f "$src/$entry" ]] || die "missing $src/$entry: run ./build.sh setup (npm ci in web/)"
+        sed -E -e "/^(import|export)[ {*]/ s#(from|import) (['\"])@([a-z0-9-]+)/([a-z0-9-]+)(['\"])#\\1 \\2./\\3-\\4.mjs\\5#g" \
+               -e "/^(import|export)[ {*]/ s#(from|import) (['\"])([a-z][a-z0-9-]*)(['\"])#\\1 \\2./\\3.mjs\\4#g" \
+            "$src/$entry" > "$WEB/vendor/$(vendor_name "$pkg")"
+        cp "$src/package.json" "$WEB/vendor/$(vendor_name "$pkg" | sed 's#\.mjs$##').package.json"
     done
+    # style-mod puts CodeMirror's styles in a <style> element when the root is
+    # a document, which the page's policy (style-src 'self') refuses; a
+    # constructed stylesheet (document.adoptedStyleSheets, filled with
+    # insertRule) is not inline markup and is allowed. The copy takes that
+    # path for documents too (it already does for shadow roots).
+    local sm="$WEB/vendor/style-mod.mjs"
+    sed -i -E 's#if \(!root\.head && root\.adoptedStyleSheets && win\.CSSStyleSheet\)#if (root.adoptedStyleSheets \&\& win.CSSStyleSheet) /* epike: adopted sheets for documents too (CSP) */#' "$sm"
+    grep -q "epike: adopted sheets for documents too" "$sm" || die "web/vendor/style-mod.mjs: the adoptedStyleSheets patch no longer applies (style-mod changed); the page's CSP would block CodeMirror's <style>"
+    # Every import of every vendored module: no bare name left, and each
+    # relative one names a vendored file.
+    local bare dep
+    while read -r m; do
+        bare="$(grep -E "^(import|export)[ {*]" "$WEB/vendor/$m" | grep -Eo "(from|import) ['\"][^'\"./][^'\"]*['\"]" | head -n1)"
+        [[ -z "$bare" ]] || die "web/vendor/$m still imports by a bare name: $bare"
+        while read -r dep; do
+            [[ -f "$WEB/vendor/$dep" ]] || die "web/vendor/$m imports ./$dep, which is not vendored: add its package to D3_MODULES or CM_MODULES"
+        done < <(grep -E "^(import|export)[ {*]" "$WEB/vendor/$m" | grep -Eo "(from|import) ['\"]\./[^'\"]+['\"]" | sed -E "s#^(from|import) ['\"]\./##; s#['\"]\$##" | sort -u)
+    done < <(vendored_modules)
 }
 
 web_domains() {
@@ -314,8 +365,9 @@ web_domains() {
 # web/ on loopback, drive Debian's Chromium with playwright-core, save
 # screenshots to target/screenshots/.
 browser_tests() {
-    local f missing=() d3=("${D3_MODULES[@]/#/vendor/}")
-    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js "${d3[@]/%/.mjs}" domains/index.json domains/models/index.json; do
+    local f missing=() vendored
+    mapfile -t vendored < <(vendored_modules)
+    for f in pkg/epike.js pkg/epike_bg.wasm vendor/viz.js "${vendored[@]/#/vendor/}" domains/index.json domains/models/index.json; do
         [[ -e "$WEB/$f" ]] || missing+=("web/$f")
     done
     (( ${#missing[@]} == 0 )) || die "not built: ${missing[*]}; run ./build.sh web first"

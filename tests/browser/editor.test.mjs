@@ -1,0 +1,184 @@
+// The case editor (CodeMirror, web/views/code-editor.js and
+// web/page/editor.js) in headless Chromium: a JSON syntax error and a
+// schema error are shown at their place (a lint diagnostic: underline,
+// gutter marker, message) and in the result panel as "yours.json: line L,
+// column C", which puts the cursor there; the fixed case loads and runs; a
+// model file shows its own text; the page's policy refuses nothing
+// (CodeMirror's styles go in a constructed stylesheet). A screenshot of the
+// editor with an inline error goes to target/screens/.
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { readFile, mkdir } from "node:fs/promises";
+import { join } from "node:path";
+import { ROOT, WEB, missingBuild, serve, launch } from "./harness.mjs";
+import { installHooks } from "./hooks.mjs";
+import { existsSync } from "node:fs";
+
+const missing = missingBuild().concat(existsSync(join(WEB, "vendor/codemirror-view.mjs")) ? [] : ["vendor/codemirror-view.mjs"]);
+const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
+const SCREENS = join(ROOT, "target", "screens");
+
+let server;
+let browser;
+let page;
+const problems = [];
+
+before(async () => {
+  if (skip) return;
+  server = await serve(WEB);
+  browser = await launch();
+  const origin = new URL(server.url).origin;
+  await browser.context.route("**/*", (route) => {
+    const url = route.request().url();
+    if (url.startsWith(origin) || url.startsWith("blob:") || url.startsWith("data:")) return route.continue();
+    problems.push(`request outside the page's origin: ${url}`);
+    return route.abort();
+  });
+  await installHooks(browser.context);
+  page = await browser.context.newPage();
+  page.on("console", (m) => {
+    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
+  });
+  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+  await mkdir(SCREENS, { recursive: true });
+});
+
+after(async () => {
+  if (browser) await browser.stop();
+  if (server) await server.stop();
+});
+
+async function openPage(query) {
+  await page.goto(server.url + query);
+  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy, null, { timeout: 60000 });
+}
+
+/** The editor's text, as the page reads it. */
+const editorText = () => page.$eval("#editor", (e) => e.value);
+
+/** Replace the whole text by typing it (select all, then the keyboard's text input). */
+async function typeText(text) {
+  await page.click("#editor");
+  await page.keyboard.press("Control+a");
+  await page.keyboard.insertText(text);
+}
+
+/** The diagnostics CodeMirror shows: [{line, text, message}] from its underlines and the lint gutter. */
+async function diagnostics() {
+  return page.$$eval(".cm-lintRange-error, .cm-lintRange-warning", (els) =>
+    els.map((e) => ({ text: e.textContent, line: Number(e.closest(".cm-line") ? [...document.querySelectorAll(".cm-content .cm-line")].indexOf(e.closest(".cm-line")) : -1) })),
+  );
+}
+
+/** The 1-based line and column of the cursor. */
+const cursor = () =>
+  page.evaluate(() => {
+    const sel = window.getSelection();
+    const content = document.querySelector("#editor");
+    // CodeMirror mirrors its selection into the DOM selection when focused.
+    const line = sel.anchorNode && (sel.anchorNode.nodeType === 1 ? sel.anchorNode : sel.anchorNode.parentElement).closest(".cm-line");
+    const lines = [...content.querySelectorAll(".cm-line")];
+    return { focused: document.activeElement === content, lineText: line ? line.textContent : null, index: lines.indexOf(line) };
+  });
+
+test("the editor shows a syntax error and a schema error at their place, jumps there, and the fixed case runs", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await page.click(".tab[data-tab='editor']");
+  await page.waitForSelector("#editor-host .cm-editor .cm-lineNumbers");
+  const good = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
+  assert.equal(await editorText(), good, "the chosen case's text");
+  const lines = good.split("\n");
+
+  // 1. A JSON syntax error: a comma before a closing brace on the ego's line.
+  const egoLine = lines.findIndex((l) => l.includes('"ego": "R"'));
+  assert.ok(egoLine >= 0);
+  const broken = good.replace('"ego": "R",', '"ego": "R",,');
+  await typeText(broken);
+  // As one types, the browser's JSON.parse marks it (a moment later) …
+  await page.waitForSelector(".cm-lintRange-error", { timeout: 10000 });
+  // … and Check gives the core's error, at serde_json's line and column.
+  await page.click("#editor-validate");
+  await page.waitForSelector("#editor-result[data-state='error']");
+  const where = await page.textContent("#editor-result .location button.place");
+  const col = lines[egoLine].indexOf('"ego": "R",') + '"ego": "R",'.length + 1;
+  assert.equal(where, `yours.json: line ${egoLine + 1}, column ${col}`);
+  assert.doesNotMatch(await page.textContent("#editor-result"), /\?|null/);
+  assert.match(await page.textContent("#editor-result .message"), /not valid JSON/);
+  const syntax = await diagnostics();
+  assert.equal(syntax.length, 1, JSON.stringify(syntax));
+  assert.equal(syntax[0].text, ",");
+  await page.waitForSelector(".cm-gutter-lint .cm-lint-marker-error");
+  // Clicking the place puts the cursor there.
+  await page.click("#editor-result .location button.place");
+  let c = await cursor();
+  assert.ok(c.focused, "the editor has the focus");
+  assert.match(c.lineText, /"ego": "R",,/);
+  // The message is on the diagnostic too (hovering the underline shows it).
+  await page.hover(".cm-lintRange-error");
+  await page.waitForSelector(".cm-tooltip-lint .cm-diagnostic-error", { timeout: 10000 });
+  assert.match(await page.textContent(".cm-tooltip-lint"), /not valid JSON/);
+
+  // 2. A schema error: an agent that does not exist. The field's value is marked.
+  await typeText(good.replace('"ego": "R"', '"ego": "Q"'));
+  await page.click("#editor-validate");
+  await page.waitForFunction(() => /unknown agent "Q"/.test(document.querySelector("#editor-result").textContent));
+  const qcol = lines[egoLine].indexOf('"R"') + 1;
+  assert.equal(await page.textContent("#editor-result .location button.place"), `yours.json: line ${egoLine + 1}, column ${qcol}`);
+  assert.match(await page.textContent("#editor-result .field"), /yours\.json: ego/);
+  const schema = await diagnostics();
+  assert.deepEqual(schema.map((d) => d.text), ['"Q"']);
+  await page.mouse.move(0, 0);
+  await page.hover(".cm-lintRange-error");
+  await page.waitForFunction(() => /unknown agent "Q"/.test(document.querySelector(".cm-tooltip-lint")?.textContent || ""), null, { timeout: 10000 });
+  await page.screenshot({ path: join(SCREENS, "editor-inline-error.png") });
+  await page.click("#editor-result .location button.place");
+  c = await cursor();
+  assert.ok(c.focused);
+  assert.match(c.lineText, /"ego": "Q"/);
+
+  // 3. Fix it in place (the cursor is on the value) and undo/redo keep working.
+  await page.keyboard.press("Control+z");
+  assert.equal(await editorText(), broken, "undo brings back the text before");
+  await page.keyboard.press("Control+y");
+  assert.match(await editorText(), /"ego": "Q"/, "redo");
+  const renamed = good.replace('"name": "Breakfast, Case 1:', '"name": "Fixed Case 1:');
+  await typeText(renamed);
+  await page.click("#editor-validate");
+  await page.waitForFunction(() => /The case is valid/.test(document.querySelector("#editor-result").textContent));
+  assert.doesNotMatch(await page.textContent("#editor-result"), /null|undefined/);
+  assert.equal((await diagnostics()).length, 0, "a valid case has no diagnostics");
+  await page.click("#editor-load");
+  await page.waitForFunction(() => /Fixed Case 1/.test(document.querySelector("#case-title").textContent), null, { timeout: 60000 });
+  assert.match(page.url(), /case=yours/);
+  // The text is kept in this browser.
+  const kept = await page.evaluate(() => JSON.parse(localStorage.getItem("epike.editor.v1")));
+  assert.equal(kept.text, renamed);
+  assert.deepEqual(problems.splice(0), []);
+});
+
+test("a model file shows its own text in the editor, never the previous case's", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await page.click(".tab[data-tab='editor']");
+  const index = JSON.parse(await readFile(join(ROOT, "domains/models/index.json"), "utf8"));
+  const entry = (index.models || index)[0];
+  const own = await readFile(join(ROOT, "domains/models", entry.file), "utf8");
+  if (!(await page.isVisible(`.model-choice[data-file='${entry.file}']`))) await page.click("#chooser > summary");
+  await page.click(`.model-choice[data-file='${entry.file}']`);
+  await page.waitForFunction((t) => document.querySelector("#editor").value === t, own, { timeout: 30000 });
+  assert.match(await page.textContent("#editor-note"), new RegExp(`model file ${entry.file.replace(".", "\\.")}`));
+  assert.ok(await page.isDisabled("#editor-load"));
+  // Check checks it as a model file; a broken one is marked at its place.
+  await page.click("#editor-validate");
+  await page.waitForFunction(() => /The model file is valid|Loads, but/.test(document.querySelector("#editor-result").textContent));
+  await typeText(own.replace(/"worlds"\s*:/, '"worlds" :: '));
+  await page.click("#editor-validate");
+  await page.waitForSelector("#editor-result[data-state='error']");
+  assert.match(await page.textContent("#editor-result .location"), new RegExp(`${entry.file.replace(".", "\\.")}: line \\d+, column \\d+`));
+  assert.equal((await diagnostics()).length, 1);
+  // The case's kept text is untouched by the model file's edits.
+  const kept = await page.evaluate(() => localStorage.getItem("epike.editor.v1"));
+  assert.ok(kept === null || !JSON.parse(kept).text.includes('"worlds" ::'));
+  assert.deepEqual(problems.splice(0), []);
+});

@@ -1,5 +1,6 @@
 //! Errors that name where the bad input is: a character position in a formula,
-//! a JSON path in a file, or the file itself.
+//! a JSON path in a file, or the file itself. The line and column of such a
+//! place in the file's text: `Error::position_in` (in `files::position`).
 
 use std::fmt;
 

@@ -5,7 +5,9 @@
 //! `docs/formats.md`; the examples are the files in `domains/models/`.
 //!
 //! Errors name the file and the JSON path (`case.json: worlds[1].kb[0]`);
-//! formulas and constraints that do not parse carry the character position.
+//! formulas and constraints that do not parse carry the character position;
+//! [`crate::error::Error::position_in`] finds the line and column of any of
+//! these in the file's text.
 //! Limits (all in `docs/formats.md`, "Limits"): [`MAX_FILE_BYTES`],
 //! [`MAX_JSON_DEPTH`], [`MAX_MODEL_FORMULAS`], [`MAX_NAMED_CONSTRAINTS`],
 //! [`MAX_ACTIONS`], [`MAX_POSTCONDITION`], and those of the language, the
@@ -21,6 +23,7 @@ pub(crate) mod levels;
 pub(crate) mod model_file;
 mod model_writer;
 pub(crate) mod names;
+mod position;
 
 pub use action_file::{apply_actions, load_actions, load_actions_file, LoadedAction, MAX_ACTIONS, MAX_POSTCONDITION};
 pub use json::{read_text, MAX_FILE_BYTES, MAX_JSON_DEPTH};
@@ -28,3 +31,4 @@ pub use model_file::{
     load_model, load_model_file, LoadedModel, ModelFormula, MAX_MODEL_FORMULAS, MAX_NAMED_CONSTRAINTS,
 };
 pub use model_writer::write_model;
+pub use position::TextPosition;

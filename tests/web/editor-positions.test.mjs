@@ -1,7 +1,7 @@
 // web/lib/editor-positions.js: the core's error locations become places in the text.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { jsonPlaces, offsetAt, lineColumnAt, messageLineColumn, locationPath, errorPlace, placeText } from "../../web/lib/editor-positions.js";
+import { MAX_PLACE_DEPTH, jsonPlaces, offsetAt, lineColumnAt, messageLineColumn, locationPath, errorPlace, placeText } from "../../web/lib/editor-positions.js";
 
 const text = '{\n  "name": "x",\n  "agents": [\n    {"name": "R", "kb": ["a", "b"]},\n    {"name": "H"}\n  ],\n  "empty": {}\n}\n';
 
@@ -22,7 +22,12 @@ test("a broken or hostile text gives the places read so far, never an exception"
   assert.ok(p.has("a") && p.has("b[1]"));
   assert.ok(!p.has(""));
   const deep = "[".repeat(100000) + "]".repeat(100000);
-  assert.equal(jsonPlaces(deep).get("").to, deep.length);
+  const p2 = jsonPlaces(deep);
+  assert.ok(p2.size <= MAX_PLACE_DEPTH && !p2.has(""), "deep nesting stops the scan");
+  const at = errorPlace(deep, { location: "deep.json", message: "arrays and objects nested deeper than 64 levels at line 1 column 65" }, "deep.json");
+  assert.deepEqual([at.from, at.line, at.column], [64, 1, 65]);
+  const ok = "[".repeat(MAX_PLACE_DEPTH) + "]".repeat(MAX_PLACE_DEPTH);
+  assert.equal(jsonPlaces(ok).get("").to, ok.length);
   assert.equal(jsonPlaces("").size, 0);
 });
 

@@ -5,12 +5,16 @@
 // into a range of the text (UTF-16 offsets, as CodeMirror counts) and a line
 // and column for people (`docs/formats.md`, errors). Pure: no DOM.
 
+/** Deepest nesting read: the core refuses files nested deeper than 64 levels, so no error is deeper. */
+export const MAX_PLACE_DEPTH = 256;
+
 /**
  * Every value of a JSON text with its place: a Map from a JSON path as the
  * core writes it (`""` for the whole document, `agents[1].kb[0]`, `a.b`) to
  * `{from, to, keyFrom}` (UTF-16 offsets; `keyFrom` is the key's quote for
  * an object member). Tolerant: it reads as far as the text is well formed
- * and returns what it found (a syntax error stops it, not an exception).
+ * and returns what it found (a syntax error, or nesting deeper than
+ * MAX_PLACE_DEPTH, stops it; never an exception).
  */
 export function jsonPlaces(text) {
   const places = new Map();
@@ -40,6 +44,7 @@ export function jsonPlaces(text) {
     const from = i;
     const c = text[i];
     if (c === "{" || c === "[") {
+      if (stack.length >= MAX_PLACE_DEPTH) return places;
       stack.push({ path, from, keyFrom, object: c === "{", index: 0 });
       i++;
       ws();
@@ -215,7 +220,14 @@ export function errorPlace(text, error, file) {
       const o = offsetAt(text, fromMessage.line, fromMessage.column, { bytes: true });
       return range(o, o + 1);
     }
-    if (path === "") return range(exact.from, exact.from + 1);
+    if (path === "") {
+      // The whole file: a limit's message may say where ("at line L column C", in characters).
+      if (fromMessage) {
+        const o = offsetAt(text, fromMessage.line, fromMessage.column);
+        return range(o, o + 1);
+      }
+      return range(exact.from, exact.from + 1);
+    }
     return range(exact.from, exact.to);
   }
   if (fromMessage) {

@@ -3,7 +3,7 @@
 //! serde_json's messages say "at line L column C", and a formula's parse
 //! error has a character position inside its string. [`Error::position_in`]
 //! turns these into a [`TextPosition`] for editors (the page's case editor
-//! marks the place; `docs/formats.md`, "Errors").
+//! marks the place; errors: `docs/formats.md`, "Errors").
 
 use crate::error::{Error, ErrorKind};
 

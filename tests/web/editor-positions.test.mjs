@@ -75,7 +75,8 @@ test("a syntax error is where serde_json stopped; a formula's error is at its ch
 
 test("a position from the core wins; an unknown place is the file's start", () => {
   assert.deepEqual(errorPlace(text, { line: 2, column: 3, location: "yours.json: zzz" }, "yours.json").line, 2);
-  assert.equal(errorPlace(text, { offset: 5 }, "yours.json").from, 5);
+  const astral = '{"😀": x}';
+  assert.equal(astral[offsetAt(astral, 1, 7)], "x", "columns count characters, not UTF-16 units");
   const none = errorPlace("", { location: "yours.json: q" }, "yours.json");
   assert.deepEqual([none.from, none.line, none.column], [0, 1, 1]);
 });

@@ -125,7 +125,7 @@ function safeKey(quoted) {
   }
 }
 
-/** The UTF-16 offset of 1-based `line` and `column`; `bytes`: the column counts UTF-8 bytes (serde_json). */
+/** The UTF-16 offset of 1-based `line` and `column` (in characters; `bytes`: in UTF-8 bytes, as serde_json counts). */
 export function offsetAt(text, line, column, { bytes = false } = {}) {
   let start = 0;
   for (let l = 1; l < line; l++) {
@@ -135,13 +135,12 @@ export function offsetAt(text, line, column, { bytes = false } = {}) {
   }
   let end = text.indexOf("\n", start);
   if (end < 0) end = text.length;
-  if (!bytes) return Math.min(start + Math.max(column - 1, 0), end);
-  // Walk the line's characters, counting their UTF-8 bytes.
+  // Walk the line's characters, counting them (or their UTF-8 bytes).
   let count = 0;
   let i = start;
   while (i < end && count < column - 1) {
     const cp = text.codePointAt(i);
-    count += cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4;
+    count += !bytes ? 1 : cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4;
     i += cp >= 0x10000 ? 2 : 1;
   }
   return i;
@@ -186,9 +185,10 @@ function stringCharOffset(text, from, to, position) {
 
 /**
  * Where an error of the core (`{message, location, kind, position?, line?,
- * column?, offset?}`) is in `text`, the file `file`: `{from, to, line, column}`
+ * column?}`; line and column in characters, as `Error::position_in` gives
+ * them) is in `text`, the file `file`: `{from, to, line, column}`
  * (offsets UTF-16, line and column 1-based, in characters). In order: a
- * position the core gives (`line`/`column` or `offset`), a formula's parse
+ * position the core gives (`line`/`column`), a formula's parse
  * position inside its string, the JSON path's value (a missing or unknown
  * path falls back to its deepest part that exists), serde_json's line and
  * column in the message; the whole file's start as a last resort, so there is
@@ -201,7 +201,6 @@ export function errorPlace(text, error, file) {
     const t = Math.max(f, Math.min(to, text.length));
     return { from: f, to: t, ...lineColumnAt(text, f) };
   };
-  if (Number.isInteger(d.offset)) return range(d.offset, d.offset + 1);
   if (Number.isInteger(d.line) && Number.isInteger(d.column)) {
     const o = offsetAt(text, d.line, d.column);
     return range(o, o + 1);

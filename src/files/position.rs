@@ -297,8 +297,8 @@ mod tests {
         assert_eq!(path_offset(t, "a.b[1].c"), (t.find("\"x\"").unwrap(), true));
         assert_eq!(path_offset(t, "d"), (t.find("true").unwrap(), true));
         assert_eq!(path_offset(t, "a.b[5]"), (t.find('[').unwrap(), false));
-        assert_eq!(path_offset("[[[[", "[0][0][0][0][0]").1, false);
+        assert!(!path_offset("[[[[", "[0][0][0][0][0]").1);
         let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
-        assert_eq!(path_offset(&format!("{{\"x\": {deep}, \"y\": 1}}"), "y").1, true);
+        assert!(path_offset(&format!("{{\"x\": {deep}, \"y\": 1}}"), "y").1);
     }
 }

@@ -4,13 +4,12 @@
 // and the message on hover). JSON syntax is also checked as one types (the
 // browser's JSON.parse); the core's errors come from Check / Load.
 
-import { EditorState, Compartment, Annotation } from "../vendor/codemirror-state.mjs";
+import { EditorState, Annotation } from "../vendor/codemirror-state.mjs";
 import { EditorView, keymap, lineNumbers, highlightActiveLine, highlightActiveLineGutter, drawSelection, highlightSpecialChars } from "../vendor/codemirror-view.mjs";
 import { defaultKeymap, history, historyKeymap, indentWithTab } from "../vendor/codemirror-commands.mjs";
 import { bracketMatching, syntaxHighlighting, defaultHighlightStyle, indentOnInput, ensureSyntaxTree } from "../vendor/codemirror-language.mjs";
 import { json } from "../vendor/codemirror-lang-json.mjs";
 import { lintGutter, setDiagnostics, forEachDiagnostic, lintKeymap } from "../vendor/codemirror-lint.mjs";
-import { lineColumnAt } from "../lib/editor-positions.js";
 
 /** Milliseconds after the last keystroke before the JSON syntax is checked. */
 const SYNTAX_DELAY = 400;
@@ -62,13 +61,11 @@ const theme = EditorView.theme({
 /**
  * A code editor in `host`: `{view, text(), setText(text, {keepHistory}),
  * showErrors([{from, to, message, severity}]), clearErrors(), goTo(from,
- * to), setReadOnly(bool)}`. `onChange(text)` runs after each edit by the
- * person. `contentId` becomes the id of the editable element (so a label,
- * the page's tests and its old callers find it), which also gets a
- * textarea-like `value` property.
+ * to)}`. `onChange()` runs after each edit by the person. `contentId`
+ * becomes the id of the editable element (so the page's old callers and
+ * tests find it), which also gets a textarea-like `value` property.
  */
 export function createCodeEditor(host, { text = "", onChange = () => {}, contentId = "editor", label = "Case file" } = {}) {
-  const readOnly = new Compartment();
   let timer = null;
 
   const checkSyntax = () => {
@@ -88,27 +85,26 @@ export function createCodeEditor(host, { text = "", onChange = () => {}, content
   };
 
   const extensions = [
-        lineNumbers(),
-        highlightActiveLineGutter(),
-        highlightSpecialChars(),
-        history(),
-        drawSelection(),
-        indentOnInput(),
-        bracketMatching(),
-        syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
-        highlightActiveLine(),
-        json(),
-        lintGutter(),
-        keymap.of([...defaultKeymap, ...historyKeymap, ...lintKeymap, indentWithTab]),
-        readOnly.of(EditorState.readOnly.of(false)),
-        EditorView.contentAttributes.of({ id: contentId, "aria-label": label, spellcheck: "false", autocorrect: "off", autocapitalize: "off" }),
-        theme,
-        EditorView.updateListener.of((u) => {
-          if (!u.docChanged || u.transactions.every((t) => t.annotation(External))) return;
-          onChange(u.state.doc.toString());
-          clearTimeout(timer);
-          timer = setTimeout(checkSyntax, SYNTAX_DELAY);
-        }),
+    lineNumbers(),
+    highlightActiveLineGutter(),
+    highlightSpecialChars(),
+    history(),
+    drawSelection(),
+    indentOnInput(),
+    bracketMatching(),
+    syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
+    highlightActiveLine(),
+    json(),
+    lintGutter(),
+    keymap.of([...defaultKeymap, ...historyKeymap, ...lintKeymap, indentWithTab]),
+    EditorView.contentAttributes.of({ id: contentId, "aria-label": label, spellcheck: "false", autocorrect: "off", autocapitalize: "off" }),
+    theme,
+    EditorView.updateListener.of((u) => {
+      if (!u.docChanged || u.transactions.every((t) => t.annotation(External))) return;
+      onChange();
+      clearTimeout(timer);
+      timer = setTimeout(checkSyntax, SYNTAX_DELAY);
+    }),
   ];
   const view = new EditorView({ parent: host, state: EditorState.create({ doc: text, extensions }) });
 
@@ -119,13 +115,11 @@ export function createCodeEditor(host, { text = "", onChange = () => {}, content
     /** Replace the whole text (not an edit of the person: `onChange` does not run); `keepHistory` false starts undo afresh. */
     setText(next, { keepHistory = false } = {}) {
       clearTimeout(timer);
-      const ro = view.state.readOnly;
       if (keepHistory) {
         view.dispatch({ changes: { from: 0, to: view.state.doc.length, insert: next }, annotations: External.of(true) });
         view.dispatch(setDiagnostics(view.state, []));
       } else {
         view.setState(EditorState.create({ doc: next, extensions }));
-        if (ro) api.setReadOnly(true);
       }
     },
     /** Show errors (`{from, to, message}`, offsets in the text) as diagnostics. */
@@ -148,18 +142,13 @@ export function createCodeEditor(host, { text = "", onChange = () => {}, content
       view.dispatch({ selection: { anchor: a, head: Math.min(Math.max(to, a), len) }, scrollIntoView: true });
       view.focus();
     },
-    /** The 1-based line and column of an offset. */
-    lineColumn: (offset) => lineColumnAt(view.state.doc.toString(), offset),
-    setReadOnly(on) {
-      view.dispatch({ effects: readOnly.reconfigure(EditorState.readOnly.of(on)) });
-    },
   };
   // Textarea-like `value` on the editable element, for callers that set or read it directly.
   Object.defineProperty(view.contentDOM, "value", {
     get: () => api.text(),
     set: (v) => {
       api.setText(String(v), { keepHistory: true });
-      onChange(api.text());
+      onChange();
     },
     configurable: true,
   });

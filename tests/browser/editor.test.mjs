@@ -65,23 +65,25 @@ async function typeText(text) {
   await page.keyboard.insertText(text);
 }
 
-/** The diagnostics CodeMirror shows: [{line, text, message}] from its underlines and the lint gutter. */
+/** The diagnostics CodeMirror shows: the text under each underline. */
 async function diagnostics() {
-  return page.$$eval(".cm-lintRange-error, .cm-lintRange-warning", (els) =>
-    els.map((e) => ({ text: e.textContent, line: Number(e.closest(".cm-line") ? [...document.querySelectorAll(".cm-content .cm-line")].indexOf(e.closest(".cm-line")) : -1) })),
-  );
+  return page.$$eval(".cm-lintRange-error, .cm-lintRange-warning", (els) => els.map((e) => ({ text: e.textContent })));
 }
 
-/** The 1-based line and column of the cursor. */
-const cursor = () =>
-  page.evaluate(() => {
-    const sel = window.getSelection();
-    const content = document.querySelector("#editor");
-    // CodeMirror mirrors its selection into the DOM selection when focused.
-    const line = sel.anchorNode && (sel.anchorNode.nodeType === 1 ? sel.anchorNode : sel.anchorNode.parentElement).closest(".cm-line");
-    const lines = [...content.querySelectorAll(".cm-line")];
-    return { focused: document.activeElement === content, lineText: line ? line.textContent : null, index: lines.indexOf(line) };
-  });
+/** Wait until the editor has the focus and the cursor is on a line matching `re` (CodeMirror syncs the DOM selection). */
+async function cursorOn(re) {
+  await page.waitForFunction(
+    (src) => {
+      const content = document.querySelector("#editor");
+      const sel = window.getSelection();
+      const node = sel.anchorNode && (sel.anchorNode.nodeType === 1 ? sel.anchorNode : sel.anchorNode.parentElement);
+      const line = node && node.closest(".cm-line");
+      return document.activeElement === content && line && new RegExp(src).test(line.textContent);
+    },
+    re.source,
+    { timeout: 10000 },
+  );
+}
 
 test("the editor shows a syntax error and a schema error at their place, jumps there, and the fixed case runs", { skip }, async () => {
   await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
@@ -112,9 +114,7 @@ test("the editor shows a syntax error and a schema error at their place, jumps t
   await page.waitForSelector(".cm-gutter-lint .cm-lint-marker-error");
   // Clicking the place puts the cursor there.
   await page.click("#editor-result .location button.place");
-  let c = await cursor();
-  assert.ok(c.focused, "the editor has the focus");
-  assert.match(c.lineText, /"ego": "R",,/);
+  await cursorOn(/"ego": "R",,/);
   // The message is on the diagnostic too (hovering the underline shows it).
   await page.hover(".cm-lintRange-error");
   await page.waitForSelector(".cm-tooltip-lint .cm-diagnostic-error", { timeout: 10000 });
@@ -134,9 +134,7 @@ test("the editor shows a syntax error and a schema error at their place, jumps t
   await page.waitForFunction(() => /unknown agent "Q"/.test(document.querySelector(".cm-tooltip-lint")?.textContent || ""), null, { timeout: 10000 });
   await page.screenshot({ path: join(SCREENS, "editor-inline-error.png") });
   await page.click("#editor-result .location button.place");
-  c = await cursor();
-  assert.ok(c.focused);
-  assert.match(c.lineText, /"ego": "Q"/);
+  await cursorOn(/"ego": "Q"/);
 
   // 3. Fix it in place (the cursor is on the value) and undo/redo keep working.
   await page.keyboard.press("Control+z");

@@ -169,6 +169,12 @@ struct ErrorData {
     /// For parse errors: the character (not byte) position, 0-based.
     #[serde(skip_serializing_if = "Option::is_none")]
     position: Option<usize>,
+    /// Where the error is in the text that was sent: line, from 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    line: Option<usize>,
+    /// Where the error is in the text that was sent: column, from 1, in UTF-16 code units (as JavaScript counts).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    column: Option<usize>,
 }
 
 impl From<&Error> for ErrorData {
@@ -181,7 +187,20 @@ impl From<&Error> for ErrorData {
             ErrorKind::NotApplicable(_) => ("not_applicable", None, None),
             ErrorKind::Io(_) => ("io", None, None),
         };
-        ErrorData { message, location: e.location.clone(), kind, caret, position }
+        ErrorData { message, location: e.location.clone(), kind, caret, position, line: None, column: None }
+    }
+}
+
+impl ErrorData {
+    /// The error, with its line and column in `text`, the contents of `file` (`Error::position_in`).
+    fn in_text(e: &Error, text: &str, file: &str) -> Self {
+        let mut data = ErrorData::from(e);
+        if let Some(p) = e.position_in(text, file) {
+            let line_start = text[..p.offset].rfind('\n').map_or(0, |i| i + 1);
+            data.line = Some(p.line);
+            data.column = Some(text[line_start..p.offset].encode_utf16().count() + 1);
+        }
+        data
     }
 }
 
@@ -196,10 +215,19 @@ struct Reply<'a, T: Serialize> {
 
 /// `{ok: true, ...value}` or `{ok: false, error}`.
 fn reply<T: Serialize>(result: Result<T, Error>) -> JsValue {
+    send(result.map_err(|e| ErrorData::from(&e)))
+}
+
+/// As [`reply`], for a result of reading `text` (the file `file`): an error carries its line and column in it.
+fn reply_in<T: Serialize>(text: &str, file: &str, result: Result<T, Error>) -> JsValue {
+    send(result.map_err(|e| ErrorData::in_text(&e, text, file)))
+}
+
+fn send<T: Serialize>(result: Result<T, ErrorData>) -> JsValue {
     let serializer = serde_wasm_bindgen::Serializer::json_compatible();
-    let out = match &result {
-        Ok(value) => Reply { ok: true, value: Some(value), error: None }.serialize(&serializer),
-        Err(e) => Reply::<T> { ok: false, value: None, error: Some(e.into()) }.serialize(&serializer),
+    let out = match result {
+        Ok(value) => Reply { ok: true, value: Some(&value), error: None }.serialize(&serializer),
+        Err(e) => Reply::<T> { ok: false, value: None, error: Some(e) }.serialize(&serializer),
     };
     out.unwrap_or_else(|e| {
         let error = Error::invalid("", format!("cannot pass the result to JavaScript: {e}"));

@@ -37,7 +37,13 @@ let followed = false;
 // ------------------------------------------------------------ views --
 
 views.model = new ModelView($("model-view"), { core, layout, showError, onChange: () => store.update({ perspective: views.model.perspective }) });
-views.tree = new TreeView($("tree-view"), { core, showError, onSelect: (n) => selectNode(n), onChange: () => writeUrl() });
+views.tree = new TreeView($("tree-view"), {
+  core,
+  showError,
+  onSelect: (n) => selectNode(n),
+  onChange: () => writeUrl(),
+  labels: () => store.state.limits?.labels,
+});
 views.batch = new BatchView($("batch-view"));
 
 // ------------------------------------------------------------ the URL --

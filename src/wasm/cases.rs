@@ -1,6 +1,6 @@
 //! Bindings for cases, limits and random tasks (see `src/wasm.rs`).
 
-use super::{names, reply};
+use super::{names, reply, reply_in};
 use crate::agents::{Limits, RandomLimits, RandomTaskParams, RandomTaskRequest};
 use crate::cases::{load_case, CaseIndex, CaseSummary, RandomTask};
 use crate::error::Error;
@@ -11,14 +11,14 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen]
 pub fn case_index(text: String, file: Option<String>) -> JsValue {
     let (file, _) = names(file, None, "index.json");
-    reply(CaseIndex::parse(&text, &file))
+    reply_in(&text, &file, CaseIndex::parse(&text, &file))
 }
 
 /// Load a case file and describe it without keeping it (`crate::cases::CaseSummary`).
 #[wasm_bindgen]
 pub fn case_info(text: String, file: Option<String>, id: Option<String>) -> JsValue {
     let (file, id) = names(file, id, "case.json");
-    reply(load_case(&text, &file, &id).map(|mut c| CaseSummary::of(&mut c)))
+    reply_in(&text, &file, load_case(&text, &file, &id).map(|mut c| CaseSummary::of(&mut c)))
 }
 
 /// The limits and defaults of runs and random tasks, and the labels of every

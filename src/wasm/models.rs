@@ -1,6 +1,6 @@
 //! Bindings for models: model files and states of runs (see `src/wasm.rs`).
 
-use super::{from_js, keep_model, names, reply, with_model, Opened, REGISTRY};
+use super::{from_js, keep_model, names, reply, reply_in, with_model, Opened, REGISTRY};
 use crate::error::Error;
 use crate::files::load_model as load_model_file_text;
 use crate::view::{
@@ -35,10 +35,8 @@ pub(super) fn open_model(mut o: Opened) -> Result<LoadedData, Error> {
 #[wasm_bindgen]
 pub fn load_model(text: String, file: Option<String>) -> JsValue {
     let (file, _) = names(file, None, "model.json");
-    reply(
-        load_model_file_text(&text, &file)
-            .and_then(|model| open_model(Opened { model, words: None, true_world: None })),
-    )
+    let opened = load_model_file_text(&text, &file);
+    reply_in(&text, &file, opened.and_then(|model| open_model(Opened { model, words: None, true_world: None })))
 }
 
 /// Evaluate a formula typed by a person (`crate::view::Evaluation`): `{ok, text, display,

@@ -45,7 +45,7 @@ process.on("exit", () => {
 
 /** What must exist before the page can be served (built by ./build.sh web). */
 export function missingBuild() {
-  const need = ["pkg/epike.js", "pkg/epike_bg.wasm", "vendor/viz.js", "vendor/d3-hierarchy.mjs", "vendor/d3-zoom.mjs", "domains/index.json", "domains/models/index.json", "node_modules/playwright-core"];
+  const need = ["pkg/epike.js", "pkg/epike_bg.wasm", "vendor/viz.js", "vendor/d3-hierarchy.mjs", "vendor/d3-zoom.mjs", "vendor/codemirror-view.mjs", "domains/index.json", "domains/models/index.json", "node_modules/playwright-core"];
   return need.filter((p) => !existsSync(join(WEB, p)));
 }
 

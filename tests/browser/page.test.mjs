@@ -369,7 +369,7 @@ test("the case editor: a broken case names the field; edits load, run and surviv
   await settled();
   await page.click(".tab[data-tab='editor']");
   const good = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
-  assert.equal(await page.inputValue("#editor"), good);
+  assert.equal(await page.$eval("#editor", (e) => e.value), good);
   await page.fill("#editor", good.replace('"ego": "R"', '"ego": "Q"'));
   await page.click("#editor-validate");
   await page.waitForSelector("#editor-result[data-state='error']");
@@ -396,7 +396,7 @@ test("the case editor: a broken case names the field; edits load, run and surviv
   await settled();
   assert.match(await page.textContent("#case-title"), /My Case 1/);
   await page.click(".tab[data-tab='editor']");
-  assert.equal(await page.inputValue("#editor"), renamed);
+  assert.equal(await page.$eval("#editor", (e) => e.value), renamed);
   // Download gives the text; revert brings the file back.
   const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#editor-download")]);
   assert.equal(await readFile(await dl.path(), "utf8"), renamed);

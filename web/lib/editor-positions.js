@@ -201,12 +201,15 @@ export function errorPlace(text, error, file) {
     const t = Math.max(f, Math.min(to, text.length));
     return { from: f, to: t, ...lineColumnAt(text, f) };
   };
+  const places = jsonPlaces(text);
   if (Number.isInteger(d.line) && Number.isInteger(d.column)) {
+    // The core's place (`Error::position_in`); a value that starts there is marked whole.
     const o = offsetAt(text, d.line, d.column);
-    return range(o, o + 1);
+    let to = o + 1;
+    if (d.kind !== "parse") for (const p of places.values()) if (p.from === o) to = Math.max(to, p.to);
+    return range(o, to);
   }
   const path = locationPath(d.location, file);
-  const places = jsonPlaces(text);
   const exact = places.get(path);
   const fromMessage = messageLineColumn(d.message);
   if (exact) {

@@ -13,13 +13,19 @@ import { COL, BOX } from "./tree-layout.js";
 
 const LABEL_CHARS = 34;
 
-/** Node kinds as people read them. */
-export const KIND_NAMES = {
-  root_decision: "root decision",
-  split: "split",
-  predict: "predict",
-  decision: "decision",
-};
+// Node kinds as people read them: the core's labels (its `limits().labels.node_kind`),
+// set by the tree view once the core's limits are read.
+let kindLabels = {};
+
+/** Take the core's labels of node kinds (wire name -> label). */
+export function setKindLabels(table) {
+  kindLabels = table || {};
+}
+
+/** A node kind as people read it (the wire name until the core's labels are read). */
+export function kindLabel(kind) {
+  return kindLabels[kind] ?? kind;
+}
 
 /** An edge's stroke by the view of its child: {width, colour, core} (core: the white line of "both"). */
 export function edgeStyle(view) {
@@ -117,9 +123,9 @@ export function nodeElement(layout, i, o) {
       role: o.focusable ? "button" : null,
       "data-id": n.id,
       "data-kind": n.kind,
-      "aria-label": `${KIND_NAMES[n.kind]} node ${n.id}: ${title}; score ${score(n.score)}, ${n.visits} visits${o.match ? "; matches the search" : ""}`,
+      "aria-label": `${kindLabel(n.kind)} node ${n.id}: ${title}; score ${score(n.score)}, ${n.visits} visits${o.match ? "; matches the search" : ""}`,
     },
-    s("title", {}, `${KIND_NAMES[n.kind]} #${n.id}${n.chain_words ? " — " + n.chain_words + " …" : ""}\n${title}\n${sub}`),
+    s("title", {}, `${kindLabel(n.kind)} #${n.id}${n.chain_words ? " — " + n.chain_words + " …" : ""}\n${title}\n${sub}`),
     // Catches the pointer over the whole node (shape and labels).
     s("rect", { class: "hit", x: BOX.left, y: BOX.top, width: BOX.right - BOX.left, height: BOX.bottom - BOX.top, fill: "transparent" }),
     selected ? s("rect", { x: -16, y: -17, width: COL - 20, height: 34, rx: 5, fill: "#fff5cc", stroke: "#e0b400" }) : null,

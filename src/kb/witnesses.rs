@@ -38,8 +38,44 @@ pub(crate) struct Witnesses {
     constraints: Vec<Stamped>,
     not_guards: Vec<Stamped>,
     kbs: Vec<Stamped>,
-    /// The assignment in each slot: values, then time points.
-    rows: Vec<(Vec<u32>, Vec<bool>)>,
+    /// The decision values of every slot, slot after slot (`variables` each).
+    row_values: Vec<u32>,
+    /// The time points of every slot, slot after slot (`time_points` each).
+    row_times: Vec<bool>,
+    variables: usize,
+    time_points: usize,
+    /// Per constraint (computed on first use): the variables and time points
+    /// it mentions, as bits (variable `v` is bit `v`, time point `e` bit
+    /// `variables + e`).
+    supports: Vec<Option<Box<[u64]>>>,
+    /// Scratch of [`Witnesses::repair`], kept so that a repair allocates nothing.
+    scratch: Scratch,
+}
+
+/// What a repair works on: the copy of a witness, the positions the forced
+/// literals may change, and the members that mention one of them.
+#[derive(Default)]
+struct Scratch {
+    values: Vec<u32>,
+    times: Vec<bool>,
+    changed: Vec<u64>,
+    touched: Vec<ConstraintId>,
+}
+
+/// Set the bits of the variables and time points `expr` mentions.
+fn mention(expr: &Expr, variables: usize, bits: &mut [u64]) {
+    let mut set = |i: usize| bits[i / 64] |= 1 << (i % 64);
+    match expr {
+        Expr::True | Expr::False => {}
+        Expr::Assign(v, _) => set(v.0 as usize),
+        Expr::Time(e) => set(variables + e.0 as usize),
+        Expr::Not(c) => mention(c, variables, bits),
+        Expr::And(cs) | Expr::Or(cs) => cs.iter().for_each(|c| mention(c, variables, bits)),
+        Expr::Implies(a, b) | Expr::Iff(a, b) => {
+            mention(a, variables, bits);
+            mention(b, variables, bits);
+        }
+    }
 }
 
 /// A literal to force when repairing a witness: `v = d`, or `e` true or false.
@@ -53,8 +89,9 @@ pub(crate) enum Force {
     NotValue(VarId, u32),
 }
 
-/// How many kept witnesses a repair tries.
-const REPAIR_TRIES: usize = 4;
+/// How many kept witnesses a repair tries (a try re-checks only the members
+/// the forced literals touch, so trying more is cheaper than a solver call).
+const REPAIR_TRIES: usize = 16;
 
 impl Witnesses {
     /// An empty ring over a vocabulary.
@@ -68,8 +105,38 @@ impl Witnesses {
             constraints: Vec::new(),
             not_guards: vec![Stamped::default(); vocabulary.time_points().len()],
             kbs: Vec::new(),
-            rows: Vec::new(),
+            row_values: Vec::new(),
+            row_times: Vec::new(),
+            variables: vocabulary.variables().len(),
+            time_points: vocabulary.time_points().len(),
+            supports: Vec::new(),
+            scratch: Scratch::default(),
         }
+    }
+
+    /// The bits of the variables and time points constraint `c` mentions (computed once).
+    fn support(&mut self, language: &Language, c: ConstraintId) -> &[u64] {
+        let i = c.0 as usize;
+        if i >= self.supports.len() {
+            self.supports.resize(i + 1, None);
+        }
+        let words = (self.variables + self.time_points).div_ceil(64).max(1);
+        let variables = self.variables;
+        self.supports[i].get_or_insert_with(|| {
+            let mut bits = vec![0; words];
+            mention(&language.constraint(c).expr, variables, &mut bits);
+            bits.into_boxed_slice()
+        })
+    }
+
+    /// The values of the witness in `slot`.
+    fn values_of(&self, slot: usize) -> &[u32] {
+        &self.row_values[slot * self.variables..(slot + 1) * self.variables]
+    }
+
+    /// The time points of the witness in `slot`.
+    fn times_of(&self, slot: usize) -> &[bool] {
+        &self.row_times[slot * self.time_points..(slot + 1) * self.time_points]
     }
 
     /// Keep a total assignment (`values[v]` the value index of `v`, `times[e]`),
@@ -106,16 +173,22 @@ impl Witnesses {
         }
         self.filled |= bit;
         self.epoch += 1;
-        if self.rows.len() <= slot {
-            self.rows.resize(slot + 1, (Vec::new(), Vec::new()));
+        if self.row_values.is_empty() {
+            self.row_values = vec![0; SLOTS * self.variables];
+            self.row_times = vec![false; SLOTS * self.time_points];
         }
-        self.rows[slot] = (values.to_vec(), times.to_vec());
+        let (nv, nt) = (self.variables, self.time_points);
+        self.row_values[slot * nv..(slot + 1) * nv].copy_from_slice(values);
+        self.row_times[slot * nt..(slot + 1) * nt].copy_from_slice(times);
     }
 
     /// Look for a model of `KB ∧ goal` near the kept models of the KB (`kb_mask`):
     /// force the literals `force` into one of them (a time point forced true
-    /// also gets its guard) and check every member and `goal` on the result.
-    /// A model found is kept; the solver is not involved.
+    /// also gets its guard) and check `goal` and the members on the result.
+    /// A kept model of the KB satisfies every member, so only the members
+    /// that mention a variable or time point the literals may change are
+    /// checked again. A model found is kept; the solver is not involved, and
+    /// nothing is allocated.
     pub fn repair(
         &mut self,
         language: &Language,
@@ -126,16 +199,83 @@ impl Witnesses {
         negated: bool,
     ) -> bool {
         let voc = language.vocabulary();
+        // The variable to move off a value, with the value to avoid (one at most, to stay cheap).
+        let mut avoid = None;
+        for f in force {
+            if let Force::NotValue(v, d) = *f {
+                if avoid.is_some() {
+                    return false;
+                }
+                avoid = Some((v, d));
+            }
+        }
+        if kb_mask == 0 {
+            return false;
+        }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        // The positions the forced literals may change, and the members that mention one.
+        let nv = self.variables;
+        scratch.changed.clear();
+        scratch.changed.resize((nv + self.time_points).div_ceil(64).max(1), 0);
+        {
+            let changed = &mut scratch.changed;
+            let mut set = |i: usize| changed[i / 64] |= 1 << (i % 64);
+            for f in force {
+                match *f {
+                    Force::Value(v, _) | Force::NotValue(v, _) => set(v.0 as usize),
+                    Force::Time(e, t) => {
+                        set(nv + e.0 as usize);
+                        if t {
+                            for &(v, _) in &voc.time_point(e).guard {
+                                set(v.0 as usize);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        scratch.touched.clear();
+        for &c in members {
+            let support = self.support(language, c);
+            if support.iter().zip(&scratch.changed).any(|(a, b)| a & b != 0) {
+                scratch.touched.push(c);
+            }
+        }
+        let found = self.repair_from(language, kb_mask, members, force, avoid, goal, negated, &mut scratch);
+        if found {
+            let Scratch { values, times, .. } = &scratch;
+            self.insert(values, times);
+        }
+        self.scratch = scratch;
+        found
+    }
+
+    /// The search of [`Witnesses::repair`] over up to [`REPAIR_TRIES`] kept
+    /// models: true with the model found in `scratch.values` and `scratch.times`.
+    #[allow(clippy::too_many_arguments)]
+    fn repair_from(
+        &self,
+        language: &Language,
+        kb_mask: Slots,
+        members: &[ConstraintId],
+        force: &[Force],
+        avoid: Option<(VarId, u32)>,
+        goal: &Expr,
+        negated: bool,
+        scratch: &mut Scratch,
+    ) -> bool {
+        let voc = language.vocabulary();
         let mut mask = kb_mask;
         let mut tried = 0;
-        // The variables to move off a value, with the value to avoid.
-        let avoid: Vec<(VarId, u32)> =
-            force.iter().filter_map(|f| if let Force::NotValue(v, d) = *f { Some((v, d)) } else { None }).collect();
         while mask != 0 && tried < REPAIR_TRIES {
             let slot = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             tried += 1;
-            let (mut values, mut times) = self.rows[slot].clone();
+            scratch.values.clear();
+            scratch.values.extend_from_slice(self.values_of(slot));
+            scratch.times.clear();
+            scratch.times.extend_from_slice(self.times_of(slot));
+            let (values, times) = (&mut scratch.values, &mut scratch.times);
             for f in force {
                 match *f {
                     Force::Value(v, d) => values[v.0 as usize] = d,
@@ -150,22 +290,38 @@ impl Witnesses {
                     Force::NotValue(..) => {}
                 }
             }
-            // Each variable to move takes its other values in turn (one variable at most, to stay cheap).
-            let choices: Vec<u32> = match avoid.as_slice() {
-                [] => vec![u32::MAX],
-                [(v, d)] => (0..voc.variable(*v).values.len() as u32).filter(|x| x != d).collect(),
-                _ => vec![],
+            // The variable to move takes its other values in turn.
+            let (first, last) = match avoid {
+                None => (u32::MAX, u32::MAX),
+                Some((v, _)) => match voc.variable(v).values.len() as u32 {
+                    0 => return false,
+                    n => (0, n - 1),
+                },
             };
-            for alt in choices {
-                if let [(v, _)] = avoid.as_slice() {
-                    values[v.0 as usize] = alt;
-                }
-                if goal.eval(&values, &times) != negated
-                    && members.iter().all(|&c| language.constraint(c).expr.eval(&values, &times))
+            let mut alt = first;
+            loop {
+                let skip = match avoid {
+                    Some((_, d)) if alt == d => true,
+                    Some((v, _)) => {
+                        values[v.0 as usize] = alt;
+                        false
+                    }
+                    None => false,
+                };
+                if !skip
+                    && goal.eval(values, times) != negated
+                    && scratch.touched.iter().all(|&c| language.constraint(c).expr.eval(values, times))
                 {
-                    self.insert(&values, &times);
+                    debug_assert!(
+                        members.iter().all(|&c| language.constraint(c).expr.eval(values, times)),
+                        "a member the forced literals do not touch still holds"
+                    );
                     return true;
                 }
+                if alt == last {
+                    break;
+                }
+                alt += 1;
             }
         }
         false

@@ -106,6 +106,9 @@ pub(crate) fn uncut<T>(answer: Option<T>) -> T {
     answer.expect("a poll that never asks never stops a computation")
 }
 
+/// Formulas a model's table of extensions first has room for.
+const FORMULAS_PER_MODEL: usize = 14;
+
 /// Extensions remembered per (model slot, interned formula): the memo that
 /// [`extension_by_id`] and [`holds_on_by_id`] fill, one per set of models
 /// sharing a [`FormulaTable`]. One small table per model slot, so that a
@@ -135,19 +138,27 @@ impl ExtensionMemo {
         self.stored
     }
 
-    /// Record the value of `(slot, formula)` on the worlds `at` (`holds ⊆ at`).
-    fn record(&mut self, key: (u32, FormulaId), n: usize, at: &WorldSet, holds: &WorldSet) {
+    /// Record the value of `(slot, formula)` on the worlds `at` (`holds ⊆ at`);
+    /// returns what is now known of it.
+    fn record(&mut self, key: (u32, FormulaId), n: usize, at: &WorldSet, holds: &WorldSet) -> &Partial {
         let i = key.0 as usize;
         if i >= self.per_model.len() {
             self.per_model.resize_with(i + 1, FastMap::default);
         }
+        let map = &mut self.per_model[i];
+        if map.capacity() == 0 {
+            // A model's table is rarely small: start it at a size that saves
+            // the first few doublings (each a rehash and an allocation).
+            map.reserve(FORMULAS_PER_MODEL);
+        }
         let stored = &mut self.stored;
-        let p = self.per_model[i].entry(key.1).or_insert_with(|| {
+        let p = map.entry(key.1).or_insert_with(|| {
             *stored += 96 + n.div_ceil(4);
             Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) }
         });
         p.known.or_with(at);
         p.value.or_with(holds);
+        p
     }
 }
 
@@ -265,11 +276,12 @@ impl Eval<'_> {
             }
             missing.minus_with(&p.known);
         }
-        if !missing.is_empty() {
-            let holds = self.compute_on(reasoner, memo, id, &missing, poll)?;
-            memo.record(key, self.model.len(), &missing, &holds);
+        if missing.is_empty() {
+            // Nothing asked (and nothing known): the empty set.
+            return Some(WorldSet::empty(self.model.len()));
         }
-        let mut out = memo.get(&key).map_or_else(|| WorldSet::empty(self.model.len()), |p| p.value.clone());
+        let holds = self.compute_on(reasoner, memo, id, &missing, poll)?;
+        let mut out = memo.record(key, self.model.len(), &missing, &holds).value.clone();
         out.and_with(need);
         Some(out)
     }

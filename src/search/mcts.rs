@@ -505,14 +505,7 @@ impl<'w> Mcts<'w> {
             self.split(id, state, agent, &act, View::Root, clock).map(|s| (s, s))
         } else {
             let objective_state = n.state;
-            let mine = {
-                let st = self.ws.state(objective_state);
-                let order = st.model().order();
-                let a = agent.0 as usize;
-                let w = st.designated()[0];
-                order.min(a, order.cc(a, w))
-            };
-            let subjective_state = self.ws.repoint(objective_state, mine);
+            let subjective_state = self.ws.subjective(objective_state, agent);
             if subjective_state == objective_state {
                 // The agent's most plausible worlds are the parent's state: one
                 // split serves both views (`docs/algorithm.md`, "Search Tree").

@@ -103,6 +103,8 @@ pub struct Workspace {
     repoints: FastMap<(StateId, Vec<usize>), StateId>,
     /// `repoint_one` answers: (state, designated world) → state.
     repoints_one: FastMap<(StateId, usize), StateId>,
+    /// `subjective` answers: (state, agent) → state.
+    subjectives: FastMap<(StateId, AgentId), StateId>,
     /// Action models per (actor, act index), with their preconditions interned.
     action_models: FastMap<(AgentId, u32), InternedActionModel>,
     failure: Formula,
@@ -154,6 +156,7 @@ impl Workspace {
             extensions: ExtensionMemo::default(),
             repoints: FastMap::default(),
             repoints_one: FastMap::default(),
+            subjectives: FastMap::default(),
             action_models: FastMap::default(),
             failure,
             failure_id,
@@ -263,6 +266,27 @@ impl Workspace {
         }
         let r = self.repoint(id, vec![w]);
         self.repoints_one.insert((id, w), r);
+        r
+    }
+
+    /// The state `id` as agent `a` sees it from its first designated world:
+    /// the same model pointed at `a`'s most plausible worlds of that world's
+    /// class (`min_a(cc_a(w))`; ranks are dense from 0 in every class, so
+    /// these are its rank-0 worlds). Remembered per state and agent.
+    pub fn subjective(&mut self, id: StateId, a: AgentId) -> StateId {
+        if let Some(&r) = self.subjectives.get(&(id, a)) {
+            return r;
+        }
+        let mine: Vec<usize> = {
+            let st = self.state(id);
+            let order = st.model().order();
+            let (class, rank) = (order.classes_of(a.0 as usize), order.ranks_of(a.0 as usize));
+            let k = class[st.designated()[0]];
+            (0..class.len()).filter(|&v| class[v] == k && rank[v] == 0).collect()
+        };
+        let r = self.repoint(id, mine);
+        self.stored += 24;
+        self.subjectives.insert((id, a), r);
         r
     }
 
@@ -502,6 +526,7 @@ impl Workspace {
         self.extensions = ExtensionMemo::default();
         self.repoints.clear();
         self.repoints_one.clear();
+        self.subjectives.clear();
         self.executable_memo.clear();
         self.candidate_memo.clear();
         self.stored = 0;

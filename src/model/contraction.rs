@@ -57,21 +57,30 @@ struct ClassSignatures {
 }
 
 impl ClassSignatures {
-    /// The signatures of agent `a`'s classes under `colour`; `scratch` and
-    /// `ranks` are reused.
-    fn new(
+    /// No signatures yet (buffers for [`ClassSignatures::fill`]).
+    fn empty() -> Self {
+        ClassSignatures { flat: Vec::new(), start: Vec::new() }
+    }
+
+    /// The signatures of agent `a`'s classes under `colour`, replacing what
+    /// was there (its buffers, `scratch` and `ranks` are reused).
+    fn fill(
+        &mut self,
         order: &Plausibility,
         a: usize,
         colour: &[u32],
         scratch: &mut Vec<(u32, u32, u32)>,
         ranks: &mut Vec<u32>,
-    ) -> Self {
+    ) {
         let classes = order.class_count(a);
         scratch.clear();
         scratch.extend((0..colour.len()).map(|w| (order.class(a, w), colour[w], order.rank(a, w))));
         scratch.sort_unstable();
-        let mut flat = Vec::with_capacity(2 * scratch.len());
-        let mut start = Vec::with_capacity(classes + 1);
+        let ClassSignatures { flat, start } = self;
+        flat.clear();
+        flat.reserve(2 * scratch.len());
+        start.clear();
+        start.reserve(classes + 1);
         let mut i = 0;
         for k in 0..classes as u32 {
             start.push(flat.len());
@@ -95,7 +104,6 @@ impl ClassSignatures {
             }
         }
         start.push(flat.len());
-        ClassSignatures { flat, start }
     }
 
     /// The signature of class `k`.
@@ -120,6 +128,44 @@ impl ClassSignatures {
     }
 }
 
+/// The work buffers of a contraction, kept between contractions (one set per
+/// thread) so that one allocates only what the contracted state keeps.
+struct Buffers {
+    scratch: Vec<(u32, u32, u32)>,
+    ranks: Vec<u32>,
+    sorter: Vec<usize>,
+    ids: Vec<u32>,
+    colour: Vec<u32>,
+    world_sigs: Vec<u32>,
+    keys: Vec<u32>,
+    first: Vec<usize>,
+    reps: Vec<u32>,
+    label: Vec<u32>,
+    sigs: ClassSignatures,
+}
+
+impl Default for Buffers {
+    fn default() -> Self {
+        Buffers {
+            scratch: Vec::new(),
+            ranks: Vec::new(),
+            sorter: Vec::new(),
+            ids: Vec::new(),
+            colour: Vec::new(),
+            world_sigs: Vec::new(),
+            keys: Vec::new(),
+            first: Vec::new(),
+            reps: Vec::new(),
+            label: Vec::new(),
+            sigs: ClassSignatures::empty(),
+        }
+    }
+}
+
+thread_local! {
+    static BUFFERS: std::cell::Cell<Buffers> = std::cell::Cell::new(Buffers::default());
+}
+
 impl State {
     /// The bisimulation contraction of this state, in canonical form.
     pub fn contracted(&self) -> State {
@@ -130,19 +176,30 @@ impl State {
     /// round's work counted as the worlds times the agents plus one);
     /// `None` if it said stop.
     pub(crate) fn contracted_within(&self, poll: &mut Poll<'_>) -> Option<State> {
+        // The work buffers of the last contraction on this thread (none when
+        // taken by another one still running, which cannot happen today).
+        let mut buffers = BUFFERS.with(|b| b.take());
+        let out = self.contract_with(&mut buffers, poll);
+        BUFFERS.with(|b| b.replace(buffers));
+        out
+    }
+
+    /// [`State::contracted_within`] on the given work buffers.
+    fn contract_with(&self, buffers: &mut Buffers, poll: &mut Poll<'_>) -> Option<State> {
         let model = self.model();
         let order = model.order();
         let (n, agents) = (model.len(), order.agents());
-        let (mut scratch, mut ranks, mut sorter, mut ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let Buffers { scratch, ranks, sorter, ids, colour, world_sigs, keys, first, reps, label, sigs } = buffers;
         // The first colouring: the KBs, numbered by sorted order.
-        let kbs: Vec<u32> = model.kbs().iter().map(|k| k.0).collect();
-        let mut colour = Vec::new();
-        let mut count = rank_slices_into(n, |w| std::slice::from_ref(&kbs[w]), &mut sorter, &mut colour);
+        keys.clear();
+        keys.extend(model.kbs().iter().map(|k| k.0));
+        let mut count = rank_slices_into(n, |w| std::slice::from_ref(&keys[w]), sorter, colour);
         // A world's signature in a round: its colour, then for each agent the
         // id of its class's signature (ids by sorted order, so comparing ids
         // compares the signatures).
         let width = agents + 1;
-        let mut world_sigs = vec![0u32; n * width];
+        world_sigs.clear();
+        world_sigs.resize(n * width, 0);
         loop {
             if poll.spend(n * width) {
                 return None;
@@ -151,15 +208,15 @@ impl State {
                 world_sigs[w * width] = colour[w];
             }
             for a in 0..agents {
-                let sigs = ClassSignatures::new(order, a, &colour, &mut scratch, &mut ranks);
+                sigs.fill(order, a, colour, scratch, ranks);
                 let classes = sigs.start.len() - 1;
-                rank_slices_into(classes, |k| sigs.of(k as u32), &mut sorter, &mut ids);
+                rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
                 for w in 0..n {
                     world_sigs[w * width + 1 + a] = ids[order.class(a, w) as usize];
                 }
             }
-            let next_count = rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], &mut sorter, &mut ids);
-            std::mem::swap(&mut colour, &mut ids);
+            let next_count = rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], sorter, ids);
+            std::mem::swap(colour, ids);
             if next_count == count {
                 break;
             }
@@ -169,7 +226,8 @@ impl State {
             return None;
         }
         // One world per colour, in colour order: the first member gives KB and name.
-        let mut first = vec![usize::MAX; count];
+        first.clear();
+        first.resize(count, usize::MAX);
         for w in 0..n {
             if first[colour[w] as usize] == usize::MAX {
                 first[colour[w] as usize] = w;
@@ -177,22 +235,35 @@ impl State {
         }
         let kbs: Vec<KbId> = first.iter().map(|&w| model.kb(w)).collect();
         let names: Vec<Rc<str>> = first.iter().map(|&w| model.names()[w].clone()).collect();
-        let mut class = Vec::with_capacity(agents);
-        let mut rank = Vec::with_capacity(agents);
+        let mut class = Vec::with_capacity(agents * count);
+        let mut rank = Vec::with_capacity(agents * count);
         for a in 0..agents {
-            let sigs = ClassSignatures::new(order, a, &colour, &mut scratch, &mut ranks);
-            let reps: Vec<u32> = first.iter().map(|&w| order.class(a, w)).collect();
-            // The new world's class is labelled by the id of its
-            // representative's class signature (`Plausibility::new`
-            // renumbers labels by first occurrence); its rank is the dense
-            // rank of its own colour in that signature.
+            sigs.fill(order, a, colour, scratch, ranks);
+            reps.clear();
+            reps.extend(first.iter().map(|&w| order.class(a, w)));
+            // The new world's class is the id of its representative's class
+            // signature, renumbered by first world (as `Plausibility::new`
+            // would); its rank is the dense rank of its own colour in that
+            // signature. At the fixpoint a colour's worlds all lie in classes
+            // of one signature, so a new class holds exactly the colours of
+            // its signature and its ranks are dense from 0: the order is
+            // normalised as it is built.
             let classes = sigs.start.len() - 1;
-            rank_slices_into(classes, |k| sigs.of(k as u32), &mut sorter, &mut ids);
-            class.push(reps.iter().map(|&k| ids[k as usize]).collect());
-            rank.push((0..count).map(|b| sigs.rank_of(reps[b], b as u32).unwrap_or(0)).collect::<Vec<u32>>());
+            rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
+            label.clear();
+            label.resize(classes, u32::MAX);
+            let mut next = 0;
+            class.extend(reps.iter().map(|&k| {
+                let l = &mut label[ids[k as usize] as usize];
+                if *l == u32::MAX {
+                    *l = next;
+                    next += 1;
+                }
+                *l
+            }));
+            rank.extend((0..count).map(|b| sigs.rank_of(reps[b], b as u32).unwrap_or(0)));
         }
-        let order = Plausibility::new(model.agents(), count, class, rank)
-            .expect("contraction keeps the shape of the plausibility order");
+        let order = Plausibility::from_normalized(agents, count, class, rank);
         let model = PlausibilityModel::with_shared_names(kbs, names, order).expect("contraction keeps a valid model");
         let designated = self.designated().iter().map(|&w| colour[w] as usize).collect();
         Some(State::new(Rc::new(model), designated).expect("contraction keeps designated worlds"))

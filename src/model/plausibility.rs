@@ -6,13 +6,19 @@
 
 use crate::error::{Error, Result};
 
-/// Per agent, the class and rank of every element (world or event).
+/// Per agent, the class and rank of every element (world or event), kept
+/// flat: agent after agent, so that an order is two allocations however
+/// many agents there are.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Plausibility {
-    /// `class[a][w]`: index of the class of `w` for agent `a` (dense, numbered by first element).
-    class: Vec<Vec<u32>>,
-    /// `rank[a][w]`: rank of `w` inside its class (dense from 0 in every class).
-    rank: Vec<Vec<u32>>,
+    /// Agents.
+    agents: usize,
+    /// Elements (0 when there are no agents).
+    elements: usize,
+    /// `class[a * elements + w]`: index of the class of `w` for agent `a` (dense, numbered by first element).
+    class: Vec<u32>,
+    /// `rank[a * elements + w]`: rank of `w` inside its class (dense from 0 in every class).
+    rank: Vec<u32>,
 }
 
 impl Plausibility {
@@ -30,20 +36,48 @@ impl Plausibility {
                 ));
             }
         }
-        let mut p = Plausibility { class, rank };
+        Ok(Plausibility::from_flat(agents, elements, class.concat(), rank.concat()))
+    }
+
+    /// From raw classes and ranks given flat, agent after agent (`agents ×
+    /// elements` each; any labels): renumbers classes and makes ranks dense.
+    pub(crate) fn from_flat(agents: usize, elements: usize, class: Vec<u32>, rank: Vec<u32>) -> Self {
+        debug_assert!(class.len() == agents * elements && rank.len() == agents * elements);
+        let elements = if agents == 0 { 0 } else { elements };
+        let mut p = Plausibility { agents, elements, class, rank };
         p.normalize();
-        Ok(p)
+        p
+    }
+
+    /// From classes already numbered by first element and ranks already
+    /// dense from 0 in every class (what [`Plausibility::new`] would make of
+    /// them), flat as for [`Plausibility::from_flat`], taken as they are;
+    /// checked in debug builds.
+    pub(crate) fn from_normalized(agents: usize, elements: usize, class: Vec<u32>, rank: Vec<u32>) -> Self {
+        let elements = if agents == 0 { 0 } else { elements };
+        let p = Plausibility { agents, elements, class, rank };
+        debug_assert!(
+            {
+                let mut q = p.clone();
+                q.normalize();
+                q == p && p.class.len() == agents * elements && p.rank.len() == agents * elements
+            },
+            "an order given as normalised is normalised"
+        );
+        p
     }
 
     /// Every element its own class for every agent (everything told apart).
     pub fn discrete(agents: usize, elements: usize) -> Self {
-        let ids: Vec<u32> = (0..elements as u32).collect();
-        Plausibility { class: vec![ids; agents], rank: vec![vec![0; elements]; agents] }
+        let class: Vec<u32> = (0..agents).flat_map(|_| 0..elements as u32).collect();
+        let elements = if agents == 0 { 0 } else { elements };
+        Plausibility { agents, elements, class, rank: vec![0; agents * elements] }
     }
 
     /// One class, all equally plausible, for every agent.
     pub fn uniform(agents: usize, elements: usize) -> Self {
-        Plausibility { class: vec![vec![0; elements]; agents], rank: vec![vec![0; elements]; agents] }
+        let elements = if agents == 0 { 0 } else { elements };
+        Plausibility { agents, elements, class: vec![0; agents * elements], rank: vec![0; agents * elements] }
     }
 
     /// From levels: `levels[a]` lists classes, each a list of rank levels, each
@@ -90,13 +124,14 @@ impl Plausibility {
     fn normalize(&mut self) {
         let mut pairs: Vec<(u32, u32)> = Vec::new();
         let mut class_start: Vec<usize> = Vec::new();
-        for a in 0..self.class.len() {
-            let n = self.class[a].len();
-            renumber_by_first(&mut self.class[a]);
+        let n = self.elements;
+        for a in 0..self.agents {
+            let (class, rank) = (&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
+            renumber_by_first(class);
             // The distinct (class, rank) pairs, sorted: a rank's dense value is
             // its position among the pairs of its class.
             pairs.clear();
-            pairs.extend((0..n).map(|w| (self.class[a][w], self.rank[a][w])));
+            pairs.extend((0..n).map(|w| (class[w], rank[w])));
             pairs.sort_unstable();
             pairs.dedup();
             class_start.clear();
@@ -106,21 +141,21 @@ impl Plausibility {
                 }
             }
             for w in 0..n {
-                let key = (self.class[a][w], self.rank[a][w]);
+                let key = (class[w], rank[w]);
                 let at = pairs.partition_point(|&p| p < key);
-                self.rank[a][w] = (at - class_start[key.0 as usize]) as u32;
+                rank[w] = (at - class_start[key.0 as usize]) as u32;
             }
         }
     }
 
     /// Number of agents.
     pub fn agents(&self) -> usize {
-        self.class.len()
+        self.agents
     }
 
     /// Number of elements.
     pub fn len(&self) -> usize {
-        self.class.first().map_or(0, |c| c.len())
+        self.elements
     }
 
     /// True when there are no elements.
@@ -130,45 +165,47 @@ impl Plausibility {
 
     /// The class of `w` for agent `a`.
     pub fn class(&self, a: usize, w: usize) -> u32 {
-        self.class[a][w]
+        self.classes_of(a)[w]
     }
 
     /// The rank of `w` in its class for agent `a`.
     pub fn rank(&self, a: usize, w: usize) -> u32 {
-        self.rank[a][w]
+        self.ranks_of(a)[w]
     }
 
     /// Number of classes of agent `a`.
     pub fn class_count(&self, a: usize) -> usize {
-        self.class[a].iter().max().map_or(0, |&m| m as usize + 1)
+        self.classes_of(a).iter().max().map_or(0, |&m| m as usize + 1)
     }
 
     /// `w ~_a v` (same class; the transitive closure is the class itself).
     pub fn comparable(&self, a: usize, w: usize, v: usize) -> bool {
-        self.class[a][w] == self.class[a][v]
+        let class = self.classes_of(a);
+        class[w] == class[v]
     }
 
     /// `w ≤_a v`.
     pub fn leq(&self, a: usize, w: usize, v: usize) -> bool {
-        self.comparable(a, w, v) && self.rank[a][w] <= self.rank[a][v]
+        self.comparable(a, w, v) && self.rank(a, w) <= self.rank(a, v)
     }
 
     /// `cc_a(w)`.
     pub fn cc(&self, a: usize, w: usize) -> impl Iterator<Item = usize> + '_ {
-        let k = self.class[a][w];
-        (0..self.len()).filter(move |&v| self.class[a][v] == k)
+        let class = self.classes_of(a);
+        let k = class[w];
+        (0..self.len()).filter(move |&v| class[v] == k)
     }
 
     /// `min_a(S)`: the members of `S` that no member of `S` in their class beats.
     pub fn min(&self, a: usize, set: impl IntoIterator<Item = usize>) -> Vec<usize> {
+        let (class, rank) = (self.classes_of(a), self.ranks_of(a));
         let members: Vec<usize> = set.into_iter().collect();
         let mut best = vec![u32::MAX; self.class_count(a)];
         for &w in &members {
-            let k = self.class[a][w] as usize;
-            best[k] = best[k].min(self.rank[a][w]);
+            let k = class[w] as usize;
+            best[k] = best[k].min(rank[w]);
         }
-        let mut out: Vec<usize> =
-            members.into_iter().filter(|&w| best[self.class[a][w] as usize] == self.rank[a][w]).collect();
+        let mut out: Vec<usize> = members.into_iter().filter(|&w| best[class[w] as usize] == rank[w]).collect();
         out.sort_unstable();
         out.dedup();
         out
@@ -176,21 +213,21 @@ impl Plausibility {
 
     /// The raw class table of agent `a`.
     pub fn classes_of(&self, a: usize) -> &[u32] {
-        &self.class[a]
+        let n = self.elements;
+        &self.class[a * n..(a + 1) * n]
     }
 
     /// The raw rank table of agent `a`.
     pub fn ranks_of(&self, a: usize) -> &[u32] {
-        &self.rank[a]
+        let n = self.elements;
+        &self.rank[a * n..(a + 1) * n]
     }
 
     /// Keep only the elements in `keep` (in this order), with classes and ranks re-densified.
     pub fn restrict(&self, keep: &[usize]) -> Self {
-        let class = self.class.iter().map(|c| keep.iter().map(|&w| c[w]).collect()).collect();
-        let rank = self.rank.iter().map(|r| keep.iter().map(|&w| r[w]).collect()).collect();
-        let mut p = Plausibility { class, rank };
-        p.normalize();
-        p
+        let class = (0..self.agents).flat_map(|a| keep.iter().map(move |&w| self.classes_of(a)[w])).collect();
+        let rank = (0..self.agents).flat_map(|a| keep.iter().map(move |&w| self.ranks_of(a)[w])).collect();
+        Plausibility::from_flat(self.agents, keep.len(), class, rank)
     }
 }
 

@@ -124,17 +124,19 @@ impl State {
         let (wo, eo) = (model.order(), action.order());
         let agents = model.agents();
         let width = eo.len() as u32;
-        let mut class = Vec::with_capacity(agents);
-        let mut rank = Vec::with_capacity(agents);
+        let mut class = Vec::with_capacity(agents * pairs.len());
+        let mut rank = Vec::with_capacity(agents * pairs.len());
         for a in 0..agents {
             if poll.spend(pairs.len()) {
                 return Ok(None);
             }
-            // Class labels and lexicographic ranks; Plausibility::new renumbers and densifies.
-            class.push(pairs.iter().map(|&(w, s)| wo.class(a, w) * width + eo.class(a, s)).collect());
-            rank.push(pairs.iter().map(|&(w, s)| eo.rank(a, s) * MAX_WORLDS as u32 + wo.rank(a, w)).collect());
+            // Class labels and lexicographic ranks, agent after agent;
+            // Plausibility::from_flat renumbers and densifies.
+            let (wc, ec, wr, er) = (wo.classes_of(a), eo.classes_of(a), wo.ranks_of(a), eo.ranks_of(a));
+            class.extend(pairs.iter().map(|&(w, s)| wc[w] * width + ec[s]));
+            rank.extend(pairs.iter().map(|&(w, s)| er[s] * MAX_WORLDS as u32 + wr[w]));
         }
-        let order = Plausibility::new(agents, pairs.len(), class, rank)?;
+        let order = Plausibility::from_flat(agents, pairs.len(), class, rank);
         let model = PlausibilityModel::with_shared_names(kbs, names, order)?;
         Ok(Some((State::new(Rc::new(model), designated)?, pairs)))
     }

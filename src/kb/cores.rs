@@ -1,8 +1,8 @@
 //! Unsatisfiable cores: when the solver refutes a knowledge base under a
 //! query's extra literals, the constraints (and, for `suc`, the time points
 //! whose `¬guard` it used) are kept, and every larger knowledge base gets
-//! the same answer without a call (`docs/algorithm.md`, "The KB query
-//! engine"). Search paths mostly add constraints (executions, intents), so a
+//! the same answer without a call once the core is verified (one call, the
+//! first time it answers; `docs/algorithm.md`, "The KB query engine"). Search paths mostly add constraints (executions, intents), so a
 //! core found for a state settles the query for its successors.
 
 use super::hash::FastMap;
@@ -19,6 +19,9 @@ pub(crate) struct Core {
     pub members: Box<[ConstraintId]>,
     /// Time points whose `¬guard(e)` was used, sorted (`suc` only).
     pub unexecuted: Box<[TimePointId]>,
+    /// Known to be a refutation: the solver refuted exactly these
+    /// assumptions (all of a call's, or one more call under these alone).
+    pub verified: bool,
 }
 
 impl Core {
@@ -52,12 +55,35 @@ fn subset<T: Ord>(small: &[T], big: &[T]) -> bool {
 }
 
 impl Cores {
-    /// Does a kept core of `query` lie inside the knowledge base `kb` (sorted),
-    /// with its time points among `unexecuted` (sorted; `suc` only)?
-    pub fn settles(&self, query: Query, kb: &[ConstraintId], unexecuted: &[TimePointId]) -> bool {
-        self.by_query.get(&query).is_some_and(|cores| {
-            cores.iter().any(|core| subset(&core.members, kb) && subset(&core.unexecuted, unexecuted))
-        })
+    /// The first kept core of `query` that lies inside the knowledge base
+    /// `kb` (sorted), with its time points among `unexecuted` (sorted; `suc`
+    /// only): its position among the query's cores.
+    pub fn find(&self, query: Query, kb: &[ConstraintId], unexecuted: &[TimePointId]) -> Option<usize> {
+        self.by_query
+            .get(&query)?
+            .iter()
+            .position(|core| subset(&core.members, kb) && subset(&core.unexecuted, unexecuted))
+    }
+
+    /// The core of `query` at position `i` (from [`Cores::find`]).
+    pub fn get(&self, query: Query, i: usize) -> &Core {
+        &self.by_query[&query][i]
+    }
+
+    /// Mark the core of `query` at position `i` a refutation.
+    pub fn mark_verified(&mut self, query: Query, i: usize) {
+        if let Some(core) = self.by_query.get_mut(&query).and_then(|cores| cores.get_mut(i)) {
+            core.verified = true;
+        }
+    }
+
+    /// Drop the core of `query` at position `i` (found not to be a refutation).
+    pub fn remove(&mut self, query: Query, i: usize) {
+        if let Some(cores) = self.by_query.get_mut(&query) {
+            if i < cores.len() {
+                cores.remove(i);
+            }
+        }
     }
 
     /// Keep `core` for `query`; the oldest goes when there are too many.

@@ -651,7 +651,7 @@ impl Reasoner {
             self.stats.witness_answers += 1;
             return true;
         }
-        if self.cores.settles(query, &self.kbs[kb.0 as usize], &[]) {
+        if self.core_settles(language, query, kb, &[]) {
             self.stats.core_answers += 1;
             return false;
         }
@@ -679,7 +679,7 @@ impl Reasoner {
             self.stats.witness_answers += 1;
             return false;
         }
-        if self.cores.settles(q, &self.kbs[kb.0 as usize], &[]) {
+        if self.core_settles(language, q, kb, &[]) {
             self.stats.core_answers += 1;
             return true;
         }
@@ -695,14 +695,13 @@ impl Reasoner {
     /// Witnesses, cores and syntax first; the solver for the rest.
     fn compute_witness(&mut self, language: &Language, kb: KbId, query: Query) -> bool {
         let kb_mask = self.witness_kb(language, kb);
-        let settled_by_core = |r: &Self, q: Query| r.cores.settles(q, &r.kbs[kb.0 as usize], &[]);
         match query {
             Query::Consistent => {
                 if kb_mask != 0 {
                     self.stats.witness_answers += 1;
                     return true;
                 }
-                if settled_by_core(self, Query::Consistent) {
+                if self.core_settles(language, Query::Consistent, kb, &[]) {
                     self.stats.core_answers += 1;
                     return false;
                 }
@@ -731,7 +730,7 @@ impl Reasoner {
                     self.stats.witness_answers += 1;
                     return true;
                 }
-                if self.cores.settles(Query::Success, &self.kbs[kb.0 as usize], &unexecuted) {
+                if self.core_settles(language, Query::Success, kb, &unexecuted) {
                     self.stats.core_answers += 1;
                     return false;
                 }
@@ -741,6 +740,67 @@ impl Reasoner {
                 self.solve(language, kb, &extra, Some(Query::Success))
             }
         }
+    }
+
+    /// Does a kept core of `query` settle it for the KB? A core not yet
+    /// verified is verified now, by one call under its literals alone (the
+    /// members' activation literals and, for a core of the query itself, the
+    /// query's extra literals): a core that passes is marked, one that fails
+    /// is dropped (its model kept as a witness) and the next is tried.
+    fn core_settles(&mut self, language: &Language, query: Query, kb: KbId, unexecuted: &[TimePointId]) -> bool {
+        while let Some(i) = self.cores.find(query, &self.kbs[kb.0 as usize], unexecuted) {
+            if self.cores.get(query, i).verified {
+                return true;
+            }
+            if self.refutes(language, query, i) {
+                self.cores.mark_verified(query, i);
+                return true;
+            }
+            self.cores.remove(query, i);
+        }
+        false
+    }
+
+    /// Is the core of `query` at position `i` a refutation? One solver call.
+    fn refutes(&mut self, language: &Language, query: Query, i: usize) -> bool {
+        let core = self.cores.get(query, i);
+        let (members, unexecuted) = (core.members.clone(), core.unexecuted.clone());
+        let mut lits = std::mem::take(&mut self.assumptions);
+        lits.clear();
+        for &c in members.iter() {
+            lits.push(self.lit(language, c));
+        }
+        match query {
+            Query::Consistent => {}
+            Query::Entails(c) => {
+                let l = self.lit(language, c);
+                lits.push(!l);
+            }
+            Query::Satisfiable(c) => {
+                let l = self.lit(language, c);
+                lits.push(l);
+            }
+            Query::Executed(e) => lits.push(!self.encoding.time_lit(e)),
+            Query::Success => {
+                let voc = language.vocabulary();
+                for &e in unexecuted.iter() {
+                    lits.push(self.encoding.not_guard_lit(&mut self.solver, e, voc));
+                }
+            }
+        }
+        self.solver.assume(&lits);
+        self.stats.sat_calls += 1;
+        let started = self.clock.as_mut().map(|c| c());
+        let sat = self.solver.solve().expect("varisat solve without proof output");
+        if let (Some(t0), Some(clock)) = (started, self.clock.as_mut()) {
+            self.stats.solver_nanos += clock().saturating_sub(t0);
+        }
+        if sat {
+            // Any total assignment is a witness for the KBs it satisfies.
+            self.keep_model();
+        }
+        self.assumptions = lits;
+        !sat
     }
 
     fn lit(&mut self, language: &Language, c: ConstraintId) -> Lit {
@@ -790,45 +850,35 @@ impl Reasoner {
     /// After `assumptions` (the KB's `members` activation literals, then the
     /// query's extra literals) were refuted, keep a core for `query`. varisat's
     /// failed core is not always a refutation on its own (seen on random
-    /// tasks), so it is checked by one more call, and all the assumptions kept
-    /// when the check fails.
+    /// tasks), so a core smaller than the assumptions is kept unverified and
+    /// checked by one more call when it first settles a query
+    /// ([`Reasoner::core_settles`]); a core never used costs no call.
     fn keep_core(&mut self, query: Query, kb: KbId, assumptions: &[Lit], members: usize) {
         // Which members and extra literals a set of literals stands for (a
         // literal may stand for a member and an extra literal at once: count both).
-        let core_of = |r: &Self, lits: &[Lit]| -> (Core, bool) {
-            let mut used_extra = false;
-            let (mut cs, mut ts) = (Vec::new(), Vec::new());
-            for l in lits {
-                for (i, a) in assumptions.iter().enumerate() {
-                    if a == l {
-                        if i < members {
-                            cs.push(r.kbs[kb.0 as usize][i]);
-                        } else {
-                            used_extra = true;
-                            if query == Query::Success {
-                                ts.push(r.unexecuted_of_extra[i - members]);
-                            }
+        let lits: &[Lit] = self.solver.failed_core().unwrap_or(&[]);
+        let mut used_extra = false;
+        let (mut cs, mut ts) = (Vec::new(), Vec::new());
+        for l in lits {
+            for (i, a) in assumptions.iter().enumerate() {
+                if a == l {
+                    if i < members {
+                        cs.push(self.kbs[kb.0 as usize][i]);
+                    } else {
+                        used_extra = true;
+                        if query == Query::Success {
+                            ts.push(self.unexecuted_of_extra[i - members]);
                         }
                     }
                 }
             }
-            cs.sort_unstable();
-            cs.dedup();
-            ts.sort_unstable();
-            ts.dedup();
-            (Core { members: cs.into(), unexecuted: ts.into() }, used_extra)
-        };
-        let lits: Vec<Lit> = self.solver.failed_core().map(<[Lit]>::to_vec).unwrap_or_default();
-        let (mut core, mut used_extra) = core_of(self, &lits);
-        if lits.len() < assumptions.len() {
-            self.solver.assume(&lits);
-            self.stats.sat_calls += 1;
-            if self.solver.solve().expect("varisat solve without proof output") {
-                // Any total assignment is a witness for the KBs it satisfies.
-                self.keep_model();
-                (core, used_extra) = core_of(self, assumptions);
-            }
         }
+        let verified = lits.len() >= assumptions.len();
+        cs.sort_unstable();
+        cs.dedup();
+        ts.sort_unstable();
+        ts.dedup();
+        let core = Core { members: cs.into(), unexecuted: ts.into(), verified };
         self.cores.keep(if used_extra { query } else { Query::Consistent }, core);
     }
 

@@ -254,3 +254,34 @@ fn renumber_by_first(labels: &mut [u32]) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_orders_renumber_classes_and_densify_ranks_per_agent() {
+        // Three agents, five elements: labels out of order, ranks with gaps.
+        let class = vec![vec![7, 7, 2, 2, 9], vec![0, 1, 0, 1, 0], vec![4, 4, 4, 4, 4]];
+        let rank = vec![vec![5, 3, 8, 8, 0], vec![2, 0, 9, 9, 1], vec![0, 6, 6, 3, 0]];
+        let p = Plausibility::new(3, 5, class.clone(), rank.clone()).unwrap();
+        assert_eq!((p.agents(), p.len()), (3, 5));
+        assert_eq!(p.classes_of(0), [0, 0, 1, 1, 2]);
+        assert_eq!(p.ranks_of(0), [1, 0, 0, 0, 0]);
+        assert_eq!(p.classes_of(1), [0, 1, 0, 1, 0]);
+        assert_eq!(p.ranks_of(1), [1, 0, 2, 1, 0]);
+        assert_eq!(p.classes_of(2), [0; 5]);
+        assert_eq!(p.ranks_of(2), [0, 2, 2, 1, 0]);
+        assert_eq!(p.class_count(0), 3);
+        assert!(p.leq(1, 4, 0) && !p.leq(1, 0, 4) && !p.comparable(0, 0, 2));
+        assert_eq!(p.min(1, 0..5), [1, 4]);
+        assert_eq!(Plausibility::from_flat(3, 5, class.concat(), rank.concat()), p);
+        let r = p.restrict(&[4, 1]);
+        assert_eq!((r.classes_of(0), r.ranks_of(0)), (&[0, 1][..], &[0, 0][..]));
+        assert_eq!((r.classes_of(2), r.ranks_of(2)), (&[0, 0][..], &[0, 1][..]));
+        // A shape that does not match is an error, not a panic.
+        assert!(Plausibility::new(3, 4, class, rank).is_err());
+        assert_eq!(Plausibility::discrete(0, 4).len(), 0);
+        assert_eq!(Plausibility::uniform(2, 3).ranks_of(1), [0, 0, 0]);
+    }
+}

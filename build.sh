@@ -254,7 +254,7 @@ cmd_setup() {
 
 # Builds the page into web/ (served as is by any static file server):
 #   web/pkg      the wasm bundle (wasm-bindgen --target web), loaded by worker.js
-#   web/vendor   Graphviz and d3-hierarchy for the browser, from web/node_modules
+#   web/vendor   Graphviz, d3 (hierarchy, zoom) and CodeMirror for the browser, from web/node_modules
 #   web/domains  a copy of domains/ (the examples the page fetches), rebuilt
 #                every time so it never drifts from the source
 # All three are build output (.gitignore). Hook: an optional wasm-opt pass

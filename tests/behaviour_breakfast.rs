@@ -157,8 +157,8 @@ fn same_seed_gives_the_same_record_and_the_same_tree() {
             let mut sim = Simulation::new(load(id), &[E, E], opts).unwrap();
             sim.run(&mut |_| false).unwrap();
             let tree = sim.tree(keep).unwrap_or_else(|| panic!("{id}: decision {keep} kept no tree"));
-            let view = serde_json::to_string(&tree.view(&sim.ws.language, usize::MAX, 0)).unwrap();
-            (serde_json::to_string(&sim.record).unwrap(), view, format!("{:?}", tree.nodes), tree.nodes.len())
+            let view = serde_json::to_string(&tree.view(&sim.workspace().language, usize::MAX, 0)).unwrap();
+            (serde_json::to_string(sim.record()).unwrap(), view, format!("{:?}", tree.nodes), tree.nodes.len())
         };
         let (record, view, nodes, size) = once();
         assert!(size > 10, "{id}: the kept tree is a real search");

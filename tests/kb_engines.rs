@@ -67,7 +67,9 @@ fn engines_agree_on_whole_runs_of_the_hand_written_cases() {
 
 #[test]
 fn engines_agree_on_whole_runs_of_random_tasks() {
-    for id in ["random/v4-d2-o3-c4-diff2-s1", "random/v6-d3-o8-c6-diff3-s0", "random/v8-d3-o14-c8-diff3-s0"] {
+    // The V = 8 task takes most of the time: it runs in the slow tier.
+    let v8 = cfg!(feature = "slow-tests").then_some("random/v8-d3-o14-c8-diff3-s0");
+    for id in ["random/v4-d2-o3-c4-diff2-s1", "random/v6-d3-o8-c6-diff3-s0"].into_iter().chain(v8) {
         runs_agree(id, &|| random(id), &[Engine::Sat, Engine::Witness], 2, 100);
     }
 }
@@ -79,16 +81,10 @@ fn solver_work(case: Case, engine: Engine) -> ReasonerStats {
     let team = [E, E];
     let options = RunOptions { iterations: 200, seed: 0, max_steps: 12, ..RunOptions::default() };
     let mut sim = epike::agents::Simulation::new(case, &team, options).unwrap();
-    let before = sim.ws.reasoner.stats();
-    let ego = sim.ego;
-    let _ = sim.agents[ego.0 as usize].decide(
-        &mut sim.ws,
-        200,
-        <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(0),
-        false,
-        &mut |_| false,
-    );
-    let after = sim.ws.reasoner.stats();
+    let before = sim.workspace().reasoner.stats();
+    let ego = sim.ego();
+    let _ = sim.decide_alone(ego, 200, 0).unwrap();
+    let after = sim.workspace().reasoner.stats();
     ReasonerStats {
         queries: after.queries - before.queries,
         cache_hits: after.cache_hits - before.cache_hits,

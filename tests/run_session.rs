@@ -1,4 +1,4 @@
-//! The run session (`docs/algorithm.md`, "Simulation"): a run people step
+//! The run session (`docs/algorithm.md`, "The run session"): a run people step
 //! through and play in is its events; replaying them rebuilds the same run,
 //! rewinding replays a prefix, and a wrong move is an error that names it.
 
@@ -46,7 +46,7 @@ fn replaying_the_events_rebuilds_the_same_run() {
             assert!(s.events().iter().any(|e| matches!(e, RunEvent::Act { .. })), "{id}: a person acted");
             let mut again = RunSession::new(case(id), s.team(), options(seed)).unwrap();
             again.replay(s.events(), None, &mut never).unwrap();
-            assert_eq!(again.sim().record, s.sim().record, "{id} seed {seed}");
+            assert_eq!(again.sim().record(), s.sim().record(), "{id} seed {seed}");
             assert_eq!(again.events(), s.events());
             assert_eq!(again.positions(), s.positions());
             assert_eq!(again.sim().history(), s.sim().history());
@@ -59,7 +59,7 @@ fn positions_cover_every_decision_once_in_order() {
     for id in CASES {
         let s = played(id, 0);
         let all: Vec<usize> = s.positions().concat();
-        assert_eq!(all, (0..s.sim().record.decisions.len()).collect::<Vec<_>>(), "{id}");
+        assert_eq!(all, (0..s.sim().record().decisions.len()).collect::<Vec<_>>(), "{id}");
         assert_eq!(s.positions().len(), s.steps() + 1);
     }
 }
@@ -74,7 +74,7 @@ fn rewinding_replays_a_prefix_of_the_run() {
             let fresh = || RunSession::new(case(id), s.team(), options(1));
             r.truncate(k, fresh, &mut never).unwrap();
             assert_eq!(r.steps(), k, "{id}: back to step {k}");
-            assert_eq!(r.sim().record.steps[..], s.sim().record.steps[..k]);
+            assert_eq!(r.sim().record().steps[..], s.sim().record().steps[..k]);
             assert_eq!(r.sim().history()[..], s.sim().history()[..=k]);
             assert_eq!(r.events(), &s.events()[..r.events().len()]);
         }
@@ -115,7 +115,7 @@ fn a_stopped_search_reports_its_progress_and_the_session_goes_on() {
     })
     .unwrap();
     assert!(seen.iter().all(|p| p.total == 200 && p.steps == 0 && p.decision == 0));
-    let searched: Vec<u32> = s.sim().record.decisions.iter().map(|d| d.iterations).collect();
+    let searched: Vec<u32> = s.sim().record().decisions.iter().map(|d| d.iterations).collect();
     assert!(searched.iter().all(|&i| i <= 10), "{searched:?}");
     s.advance_to_end(&mut never).unwrap();
     assert_eq!(s.status(), &Status::Done);

@@ -1,4 +1,4 @@
-//! A work budget that holds everywhere (`docs/algorithm.md`, "Deadline" and
+//! A work budget that holds everywhere (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up": Deadline and
 //! "Limits"): the caller's `stop` is asked inside a single update and a
 //! single candidate list, an operation it stops is abandoned with nothing
 //! wrong remembered (the search after it is the search of a fresh
@@ -201,6 +201,19 @@ fn the_stop_is_asked_inside_one_update_and_a_stopped_update_leaves_nothing_behin
     }
 }
 
+/// The questions at which to stop an operation that asks `polls` times:
+/// every one in the slow tier; in the quick tier the first 8, the last 8 and
+/// about 32 evenly spaced between them.
+fn stop_positions(polls: usize) -> Vec<usize> {
+    if cfg!(feature = "slow-tests") || polls <= 48 {
+        return (1..=polls).collect();
+    }
+    let step = polls.div_ceil(32);
+    let mut at: Vec<usize> = (1..=8).chain((9..polls - 8).step_by(step)).chain(polls - 7..=polls).collect();
+    at.dedup();
+    at
+}
+
 #[test]
 fn a_stopped_candidate_list_is_not_remembered() {
     let case = 10;
@@ -219,7 +232,7 @@ fn a_stopped_candidate_list_is_not_remembered() {
         let (mut ws, _, _) = setup(case);
         truth(&mut ws, case, root)
     };
-    for fire in 1..=polls {
+    for fire in stop_positions(polls) {
         let (mut ws, _, _) = setup(case);
         let mut asked = 0;
         let cut = ws.candidates_within(root, ego, ActionTypes::ALL, &asked_of, &mut || {
@@ -305,12 +318,12 @@ fn a_full_workspace_stops_the_search_which_decides_with_what_it_searched() {
 fn run(case: usize, limit: Option<usize>) -> (RunRecord, usize) {
     let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: None, patience: None };
     let mut sim = Simulation::new(private_case(case), &[AgentKind::Epike, AgentKind::Epike], options).unwrap();
-    let start = sim.ws.stored();
+    let start = sim.workspace().stored();
     if let Some(l) = limit {
-        sim.ws.max_stored = start + l;
+        sim.workspace_mut().max_stored = start + l;
     }
     sim.run(&mut |_| false).expect("the run completes");
-    (sim.record, sim.ws.stored().saturating_sub(start))
+    (sim.record().clone(), sim.workspace().stored().saturating_sub(start))
 }
 
 #[test]
@@ -343,14 +356,14 @@ fn stepped(case: Case, team: &[AgentKind], seed: u64, compact: bool) -> RunRecor
         if compact {
             assert!(sim.compact(), "no trace is kept, so the workspace compacts");
             // Only the states of the steps so far are left.
-            let held = sim.history().len() * (sim.agents.len() + 1);
-            assert!(sim.ws.stats().states <= held, "{} states left", sim.ws.stats().states);
+            let held = sim.history().len() * (sim.agents().len() + 1);
+            assert!(sim.workspace().stats().states <= held, "{} states left", sim.workspace().stats().states);
         }
         if !sim.step(&mut |_| false).expect("the run goes on") {
             break;
         }
     }
-    sim.record
+    sim.record().clone()
 }
 
 #[test]
@@ -387,13 +400,13 @@ fn a_run_that_keeps_every_tree_lets_them_go_when_they_fill_the_storage() {
     let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, ..RunOptions::default() };
     let team = [AgentKind::Epike, AgentKind::Epike];
     let plain = Simulation::new(private_case(8), &team, options).unwrap();
-    let start = plain.ws.stored();
+    let start = plain.workspace().stored();
     let mut sim = Simulation::new(private_case(8), &team, options).unwrap();
     sim.keep_all_trees(true);
     // Room for a tenth of what the first decision's tree holds, beyond twice the start.
-    sim.ws.max_stored = 2 * (start + 30_000);
+    sim.workspace_mut().max_stored = 2 * (start + 30_000);
     sim.run(&mut |_| false).expect("the run completes");
     assert!(sim.trees_let_go());
-    assert!((0..sim.record.decisions.len()).all(|i| sim.tree(i).is_none()));
-    assert!(!sim.record.transcript.is_empty());
+    assert!((0..sim.record().decisions.len()).all(|i| sim.tree(i).is_none()));
+    assert!(!sim.record().transcript.is_empty());
 }

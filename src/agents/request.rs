@@ -1,6 +1,6 @@
 //! A run and a random task asked for as data (the page's settings, a
 //! link's parameters): parsed and checked here once, so every front end
-//! gives the same errors (`docs/algorithm.md`, "Simulation"; `docs/generator.md`).
+//! gives the same errors (`docs/algorithm.md`, "The run session"; `docs/generator.md`).
 
 use super::agent::AgentKind;
 use super::simulator::{RunOptions, MAX_PATIENCE, MAX_STEPS};

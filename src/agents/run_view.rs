@@ -1,5 +1,5 @@
 //! What a run shows people besides its record (`docs/algorithm.md`,
-//! "Simulation"): a state of the run asked for by a typed request (the real
+//! "The run session"): a state of the run asked for by a typed request (the real
 //! situation, an agent's own state, or a node of a decision's search tree,
 //! at some step), the search trees as data with people's words, and what
 //! changed since a reader last looked ([`RunChange`]), so that a page keeps

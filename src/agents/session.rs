@@ -1,5 +1,5 @@
 //! A run session: a [`Simulation`] that people can step through, play in,
-//! replay and rewind (`docs/algorithm.md`, "Simulation"). The session keeps
+//! replay and rewind (`docs/algorithm.md`, "The run session"). The session keeps
 //! what changed the run as [`RunEvent`]s — an automated step, a person's
 //! action, a person's answer — so that the same case, options and events
 //! give the same run again: replaying them rebuilds it, and going back to an

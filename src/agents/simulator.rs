@@ -199,16 +199,16 @@ pub struct StepStates {
 /// [`Simulation::ego`] and [`Simulation::record`].
 pub struct Simulation {
     /// The shared workspace (read it with [`Simulation::workspace`]).
-    pub ws: Workspace,
+    ws: Workspace,
     text: CaseText,
     case_id: String,
     /// The ego (read it with [`Simulation::ego`]).
-    pub ego: AgentId,
+    ego: AgentId,
     /// The agents, by agent index (read them with [`Simulation::agents`]).
-    pub agents: Vec<TeamAgent>,
+    agents: Vec<TeamAgent>,
     truth: StateId,
     /// The record so far (read it with [`Simulation::record`]).
-    pub record: RunRecord,
+    record: RunRecord,
     trees: Vec<(usize, Tree)>,
     /// Nodes of the kept trees, counted as they are kept.
     kept_nodes: usize,

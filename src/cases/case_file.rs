@@ -223,7 +223,7 @@ fn check_limits(doc: &CaseDocument) -> Result<()> {
 }
 
 /// Variables, values, time points, constraints and agents: identifiers, and
-/// one name means one thing (`docs/formats.md`, "Names").
+/// one name means one thing (`docs/formats.md`, "Fields": Names).
 fn check_names(doc: &CaseDocument) -> Result<()> {
     let mut names = Names::default();
     for (name, entry) in &doc.variables.0 {

@@ -354,7 +354,7 @@ fn literal(text: &str, language: &mut Language, location: &str) -> Result<PostLi
 
 /// A postcondition as written at `here`: a conjunction of literals, each
 /// about a different constraint, so that their order does not matter
-/// (`docs/formats.md`, "General action models").
+/// (`docs/formats.md`, "Action files": general action models).
 fn postcondition(texts: &[String], language: &mut Language, here: &str) -> Result<Vec<PostLiteral>> {
     let mut out: Vec<PostLiteral> = Vec::with_capacity(texts.len());
     let mut first: HashMap<ConstraintId, usize> = HashMap::with_capacity(texts.len());

@@ -264,7 +264,7 @@ fn check_limits(doc: &ModelDocument) -> Result<()> {
 }
 
 /// Variables, values, time points, constraints and agents: identifiers, and
-/// one name means one thing (`docs/formats.md`, "Names").
+/// one name means one thing (`docs/formats.md`, "Fields": Names).
 fn check_names(doc: &ModelDocument) -> Result<()> {
     let mut names = Names::default();
     for (name, values) in &doc.variables.0 {

@@ -1,4 +1,4 @@
-//! One name means one thing (`docs/formats.md`, "Names"): the variables,
+//! One name means one thing (`docs/formats.md`, "Fields": Names): the variables,
 //! time points, agents and constraints a file declares, each with its JSON
 //! path, so that a clash names both places. Checked with hash maps before
 //! anything is built, after the count limits: linear in the file.

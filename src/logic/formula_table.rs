@@ -2,7 +2,7 @@
 //! "Conditional Doxastic Logic on Knowledge Bases") and each of its
 //! subformulas get a small [`FormulaId`], so that caches of truth can be keyed
 //! by `(model, id)` and a hit costs neither a clone nor a deep hash
-//! (`docs/algorithm.md`, "The workspace").
+//! (`docs/algorithm.md`, "Performance Optimization — the workspace").
 //!
 //! A node refers to its subformulas by id, so structurally equal formulas get
 //! the same id however they were built: from a [`Formula`] by

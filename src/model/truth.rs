@@ -9,8 +9,8 @@
 //! asked about. Formulas are interned in a [`FormulaTable`] and evaluated by
 //! id; what is known of each subformula's extension is memoised per (model,
 //! formula id), and every KB question goes through the reasoner's cache
-//! (`docs/algorithm.md`, "The workspace"). A [`Poll`] lets a caller's stop
-//! request reach inside one evaluation (`docs/algorithm.md`, "Deadline").
+//! (`docs/algorithm.md`, "Performance Optimization — the workspace"). A [`Poll`] lets a caller's stop
+//! request reach inside one evaluation (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up": Deadline).
 
 use super::plausibility_model::PlausibilityModel;
 use super::state::State;
@@ -22,7 +22,7 @@ use crate::logic::{Formula, FormulaId, FormulaNode, FormulaTable, Language};
 /// What is known of one formula's extension on one model: the worlds where
 /// it was evaluated (`known`), and among them those where it holds (`value`,
 /// always inside `known`). Truth is evaluated on demand (`docs/algorithm.md`,
-/// "The workspace"): `s ⊨ φ` needs `φ` only at the designated worlds, a
+/// "Performance Optimization — the workspace"): `s ⊨ φ` needs `φ` only at the designated worlds, a
 /// conjunction evaluates a conjunct only where the ones before it hold, and
 /// `B_a φ` evaluates `φ` only at `a`'s most plausible worlds of the classes asked about.
 #[derive(Clone, Debug)]
@@ -53,7 +53,7 @@ impl Partial {
 pub(crate) const POLL_EVERY: usize = 64;
 
 /// A caller's stop request as a long computation asks it (`docs/algorithm.md`,
-/// "Deadline"): the computation counts its work in cheap steps and asks once
+/// "Search Tree, Tree Policy, Back Up": Deadline): the computation counts its work in cheap steps and asks once
 /// every [`POLL_EVERY`] of them; once the answer is stop it stays stop, and
 /// the computation is abandoned, remembering only what it finished.
 pub(crate) struct Poll<'a> {

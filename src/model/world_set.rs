@@ -2,7 +2,7 @@
 //!
 //! Up to 128 worlds the bits live inline, so that copying an
 //! extension out of a cache or combining two of them allocates nothing
-//! (`docs/algorithm.md`, "The workspace").
+//! (`docs/algorithm.md`, "Performance Optimization — the workspace").
 
 /// Words of bits a set holds without a heap allocation (128 worlds).
 const INLINE_WORDS: usize = 2;

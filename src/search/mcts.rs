@@ -121,7 +121,7 @@ impl Clock<'_> {
 }
 
 /// A workspace operation that asks the clock now and then while it works
-/// (`docs/algorithm.md`, "Deadline"); `Err(Cut)` if the clock stopped it.
+/// (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up": Deadline); `Err(Cut)` if the clock stopped it.
 fn within<T>(
     ws: &mut Workspace,
     clock: &mut Clock<'_>,
@@ -432,7 +432,7 @@ impl<'w> Mcts<'w> {
     }
 
     /// Mark a node settled when nothing below it can change what is read of
-    /// it (`docs/algorithm.md`, "Visits that change nothing"). Called at
+    /// it (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up": visits that change nothing). Called at
     /// creation and on back-up, children first; only with `skip_settled`,
     /// the one reader of the mark.
     fn settle(&mut self, id: NodeId) {

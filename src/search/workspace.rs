@@ -1,7 +1,7 @@
 //! The shared work of a run: the task's language, reasoner and plan library,
 //! with interned states, cached transitions, cached truth and cached action
 //! models, so that thousands of search nodes share their work (paper,
-//! "Performance Optimization"; `docs/algorithm.md`, "The workspace").
+//! "Performance Optimization"; `docs/algorithm.md`, "Performance Optimization — the workspace").
 //!
 //! Formulas are interned in the workspace's [`FormulaTable`]: truth is cached
 //! per (model, [`FormulaId`]) for every subformula, and actions are interned
@@ -12,7 +12,7 @@
 //! few dozen worlds' KB questions, once per contraction round): when `stop`
 //! says stop, the operation is abandoned and answers `None`, remembering
 //! only what it had finished — no transition, candidate list or partial
-//! truth (`docs/algorithm.md`, "Deadline").
+//! truth (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up": Deadline).
 
 use super::act::Act;
 use super::config::DEFAULT_MAX_STORED;

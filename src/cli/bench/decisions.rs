@@ -12,8 +12,6 @@ use epike::cases::Case;
 use epike::error::Result;
 use epike::kb::{Engine, Reasoner, TraceEntry, TracedQuery};
 use epike::logic::Language;
-use rand::rngs::StdRng;
-use rand::SeedableRng;
 use std::fmt::Write;
 
 /// The counters of one or more decisions.
@@ -380,20 +378,19 @@ fn one_decision(
     let team = vec![AgentKind::Epike; case.language.agents().len()];
     let options = RunOptions { iterations, seed, ..RunOptions::default() };
     let mut sim = Simulation::new(case, &team, options)?;
-    sim.ws.reasoner.set_clock(Some((env.solver_clock)()));
-    let r0 = sim.ws.reasoner.stats();
-    let w0 = sim.ws.stats();
+    sim.workspace_mut().reasoner.set_clock(Some((env.solver_clock)()));
+    let r0 = sim.workspace().reasoner.stats();
+    let w0 = sim.workspace().stats();
     let cpu0 = (env.cpu)();
     let start = (env.now)();
-    let d =
-        sim.agents[ego.0 as usize].decide(&mut sim.ws, iterations, StdRng::seed_from_u64(seed), true, &mut |_| false);
+    let d = sim.decide_alone(ego, iterations, seed)?;
     let wall_ms = ((env.now)() - start).as_secs_f64() * 1000.0;
     let cpu_ms = match (cpu0, (env.cpu)()) {
         (Some(a), Some(b)) => (b - a).as_secs_f64() * 1000.0,
         _ => 0.0,
     };
-    sim.ws.reasoner.set_clock(None);
-    let (r1, w1) = (sim.ws.reasoner.stats(), sim.ws.stats());
+    sim.workspace_mut().reasoner.set_clock(None);
+    let (r1, w1) = (sim.workspace().reasoner.stats(), sim.workspace().stats());
     let counters = Counters {
         decisions: 1,
         queries: r1.queries - r0.queries,
@@ -414,17 +411,17 @@ fn one_decision(
     };
     let mut replayed = None;
     if let Some(t) = trace {
-        let entries = sim.ws.reasoner.take_trace();
+        let entries = sim.workspace_mut().reasoner.take_trace();
         t.section(
             &format!("decision {id} iterations={iterations} seed={seed}"),
-            &sim.ws.language,
-            &sim.ws.reasoner,
+            &sim.workspace().language,
+            &sim.workspace().reasoner,
             &entries,
         );
-        replayed = Some(replay(&sim.ws.language, &sim.ws.reasoner, &entries, env)?);
+        replayed = Some(replay(&sim.workspace().language, &sim.workspace().reasoner, &entries, env)?);
     }
     let goal = d.goal.map_or("none".to_string(), |g| format!("{g:?}"));
-    let choice = d.act.as_ref().map_or("wait".to_string(), |a| a.text(&sim.ws.language));
+    let choice = d.act.as_ref().map_or("wait".to_string(), |a| a.text(&sim.workspace().language));
     let fingerprint =
         (choice.clone(), d.root.iter().map(|r| (r.action.clone(), r.score.to_bits(), r.visits)).collect());
     Ok(Timed {
@@ -434,7 +431,7 @@ fn one_decision(
         goal,
         choice,
         fingerprint,
-        resolved: sim.ws.reasoner.engine(),
+        resolved: sim.workspace().reasoner.engine(),
         replay: replayed,
     })
 }

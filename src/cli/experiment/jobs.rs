@@ -128,7 +128,7 @@ pub fn run_job(job: &Job) -> Result<JobResult, String> {
     let mut search_seconds = 0.0;
     let mut searches = 0;
     loop {
-        let before = sim.record.decisions.len();
+        let before = sim.record().decisions.len();
         let t = Instant::now();
         let more = {
             let mut stop = |i: u32| {
@@ -141,7 +141,7 @@ pub fn run_job(job: &Job) -> Result<JobResult, String> {
             sim.step(&mut stop).map_err(|e| e.report())?
         };
         let elapsed = t.elapsed().as_secs_f64();
-        let ran = sim.record.decisions[before..].iter().filter(|d| d.iterations > 0).count();
+        let ran = sim.record().decisions[before..].iter().filter(|d| d.iterations > 0).count();
         if ran > 0 {
             searches += ran;
             search_seconds += elapsed;
@@ -150,7 +150,7 @@ pub fn run_job(job: &Job) -> Result<JobResult, String> {
             break;
         }
     }
-    let r = &sim.record;
+    let r = sim.record();
     Ok(JobResult {
         outcome: r.outcome,
         all_believe_failure: r.all_believe_failure,

@@ -555,6 +555,10 @@ impl<'w> Mcts<'w> {
         };
         let n = &mut self.tree.nodes[id];
         n.pending.remove(pos);
+        if n.actions.capacity() == 0 {
+            // Room for every candidate at once: they are expanded one by one.
+            n.actions.reserve_exact(n.pending.len() + 1);
+        }
         n.actions.push(ActionEdge { act, subjective, objective });
         true
     }
@@ -597,7 +601,9 @@ impl<'w> Mcts<'w> {
                     return Some(self.push(node));
                 }
                 let id = self.push(node);
-                for i in 0..self.ws.state(t.state).designated().len() {
+                let designated = self.ws.state(t.state).designated().len();
+                self.tree.nodes[id].children.reserve_exact(designated);
+                for i in 0..designated {
                     let w = self.ws.state(t.state).designated()[i];
                     if self.cut(clock) {
                         return None;
@@ -634,7 +640,9 @@ impl<'w> Mcts<'w> {
     fn expand_predict(&mut self, id: NodeId) {
         let n = &self.tree.nodes[id];
         let (state, waiter, horizon, depth) = (n.state, n.waiter, n.horizon, n.depth);
-        for &a in &self.agents.clone() {
+        self.tree.nodes[id].children.reserve_exact(self.agents.len());
+        for i in 0..self.agents.len() {
+            let a = self.agents[i];
             if Some(a) == waiter || !self.config.actions_of(a).any_action() {
                 continue;
             }

@@ -202,35 +202,3 @@ impl std::ops::Not for Expr {
         Expr::Not(Box::new(self))
     }
 }
-
-impl super::language::ConstraintKind {
-    /// Every kind, in the order of the enum.
-    pub const ALL: [super::language::ConstraintKind; 5] = {
-        use super::language::ConstraintKind::*;
-        [Task, Intent, Encoding, Execution, Query]
-    };
-
-    /// The kind's one name on the wire (`task`, `intent`, `encoding`, `execution`, `query`).
-    pub fn wire_name(self) -> &'static str {
-        use super::language::ConstraintKind::*;
-        match self {
-            Task => "task",
-            Intent => "intent",
-            Encoding => "encoding",
-            Execution => "execution",
-            Query => "query",
-        }
-    }
-
-    /// The kind for people ("a constraint of the task", …).
-    pub fn label(self) -> &'static str {
-        use super::language::ConstraintKind::*;
-        match self {
-            Task => "task constraint",
-            Intent => "intent",
-            Encoding => "plan constraint",
-            Execution => "execution record",
-            Query => "query constraint",
-        }
-    }
-}

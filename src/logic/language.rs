@@ -39,6 +39,38 @@ pub enum ConstraintKind {
     Query,
 }
 
+impl ConstraintKind {
+    /// Every kind, in the order of the enum.
+    pub const ALL: [ConstraintKind; 5] = {
+        use ConstraintKind::*;
+        [Task, Intent, Encoding, Execution, Query]
+    };
+
+    /// The kind's one name on the wire (`task`, `intent`, `encoding`, `execution`, `query`).
+    pub fn wire_name(self) -> &'static str {
+        use ConstraintKind::*;
+        match self {
+            Task => "task",
+            Intent => "intent",
+            Encoding => "encoding",
+            Execution => "execution",
+            Query => "query",
+        }
+    }
+
+    /// The kind for people ("task constraint", "plan constraint", …).
+    pub fn label(self) -> &'static str {
+        use ConstraintKind::*;
+        match self {
+            Task => "task constraint",
+            Intent => "intent",
+            Encoding => "plan constraint",
+            Execution => "execution record",
+            Query => "query constraint",
+        }
+    }
+}
+
 /// One interned constraint.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ConstraintInfo {

@@ -149,7 +149,8 @@ test("the editor shows a syntax error and a schema error at their place, jumps t
   assert.equal((await diagnostics()).length, 0, "a valid case has no diagnostics");
   await page.click("#editor-load");
   await page.waitForFunction(() => /Fixed Case 1/.test(document.querySelector("#case-title").textContent), null, { timeout: 60000 });
-  assert.match(page.url(), /case=yours/);
+  // The URL follows once the run of the loaded case is open (the title comes first).
+  await page.waitForFunction(() => /case=yours/.test(location.search), null, { timeout: 60000 });
   // The text is kept in this browser.
   const kept = await page.evaluate(() => JSON.parse(localStorage.getItem("epike.editor.v1")));
   assert.equal(kept.text, renamed);

@@ -8,6 +8,8 @@
 //   what a Rust panic throws (a wasm trap), to test the page's recovery:
 //   the worker script is served with it added.
 
+import { WEB, serve, launch } from "./harness.mjs";
+
 const PAGE_HOOKS = () => {
   if (!/^https?:$/.test(location.protocol)) return;
   import(new URL("page/app.js", location.href).href)
@@ -49,4 +51,38 @@ export async function installHooks(context) {
     if (!text.includes(ANCHOR)) throw new Error("tests/browser/hooks.mjs: worker.js no longer calls serve(methods, …); update the hook");
     await route.fulfill({ response, body: text.replace(ANCHOR, `${TRAP}${ANCHOR}`) });
   });
+}
+
+/**
+ * The page under test, offline by construction: serve web/, launch Chromium,
+ * refuse (and record in `problems`) every request not to the page's own
+ * server, install the test hooks. Returns {server, browser, newPage()};
+ * `newPage()` opens a tab whose console errors, page errors, failed
+ * requests and dialogs go into `problems`.
+ */
+export async function openTestPage(problems) {
+  const server = await serve(WEB);
+  const browser = await launch();
+  const origin = new URL(server.url).origin;
+  await browser.context.route("**/*", (route) => {
+    const url = route.request().url();
+    if (url.startsWith(origin) || url.startsWith("blob:") || url.startsWith("data:")) return route.continue();
+    problems.push(`request outside the page's origin: ${url}`);
+    return route.abort();
+  });
+  await installHooks(browser.context);
+  const newPage = async () => {
+    const p = await browser.context.newPage();
+    p.on("console", (m) => {
+      if (m.type() === "error") problems.push(`console error: ${m.text()}`);
+    });
+    p.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+    p.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+    p.on("dialog", (d) => {
+      problems.push(`dialog opened: ${d.message()}`);
+      d.dismiss();
+    });
+    return p;
+  };
+  return { server, browser, newPage };
 }

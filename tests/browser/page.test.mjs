@@ -13,8 +13,8 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, WEB, missingBuild, serve, launch, screenshot } from "./harness.mjs";
-import { installHooks } from "./hooks.mjs";
+import { ROOT, missingBuild, screenshot } from "./harness.mjs";
+import { openTestPage } from "./hooks.mjs";
 
 const missing = missingBuild();
 const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
@@ -24,20 +24,12 @@ let browser;
 let page;
 const problems = []; // console errors, page errors, failed and outside requests
 
+let newPage;
+
 before(async () => {
   if (skip) return;
-  server = await serve(WEB);
-  browser = await launch();
-  const origin = new URL(server.url).origin;
-  // Offline by construction: anything not from the page's own server is refused and recorded.
-  await browser.context.route("**/*", (route) => {
-    const url = route.request().url();
-    if (url.startsWith(origin) || url.startsWith("blob:") || url.startsWith("data:")) return route.continue();
-    problems.push(`request outside the page's origin: ${url}`);
-    return route.abort();
-  });
-  // window.epikePage and the core's selftest_trap: test-only, not in web/.
-  await installHooks(browser.context);
+  // Offline by construction; window.epikePage and the core's selftest_trap: test-only, not in web/.
+  ({ server, browser, newPage } = await openTestPage(problems));
   page = await newPage();
 });
 
@@ -46,19 +38,6 @@ after(async () => {
   if (server) await server.stop();
 });
 
-async function newPage() {
-  const p = await browser.context.newPage();
-  p.on("console", (m) => {
-    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
-  });
-  p.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
-  p.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
-  p.on("dialog", (d) => {
-    problems.push(`dialog opened: ${d.message()}`);
-    d.dismiss();
-  });
-  return p;
-}
 
 /** Take (and forget) the problems seen so far. */
 function takeProblems() {

@@ -10,8 +10,8 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile, mkdir } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, WEB, missingBuild, serve, launch } from "./harness.mjs";
-import { installHooks } from "./hooks.mjs";
+import { ROOT, missingBuild } from "./harness.mjs";
+import { openTestPage } from "./hooks.mjs";
 
 const missing = missingBuild();
 const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
@@ -25,22 +25,9 @@ const problems = [];
 
 before(async () => {
   if (skip) return;
-  server = await serve(WEB);
-  browser = await launch();
-  const origin = new URL(server.url).origin;
-  await browser.context.route("**/*", (route) => {
-    const url = route.request().url();
-    if (url.startsWith(origin) || url.startsWith("blob:") || url.startsWith("data:")) return route.continue();
-    problems.push(`request outside the page's origin: ${url}`);
-    return route.abort();
-  });
-  await installHooks(browser.context);
-  page = await browser.context.newPage();
-  page.on("console", (m) => {
-    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
-  });
-  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
-  page.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  let newPage;
+  ({ server, browser, newPage } = await openTestPage(problems));
+  page = await newPage();
 });
 
 after(async () => {

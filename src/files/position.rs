@@ -152,6 +152,19 @@ impl Scanner<'_> {
         }
     }
 
+    /// Skip the member's value at `self.at` and the comma after it; None when no member follows.
+    fn past_member(&mut self) -> Option<()> {
+        if !self.skip() {
+            return None;
+        }
+        self.ws();
+        if self.peek()? != b',' {
+            return None;
+        }
+        self.at += 1;
+        Some(())
+    }
+
     /// Go into the value at `self.at` along `step`: the scanner at the member's value; None when absent.
     fn enter(&mut self, step: &Step) -> Option<()> {
         self.ws();
@@ -173,27 +186,13 @@ impl Scanner<'_> {
                         self.ws();
                         return Some(());
                     }
-                    if !self.skip() {
-                        return None;
-                    }
-                    self.ws();
-                    if self.peek()? != b',' {
-                        return None;
-                    }
-                    self.at += 1;
+                    self.past_member()?;
                 }
             }
             (b'[', Step::Index(want)) => {
                 self.at += 1;
                 for _ in 0..*want {
-                    if !self.skip() {
-                        return None;
-                    }
-                    self.ws();
-                    if self.peek()? != b',' {
-                        return None;
-                    }
-                    self.at += 1;
+                    self.past_member()?;
                 }
                 self.ws();
                 (self.peek()? != b']').then_some(())

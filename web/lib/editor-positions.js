@@ -34,6 +34,19 @@ export function jsonPlaces(text) {
     return -1;
   };
   const join = (path, key) => (path === "" ? key : `${path}.${key}`);
+  // text[i] should start a member `"key":`: its key (i after the colon, keyFrom at its quote), or null.
+  const memberKey = () => {
+    if (text[i] !== '"') return null;
+    const end = stringEnd();
+    if (end < 0) return null;
+    const key = safeKey(text.slice(i, end));
+    keyFrom = i;
+    i = end;
+    ws();
+    if (text[i] !== ":") return null;
+    i++;
+    return key;
+  };
   // An explicit stack (no recursion): deeply nested hostile text cannot overflow.
   const stack = [];
   let path = "";
@@ -53,15 +66,8 @@ export function jsonPlaces(text) {
         const top = stack.pop();
         places.set(top.path, { from: top.from, to: i, keyFrom: top.keyFrom });
       } else if (c === "{") {
-        if (text[i] !== '"') return places;
-        const end = stringEnd();
-        if (end < 0) return places;
-        const key = safeKey(text.slice(i, end));
-        keyFrom = i;
-        i = end;
-        ws();
-        if (text[i] !== ":") return places;
-        i++;
+        const key = memberKey();
+        if (key === null) return places;
         path = join(stack[stack.length - 1].path, key);
         continue;
       } else {
@@ -97,15 +103,8 @@ export function jsonPlaces(text) {
       ws();
       top.index++;
       if (top.object) {
-        if (text[i] !== '"') return places;
-        const end = stringEnd();
-        if (end < 0) return places;
-        const key = safeKey(text.slice(i, end));
-        keyFrom = i;
-        i = end;
-        ws();
-        if (text[i] !== ":") return places;
-        i++;
+        const key = memberKey();
+        if (key === null) return places;
         path = join(top.path, key);
       } else {
         keyFrom = undefined;

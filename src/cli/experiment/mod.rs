@@ -11,7 +11,7 @@ mod plots;
 use super::args::Args;
 use super::source::{index_path, read_index};
 use super::{usage, Env, Failure, Outcome};
-use epike::agents::{AgentKind, Outcome as RunOutcome, MAX_PATIENCE};
+use epike::agents::{AgentKind, MAX_PATIENCE};
 use epike::cases::{CaseIndex, Knower, RandomTask};
 use epike::files::read_text;
 use jobs::{run_job, Budget, CaseSource, Job};
@@ -129,6 +129,22 @@ fn teams() -> [AgentKind; 2] {
     [AgentKind::Epike, AgentKind::Pike]
 }
 
+/// The runs of one case under one budget: each team, `runs` seeds (team by team).
+fn push_runs(
+    jobs: &mut Vec<Job>,
+    condition: &str,
+    source: &CaseSource,
+    budget: Budget,
+    runs: u64,
+    patience: Option<u32>,
+) {
+    for team in teams() {
+        for seed in 0..runs {
+            jobs.push(Job { condition: condition.to_string(), source: source.clone(), team, seed, budget, patience });
+        }
+    }
+}
+
 fn success_jobs(index: &Path, quick: bool, patience: Option<u32>) -> Result<Vec<Job>, Failure> {
     let registry = read_index(index, None)?;
     let mut jobs = Vec::new();
@@ -138,22 +154,8 @@ fn success_jobs(index: &Path, quick: bool, patience: Option<u32>) -> Result<Vec<
             continue;
         }
         let text = read_text(&CaseIndex::path_of(index, entry))?;
-        for team in teams() {
-            for seed in 0..seeds {
-                jobs.push(Job {
-                    condition: "handcrafted".into(),
-                    source: CaseSource::Registry {
-                        id: entry.id.clone(),
-                        family: entry.family.clone(),
-                        text: text.clone(),
-                    },
-                    team,
-                    seed,
-                    budget: Budget { iterations, timeout_ms: None },
-                    patience,
-                });
-            }
-        }
+        let source = CaseSource::Registry { id: entry.id.clone(), family: entry.family.clone(), text };
+        push_runs(&mut jobs, "handcrafted", &source, Budget { iterations, timeout_ms: None }, seeds, patience);
     }
     let (vs, diffs, tasks, runs): (&[u32], &[u32], u64, u64) =
         if quick { (&[3], &[0, 2], 2, 1) } else { (&[3, 5, 7], &[0, 1, 2, 3], 10, 2) };
@@ -170,18 +172,8 @@ fn success_jobs(index: &Path, quick: bool, patience: Option<u32>) -> Result<Vec<
                         seed: task,
                         knower: Knower::Random,
                     };
-                    for team in teams() {
-                        for seed in 0..runs {
-                            jobs.push(Job {
-                                condition: format!("random v{v} diff{diff} {}", budget.label()),
-                                source: CaseSource::Random(t),
-                                team,
-                                seed,
-                                budget,
-                                patience,
-                            });
-                        }
-                    }
+                    let condition = format!("random v{v} diff{diff} {}", budget.label());
+                    push_runs(&mut jobs, &condition, &CaseSource::Random(t), budget, runs, patience);
                 }
             }
         }
@@ -262,40 +254,14 @@ fn grid_jobs(size: Size, knowers: &[Knower], patience: Option<u32>) -> Vec<Job> 
                             seed: task,
                             knower,
                         };
-                        for team in teams() {
-                            for seed in 0..runs {
-                                jobs.push(Job {
-                                    condition: format!("grid v{v} diff{diff} {}", budget.label()),
-                                    source: CaseSource::Random(t),
-                                    team,
-                                    seed,
-                                    budget,
-                                    patience,
-                                });
-                            }
-                        }
+                        let condition = format!("grid v{v} diff{diff} {}", budget.label());
+                        push_runs(&mut jobs, &condition, &CaseSource::Random(t), budget, runs, patience);
                     }
                 }
             }
         }
     }
     jobs
-}
-
-fn team_name(k: AgentKind) -> &'static str {
-    match k {
-        AgentKind::Epike => "EPike",
-        AgentKind::Pike => "Pike",
-        AgentKind::Human => "human",
-    }
-}
-
-fn outcome_name(o: RunOutcome) -> &'static str {
-    match o {
-        RunOutcome::Success => "success",
-        RunOutcome::Failure => "failure",
-        RunOutcome::Hang => "hang",
-    }
 }
 
 fn row_of(job: &Job, r: &jobs::JobResult) -> Row {
@@ -316,12 +282,12 @@ fn row_of(job: &Job, r: &jobs::JobResult) -> Row {
         num(|t| t.diff),
         t.map_or(String::new(), |t| t.knower.name().to_string()),
         job.patience.map_or(String::new(), |p| p.to_string()),
-        team_name(job.team).to_string(),
+        job.team.label().to_string(),
         job.seed.to_string(),
         job.budget.label(),
         job.budget.iterations.to_string(),
         job.budget.timeout_ms.map_or(String::new(), |t| t.to_string()),
-        outcome_name(r.outcome).to_string(),
+        r.outcome.wire_name().to_string(),
         r.all_believe_failure.to_string(),
         r.steps.to_string(),
         r.searches.to_string(),

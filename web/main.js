@@ -1,7 +1,8 @@
 // The page's wiring: it makes the views, connects the page's controls to
 // the modules of page/ (one concept each: the chooser, the open run and
 // its panel, the settings, compare and batch, the editor, the status line,
-// errors, tabs), derives the URL from the store, and starts. The page talks
+// errors, tabs; the course: tour, lessons, glossary, shortcuts; the run
+// lock and waiting after success), derives the URL from the store, and starts. The page talks
 // only to two workers (page/app.js): the core (epike wasm, worker.js) and
 // the layout (Graphviz, layout-worker.js). Every text that comes from a
 // file or a person is put in the page with textContent or DOM APIs, never
@@ -13,7 +14,7 @@
 // runs are deterministic, and the page replays them.
 
 import { $, download, safeName } from "./lib/dom.js";
-import { encode } from "./lib/url.js";
+import { encode, decode } from "./lib/url.js";
 import { ModelView } from "./views/model-view.js";
 import { TreeView } from "./views/tree-view.js";
 import { BatchView } from "./views/batch-view.js";
@@ -26,7 +27,13 @@ import { readSettings, settingsChanged } from "./page/settings.js";
 import { compareTeams, runBatch, cancelBatch } from "./page/compare.js";
 import { editorInput, checkEditor, editorLoad, editorOpenFile, editorDownload, editorRevert } from "./page/editor.js";
 import { openModelFile, followUrl } from "./page/open.js";
-import { setTab } from "./page/tabs.js";
+import { setTab, installTabKeys } from "./page/tabs.js";
+import { installTour, startTour, dismissWelcome, tourSeen } from "./page/tour.js";
+import { installLessons, loadLessons, startLesson, openLessons } from "./page/lessons.js";
+import { installGlossary, openGlossary } from "./page/glossary.js";
+import { installShortcuts } from "./page/shortcuts.js";
+import { installRunLock } from "./page/run-lock.js";
+import { installAutoWait } from "./page/auto-wait.js";
 
 const app = store.state;
 /** The link the page was opened with; the URL follows the store once it is followed. */
@@ -54,7 +61,7 @@ function link() {
   if (app.mode !== "case" || !app.caseId || !app.run) return null;
   const moved = app.run.team.includes("human") && app.run.events.some((e) => e.event !== "advance");
   const defaultMaxSteps = app.limits ? app.limits.run.defaults.max_steps : null;
-  return { caseId: app.caseId, settings: config(), defaultMaxSteps, position: app.position, events: moved ? app.run.events : null, target: app.target, perspective: app.perspective, tab: app.tab };
+  return { caseId: app.caseId, settings: config(), defaultMaxSteps, position: app.position, events: moved ? app.run.events : null, target: app.target, perspective: app.perspective, tab: app.tab, lesson: app.lesson };
 }
 
 /** The URL from the store now (not while a run is replayed after a restart). */
@@ -171,6 +178,29 @@ $("download-run").addEventListener("click", async () => {
   }
 });
 
+// ------------------------------------------------------------ the course --
+
+installTabKeys(document.querySelector(".tabs[role=tablist]"));
+installRunLock();
+installAutoWait();
+installTour();
+installLessons();
+installShortcuts({ glossary: () => openGlossary(), tour: () => startTour() });
+$("welcome-tour").addEventListener("click", () => startTour());
+$("welcome-lesson").addEventListener("click", () => startLesson("case1"));
+$("welcome-lessons").addEventListener("click", () => openLessons());
+$("welcome-dismiss").addEventListener("click", () => dismissWelcome());
+// The welcome note is for the first screen: once a case or model is open it goes (it comes back on the next first visit).
+store.subscribe((state, patch) => {
+  if ("caseId" in patch || "modelEntry" in patch) $("welcome").hidden = true;
+});
+for (const d of document.querySelectorAll("dialog.course-dialog")) {
+  // The close button, or a click on the backdrop (outside the dialog's box), closes it.
+  d.addEventListener("click", (event) => {
+    if (event.target.closest("[data-close]") || event.target === d) d.close();
+  });
+}
+
 // ------------------------------------------------------------ start --
 
 async function main() {
@@ -190,7 +220,15 @@ async function main() {
     return;
   }
   views.tree.clear();
-  await followUrl(opened);
+  installGlossary(app.limits ? app.limits.labels : null);
+  await loadLessons();
+  const start = decode(opened);
+  if (!embed && !tourSeen() && !start.lesson && !start.caseId && !start.model) $("welcome").hidden = false;
+  if (start.lesson) {
+    if (!(await startLesson(start.lesson.id, start.lesson.step))) await followUrl(opened);
+  } else {
+    await followUrl(opened);
+  }
   followed = true;
   if (link()) writeUrlNow();
   document.body.dataset.ready = "true";

@@ -73,3 +73,21 @@ test("random task ids are told apart; their parameters are the core's to read", 
   assert.equal(decode("?case=breakfast/case1").random, false);
   for (const other of ["breakfast/case1", "randomly", "", null, undefined]) assert.equal(isRandomId(other), false, String(other));
 });
+
+test("a lesson link round-trips with its step; a bad lesson id is a problem, not a lesson", () => {
+  const q = encode({ caseId: "breakfast/case1", settings, defaultMaxSteps: 40, position: 2, lesson: { id: "case1", step: 3 } }, "?embed=1");
+  const d = decode(q);
+  assert.deepEqual(d.lesson, { id: "case1", step: 3 });
+  assert.equal(d.embed, true);
+  assert.equal(d.caseId, "breakfast/case1");
+  // Step 0 stays out of the link; a lesson alone is a link too.
+  assert.doesNotMatch(encode({ caseId: "b/c", settings, lesson: { id: "case1", step: 0 } }), /lstep/);
+  assert.deepEqual(decode("?lesson=distrust").lesson, { id: "distrust", step: 0 });
+  assert.equal(decode("?case=b/c").lesson, null);
+  const bad = decode("?lesson=%3Cscript%3E&lstep=x");
+  assert.equal(bad.lesson, null);
+  assert.equal(bad.problems.length, 1);
+  assert.match(bad.problems[0].title, /lesson/);
+  // A model link carries no lesson.
+  assert.equal(encode({ model: "m.json", lesson: { id: "case1", step: 1 } }), "?model=m.json");
+});

@@ -92,5 +92,6 @@ export function initialState() {
     restoring: false, // replaying after a restart: the URL stays as it was
     editorBase: null, // the case the editor's text started from
     cancelNote: null, // what a cancel stopped, when it was not a search of the open run
+    lesson: null, // {id, step}: the lesson shown (web/page/lessons.js), or null
   };
 }

@@ -8,10 +8,14 @@
 //        [&show=agent:A | &show=node&decision=N&node=N]
 //        [&view=A.B]                       the perspective chain
 //        [&tab=TAB]                        the left panel's tab
-//   &embed=1 (kept as it is)               just the model and the stepper
+//        [&lesson=ID[&lstep=K]]            a lesson (web/lessons/lessons.json) at its step K
+//   ?lesson=ID[&lstep=K]                   the same: the lesson names its case and settings
+//   &embed=1 (kept as it is)               just the model and the stepper (and the lesson)
 
 /** A seed as the core takes it: up to 20 decimal digits. */
 export const SEED = /^\d{1,20}$/;
+/** A lesson's id (as web/lib/lessons.js reads them). */
+export const LESSON_ID = /^[a-z0-9_]{1,40}$/;
 /** Does the id name a random task (family `random`)? Its parameters are the core's to read (`random_task_of_id`). */
 export function isRandomId(id) {
   return String(id ?? "").startsWith("random/");
@@ -21,7 +25,7 @@ export function isRandomId(id) {
  * The query string (with its "?", or "" for none) of a link. `link`:
  * {model} or {caseId, settings: {team, iterations, seed, max_steps},
  * defaultMaxSteps (the core's; left out of the link), position, events
- * (null: none), target, perspective, tab}; anything else
+ * (null: none), target, perspective, tab, lesson ({id, step} or null)}; anything else
  * (or a missing case) gives a link without a case. `previous` is the
  * current query string: its `embed` is kept.
  */
@@ -50,6 +54,10 @@ export function encode(link, previous = "") {
     if (link.perspective && link.perspective.length) q.set("view", link.perspective.join("."));
     if (link.tab && link.tab !== "run") q.set("tab", link.tab);
   }
+  if (link && !link.model && link.lesson && LESSON_ID.test(link.lesson.id)) {
+    q.set("lesson", link.lesson.id);
+    if (link.lesson.step) q.set("lstep", String(link.lesson.step));
+  }
   const text = q.toString();
   return text ? `?${text}` : "";
 }
@@ -58,7 +66,7 @@ export function encode(link, previous = "") {
  * What a query string asks for: {embed, model, caseId, random (true if the
  * id is a random task's: the core reads its parameters), team, iterations,
  * seed, maxSteps, events, position, decision, target, perspective, tab,
- * problems}. Malformed parts are left out (null); `problems` lists the
+ * lesson ({id, step} or null), problems}. Malformed parts are left out (null); `problems` lists the
  * ones worth telling the person ({title, detail}). Never throws.
  */
 export function decode(search) {
@@ -77,6 +85,12 @@ export function decode(search) {
       problems.push({ title: "The link's events are not JSON", detail: p.get("events").slice(0, 80) });
     }
   }
+  let lesson = null;
+  if (p.has("lesson")) {
+    const id = p.get("lesson");
+    if (LESSON_ID.test(id)) lesson = { id, step: num("lstep") ?? 0 };
+    else problems.push({ title: "The link names a lesson that cannot exist", detail: id.slice(0, 80) });
+  }
   const view = p.get("view");
   const caseId = p.get("case") || null;
   return {
@@ -94,6 +108,7 @@ export function decode(search) {
     target,
     perspective: view ? view.split(".").filter(Boolean) : null,
     tab: p.get("tab") || null,
+    lesson,
     problems,
   };
 }

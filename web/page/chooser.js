@@ -51,6 +51,7 @@ export function renderChooser() {
   const app = store.state;
   const sections = app.families.map((f) => {
     const cases = [...app.cases.values()].filter((c) => c.family === f.id && c.registered);
+    const shared = sharedParagraphs(cases);
     const random = f.id === "random" && app.randomLimits ? randomForm() : null;
     return h(
       "section",
@@ -59,7 +60,7 @@ export function renderChooser() {
       h("p", { class: "family-description" }, f.description),
       random,
       cases.length
-        ? h("ul", { class: "case-list" }, cases.map((c) => h("li", {}, caseCard(c))))
+        ? h("ul", { class: "case-list" }, cases.map((c) => h("li", {}, caseCard(c, shared))))
         : random
           ? null
           : h("p", { class: "hint" }, "No cases in this family yet."),
@@ -125,7 +126,14 @@ function randomForm() {
   return form;
 }
 
-function caseCard(c) {
+/** The description paragraphs that more than one case of a family starts with or repeats (a card shows what sets its case apart). */
+export function sharedParagraphs(cases) {
+  const count = new Map();
+  for (const c of cases) for (const p of new Set(c.info ? c.info.description : [])) count.set(p, (count.get(p) || 0) + 1);
+  return new Set([...count].filter(([, n]) => n > 1).map(([p]) => p));
+}
+
+function caseCard(c, shared = new Set()) {
   const info = c.info;
   if (!info) {
     return h(
@@ -134,7 +142,11 @@ function caseCard(c) {
       h("button", { type: "button", class: "case-choice", dataset: { case: c.id }, disabled: true }, h("span", { class: "title" }, c.id), h("span", { class: "paragraph error-text" }, `Cannot load: ${c.error ? c.error.message : "?"}`)),
     );
   }
-  const [first, ...rest] = info.description;
+  // The first paragraph of its own (the family's shared setting is in "More about this case").
+  const own = info.description.findIndex((p) => !shared.has(p));
+  const at = own < 0 ? 0 : own;
+  const first = info.description[at];
+  const rest = info.description.filter((_, i) => i !== at);
   return h(
     "div",
     { class: "case-card" },

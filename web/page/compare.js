@@ -43,31 +43,94 @@ function outcomeBadge(rec) {
   return h("span", { class: `outcome ${rec.outcome}` }, rec.outcome_label);
 }
 
-/** Both compare teams on the run's settings, side by side. */
+/** How many further seeds "Run both" tries for one where the two teams end differently. */
+export const DIFFERING_SEEDS = 20;
+
+function column(team, r) {
+  return h(
+    "div",
+    { class: "column", dataset: { team: team.join(","), outcome: r.record.outcome } },
+    h("h4", {}, teamName(team), " ", outcomeBadge(r.record)),
+    h("ol", { class: "transcript compact" }, r.record.transcript.map((l) => h("li", {}, l))),
+  );
+}
+
+/**
+ * Both compare teams on the run's settings, side by side. When both end
+ * the same way, the next seeds (up to DIFFERING_SEEDS) are tried for one
+ * where they differ, and the page says which (with a button to show it),
+ * or that none of them does. Returns the two outcomes, or null.
+ */
 export async function compareTeams() {
   const c = currentCase();
-  if (!c) return;
+  if (!c) return null;
   const settings = config();
   const teams = [$("compare-left").value.split(","), $("compare-right").value.split(",")];
   const t = session.ticket();
-  const columns = [];
+  const runs = [];
   try {
-    for (const team of teams) {
-      const r = await t.reply(runTeam(c, team, settings, app.settings.timeLimit));
-      columns.push(
-        h(
-          "div",
-          { class: "column", dataset: { team: team.join(","), outcome: r.record.outcome } },
-          h("h4", {}, teamName(team), " ", outcomeBadge(r.record)),
-          h("ol", { class: "transcript compact" }, r.record.transcript.map((l) => h("li", {}, l))),
-        ),
-      );
-    }
+    for (const team of teams) runs.push(await t.reply(runTeam(c, team, settings, app.settings.timeLimit)));
   } catch (e) {
     if (!isStale(e)) showError("Cannot compare", e);
-    return;
+    return null;
   }
-  $("compare").replaceChildren(h("p", { class: "hint" }, `Seed ${settings.seed}, ${settings.iterations} iterations per decision.`), h("div", { class: "columns" }, columns));
+  const outcomes = runs.map((r) => r.record.outcome);
+  const note = h("p", { id: "compare-differ", class: "hint compare-differ", "aria-live": "polite" });
+  $("compare").replaceChildren(
+    h("p", { class: "hint" }, `Seed ${settings.seed}, ${settings.iterations} iterations per decision.`),
+    h("div", { class: "columns" }, runs.map((r, i) => column(teams[i], r))),
+    note,
+  );
+  if (outcomes[0] !== outcomes[1]) {
+    note.dataset.state = "differ";
+    note.textContent = `At this seed the two teams end differently: ${runs[0].record.outcome_label} and ${runs[1].record.outcome_label}.`;
+    return outcomes;
+  }
+  note.dataset.state = "searching";
+  note.textContent = `At seed ${settings.seed} both teams end the same way (${runs[0].record.outcome_label}). Looking for a seed where they differ…`;
+  await findDifferingSeed(c, teams, settings, t, note);
+  return outcomes;
+}
+
+/** Try the seeds after the run's for one where the two teams end differently; say which in `note`. */
+async function findDifferingSeed(c, teams, settings, t, note) {
+  const first = BigInt(settings.seed);
+  for (let k = 1n; k <= BigInt(DIFFERING_SEEDS); k++) {
+    const seed = (first + k) % (1n << 64n);
+    const s = { ...settings, seed: seed.toString() };
+    let got;
+    try {
+      got = [];
+      for (const team of teams) got.push((await t.reply(runTeam(c, team, s, app.settings.timeLimit))).record);
+    } catch (e) {
+      if (!isStale(e) && e.kind !== "cancelled" && e.kind !== "restarted") showError("Cannot compare", e);
+      if (note.isConnected) {
+        note.dataset.state = "stopped";
+        note.textContent = "The search for a seed where the teams differ stopped.";
+      }
+      return;
+    }
+    if (got[0].outcome !== got[1].outcome) {
+      note.dataset.state = "found";
+      note.dataset.seed = s.seed;
+      note.replaceChildren(
+        `At seed ${settings.seed} both teams end the same way; at seed ${s.seed} they differ (${got[0].outcome_label} and ${got[1].outcome_label}). `,
+        h("button", { type: "button", id: "compare-at-seed", onclick: () => compareAtSeed(s.seed) }, `Run both at seed ${s.seed}`),
+      );
+      return;
+    }
+  }
+  note.dataset.state = "none";
+  note.textContent = `Both teams end the same way on seeds ${settings.seed} to ${(first + BigInt(DIFFERING_SEEDS)).toString()} with this budget: run both over many seeds below for the rates.`;
+}
+
+/** Make `seed` the run's seed (a new run) and compare both teams there. */
+async function compareAtSeed(seed) {
+  store.update({ settings: { ...app.settings, seed } });
+  showSettings();
+  await startRun({});
+  setTab("compare");
+  await compareTeams();
 }
 
 /** Draw the batch shown (the store's): {caseId, n, config, limit, teams, state, seed, team}. */

@@ -1,0 +1,77 @@
+// The glossary on the page: every term of web/lib/glossary.js gets its
+// definition as a tooltip where it appears (marked `.term`, with
+// `data-term`), in the page's own markup and in what the views draw later
+// (a MutationObserver annotates new elements); and a panel lists them all.
+// Definitions follow docs/algorithm.md and the paper (arXiv 2307.03362).
+
+import { $, h } from "../lib/dom.js";
+import { TERMS, spotMatches, tooltip, filterTerms, termOf } from "../lib/glossary.js";
+
+/** The core's labels of the subroutines (limits().labels.goal), for the decisions' headings. */
+let goalLabels = {};
+const GOAL_TERMS = { SearchAction: "search-action", ExplainFailure: "explain-failure", AskIfFailure: "ask-if-failure", ExplainSuccess: "explain-success" };
+
+function mark(el, t) {
+  if (el.dataset.term && el.dataset.term !== t.id && el.classList.contains("term")) return;
+  el.classList.add("term");
+  el.dataset.term = t.id;
+  el.title = tooltip(t);
+}
+
+/** Put the definitions on every spot of every term below `root`. */
+export function annotate(root = document) {
+  for (const t of TERMS) {
+    for (const spot of t.spots) {
+      for (const el of root.querySelectorAll(spot[0])) if (spotMatches(spot, el.textContent)) mark(el, t);
+    }
+  }
+  // A decision's heading names its subroutine (in the core's words): that subroutine's term.
+  for (const el of root.querySelectorAll("#decisions .decision h4")) {
+    for (const [name, id] of Object.entries(GOAL_TERMS)) {
+      const label = goalLabels[name] || name;
+      if (el.textContent.includes(label)) mark(el, termOf(id));
+    }
+  }
+}
+
+let queued = false;
+/** Annotate once the page has drawn (views redraw often: once per turn of the event loop). */
+function later() {
+  if (queued) return;
+  queued = true;
+  setTimeout(() => {
+    queued = false;
+    annotate();
+  }, 0);
+}
+
+function renderList(query) {
+  const list = $("glossary-list");
+  const terms = filterTerms(query);
+  list.replaceChildren(
+    ...terms.flatMap((t) => [h("dt", { id: `term-${t.id}`, dataset: { term: t.id } }, t.term), h("dd", {}, t.definition)]),
+  );
+  if (!terms.length) list.replaceChildren(h("dd", { class: "hint" }, "No term matches."));
+}
+
+/** Open the glossary panel (at `id`'s term, if given). */
+export function openGlossary(id = null) {
+  const dialog = $("glossary-dialog");
+  $("glossary-filter").value = "";
+  renderList("");
+  if (!dialog.open) dialog.showModal();
+  const at = id && document.getElementById(`term-${id}`);
+  if (at) {
+    at.scrollIntoView({ block: "center" });
+    at.classList.add("wanted");
+  } else $("glossary-filter").focus();
+}
+
+/** Install the glossary: the panel, the tooltips now and for what is drawn later. `labels`: the core's limits().labels. */
+export function installGlossary(labels) {
+  goalLabels = (labels && labels.goal) || {};
+  $("glossary-open").addEventListener("click", () => openGlossary());
+  $("glossary-filter").addEventListener("input", () => renderList($("glossary-filter").value));
+  new MutationObserver(later).observe(document.body, { childList: true, subtree: true });
+  annotate();
+}

@@ -1,5 +1,6 @@
-// While the core computes the open run (a search, a replay, a person's
-// move and the team's reply), the buttons that would ask it for more —
+// While the core computes a run (the open one: a search, a replay, a
+// person's move and the team's reply; or a comparison's, or a batch of
+// seeds from its first run to its last), the buttons that would ask it for more —
 // Step, Run to end, Reset and the lesson's Next — are disabled, and so
 // are their shortcuts (web/page/shortcuts.js presses only enabled
 // buttons). Afterwards they are what the run panel makes them. The body
@@ -8,14 +9,15 @@
 import { $ } from "../lib/dom.js";
 import { core, store } from "./app.js";
 import { isPersonTurn } from "./run.js";
+import { runningBatch } from "./status.js";
 
 /** The core's methods that compute a run (web/worker.js). */
 const RUN_METHODS = new Set(["open_run", "run_advance", "run_act", "run_answer", "run_truncate"]);
 const LOCKED = ["step", "to-end", "reset", "lesson-next", "lesson-back"];
 
-/** Is the core computing a run (the open one, or a comparison's)? */
+/** Is the core computing a run (the open one, a comparison's, a batch's)? */
 export function searching() {
-  return [...core.pending.values()].some((c) => RUN_METHODS.has(c.method));
+  return runningBatch() !== null || [...core.pending.values()].some((c) => RUN_METHODS.has(c.method));
 }
 
 /** What Step and Run to end are when no search runs (as the run panel draws them). */
@@ -47,6 +49,8 @@ export function applyRunLock() {
 /** Follow the core's state; a redraw of the run panel while a search runs is locked again. */
 export function installRunLock() {
   core.addEventListener("state", applyRunLock);
+  // The status line is redrawn when a batch starts, moves on and ends.
+  document.addEventListener("epike:status", applyRunLock);
   store.subscribe(() => {
     if (locked) queueMicrotask(applyRunLock);
   });

@@ -56,6 +56,8 @@ export function updateStatus() {
     delete document.body.dataset.busy;
     $("status").textContent = readyText();
   }
+  // For what follows the core's work (page/run-lock.js).
+  document.dispatchEvent(new CustomEvent("epike:status"));
 }
 
 function readyText() {

@@ -92,6 +92,8 @@ export async function startLesson(id, step = 0) {
   }
   if ($("lessons-dialog").open) $("lessons-dialog").close();
   $("welcome").hidden = true;
+  // One guide at a time: a running tour ends (as its End button does).
+  if (!$("tour").hidden) $("tour-close").click();
   current = { lesson, step: -1, compare: null, working: false };
   document.body.classList.add("lesson-mode");
   $("lesson").hidden = false;

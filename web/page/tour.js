@@ -10,6 +10,7 @@ import { $ } from "../lib/dom.js";
 import { store } from "./app.js";
 import { chooseCase } from "./open.js";
 import { setTab } from "./tabs.js";
+import { closeLesson } from "./lessons.js";
 import { TOUR } from "../lib/tour-steps.js";
 
 export { TOUR };
@@ -110,7 +111,8 @@ async function show(k) {
   const target = document.querySelector(step.target);
   if (target) {
     target.classList.add("tour-target");
-    target.scrollIntoView({ block: "nearest" });
+    // Its top in view (below the header where the header stays, course.css's scroll margin).
+    target.scrollIntoView({ block: target.getBoundingClientRect().height > window.innerHeight / 2 ? "start" : "nearest" });
   }
   lastTarget = target;
   place(card, target);
@@ -120,6 +122,8 @@ async function show(k) {
 /** Start the tour from its first step. */
 export function startTour() {
   $("welcome").hidden = true;
+  // One guide at a time.
+  if (document.body.classList.contains("lesson-mode")) closeLesson();
   show(0);
 }
 

@@ -72,6 +72,13 @@ export function installGlossary(labels) {
   goalLabels = (labels && labels.goal) || {};
   $("glossary-open").addEventListener("click", () => openGlossary());
   $("glossary-filter").addEventListener("input", () => renderList($("glossary-filter").value));
-  new MutationObserver(later).observe(document.body, { childList: true, subtree: true });
+  // Not for what the tree's frame and the model's picture redraw as they pan and zoom (no terms there).
+  const drawing = (node) => {
+    const el = node.nodeType === 1 ? node : node.parentElement;
+    return Boolean(el && el.closest("#tree-frame, #picture"));
+  };
+  new MutationObserver((records) => {
+    if (records.some((r) => !drawing(r.target))) later();
+  }).observe(document.body, { childList: true, subtree: true });
   annotate();
 }

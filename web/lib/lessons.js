@@ -62,7 +62,7 @@ function readExpect(e, where) {
     out.everybodyKnows = e.everybodyKnows;
   }
   if (e.compare !== undefined) {
-    if (!Array.isArray(e.compare) || e.compare.length !== 2 || !e.compare.every((o) => OUTCOMES.includes(o))) fail(`${where}.compare`, `must be two outcomes (left, right) of ${OUTCOMES.join(", ")}`);
+    if (!Array.isArray(e.compare) || e.compare.length !== 2 || !e.compare.every((o) => OUTCOMES.includes(o))) fail(`${where}.compare`, `must be two outcomes (the EPike team's, the Pike team's) of ${OUTCOMES.join(", ")}`);
     out.compare = [...e.compare];
   }
   return out;
@@ -121,7 +121,8 @@ export function stepPosition(step, run) {
  * What a step expects that the run does not show: a list of sentences
  * (empty: the step holds). `run`: the page's run data ({steps, done,
  * positions, record}); `position` the position shown; `compare` the two
- * outcomes of the comparison (or null when it has not run).
+ * outcomes of EPike vs Pike, the EPike team's and the Pike team's (or null
+ * when it has not run).
  */
 export function checkStep(step, run, position, compare = null) {
   const e = step.expect;

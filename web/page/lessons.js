@@ -15,6 +15,7 @@ import { chooseCase } from "./open.js";
 import { advance, goTo, openTree, isPersonTurn } from "./run.js";
 import { setTab } from "./tabs.js";
 import { compareTeams } from "./compare.js";
+import { allOf } from "./settings.js";
 import { searching } from "./run-lock.js";
 
 export const LESSONS_FILE = "lessons/lessons.json";
@@ -181,7 +182,13 @@ export async function showStep(k) {
     const part = PANEL_PARTS[step.panel];
     if (step.panel === "tree") await openTree(step.decision, {});
     else setTab(part.tab);
-    if (step.panel === "compare") current.compare = await compareTeams();
+    if (step.panel === "compare") {
+      // A compare step is about the EPike team against the Pike team (the selects' defaults).
+      const n = lesson.team.length;
+      $("compare-left").value = allOf(n, "epike").join(",");
+      $("compare-right").value = allOf(n, "pike").join(",");
+      current.compare = await compareTeams();
+    }
     if (current !== mine) return;
     for (const el of document.querySelectorAll(".lesson-focus")) el.classList.remove("lesson-focus");
     const el = $(part.id);

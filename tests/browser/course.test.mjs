@@ -147,6 +147,15 @@ test("every lesson, walked end to end: each step shows what it says", { skip }, 
       const focus = await page.$$eval(".lesson-focus", (l) => l.map((x) => x.id));
       assert.deepEqual(focus, [{ model: "model-view", transcript: "transcript", why: "decisions", tree: "tree-view", compare: "compare" }[step.panel]], where);
       assert.equal(await page.isVisible(".lesson-focus"), true, where);
+      // It is in the window, and not under the lesson's card (which stays at the top).
+      const seen = await page.evaluate(() => {
+        const r = document.querySelector(".lesson-focus").getBoundingClientRect();
+        const card = document.querySelector("#lesson").getBoundingClientRect();
+        const room = window.innerHeight - card.bottom;
+        return { top: r.top, bottom: r.bottom, cardBottom: card.bottom, fits: r.height <= room, inner: window.innerHeight };
+      });
+      assert.ok(seen.bottom > seen.cardBottom + 20 && seen.top < seen.inner, `${where}: ${JSON.stringify(seen)}`);
+      if (seen.fits) assert.ok(seen.top >= seen.cardBottom - 1, `${where}: the panel's top is under the card: ${JSON.stringify(seen)}`);
       if (step.panel === "tree") assert.equal(await page.getAttribute("#tab-tree", "aria-selected"), "true");
       if (k === 1 || k === lesson.steps.length - 1) await screenshot(page, `course-03-lesson-${lesson.id}-${k + 1}`);
       // Next (the last step's is Finish); by key for every other step.

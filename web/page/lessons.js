@@ -193,7 +193,15 @@ export async function showStep(k) {
     for (const el of document.querySelectorAll(".lesson-focus")) el.classList.remove("lesson-focus");
     const el = $(part.id);
     el.classList.add("lesson-focus");
-    if (!document.body.classList.contains("embed")) el.scrollIntoView({ block: "nearest" });
+    if (!document.body.classList.contains("embed")) {
+      // Not under the card: it sticks at the top (at the bottom on a phone, below the header).
+      const card = $("lesson");
+      const height = card.getBoundingClientRect().height + 12;
+      const docked = getComputedStyle(card).position === "fixed";
+      el.style.scrollMarginTop = docked ? "5.5rem" : `${height}px`;
+      el.style.scrollMarginBottom = docked ? `${height}px` : "0px";
+      el.scrollIntoView({ block: "nearest" });
+    }
     problems = checkStep(step, app.run, app.position, current.compare);
   } catch (e) {
     problems = [e.message || String(e)];

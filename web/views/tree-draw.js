@@ -13,18 +13,12 @@ import { COL, BOX } from "./tree-layout.js";
 
 const LABEL_CHARS = 34;
 
-// Node kinds as people read them: the core's labels (its `limits().labels.node_kind`),
-// set by the tree view once the core's limits are read.
-let kindLabels = {};
-
-/** Take the core's labels of node kinds (wire name -> label). */
-export function setKindLabels(table) {
-  kindLabels = table || {};
-}
-
-/** A node kind as people read it (the wire name until the core's labels are read). */
-export function kindLabel(kind) {
-  return kindLabels[kind] ?? kind;
+/**
+ * A node kind as people read it: its label in `labels` (wire name -> label,
+ * the core's `limits().labels.node_kind`), or the wire name when there is none.
+ */
+export function kindLabel(kind, labels) {
+  return labels?.[kind] ?? kind;
 }
 
 /** An edge's stroke by the view of its child: {width, colour, core} (core: the white line of "both"). */
@@ -103,7 +97,8 @@ export function edgeElements(layout, c) {
 /**
  * The SVG group of node `i` of the layout, placed at its layout position.
  * `o`: {selected, match, current (the search's current hit), expanded (a
- * set of ids), colourOf(agent), labelOf(agent), focusable}.
+ * set of ids), colourOf(agent), labelOf(agent), kindLabels (wire name ->
+ * label of node kinds, the core's), focusable}.
  */
 export function nodeElement(layout, i, o) {
   const n = layout.nodes[i];
@@ -113,6 +108,7 @@ export function nodeElement(layout, i, o) {
   const more = n.child_count > n.children.length ? n.child_count - n.children.length : 0;
   const title = titleOf(n, o.labelOf);
   const sub = subOf(n);
+  const kind = kindLabel(n.kind, o.kindLabels);
   const cls = `node ${n.kind}${selected ? " selected" : ""}${o.match ? " match" : ""}${o.current ? " current" : ""}`;
   return s(
     "g",
@@ -123,9 +119,9 @@ export function nodeElement(layout, i, o) {
       role: o.focusable ? "button" : null,
       "data-id": n.id,
       "data-kind": n.kind,
-      "aria-label": `${kindLabel(n.kind)} node ${n.id}: ${title}; score ${score(n.score)}, ${n.visits} visits${o.match ? "; matches the search" : ""}`,
+      "aria-label": `${kind} node ${n.id}: ${title}; score ${score(n.score)}, ${n.visits} visits${o.match ? "; matches the search" : ""}`,
     },
-    s("title", {}, `${kindLabel(n.kind)} #${n.id}${n.chain_words ? " — " + n.chain_words + " …" : ""}\n${title}\n${sub}`),
+    s("title", {}, `${kind} #${n.id}${n.chain_words ? " — " + n.chain_words + " …" : ""}\n${title}\n${sub}`),
     // Catches the pointer over the whole node (shape and labels).
     s("rect", { class: "hit", x: BOX.left, y: BOX.top, width: BOX.right - BOX.left, height: BOX.bottom - BOX.top, fill: "transparent" }),
     selected ? s("rect", { x: -16, y: -17, width: COL - 20, height: 34, rx: 5, fill: "#fff5cc", stroke: "#e0b400" }) : null,

@@ -16,7 +16,7 @@ import { hierarchy, tree } from "../vendor/d3-hierarchy.mjs";
 import { Session } from "../lib/session.js";
 import { parts, h, s, download, score } from "../lib/dom.js";
 import { layoutTree, COL, BOX } from "./tree-layout.js";
-import { kindLabel, setKindLabels, shape, nodeElement, edgeElements, drawCanvas, titleOf, short } from "./tree-draw.js";
+import { kindLabel, shape, nodeElement, edgeElements, drawCanvas, titleOf, short } from "./tree-draw.js";
 import { pathTo, reveal, initialExpansion, mostVisitedPath, expansionByVisits, expansionAll, expandOneLevel } from "./tree-unfold.js";
 import { search, searchIndex, nextHit } from "./tree-search.js";
 import { Minimap } from "./tree-minimap.js";
@@ -109,7 +109,6 @@ export class TreeView {
     if (!t.live()) return false;
     this.run = run;
     this.data = data;
-    setKindLabels(this.labels()?.node_kind);
     this.byId = new Map(data.nodes.map((n) => [n.id, n]));
     this.searchIndex = searchIndex(data.nodes);
     this.selected = select !== null && this.byId.has(select) ? select : null;
@@ -520,6 +519,7 @@ export class TreeView {
       expanded: this.expanded,
       colourOf: (a) => this.colourOf(a),
       labelOf: (a) => this.labelOf(a),
+      kindLabels: this.labels()?.node_kind,
     };
   }
 
@@ -703,7 +703,7 @@ export class TreeView {
               class: `crumb ${n.kind}`,
               dataset: { id: String(n.id) },
               "aria-current": i === path.length - 1 ? "true" : null,
-              title: `${kindLabel(n.kind)} #${n.id}`,
+              title: `${kindLabel(n.kind, this.labels()?.node_kind)} #${n.id}`,
               onclick: () => this.#choose(n.id, { focus: true }),
             },
             short(titleOf(n, (a) => this.labelOf(a)), 28),
@@ -792,7 +792,7 @@ export class TreeView {
       h(
         "p",
         {},
-        h("strong", {}, `${kindLabel(n.kind)} node #${n.id}`),
+        h("strong", {}, `${kindLabel(n.kind, this.labels()?.node_kind)} node #${n.id}`),
         n.words ? ` — ${n.words}` : n.agent ? ` — ${this.labelOf(n.agent)}` : "",
       ),
       h("p", { class: "chain-words" }, "Seen as: ", h("strong", {}, n.chain_words ? `${n.chain_words} …` : "the root's view")),

@@ -3,6 +3,7 @@
 //! One shape, used by `epike show --json` and by the page's case chooser.
 
 use super::case::Case;
+use crate::files::TextSpan;
 use crate::logic::ConstraintId;
 use crate::view::agent_colour;
 use serde::Serialize;
@@ -68,6 +69,11 @@ pub struct CaseCheck {
     pub actual: bool,
     /// Why, for people.
     pub why: Option<String>,
+    /// Where the check's entry is in the case file's text, when the summary
+    /// was made from it ([`CaseSummary::of_text`]): flattened as `line`,
+    /// `column`, `end_line`, `end_column`.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub span: Option<TextSpan>,
 }
 
 impl CaseSummary {
@@ -78,7 +84,13 @@ impl CaseSummary {
             .checks
             .iter()
             .zip(results)
-            .map(|(c, r)| CaseCheck { formula: c.text.clone(), expect: c.expect, actual: r.actual, why: c.why.clone() })
+            .map(|(c, r)| CaseCheck {
+                formula: c.text.clone(),
+                expect: c.expect,
+                actual: r.actual,
+                why: c.why.clone(),
+                span: None,
+            })
             .collect();
         let language = &case.language;
         let constraints = (0..language.constraint_count() as u32)
@@ -113,6 +125,16 @@ impl CaseSummary {
             constraints,
             checks,
         }
+    }
+
+    /// The summary of `case`, loaded from `text`: each check also says where
+    /// its entry (`checks[i]`) is in the text, for an editor's mark.
+    pub fn of_text(case: &mut Case, text: &str) -> CaseSummary {
+        let mut summary = CaseSummary::of(case);
+        for (i, check) in summary.checks.iter_mut().enumerate() {
+            check.span = Some(TextSpan::of_path(text, &format!("checks[{i}]")));
+        }
+        summary
     }
 }
 

@@ -7,7 +7,8 @@
 //! Errors name the file and the JSON path (`case.json: worlds[1].kb[0]`);
 //! formulas and constraints that do not parse carry the character position;
 //! [`crate::error::Error::position_in`] finds the line and column of any of
-//! these in the file's text.
+//! these in the file's text, [`crate::error::Error::span_in`] the range an
+//! editor marks ([`TextSpan`]).
 //! Limits (all in `docs/formats.md`, "Limits"): [`MAX_FILE_BYTES`],
 //! [`MAX_JSON_DEPTH`], [`MAX_MODEL_FORMULAS`], [`MAX_NAMED_CONSTRAINTS`],
 //! [`MAX_ACTIONS`], [`MAX_POSTCONDITION`], and those of the language, the
@@ -31,4 +32,4 @@ pub use model_file::{
     load_model, load_model_file, LoadedModel, ModelFormula, MAX_MODEL_FORMULAS, MAX_NAMED_CONSTRAINTS,
 };
 pub use model_writer::write_model;
-pub use position::TextPosition;
+pub use position::{TextPosition, TextSpan};

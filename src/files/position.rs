@@ -2,10 +2,12 @@
 //! file and a JSON path (`case.json: agents[1].kb[0]`, `docs/formats.md`),
 //! serde_json's messages say "at line L column C", and a formula's parse
 //! error has a character position inside its string. [`Error::position_in`]
-//! turns these into a [`TextPosition`] for editors (the page's case editor
-//! marks the place; errors: `docs/formats.md`, "Errors").
+//! turns these into a [`TextPosition`], and [`Error::span_in`] and
+//! [`TextSpan::of_path`] into the [`TextSpan`] an editor marks (the page's
+//! case editor marks errors and failed checks; `docs/formats.md`, "Errors").
 
 use crate::error::{Error, ErrorKind};
+use serde::Serialize;
 
 /// A place in a text: line and column from 1 (the column counts characters,
 /// not bytes), and the byte offset from 0.
@@ -46,6 +48,65 @@ impl TextPosition {
         }
         let end = text[start..].find('\n').map_or(text.len(), |i| start + i);
         TextPosition::at_offset(text, (start + column.saturating_sub(1)).min(end))
+    }
+}
+
+/// A range of a text for an editor: where it starts and ends, lines from 1,
+/// columns from 1 in UTF-16 code units (as JavaScript and CodeMirror count);
+/// the end is exclusive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct TextSpan {
+    /// First line, from 1.
+    pub line: usize,
+    /// First column, from 1, in UTF-16 code units.
+    pub column: usize,
+    /// Line of the end, from 1.
+    pub end_line: usize,
+    /// Column of the end (exclusive), from 1, in UTF-16 code units.
+    pub end_column: usize,
+}
+
+impl TextSpan {
+    /// The span of bytes `from..to` of `text` (clamped, moved back to character boundaries).
+    pub fn of_bytes(text: &str, from: usize, to: usize) -> TextSpan {
+        let (line, column) = utf16_line_column(text, from);
+        let (end_line, end_column) = utf16_line_column(text, to.max(from));
+        TextSpan { line, column, end_line, end_column }
+    }
+
+    /// The span of the value at JSON path `path` (`checks[2]`, `""`: the whole
+    /// document) of `text`; when the path is not there, the first character
+    /// of the deepest part of it that is.
+    pub fn of_path(text: &str, path: &str) -> TextSpan {
+        let (offset, whole) = path_offset(text, path);
+        if whole {
+            TextSpan::of_bytes(text, offset, value_end(text, offset))
+        } else {
+            TextSpan::of_bytes(text, offset, next_char(text, offset))
+        }
+    }
+}
+
+/// Line (from 1) and UTF-16 column (from 1) of byte `offset` of `text`.
+fn utf16_line_column(text: &str, offset: usize) -> (usize, usize) {
+    let p = TextPosition::at_offset(text, offset);
+    let line_start = text[..p.offset].rfind('\n').map_or(0, |i| i + 1);
+    (p.line, text[line_start..p.offset].encode_utf16().count() + 1)
+}
+
+/// The byte offset after the character at `offset` (the text's end at most).
+fn next_char(text: &str, offset: usize) -> usize {
+    let at = TextPosition::at_offset(text, offset).offset;
+    text[at..].chars().next().map_or(at, |c| at + c.len_utf8())
+}
+
+/// The byte offset after the JSON value at `offset`, or after its first character when it is not well formed.
+fn value_end(text: &str, offset: usize) -> usize {
+    let mut s = Scanner { text: text.as_bytes(), at: offset };
+    if s.skip() {
+        s.at.min(text.len())
+    } else {
+        next_char(text, offset)
     }
 }
 
@@ -261,6 +322,32 @@ impl Error {
         match message_line_column(message) {
             Some((line, column)) if syntax || !whole => Some(TextPosition::at_line_byte_column(text, line, column)),
             _ => Some(TextPosition::at_offset(text, offset)),
+        }
+    }
+
+    /// The range of `text` (the contents of `file`) an editor marks for this
+    /// error: from [`Error::position_in`], the whole value that starts there
+    /// (a field's error), or one character (a parse or syntax error, a
+    /// missing field). None when the location names another file.
+    pub fn span_in(&self, text: &str, file: &str) -> Option<TextSpan> {
+        let p = self.position_in(text, file)?;
+        let parse = matches!(self.kind, ErrorKind::Parse(_));
+        let starts_value = !parse && {
+            let path = if self.location == file { "" } else { self.location.strip_prefix(file)?.strip_prefix(": ")? };
+            let (offset, whole) = path_offset(text, path);
+            !path.is_empty() && whole && offset == p.offset && !self.message_is_syntax()
+        };
+        let end = if starts_value { value_end(text, p.offset) } else { next_char(text, p.offset) };
+        Some(TextSpan::of_bytes(text, p.offset, end))
+    }
+
+    /// Is this serde_json's "not valid JSON" (a syntax error: one place, not a value)?
+    fn message_is_syntax(&self) -> bool {
+        match &self.kind {
+            ErrorKind::Parse(_) => false,
+            ErrorKind::Invalid(m) | ErrorKind::Limit(m) | ErrorKind::NotApplicable(m) | ErrorKind::Io(m) => {
+                m.contains("not valid JSON")
+            }
         }
     }
 }

@@ -128,6 +128,24 @@ test("the editor shows a syntax error and a schema error at their place, jumps t
   assert.equal(await editorText(), broken, "undo brings back the text before");
   await page.keyboard.press("Control+y");
   assert.match(await editorText(), /"ego": "Q"/, "redo");
+
+  // 4. A check that fails: a warning on the whole of its entry, where the core says it is.
+  const failing = '"formula": "B[R] B[H] !in((mug & coffee) | (glass & juice))",';
+  const at = lines.findIndex((l) => l.includes(failing));
+  assert.ok(at > 0 && /"expect": true/.test(lines[at + 1]), "case1's second check expects true");
+  const flipped = [...lines.slice(0, at + 1), lines[at + 1].replace("true", "false"), ...lines.slice(at + 2)].join("\n");
+  await typeText(flipped);
+  await page.click("#editor-validate");
+  await page.waitForFunction(() => /Loads, but 1 check fails/.test(document.querySelector("#editor-result").textContent));
+  // Show the end of the file (the checks), so that CodeMirror draws their lines.
+  await page.click("#editor");
+  await page.keyboard.press("Control+End");
+  await page.waitForSelector(".cm-lintRange-warning", { timeout: 10000 });
+  const marked = await page.$$eval(".cm-lintRange-warning", (els) => [...new Set(els.map((e) => e.closest(".cm-line")?.textContent ?? ""))]);
+  // The entry: its opening brace, formula, expect, why and closing brace lines, and nothing else.
+  assert.equal(lines[at - 1].trim(), "{");
+  assert.deepEqual(marked, flipped.split("\n").slice(at - 1, at + 4), JSON.stringify(marked));
+  await page.waitForSelector(".cm-gutter-lint .cm-lint-marker-warning");
   const renamed = good.replace('"name": "Breakfast, Case 1:', '"name": "Fixed Case 1:');
   await typeText(renamed);
   await page.click("#editor-validate");

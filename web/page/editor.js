@@ -8,7 +8,7 @@
 // checked as a model file; edits to it are not kept.
 
 import { $, h, fill, download, safeName } from "../lib/dom.js";
-import { errorPlace, placeText, locationPath } from "../lib/editor-positions.js";
+import { spanPlace, placeText, locationPath } from "../lib/editor-positions.js";
 import { createCodeEditor } from "../views/code-editor.js";
 import { core, store, currentCase, fetchText, MAX_FILE_BYTES, CUSTOM_ID } from "./app.js";
 import { chooseCase } from "./open.js";
@@ -128,7 +128,7 @@ function placeButton(place) {
 /** The core's error `d` for `text`: a diagnostic in the editor, and the result panel. */
 function showError(text, d) {
   const file = fileName();
-  const place = errorPlace(text, d, file);
+  const place = spanPlace(text, d);
   const message = String(d.message || "unknown error");
   editor.showErrors([{ from: place.from, to: place.to, message, severity: "error", source: "EPike" }]);
   const path = locationPath(d.location, file);
@@ -145,8 +145,8 @@ function showError(text, d) {
 /** The failing checks of a case that loads, as warnings at their entries. */
 function showFailedChecks(text, info) {
   const failed = [];
-  info.checks.forEach((k, i) => {
-    if (k.actual !== k.expect) failed.push({ k, place: errorPlace(text, { location: `${CUSTOM_ID}.json: checks[${i}]` }, `${CUSTOM_ID}.json`) });
+  info.checks.forEach((k) => {
+    if (k.actual !== k.expect) failed.push({ k, place: spanPlace(text, k) });
   });
   editor.showErrors(failed.map(({ k, place }) => ({ from: place.from, to: place.to, severity: "warning", source: "EPike", message: `${k.formula} is ${k.actual}, expected ${k.expect}` })));
   return failed;

@@ -2,15 +2,19 @@
 //!
 //! This module (with `src/wasm/models.rs`, `cases.rs` and `runs.rs`) is the
 //! only one that names `wasm-bindgen`; it is compiled only for
-//! `target_arch = "wasm32"`. It only translates: the values come from the
-//! core (`crate::view::ModelView`, `crate::cases::CaseSummary`,
-//! `crate::agents::RunSession`, …), built and tested natively.
+//! `target_arch = "wasm32"`. It only translates: it keeps the open models
+//! and runs by handle, converts values (`JsValue` to and from serde types,
+//! errors) and exports one-line functions; the values and replies come from
+//! the core (`crate::agents::OpenModel`, `crate::agents::OpenRun`,
+//! `crate::agents::Reply`, `crate::cases::CaseSummary`, …), built and
+//! tested natively.
 //!
 //! Conventions, for every function that returns a `JsValue`:
 //! - values in and out are JSON-shaped (plain objects, arrays, strings,
 //!   numbers), made with serde-wasm-bindgen's JSON-compatible serializer;
 //! - success is `{ok: true, ...fields}`, failure is
-//!   `{ok: false, error: {message, location, kind, caret?, position?}}`:
+//!   `{ok: false, error: {message, location, kind, caret?, position?, line?,
+//!   column?, end_line?, end_column?}}` (`crate::agents::ErrorData`):
 //!   errors are data, never exceptions; nothing here unwraps or indexes
 //!   unchecked, so no panic crosses the boundary on bad input;
 //! - open models and runs live in per-thread registries and are named by a
@@ -57,10 +61,8 @@ pub use runs::{
     run_tree, run_tree_dot, run_truncate,
 };
 
-use crate::agents::{Progress, RunCursor, RunSession, StateWords};
-use crate::cases::CaseSummary;
-use crate::error::{Error, ErrorKind};
-use crate::files::LoadedModel;
+use crate::agents::{ErrorData, Handled, OpenModel, OpenRun, Progress, Reply};
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -87,49 +89,35 @@ pub fn version() -> String {
 
 // ------------------------------------------------------------ registry --
 
-/// An open model: a model file, or a copy of a run's state with its words.
-struct Opened {
-    model: LoadedModel,
-    words: Option<StateWords>,
-    true_world: Option<usize>,
-}
-
-/// An open run: the case it was opened from (to rewind it), its session,
-/// and how much of it the page has been sent.
-struct RunEntry {
-    text: String,
-    file: String,
-    case: CaseSummary,
-    session: RunSession,
-    sent: RunCursor,
-}
-
 /// The open models and runs of this thread (the worker), by handle.
 #[derive(Default)]
 struct Registry {
     next: u32,
-    models: BTreeMap<u32, Opened>,
-    runs: BTreeMap<u32, RunEntry>,
+    models: BTreeMap<u32, OpenModel>,
+    runs: BTreeMap<u32, OpenRun>,
 }
 
 thread_local! {
     static REGISTRY: RefCell<Registry> = RefCell::new(Registry::default());
 }
 
-fn new_handle(r: &mut Registry) -> u32 {
-    let h = r.next;
-    r.next = r.next.wrapping_add(1);
-    h
+impl Registry {
+    fn handle(&mut self) -> u32 {
+        let h = self.next;
+        self.next = self.next.wrapping_add(1);
+        h
+    }
 }
 
-fn with_model<T>(handle: u32, f: impl FnOnce(&mut Opened) -> Result<T, Error>) -> Result<T, Error> {
+fn with_model<T>(handle: u32, f: impl FnOnce(&mut OpenModel) -> Result<T, Error>) -> Result<T, Error> {
     REGISTRY.with(|r| match r.borrow_mut().models.get_mut(&handle) {
         Some(m) => f(m),
         None => Err(Error::invalid("handle", format!("no open model with handle {handle}"))),
     })
 }
 
-fn keep_model(opened: Opened) -> Result<u32, Error> {
+/// Keep `model` open: its handle with `value`, or an error when [`MAX_OPEN_MODELS`] are open.
+fn keep_model<T: Serialize>(model: OpenModel, value: T) -> Result<Handled<T>, Error> {
     REGISTRY.with(|r| {
         let mut r = r.borrow_mut();
         let open = r.models.len();
@@ -139,14 +127,14 @@ fn keep_model(opened: Opened) -> Result<u32, Error> {
                 format!("{open} models are open (at most {MAX_OPEN_MODELS}): drop one first"),
             ));
         }
-        let h = new_handle(&mut r);
-        r.models.insert(h, opened);
-        Ok(h)
+        let handle = r.handle();
+        r.models.insert(handle, model);
+        Ok(Handled { handle, value })
     })
 }
 
 /// Take a run out of the registry for `f` (a long search does not hold the registry), then put it back.
-fn with_run<T>(handle: u32, f: impl FnOnce(&mut RunEntry) -> Result<T, Error>) -> Result<T, Error> {
+fn with_run<T>(handle: u32, f: impl FnOnce(&mut OpenRun) -> Result<T, Error>) -> Result<T, Error> {
     let Some(mut run) = REGISTRY.with(|r| r.borrow_mut().runs.remove(&handle)) else {
         return Err(Error::invalid("handle", format!("no open run with handle {handle}")));
     };
@@ -157,99 +145,36 @@ fn with_run<T>(handle: u32, f: impl FnOnce(&mut RunEntry) -> Result<T, Error>) -
 
 // ------------------------------------------------------- values in, out --
 
-/// An error as the page shows it.
-#[derive(Serialize)]
-struct ErrorData {
-    message: String,
-    location: String,
-    /// `parse`, `invalid`, `limit`, `not_applicable`, `io` or `internal`.
-    kind: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    caret: Option<String>,
-    /// For parse errors: the character (not byte) position, 0-based.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    position: Option<usize>,
-    /// Where the error is in the text that was sent: line, from 1.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    line: Option<usize>,
-    /// Where the error is in the text that was sent: column, from 1, in UTF-16 code units (as JavaScript counts).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    column: Option<usize>,
-}
-
-impl From<&Error> for ErrorData {
-    fn from(e: &Error) -> Self {
-        let message = Error { location: String::new(), kind: e.kind.clone() }.to_string();
-        let (kind, caret, position) = match &e.kind {
-            ErrorKind::Parse(p) => ("parse", Some(p.caret()), Some(p.position)),
-            ErrorKind::Invalid(_) => ("invalid", None, None),
-            ErrorKind::Limit(_) => ("limit", None, None),
-            ErrorKind::NotApplicable(_) => ("not_applicable", None, None),
-            ErrorKind::Io(_) => ("io", None, None),
-        };
-        ErrorData { message, location: e.location.clone(), kind, caret, position, line: None, column: None }
-    }
-}
-
-impl ErrorData {
-    /// The error, with its line and column in `text`, the contents of `file` (`Error::position_in`).
-    fn in_text(e: &Error, text: &str, file: &str) -> Self {
-        let mut data = ErrorData::from(e);
-        if let Some(p) = e.position_in(text, file) {
-            let line_start = text[..p.offset].rfind('\n').map_or(0, |i| i + 1);
-            data.line = Some(p.line);
-            data.column = Some(text[line_start..p.offset].encode_utf16().count() + 1);
-        }
-        data
-    }
-}
-
-#[derive(Serialize)]
-struct Reply<'a, T: Serialize> {
-    ok: bool,
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    value: Option<&'a T>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<ErrorData>,
-}
-
 /// `{ok: true, ...value}` or `{ok: false, error}`.
 fn reply<T: Serialize>(result: Result<T, Error>) -> JsValue {
     send(result.map_err(|e| ErrorData::from(&e)))
 }
 
-/// As [`reply`], for a result of reading `text` (the file `file`): an error carries its line and column in it.
+/// As [`reply`], for a result of reading `text` (the file `file`): an error carries its place in it.
 fn reply_in<T: Serialize>(text: &str, file: &str, result: Result<T, Error>) -> JsValue {
     send(result.map_err(|e| ErrorData::in_text(&e, text, file)))
 }
 
 fn send<T: Serialize>(result: Result<T, ErrorData>) -> JsValue {
     let serializer = serde_wasm_bindgen::Serializer::json_compatible();
-    let out = match result {
-        Ok(value) => Reply { ok: true, value: Some(&value), error: None }.serialize(&serializer),
-        Err(e) => Reply::<T> { ok: false, value: None, error: Some(e) }.serialize(&serializer),
-    };
-    out.unwrap_or_else(|e| {
-        let error = Error::invalid("", format!("cannot pass the result to JavaScript: {e}"));
-        let data = ErrorData { kind: "internal", ..ErrorData::from(&error) };
-        Reply::<()> { ok: false, value: None, error: Some(data) }.serialize(&serializer).unwrap_or(JsValue::NULL)
+    Reply::of(&result).serialize(&serializer).unwrap_or_else(|e| {
+        let error = Err(ErrorData::internal(format!("cannot pass the result to JavaScript: {e}")));
+        Reply::<()>::of(&error).serialize(&serializer).unwrap_or(JsValue::NULL)
     })
 }
 
-/// A JSON-shaped argument as a Rust value (`undefined`/`null`: the default); `what` names it in errors.
-fn from_js<T: for<'de> Deserialize<'de> + Default>(value: JsValue, what: &str) -> Result<T, Error> {
-    if value.is_undefined() || value.is_null() {
-        return Ok(T::default());
-    }
+/// A JSON-shaped argument as a Rust value; `what` names it in errors.
+fn parse<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, Error> {
     serde_wasm_bindgen::from_value(value)
         .map_err(|e| Error::invalid(what, e.to_string().trim_start_matches("Error: ").to_string()))
 }
 
-/// A file name (default `fallback`) and an id (default: the file's stem).
-fn names(file: Option<String>, id: Option<String>, fallback: &str) -> (String, String) {
-    let file = file.filter(|f| !f.is_empty()).unwrap_or_else(|| fallback.to_string());
-    let id = id.filter(|f| !f.is_empty()).unwrap_or_else(|| file.trim_end_matches(".json").to_string());
-    (file, id)
+/// As [`parse`], `undefined` and `null` being the default.
+fn from_js<T: for<'de> Deserialize<'de> + Default>(value: JsValue, what: &str) -> Result<T, Error> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(T::default());
+    }
+    parse(value, what)
 }
 
 #[wasm_bindgen]

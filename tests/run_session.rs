@@ -2,13 +2,14 @@
 //! through and play in is its events; replaying them rebuilds the same run,
 //! rewinding replays a prefix, and a wrong move is an error that names it.
 
-use epike::agents::{AgentKind, RunEvent, RunOptions, RunSession, Status};
+use epike::agents::{AgentKind, KeptTrees, RunEvent, RunOptions, RunSession, Status};
 use runs::registered as case;
 
 mod runs;
 
+/// The page's options: every search tree kept.
 fn options(seed: u64) -> RunOptions {
-    RunOptions { iterations: 200, seed, max_steps: 12, ..RunOptions::default() }
+    RunOptions { iterations: 200, seed, max_steps: 12, keep_tree: KeptTrees::All, ..RunOptions::default() }
 }
 
 fn never(_: epike::agents::Progress) -> bool {

@@ -16,7 +16,7 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
-    use epike::agents::{run_team, AgentKind, RunOptions, RunSession};
+    use epike::agents::{run_team, AgentKind, KeptTrees, RunOptions, RunSession};
     use epike::cases::{load_case, CaseIndex};
     use std::path::PathBuf;
     use std::process::Command;
@@ -42,16 +42,29 @@ mod native {
                 for seed in SEEDS {
                     let options = RunOptions { iterations: ITERATIONS, seed, ..RunOptions::default() };
                     let expected = run_team(load(), &team, options).unwrap();
-                    // The page's way: one step at a time, every tree kept.
-                    let mut stepwise = RunSession::new(load(), &team, options).unwrap();
+                    let json = serde_json::to_string_pretty(&expected).unwrap() + "\n";
+                    // The page's way: one step at a time, every tree kept; the same record but for the switch.
+                    let page = RunOptions { keep_tree: KeptTrees::All, ..options };
+                    let mut stepwise = RunSession::new(load(), &team, page).unwrap();
                     while !stepwise.sim().is_done() {
                         stepwise.advance(&mut |_| false).unwrap();
                     }
-                    assert_eq!(stepwise.sim().record(), &expected, "{} {kind:?} seed {seed}: stepwise", entry.id);
-                    let mut to_end = RunSession::new(load(), &team, options).unwrap();
+                    assert!(
+                        stepwise.trees().len() == stepwise.sim().record().decisions.len()
+                            || stepwise.sim().trees_let_go()
+                    );
+                    let mut record = stepwise.into_record();
+                    assert_eq!(
+                        serde_json::to_string_pretty(&record).unwrap() + "\n",
+                        json,
+                        "{} {kind:?} seed {seed}",
+                        entry.id
+                    );
+                    record.options.keep_tree = KeptTrees::None;
+                    assert_eq!(record, expected, "{} {kind:?} seed {seed}: stepwise", entry.id);
+                    let mut to_end = RunSession::new(load(), &team, page).unwrap();
                     to_end.advance_to_end(&mut |_| false).unwrap();
-                    let json = serde_json::to_string_pretty(&to_end.into_record()).unwrap() + "\n";
-                    assert_eq!(json, serde_json::to_string_pretty(&expected).unwrap() + "\n");
+                    assert_eq!(serde_json::to_string_pretty(&to_end.into_record()).unwrap() + "\n", json);
                     // The command line, for every third case (it is the same loop; this checks the printing).
                     if n % 3 == 0 {
                         let team_arg = vec![kind.wire_name(); agents].join(",");
@@ -68,6 +81,54 @@ mod native {
             }
         }
         assert_eq!(compared, 4 * index.cases.len());
+    }
+
+    /// What the page's bindings keep and send, natively: an [`OpenRun`] from
+    /// a case's text replies with its data, steps, rewinds and opens states;
+    /// its record is `run_team`'s and a state opens as a model of its own.
+    #[test]
+    fn an_open_run_gives_the_pages_replies_from_the_core() {
+        use epike::agents::{file_and_id, OpenRun, Reply, RunRequest, StateSpec};
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(root.join("domains/breakfast/case1.json")).unwrap();
+        let (file, id) = file_and_id(Some("case1.json".into()), Some("breakfast/case1".into()), "case.json");
+        let request: RunRequest = serde_json::from_value(
+            serde_json::json!({"team": ["epike", "epike"], "iterations": ITERATIONS, "seed": "1"}),
+        )
+        .unwrap();
+        let mut run = OpenRun::open(text.clone(), file.clone(), &id, &request, &[], &mut |_| false).unwrap();
+        let first = serde_json::to_value(run.data()).unwrap();
+        assert_eq!((first["status"].as_str(), first["steps"].as_u64()), (Some("ready"), Some(0)));
+        assert_eq!((first["seed"].as_str(), first["case"]["id"].as_str()), (Some("1"), Some("breakfast/case1")));
+        run.advance(true, &mut |_| false).unwrap();
+        let last = serde_json::to_value(run.data()).unwrap();
+        assert_eq!(last["done"], true);
+        let steps = last["steps"].as_u64().unwrap() as usize;
+        assert_eq!(last["change"]["steps"].as_array().map(Vec::len), Some(steps), "the change since the first reply");
+        assert!(!last["trees"].as_array().unwrap().is_empty(), "the page's run keeps trees");
+        let options = RunOptions { iterations: ITERATIONS, seed: 1, ..RunOptions::default() };
+        let expected = run_team(load_case(&text, &file, &id).unwrap(), &[AgentKind::Epike; 2], options).unwrap();
+        assert_eq!(run.record_json(), serde_json::to_string_pretty(&expected).unwrap());
+        let spec = StateSpec { of: "truth".into(), step: Some(1), ..StateSpec::default() };
+        let (mut model, data) = run.state(&spec).unwrap();
+        let data = serde_json::to_value(Reply::of(&Ok::<_, epike::agents::ErrorData>(data))).unwrap();
+        assert_eq!(
+            (data["ok"].as_bool(), data["of"].as_str(), data["step"].as_u64()),
+            (Some(true), Some("truth"), Some(1))
+        );
+        assert!(data["view"]["true_world"].is_number(), "the truth marks its true world");
+        assert!(model.view(vec!["R".into()]).is_ok());
+        let bad = StateSpec { of: "dream".into(), ..StateSpec::default() };
+        assert_eq!(run.state(&bad).err().map(|e| e.location), Some("of".to_string()));
+        run.truncate(1, &mut |_| false).unwrap();
+        let back = serde_json::to_value(run.data()).unwrap();
+        assert_eq!((back["steps"].as_u64(), back["change"]["steps_from"].as_u64()), (Some(1), Some(1)));
+        assert_eq!(run.session().sim().record().steps[..], expected.steps[..1]);
+        let wrong = RunRequest { team: vec!["epike".into()], ..request };
+        assert_eq!(
+            OpenRun::open(text, file, &id, &wrong, &[], &mut |_| false).err().map(|e| e.location),
+            Some("team".into())
+        );
     }
 }
 

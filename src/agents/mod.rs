@@ -2,7 +2,12 @@
 //! Problem" and "Experiment Results"; `docs/algorithm.md`).
 
 mod agent;
+mod first_decision;
+mod kept_trees;
 mod limits;
+mod open_model;
+mod open_run;
+mod reply;
 mod request;
 mod run_view;
 mod session;
@@ -10,8 +15,13 @@ mod simulator;
 mod words;
 
 pub use agent::{AgentKind, Decision, TeamAgent};
+pub use first_decision::{DecideRequest, FirstDecision};
+pub use kept_trees::KeptTrees;
 pub use limits::{Labels, Limits, RandomLimits, RunDefaults, RunLimits};
-pub use request::{RandomTaskParams, RandomTaskRequest, RunRequest, SeedValue};
+pub use open_model::{ModelSummary, OpenModel};
+pub use open_run::{OpenRun, RunData, RunStateData};
+pub use reply::{file_and_id, ErrorData, Handled, Reply};
+pub use request::{GeneratedCase, RandomTaskParams, RandomTaskRequest, RunRequest, SeedValue};
 pub use run_view::{
     RunChange, RunCursor, RunStateView, StateRequest, StateSpec, TreeInfo, TreeNodeInfo, MAX_TREE_VIEW_NODES,
 };

@@ -3,6 +3,7 @@
 //! gives the same errors (`docs/algorithm.md`, "The run session"; `docs/generator.md`).
 
 use super::agent::AgentKind;
+use super::kept_trees::KeptTrees;
 use super::simulator::{RunOptions, MAX_PATIENCE, MAX_STEPS};
 use crate::cases::{Knower, RandomTask};
 use crate::error::{Error, Result};
@@ -70,7 +71,7 @@ impl RunRequest {
         if let Some(p) = self.patience.filter(|&p| p == 0 || p > MAX_PATIENCE) {
             return Err(Error::invalid("patience", format!("between 1 and {MAX_PATIENCE}, not {p}")));
         }
-        Ok(RunOptions { iterations, seed, max_steps, keep_tree: None, patience: self.patience })
+        Ok(RunOptions { iterations, seed, max_steps, keep_tree: KeptTrees::None, patience: self.patience })
     }
 
     /// The team for a case with these agents (names in formulas), checked.
@@ -137,6 +138,26 @@ impl RandomTaskRequest {
             knower,
         })
     }
+
+    /// The task's case file, generated (`docs/generator.md`), or the error naming the bad parameter.
+    pub fn generate(&self) -> Result<GeneratedCase> {
+        let task = self.task()?;
+        let text = task.generate()?;
+        Ok(GeneratedCase { id: task.id(), name: task.name(), text, max_orderings: task.max_orderings() })
+    }
+}
+
+/// A random task's case file, generated, with its id and title.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct GeneratedCase {
+    /// The case id, e.g. `random/v3-d2-o4-c3-diff1-s0`.
+    pub id: String,
+    /// Title for people.
+    pub name: String,
+    /// The case file.
+    pub text: String,
+    /// The most orderings these dimensions allow.
+    pub max_orderings: u32,
 }
 
 /// A random task's parameters as data for a page (the seed as a decimal string).
@@ -207,6 +228,8 @@ mod tests {
         assert_eq!(t.knower, Knower::Ego);
         let p = RandomTaskParams::from(&RandomTask::from_id(&t.id()).unwrap());
         assert_eq!((p.variables, p.seed.as_str(), p.knower), (8, "7", "ego"));
+        let g = r.generate().unwrap();
+        assert_eq!((g.id.as_str(), g.text.clone()), (t.id().as_str(), t.generate().unwrap()));
         let bad = RandomTaskRequest { knower: Some("both".into()), ..r };
         assert_eq!(bad.task().unwrap_err().location, "knower");
     }

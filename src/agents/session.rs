@@ -7,6 +7,7 @@
 //! translate to and from it.
 
 use super::agent::AgentKind;
+use super::kept_trees::KeptTrees;
 use super::simulator::{Advance, RunOptions, Simulation, MAX_STEPS};
 use super::words::act_words;
 use crate::cases::Case;
@@ -171,12 +172,12 @@ pub struct RunSession {
 }
 
 impl RunSession {
-    /// A session of `team` (one kind per agent) on `case`, keeping every
-    /// search tree while they fit in [`MAX_KEPT_TREE_NODES`].
+    /// A session of `team` (one kind per agent) on `case`, keeping the search
+    /// trees `options.keep_tree` says while they fit in [`MAX_KEPT_TREE_NODES`]
+    /// (the page keeps every one, `KeptTrees::All`).
     pub fn new(case: Case, team: &[AgentKind], options: RunOptions) -> Result<Self> {
         let case_name = case.name.clone();
-        let mut sim = Simulation::new(case, team, options)?;
-        sim.keep_all_trees(true);
+        let sim = Simulation::new(case, team, options)?;
         let mut s = RunSession {
             sim,
             case_name,
@@ -188,12 +189,6 @@ impl RunSession {
         };
         s.sync();
         Ok(s)
-    }
-
-    /// Keep every decision's search tree from now on (the default: the page
-    /// shows any of them), or none (`epike run`, which shows none).
-    pub fn keep_trees(&mut self, keep: bool) {
-        self.sim.keep_all_trees(keep);
     }
 
     /// The simulation (its record, history, trees and workspace).
@@ -253,7 +248,7 @@ impl RunSession {
             self.decisions_at.push(self.sim.record().decisions.len());
         }
         if self.sim.kept_tree_nodes() > MAX_KEPT_TREE_NODES {
-            self.sim.keep_all_trees(false);
+            self.sim.keep_trees(KeptTrees::None);
         }
     }
 

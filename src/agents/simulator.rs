@@ -5,6 +5,7 @@
 //! and the run ends when nobody acts or at a step cap.
 
 use super::agent::{AgentKind, Decision, TeamAgent};
+use super::kept_trees::KeptTrees;
 use super::words::{act_words, formula_words};
 use crate::cases::{Case, CaseText};
 use crate::error::{Error, Result};
@@ -62,8 +63,10 @@ pub struct RunOptions {
     pub seed: u64,
     /// Step cap (actions taken, answers included).
     pub max_steps: u32,
-    /// Keep the search tree of the decision with this index (0-based), if any.
-    pub keep_tree: Option<usize>,
+    /// The search trees kept: none, one decision's or every one
+    /// ([`KeptTrees`]); a record writes it as that decision's index, or
+    /// `null` for none and every one, so what is kept never changes a record's bytes.
+    pub keep_tree: KeptTrees,
     /// Patience (an extension beyond the paper; `docs/algorithm.md`, "Patience"):
     /// when nobody acts, everyone is asked again instead of ending the run, and
     /// an agent that has waited this many callbacks in a row while nobody acted
@@ -77,7 +80,13 @@ pub const MAX_PATIENCE: u32 = 100;
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { iterations: 1000, seed: 0, max_steps: DEFAULT_MAX_STEPS, keep_tree: None, patience: None }
+        RunOptions {
+            iterations: 1000,
+            seed: 0,
+            max_steps: DEFAULT_MAX_STEPS,
+            keep_tree: KeptTrees::None,
+            patience: None,
+        }
     }
 }
 
@@ -214,7 +223,6 @@ pub struct Simulation {
     kept_nodes: usize,
     /// The truth and every agent's state before the first step and after each.
     history: Vec<StepStates>,
-    keep_all_trees: bool,
     trees_let_go: bool,
     done: bool,
     pending: Option<(AgentId, Act, Vec<usize>)>,
@@ -272,7 +280,6 @@ impl Simulation {
             trees: vec![],
             kept_nodes: 0,
             history,
-            keep_all_trees: false,
             trees_let_go: false,
             done: false,
             pending: None,
@@ -346,10 +353,10 @@ impl Simulation {
         Ok(agent.decide(&mut self.ws, iterations, StdRng::seed_from_u64(seed), true, &mut |_| false))
     }
 
-    /// Keep the search tree of every decision from now on (the page shows any
-    /// of them); not part of the options, so it does not change the record.
-    pub fn keep_all_trees(&mut self, keep: bool) {
-        self.keep_all_trees = keep;
+    /// Keep these search trees from now on ([`RunOptions::keep_tree`]; the
+    /// record's bytes stay the same, [`KeptTrees`]).
+    pub fn keep_trees(&mut self, kept: KeptTrees) {
+        self.record.options.keep_tree = kept;
     }
 
     /// The kept search tree of decision `index`, if any.
@@ -407,10 +414,13 @@ impl Simulation {
         if self.ws.stored() <= half || !self.compact() {
             return;
         }
-        if self.ws.stored() > half && (!self.trees.is_empty() || self.keep_all_trees) {
+        let all = self.record.options.keep_tree == KeptTrees::All;
+        if self.ws.stored() > half && (!self.trees.is_empty() || all) {
             self.trees.clear();
             self.kept_nodes = 0;
-            self.keep_all_trees = false;
+            if all {
+                self.record.options.keep_tree = KeptTrees::None;
+            }
             self.trees_let_go = true;
             self.compact();
         }
@@ -443,7 +453,7 @@ impl Simulation {
             }
             self.make_room();
             let index = self.record.decisions.len();
-            let keep = self.keep_all_trees || self.record.options.keep_tree == Some(index);
+            let keep = self.record.options.keep_tree.keeps(index);
             let rng = self.rng(a);
             // Out of patience: search without waiting at the root.
             let out_of_patience = self.record.options.patience.is_some_and(|p| self.waited[a.0 as usize] >= p);

@@ -5,7 +5,9 @@
 use super::args::Args;
 use super::source::{index_path, load_case_arg};
 use super::{usage, Env, Failure, Outcome, EXIT_FALSE, EXIT_OK};
-use epike::agents::{AgentKind, Outcome as RunOutcome, RunOptions, RunRecord, RunSession, MAX_PATIENCE, MAX_STEPS};
+use epike::agents::{
+    AgentKind, KeptTrees, Outcome as RunOutcome, RunOptions, RunRecord, RunSession, MAX_PATIENCE, MAX_STEPS,
+};
 use epike::cases::Case;
 use epike::search::{StopReason, DEFAULT_ITERATIONS, MAX_ITERATIONS};
 use std::fmt::Write;
@@ -97,7 +99,7 @@ pub(super) fn run_options(a: &Args, command: &'static str) -> Result<RunOptions,
         iterations: a.number("--iterations", DEFAULT_ITERATIONS as u64, 1, MAX_ITERATIONS as u64).map_err(u)? as u32,
         seed: a.number("--seed", defaults.seed, 0, u64::MAX).map_err(u)?,
         max_steps: a.number("--max-steps", defaults.max_steps as u64, 1, MAX_STEPS as u64).map_err(u)? as u32,
-        keep_tree: None,
+        keep_tree: KeptTrees::None,
         patience: match a.value("--patience") {
             None => None,
             Some(_) => Some(a.number("--patience", 1, 1, MAX_PATIENCE as u64).map_err(u)? as u32),
@@ -207,7 +209,6 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let names = case.text.agents.clone();
     // The same loop as the page's: a session advanced until the run ends.
     let mut session = RunSession::new(case, &team, options)?;
-    session.keep_trees(false);
     session.advance_to_end(&mut |p| stop(p.done))?;
     let record = session.into_record();
     let code = if record.outcome == RunOutcome::Success { EXIT_OK } else { EXIT_FALSE };

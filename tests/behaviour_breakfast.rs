@@ -7,7 +7,7 @@
 //! message carries the case, the seed and the transcript.
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord, Simulation, MAX_STEPS};
+use epike::agents::{run_team, AgentKind, KeptTrees, Outcome, RunOptions, RunRecord, Simulation, MAX_STEPS};
 use epike::cases::{load_case, Case};
 use epike::error::Error;
 use epike::search::MAX_ITERATIONS;
@@ -153,7 +153,7 @@ fn a_pike_team_fails_on_case1_where_an_epike_team_succeeds() {
 fn same_seed_gives_the_same_record_and_the_same_tree() {
     for (id, keep) in [("breakfast/case1_container_first", 0), ("breakfast/case2_container_first", 1)] {
         let once = || {
-            let opts = RunOptions { keep_tree: Some(keep), ..options(11) };
+            let opts = RunOptions { keep_tree: KeptTrees::Decision(keep), ..options(11) };
             let mut sim = Simulation::new(load(id), &[E, E], opts).unwrap();
             sim.run(&mut |_| false).unwrap();
             let tree = sim.tree(keep).unwrap_or_else(|| panic!("{id}: decision {keep} kept no tree"));

@@ -9,7 +9,7 @@
 //! computed, not how long it took.
 #![cfg(not(target_arch = "wasm32"))] // large models: native only
 
-use epike::agents::{AgentKind, RunOptions, RunRecord, Simulation};
+use epike::agents::{AgentKind, KeptTrees, RunOptions, RunRecord, Simulation};
 use epike::cases::{load_case, Case, CaseIndex};
 use epike::logic::{AgentId, ConstraintId, Formula};
 use epike::model::WorldSet;
@@ -316,7 +316,7 @@ fn a_full_workspace_stops_the_search_which_decides_with_what_it_searched() {
 
 /// A run of EPike agents on [`private_case`] with `limit` estimated bytes, or the default.
 fn run(case: usize, limit: Option<usize>) -> (RunRecord, usize) {
-    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: None, patience: None };
+    let options = RunOptions { iterations: 30, seed: 3, max_steps: 12, keep_tree: KeptTrees::None, patience: None };
     let mut sim = Simulation::new(private_case(case), &[AgentKind::Epike, AgentKind::Epike], options).unwrap();
     let start = sim.workspace().stored();
     if let Some(l) = limit {
@@ -402,7 +402,7 @@ fn a_run_that_keeps_every_tree_lets_them_go_when_they_fill_the_storage() {
     let plain = Simulation::new(private_case(8), &team, options).unwrap();
     let start = plain.workspace().stored();
     let mut sim = Simulation::new(private_case(8), &team, options).unwrap();
-    sim.keep_all_trees(true);
+    sim.keep_trees(KeptTrees::All);
     // Room for a tenth of what the first decision's tree holds, beyond twice the start.
     sim.workspace_mut().max_stored = 2 * (start + 30_000);
     sim.run(&mut |_| false).expect("the run completes");

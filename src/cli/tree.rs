@@ -6,7 +6,7 @@ use super::args::Args;
 use super::run::{deadline, parse_team, run_options, stop_words};
 use super::source::{index_path, load_case_arg};
 use super::{usage, Env, Failure, Format, Outcome};
-use epike::agents::Simulation;
+use epike::agents::{KeptTrees, Simulation};
 use epike::search::{tree_dot, NodeKind, NodeView, View};
 use serde_json::json;
 use std::collections::HashMap;
@@ -126,7 +126,7 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     let max_nodes = a.number("--max-nodes", DEFAULT_MAX_NODES, 1, 100_000).map_err(u)? as usize;
     let min_visits = a.number("--min-visits", 1, 0, u32::MAX as u64).map_err(u)? as u32;
     let mut options = run_options(&a, "tree")?;
-    options.keep_tree = Some(step);
+    options.keep_tree = KeptTrees::Decision(step);
     let mut stop = deadline(&a, env, "tree")?;
     let (case, _) = load_case_arg(path, env, &index_path(&a))?;
     let team = parse_team(a.value("--team"), &case, "tree")?;

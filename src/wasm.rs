@@ -1,51 +1,28 @@
-//! WebAssembly bindings for the browser page (its Web Worker) and for Node.
-//!
-//! This module (with `src/wasm/models.rs`, `cases.rs` and `runs.rs`) is the
-//! only one that names `wasm-bindgen`; it is compiled only for
-//! `target_arch = "wasm32"`. It only translates: it keeps the open models
-//! and runs by handle, converts values (`JsValue` to and from serde types,
-//! errors) and exports one-line functions; the values and replies come from
-//! the core (`crate::agents::OpenModel`, `crate::agents::OpenRun`,
-//! `crate::agents::Reply`, `crate::cases::CaseSummary`, …), built and
-//! tested natively.
+//! WebAssembly bindings for the browser page (its Web Worker) and for Node,
+//! compiled only for `target_arch = "wasm32"`; with `src/wasm/models.rs`,
+//! `cases.rs` and `runs.rs`, the only module that names `wasm-bindgen`. It
+//! only translates: it keeps open models and runs by handle, converts values
+//! (`JsValue` to and from serde types, errors) and exports one-line
+//! functions; what they do and reply is the core's (`crate::agents::OpenModel`,
+//! `OpenRun`, `FirstDecision`, `Reply`; `crate::cases::CaseSummary`), built
+//! and tested natively (`docs/algorithm.md`, "The run session").
 //!
 //! Conventions, for every function that returns a `JsValue`:
-//! - values in and out are JSON-shaped (plain objects, arrays, strings,
-//!   numbers), made with serde-wasm-bindgen's JSON-compatible serializer;
-//! - success is `{ok: true, ...fields}`, failure is
-//!   `{ok: false, error: {message, location, kind, caret?, position?, line?,
-//!   column?, end_line?, end_column?}}` (`crate::agents::ErrorData`):
-//!   errors are data, never exceptions; nothing here unwraps or indexes
-//!   unchecked, so no panic crosses the boundary on bad input;
-//! - open models and runs live in per-thread registries and are named by a
-//!   handle (a number); [`drop_model`] and [`close_run`] free one.
-//!
-//! **Models.** A model is a state `(M, W_d)` to look at and ask about: a
-//! model file ([`load_model`]), or a state of a run opened with
-//! [`run_state`] (`crate::agents::StateRequest`), copied with the run's
-//! language into a model of its own (`RunStateView::to_model`), so that
-//! formulas typed by people never touch the run's language. A
-//! *perspective* is a chain of agent names (`crate::view::Perspective`):
-//! `["R", "H"]` reads "R thinks H thinks"; `[]` (or `undefined`) is the
-//! outside view.
-//!
-//! **Runs.** [`open_run`] sets up a team on a case (`epike`, `pike` or `me`
-//! per agent; `crate::agents::RunRequest`); [`run_advance`] takes a step (or
-//! runs to the end) and stops where a person must act ([`run_act`]) or
-//! answer ([`run_answer`]). Every reply on a run carries `change`
-//! (`crate::agents::RunChange`): the steps, decisions, transcript lines and
-//! events since the previous reply for that handle (the page keeps the
-//! rest) and the outcome; [`run_record_json`] gives the whole record as
-//! `epike run --json` prints it. The events and the seed reproduce the run
-//! ([`open_run`] with `events` replays them). A `progress` argument, when a
-//! function, is called as `progress(iterations, total, steps, decision)`
-//! once (with 0) as a search begins, then before every iteration and inside
-//! long ones; a truthy answer stops that search early (a deadline; the run
-//! is then no longer reproducible).
-//!
-//! **Decisions.** [`decide`] makes the ego's first decision on a freshly
-//! loaded case, as `epike bench --only decisions` does, and times it with
-//! `performance.now()` (`bench/wasm_decisions.mjs`).
+//! - values in and out are JSON-shaped, made with serde-wasm-bindgen's
+//!   JSON-compatible serializer;
+//! - success is `{ok: true, ...fields}`, failure `{ok: false, error:
+//!   {message, location, kind, caret?, position?, line?, column?, end_line?,
+//!   end_column?}}` (`crate::agents::ErrorData`): errors are data, never
+//!   exceptions, and no panic crosses the boundary on bad input;
+//! - open models and runs are named by a handle (a number); [`drop_model`]
+//!   and [`close_run`] free one;
+//! - a *perspective* is a chain of agent names: `["R", "H"]` reads "R thinks
+//!   H thinks"; `[]` (or `undefined`) is the outside view;
+//! - every reply on a run carries `change`, what changed since the previous
+//!   reply for that handle; a `progress` argument, when a function, is
+//!   called as `progress(iterations, total, steps, decision)` as a search
+//!   begins and before every iteration, and a truthy answer stops that
+//!   search early (the run is then no longer reproducible).
 //!
 //! Build the page bundle with `./build.sh web`; test these bindings with
 //! `cargo test --target wasm32-unknown-unknown` (runs in Node).
@@ -64,8 +41,9 @@ pub use runs::{
 use crate::agents::{ErrorData, Handled, OpenModel, OpenRun, Progress, Reply};
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
+use std::thread::LocalKey;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -89,58 +67,75 @@ pub fn version() -> String {
 
 // ------------------------------------------------------------ registry --
 
-/// The open models and runs of this thread (the worker), by handle.
-#[derive(Default)]
-struct Registry {
-    next: u32,
-    models: BTreeMap<u32, OpenModel>,
-    runs: BTreeMap<u32, OpenRun>,
-}
-
 thread_local! {
-    static REGISTRY: RefCell<Registry> = RefCell::new(Registry::default());
+    /// The next handle (models and runs share the numbers).
+    static NEXT: Cell<u32> = const { Cell::new(0) };
+    static MODELS: RefCell<BTreeMap<u32, OpenModel>> = RefCell::default();
+    static RUNS: RefCell<BTreeMap<u32, OpenRun>> = RefCell::default();
 }
 
-impl Registry {
-    fn handle(&mut self) -> u32 {
-        let h = self.next;
-        self.next = self.next.wrapping_add(1);
-        h
+/// A kind of value this thread (the worker) keeps open by handle.
+trait Kept: Sized + 'static {
+    /// Its name, the most open at once, and how to free one (for errors).
+    const WHAT: (&'static str, usize, &'static str);
+    /// The open ones.
+    fn shelf() -> &'static LocalKey<RefCell<BTreeMap<u32, Self>>>;
+}
+
+impl Kept for OpenModel {
+    const WHAT: (&'static str, usize, &'static str) = ("model", MAX_OPEN_MODELS, "drop");
+    fn shelf() -> &'static LocalKey<RefCell<BTreeMap<u32, Self>>> {
+        &MODELS
     }
 }
 
-fn with_model<T>(handle: u32, f: impl FnOnce(&mut OpenModel) -> Result<T, Error>) -> Result<T, Error> {
-    REGISTRY.with(|r| match r.borrow_mut().models.get_mut(&handle) {
-        Some(m) => f(m),
-        None => Err(Error::invalid("handle", format!("no open model with handle {handle}"))),
-    })
+impl Kept for OpenRun {
+    const WHAT: (&'static str, usize, &'static str) = ("run", MAX_OPEN_RUNS, "close");
+    fn shelf() -> &'static LocalKey<RefCell<BTreeMap<u32, Self>>> {
+        &RUNS
+    }
 }
 
-/// Keep `model` open: its handle with `value`, or an error when [`MAX_OPEN_MODELS`] are open.
-fn keep_model<T: Serialize>(model: OpenModel, value: T) -> Result<Handled<T>, Error> {
-    REGISTRY.with(|r| {
-        let mut r = r.borrow_mut();
-        let open = r.models.len();
-        if open >= MAX_OPEN_MODELS {
-            return Err(Error::limit(
-                "",
-                format!("{open} models are open (at most {MAX_OPEN_MODELS}): drop one first"),
-            ));
-        }
-        let handle = r.handle();
-        r.models.insert(handle, model);
-        Ok(Handled { handle, value })
-    })
+/// Ok when one more `T` may be opened.
+fn room<T: Kept>() -> Result<(), Error> {
+    let ((what, max, free), open) = (T::WHAT, count::<T>());
+    match open >= max {
+        true => Err(Error::limit("", format!("{open} {what}s are open (at most {max}): {free} one first"))),
+        false => Ok(()),
+    }
 }
 
-/// Take a run out of the registry for `f` (a long search does not hold the registry), then put it back.
-fn with_run<T>(handle: u32, f: impl FnOnce(&mut OpenRun) -> Result<T, Error>) -> Result<T, Error> {
-    let Some(mut run) = REGISTRY.with(|r| r.borrow_mut().runs.remove(&handle)) else {
-        return Err(Error::invalid("handle", format!("no open run with handle {handle}")));
+/// Keep `item` open: its new handle, or an error when too many are open.
+fn keep<T: Kept>(item: T) -> Result<u32, Error> {
+    room::<T>()?;
+    let handle = NEXT.with(|n| n.replace(n.get().wrapping_add(1)));
+    T::shelf().with_borrow_mut(|s| s.insert(handle, item));
+    Ok(handle)
+}
+
+/// Take an open value out for `f` (a long search holds no borrow), then put it back.
+fn with<T: Kept, R>(handle: u32, f: impl FnOnce(&mut T) -> Result<R, Error>) -> Result<R, Error> {
+    let Some(mut item) = T::shelf().with_borrow_mut(|s| s.remove(&handle)) else {
+        return Err(Error::invalid("handle", format!("no open {} with handle {handle}", T::WHAT.0)));
     };
-    let out = f(&mut run);
-    REGISTRY.with(|r| r.borrow_mut().runs.insert(handle, run));
+    let out = f(&mut item);
+    T::shelf().with_borrow_mut(|s| s.insert(handle, item));
     out
+}
+
+/// Free an open value; false when the handle was not open.
+fn free<T: Kept>(handle: u32) -> bool {
+    T::shelf().with_borrow_mut(|s| s.remove(&handle).is_some())
+}
+
+/// How many `T` are open.
+fn count<T: Kept>() -> usize {
+    T::shelf().with_borrow(BTreeMap::len)
+}
+
+/// Keep `model` open: `{handle, ...value}`.
+fn keep_model<T: Serialize>(model: OpenModel, value: T) -> Result<Handled<T>, Error> {
+    Ok(Handled { handle: keep(model)?, value })
 }
 
 // ------------------------------------------------------- values in, out --

@@ -1,6 +1,6 @@
 //! Bindings for models: model files and states of runs (see `src/wasm.rs`).
 
-use super::{from_js, keep_model, reply, reply_in, with_model, REGISTRY};
+use super::{count, free, from_js, keep_model, reply, reply_in, with};
 use crate::agents::{file_and_id, OpenModel};
 use wasm_bindgen::prelude::*;
 
@@ -19,43 +19,46 @@ pub fn load_model(text: String, file: Option<String>) -> JsValue {
 /// reading, perspective, worlds: [{index, name, holds}], matching, designated, holds}`.
 #[wasm_bindgen]
 pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
-    reply(from_js(perspective, "perspective").and_then(|chain| with_model(handle, |m| m.evaluate(&formula, chain))))
+    reply(
+        from_js(perspective, "perspective")
+            .and_then(|chain| with(handle, |m: &mut OpenModel| m.evaluate(&formula, chain))),
+    )
 }
 
 /// The picture of an open model from a perspective (`crate::view::ModelView`): `{ok,
 /// perspective, designated, considered, true_world, graph, words, dot, picture_dot, no_picture}`.
 #[wasm_bindgen]
 pub fn model_view(handle: u32, perspective: JsValue) -> JsValue {
-    reply(from_js(perspective, "perspective").and_then(|chain| with_model(handle, |m| m.view(chain))))
+    reply(from_js(perspective, "perspective").and_then(|chain| with(handle, |m: &mut OpenModel| m.view(chain))))
 }
 
 /// The Graphviz DOT of an open model from a perspective; `""` for an unknown handle or agent.
 #[wasm_bindgen]
 pub fn model_dot(handle: u32, perspective: JsValue) -> String {
-    let view = from_js(perspective, "perspective").and_then(|chain| with_model(handle, |m| m.view(chain)));
+    let view = from_js(perspective, "perspective").and_then(|chain| with(handle, |m: &mut OpenModel| m.view(chain)));
     view.map(|v| v.dot).unwrap_or_default()
 }
 
 /// The open model as a model file (`docs/formats.md`); `""` for an unknown handle.
 #[wasm_bindgen]
 pub fn model_file(handle: u32) -> String {
-    with_model(handle, |m| Ok(m.file())).unwrap_or_default()
+    with(handle, |m: &mut OpenModel| Ok(m.file())).unwrap_or_default()
 }
 
 /// The feasible subplans of one world's KB (`crate::view::SubplanList`): `{ok, world, name, variables, plans, count}`.
 #[wasm_bindgen]
 pub fn world_subplans(handle: u32, world: u32) -> JsValue {
-    reply(with_model(handle, |m| m.subplans(world as usize)))
+    reply(with(handle, |m: &mut OpenModel| m.subplans(world as usize)))
 }
 
 /// Close an open model; false when the handle was not open.
 #[wasm_bindgen]
 pub fn drop_model(handle: u32) -> bool {
-    REGISTRY.with(|r| r.borrow_mut().models.remove(&handle).is_some())
+    free::<OpenModel>(handle)
 }
 
 /// How many models are open.
 #[wasm_bindgen]
 pub fn open_models() -> usize {
-    REGISTRY.with(|r| r.borrow().models.len())
+    count::<OpenModel>()
 }

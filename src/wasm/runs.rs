@@ -1,15 +1,16 @@
 //! Bindings for runs: open, step, act, answer, go back, look at states
 //! and search trees, and the ego's first decision (see `src/wasm.rs`).
 
-use super::{from_js, keep_model, performance_now, progress_fn, reply, with_run, MAX_OPEN_RUNS, REGISTRY};
+use super::{count, free, from_js, keep, keep_model, performance_now, progress_fn, reply, room, with};
 use crate::agents::{file_and_id, DecideRequest, FirstDecision, Handled, OpenRun, RunEvent, RunRequest, StateSpec};
 use crate::cases::load_case;
 use crate::error::Error;
 use wasm_bindgen::prelude::*;
 
-/// The run's data (`crate::agents::RunData`) after `result`, or its error.
-fn reply_run(handle: u32, result: Result<(), Error>) -> JsValue {
-    let data = result.and_then(|()| with_run(handle, |run| Ok(reply(Ok(Handled { handle, value: run.data() })))));
+/// The data (`crate::agents::RunData`) of the run `handle`, or the error.
+fn reply_run(handle: Result<u32, Error>) -> JsValue {
+    let data = handle
+        .and_then(|handle| with(handle, |run: &mut OpenRun| Ok(reply(Ok(Handled { handle, value: run.data() })))));
     data.unwrap_or_else(|e| reply::<()>(Err(e)))
 }
 
@@ -29,25 +30,12 @@ pub fn open_run(
     progress: JsValue,
 ) -> JsValue {
     let (file, id) = file_and_id(file, id, "case.json");
-    let opened = (|| {
-        let open = REGISTRY.with(|r| r.borrow().runs.len());
-        if open >= MAX_OPEN_RUNS {
-            return Err(Error::limit("", format!("{open} runs are open (at most {MAX_OPEN_RUNS}): close one first")));
-        }
+    let opened = room::<OpenRun>().and_then(|()| {
         let request: RunRequest = from_js(config, "config")?;
         let events: Vec<RunEvent> = from_js(events, "events")?;
-        let run = OpenRun::open(text, file, &id, &request, &events, &mut progress_fn(&progress))?;
-        Ok(REGISTRY.with(|r| {
-            let mut r = r.borrow_mut();
-            let h = r.handle();
-            r.runs.insert(h, run);
-            h
-        }))
-    })();
-    match opened {
-        Ok(h) => reply_run(h, Ok(())),
-        Err(e) => reply::<()>(Err(e)),
-    }
+        keep(OpenRun::open(text, file, &id, &request, &events, &mut progress_fn(&progress))?)
+    });
+    reply_run(opened)
 }
 
 /// The run's data: `{ok, handle, case, team, seed, iterations, max_steps,
@@ -56,49 +44,51 @@ pub fn open_run(
 /// kind}]}], trees}`; `change` holds what changed since the previous reply.
 #[wasm_bindgen]
 pub fn run_data_of(handle: u32) -> JsValue {
-    reply_run(handle, Ok(()))
+    reply_run(Ok(handle))
 }
 
 /// One step (`to_end` false), or steps until the run ends or a person must act or answer.
 #[wasm_bindgen]
 pub fn run_advance(handle: u32, to_end: bool, progress: JsValue) -> JsValue {
-    reply_run(handle, with_run(handle, |run| run.advance(to_end, &mut progress_fn(&progress))))
+    reply_run(with(handle, |run: &mut OpenRun| run.advance(to_end, &mut progress_fn(&progress))).map(|()| handle))
 }
 
 /// A person's action at their turn (one of `people[].options[].action`), or `null` to wait.
 #[wasm_bindgen]
 pub fn run_act(handle: u32, agent: String, action: Option<String>) -> JsValue {
-    reply_run(handle, with_run(handle, |run| run.session_mut().act(&agent, action)))
+    reply_run(with(handle, |run: &mut OpenRun| run.session_mut().act(&agent, action)).map(|()| handle))
 }
 
 /// A person's answer to the waiting question: 0 yes, 1 no, 2 I don't know.
 #[wasm_bindgen]
 pub fn run_answer(handle: u32, answer: u8) -> JsValue {
-    reply_run(handle, with_run(handle, |run| run.session_mut().answer(answer)))
+    reply_run(with(handle, |run: &mut OpenRun| run.session_mut().answer(answer)).map(|()| handle))
 }
 
 /// Go back to step `steps` for good: the run is replayed up to it and the later steps are dropped.
 #[wasm_bindgen]
 pub fn run_truncate(handle: u32, steps: u32, progress: JsValue) -> JsValue {
-    reply_run(handle, with_run(handle, |run| run.truncate(steps as usize, &mut progress_fn(&progress))))
+    reply_run(
+        with(handle, |run: &mut OpenRun| run.truncate(steps as usize, &mut progress_fn(&progress))).map(|()| handle),
+    )
 }
 
 /// The run record as JSON text, exactly as `epike run CASE --json` prints it.
 #[wasm_bindgen]
 pub fn run_record_json(handle: u32) -> String {
-    with_run(handle, |run| Ok(run.record_json())).unwrap_or_default()
+    with(handle, |run: &mut OpenRun| Ok(run.record_json())).unwrap_or_default()
 }
 
 /// Close a run; false when the handle was not open.
 #[wasm_bindgen]
 pub fn close_run(handle: u32) -> bool {
-    REGISTRY.with(|r| r.borrow_mut().runs.remove(&handle).is_some())
+    free::<OpenRun>(handle)
 }
 
 /// How many runs are open.
 #[wasm_bindgen]
 pub fn open_runs() -> usize {
-    REGISTRY.with(|r| r.borrow().runs.len())
+    count::<OpenRun>()
 }
 
 /// Open a state of a run as a model of its own: `request` is `{of: "truth"|"agent"|"node",
@@ -108,7 +98,10 @@ pub fn open_runs() -> usize {
 #[wasm_bindgen]
 pub fn run_state(handle: u32, request: JsValue) -> JsValue {
     let spec = from_js::<StateSpec>(request, "state");
-    reply(spec.and_then(|s| with_run(handle, |run| run.state(&s))).and_then(|(model, data)| keep_model(model, data)))
+    reply(
+        spec.and_then(|s| with(handle, |run: &mut OpenRun| run.state(&s)))
+            .and_then(|(model, data)| keep_model(model, data)),
+    )
 }
 
 /// The search tree of a decision as data (`crate::agents::TreeInfo`): `{ok, decision, record,
@@ -116,13 +109,13 @@ pub fn run_state(handle: u32, request: JsValue) -> JsValue {
 /// chain_words, score, visits, terminal, revision, state, children, depth, child_count}]}`.
 #[wasm_bindgen]
 pub fn run_tree(handle: u32, decision: u32, max_nodes: u32, min_visits: u32) -> JsValue {
-    reply(with_run(handle, |run| run.session().tree_info(decision as usize, max_nodes as usize, min_visits)))
+    reply(with(handle, |run: &mut OpenRun| run.session().tree_info(decision as usize, max_nodes as usize, min_visits)))
 }
 
 /// The search tree of a decision as Graphviz DOT (as `epike tree` draws it); `""` when there is none.
 #[wasm_bindgen]
 pub fn run_tree_dot(handle: u32, decision: u32, max_nodes: u32, min_visits: u32) -> String {
-    with_run(handle, |run| run.session().tree_dot(decision as usize, max_nodes as usize, min_visits))
+    with(handle, |run: &mut OpenRun| run.session().tree_dot(decision as usize, max_nodes as usize, min_visits))
         .unwrap_or_default()
 }
 

@@ -208,6 +208,15 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   for (const g of v.groups) assert.ok(g.x1 >= -1 && g.x0 <= v.w + 1 && g.y1 >= -1 && g.y0 <= v.h + 1, `node ${g.id} in the DOM is in view (${g.x0},${g.y0}–${g.x1},${g.y1})`);
   assert.ok(v.groups.some((g) => g.id === deep));
   assert.equal(await page.getAttribute(`#tree g.node[data-id='${deep}']`, "class"), `node ${await page.evaluate((id) => window.epikePage.treeView.byId.get(id).kind, deep)} selected`);
+  // Node kinds read as the core's labels (limits().labels.node_kind), passed in the drawing options.
+  const labels = await page.evaluate(() => window.epikePage.core.call("limits", []).then((l) => l.labels.node_kind));
+  assert.equal(labels.root_decision, "root decision", "the core's label of the root kind");
+  const kinds = await page.$$eval("#tree g.node", (gs) => gs.map((g) => ({ kind: g.dataset.kind, aria: g.getAttribute("aria-label"), title: g.querySelector("title")?.textContent || "" })));
+  assert.ok(kinds.length > 0);
+  for (const k of kinds) {
+    assert.ok(labels[k.kind], `a label for ${k.kind}`);
+    assert.ok(k.aria.startsWith(`${labels[k.kind]} node `) && k.title.startsWith(`${labels[k.kind]} #`), JSON.stringify(k));
+  }
   // Breadcrumbs: the path from the root, by the parents.
   const path = await page.evaluate((id) => {
     const t = window.epikePage.treeView;

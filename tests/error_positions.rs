@@ -102,7 +102,7 @@ fn columns_count_utf16_units_as_javascript_does() {
     let s = TextSpan::of_path(text, "😀é[1]");
     assert_eq!((s.line, s.column, s.end_line, s.end_column), (2, 3, 2, 6));
     let s = TextSpan::of_path(text, "😀é");
-    assert_eq!((s.line, s.column), (1, 8), "the emoji is two units, é one");
+    assert_eq!((s.line, s.column), (1, 9), "eight units before the value: the emoji is two, é one");
     assert_eq!(spanned(text, s), "[1,\n  \"x\"]");
     let s = TextSpan::of_path(text, "nothing");
     assert_eq!((s.line, s.column, s.end_column), (1, 1, 2), "a missing path: the deepest part there, one character");

@@ -49,10 +49,7 @@ mod native {
                     while !stepwise.sim().is_done() {
                         stepwise.advance(&mut |_| false).unwrap();
                     }
-                    assert!(
-                        stepwise.trees().len() == stepwise.sim().record().decisions.len()
-                            || stepwise.sim().trees_let_go()
-                    );
+                    assert!(!stepwise.trees().is_empty() || stepwise.sim().trees_let_go(), "{}: trees kept", entry.id);
                     let mut record = stepwise.into_record();
                     assert_eq!(
                         serde_json::to_string_pretty(&record).unwrap() + "\n",

@@ -5,7 +5,8 @@
 //                  {ready: false, error}         once, when it cannot start
 //                  {id, progress: {...}}         any number of times while `id` runs
 //                  {id, ok: true, result}        the answer
-//                  {id, ok: false, error}        or the error: {message, location?, kind, caret?, fatal?}
+//                  {id, ok: false, error}        or the error: {message, location?, kind, caret?, position?,
+//                                                line?, column?, end_line?, end_column? (its place in the text sent), fatal?}
 //
 // Cancelling is terminating the worker and starting a new one (see
 // worker-client.js): a long computation never has to poll for a flag, and a

@@ -1,6 +1,8 @@
 //! What a case is, for people and programs: its title, description, agents,
 //! named constraints and checks with their results (`docs/cli.md`, "show").
-//! One shape, used by `epike show --json` and by the page's case chooser.
+//! One shape, used by `epike show --json` and by the page's case chooser;
+//! made from the case's text, each check also says where its entry is, for
+//! the page's case editor (`docs/formats.md`, "Errors").
 
 use super::case::Case;
 use crate::files::TextSpan;
@@ -9,7 +11,8 @@ use crate::view::agent_colour;
 use serde::Serialize;
 
 /// A case described once: `epike show --json` prints these fields (and more),
-/// the page's `case_info` returns exactly these.
+/// the page's `case_info` returns exactly these ([`CaseSummary::of_text`]:
+/// with each check's place in the text).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct CaseSummary {
     /// The case id (`breakfast/case1`).

@@ -728,6 +728,25 @@ mod wasm_tests {
         let r = js(wasm::case_info(broken.clone(), Some("mine.json".into()), None));
         assert_eq!(r["ok"], json!(false));
         assert_eq!(r["error"]["location"], json!("mine.json: ego"), "{r}");
+        // The error's range in the text sent: the value "Q", on the ego's line.
+        let line = broken.lines().position(|l| l.contains("\"ego\": \"Q\"")).unwrap() + 1;
+        let col = broken.lines().nth(line - 1).unwrap().find("\"Q\"").unwrap() + 1;
+        let e = &r["error"];
+        assert_eq!((e["line"].as_u64(), e["column"].as_u64()), (Some(line as u64), Some(col as u64)), "{r}");
+        assert_eq!(
+            (e["end_line"].as_u64(), e["end_column"].as_u64()),
+            (Some(line as u64), Some(col as u64 + 3)),
+            "{r}"
+        );
+        // A case that loads: each check says where its entry is.
+        let ok = js(wasm::case_info(RUN_CASE1.into(), Some("case1.json".into()), None));
+        let checks = ok["checks"].as_array().unwrap();
+        assert!(!checks.is_empty());
+        for c in checks {
+            let (l, end) = (c["line"].as_u64().unwrap() as usize, c["end_line"].as_u64().unwrap() as usize);
+            let entry: Vec<&str> = RUN_CASE1.lines().skip(l - 1).take(end - l + 1).collect();
+            assert!(entry.join("\n").contains(&serde_json::to_string(&c["formula"]).unwrap()), "{c}");
+        }
         let o = js(wasm::open_run(
             broken,
             Some("mine.json".into()),

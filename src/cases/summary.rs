@@ -1,14 +1,18 @@
 //! What a case is, for people and programs: its title, description, agents,
 //! named constraints and checks with their results (`docs/cli.md`, "show").
-//! One shape, used by `epike show --json` and by the page's case chooser.
+//! One shape, used by `epike show --json` and by the page's case chooser;
+//! made from the case's text, each check also says where its entry is, for
+//! the page's case editor (`docs/formats.md`, "Errors").
 
 use super::case::Case;
+use crate::files::TextSpan;
 use crate::logic::ConstraintId;
 use crate::view::agent_colour;
 use serde::Serialize;
 
 /// A case described once: `epike show --json` prints these fields (and more),
-/// the page's `case_info` returns exactly these.
+/// the page's `case_info` returns exactly these ([`CaseSummary::of_text`]:
+/// with each check's place in the text).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct CaseSummary {
     /// The case id (`breakfast/case1`).
@@ -68,6 +72,11 @@ pub struct CaseCheck {
     pub actual: bool,
     /// Why, for people.
     pub why: Option<String>,
+    /// Where the check's entry is in the case file's text, when the summary
+    /// was made from it ([`CaseSummary::of_text`]): flattened as `line`,
+    /// `column`, `end_line`, `end_column`.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub span: Option<TextSpan>,
 }
 
 impl CaseSummary {
@@ -78,7 +87,13 @@ impl CaseSummary {
             .checks
             .iter()
             .zip(results)
-            .map(|(c, r)| CaseCheck { formula: c.text.clone(), expect: c.expect, actual: r.actual, why: c.why.clone() })
+            .map(|(c, r)| CaseCheck {
+                formula: c.text.clone(),
+                expect: c.expect,
+                actual: r.actual,
+                why: c.why.clone(),
+                span: None,
+            })
             .collect();
         let language = &case.language;
         let constraints = (0..language.constraint_count() as u32)
@@ -113,6 +128,16 @@ impl CaseSummary {
             constraints,
             checks,
         }
+    }
+
+    /// The summary of `case`, loaded from `text`: each check also says where
+    /// its entry (`checks[i]`) is in the text, for an editor's mark.
+    pub fn of_text(case: &mut Case, text: &str) -> CaseSummary {
+        let mut summary = CaseSummary::of(case);
+        for (i, check) in summary.checks.iter_mut().enumerate() {
+            check.span = Some(TextSpan::of_path(text, &format!("checks[{i}]")));
+        }
+        summary
     }
 }
 

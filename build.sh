@@ -8,10 +8,15 @@
 #   ./build.sh test          setup + fmt, clippy (native and wasm32), the
 #                            page's unit tests (Node), native tests, wasm32
 #                            release build, wasm32 tests (Node), web
-#                            bundle, browser tests (headless Chromium),
-#                            fuzz smoke (each fuzz target for a few seconds)
+#                            bundle (wasm-opt), browser tests (headless
+#                            Chromium; one on a dist folder), fuzz smoke
+#                            (each fuzz target for a few seconds)
 #   ./build.sh web           build the page: web/pkg (wasm-bindgen --target
 #                            web), web/vendor (Graphviz), web/domains (copy)
+#   ./build.sh dist [DIR]    the page as a deployable static folder (default
+#                            dist/): web/ without node_modules and package
+#                            files, the wasm shrunk by wasm-opt, .gz and .br
+#                            copies beside the files (docs/embedding.md)
 #   ./build.sh browser-test  only the browser tests (after ./build.sh web);
 #                            screenshots in target/screenshots/
 #   ./build.sh web-unit-test only the page's unit tests (tests/web/, Node)
@@ -28,6 +33,7 @@
 # possibly a fresh machine: everything the pipeline needs is installed here.
 set -euo pipefail
 
+CALLER_PWD="$(pwd)"  # a relative DIR argument (./build.sh dist DIR) is relative to this
 cd "$(dirname "${BASH_SOURCE[0]}")"
 ROOT="$(pwd)"
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
@@ -257,22 +263,63 @@ cmd_setup() {
 #   web/vendor   Graphviz, d3 (hierarchy, zoom) and CodeMirror for the browser, from web/node_modules
 #   web/domains  a copy of domains/ (the examples the page fetches), rebuilt
 #                every time so it never drifts from the source
-# All three are build output (.gitignore). Hook: an optional wasm-opt pass
-# (npm `binaryen`, not Debian's) would go after wasm-bindgen.
+# All three are build output (.gitignore). With --wasm-opt (`./build.sh
+# test` and `dist`), web/pkg/epike_bg.wasm is then shrunk by wasm-opt (see
+# wasm_opt); `./build.sh web` skips that pass, which costs about 35 CPU
+# seconds, to keep the edit-and-reload loop short.
 web_build() {
-    local t0=$SECONDS t
+    local t0=$SECONDS t opt=0
+    [[ "${1:-}" == --wasm-opt ]] && opt=1
     cargo build --lib --target "$WASM_TARGET" --release || return
     [[ -f "$WASM_RELEASE" ]] || die "missing $WASM_RELEASE"
     info "cargo build (wasm32 release): $((SECONDS - t0))s"
     t=$SECONDS
     wasm-bindgen --target web --out-dir "$WEB_PKG" "$WASM_RELEASE" || return
     info "wasm-bindgen: $((SECONDS - t))s"
+    if (( opt )); then
+        wasm_opt "$WEB_PKG/epike_bg.wasm" || return
+    fi
     t=$SECONDS
     web_vendor || return
     web_domains || return
     info "vendor + domains copy: $((SECONDS - t))s"
     local wasm="$WEB_PKG/epike_bg.wasm"
     info "web bundle: $(stat -c %s "$wasm") bytes ($(gzip -9c "$wasm" | wc -c) gzipped) web/pkg/epike_bg.wasm; web built in $((SECONDS - t0))s"
+}
+
+# wasm-opt from npm `binaryen` (pinned in web/package.json; Debian's older
+# binaryen produces modules that fail to load). -O2 rather than -Oz: the
+# core's searches are the page's hot path, and -Oz saves only 2% more
+# (docs/embedding.md, "Sizes"). The feature flags are those rustc enables by
+# default on wasm32-unknown-unknown; wasm-opt refuses a module that uses a
+# feature not listed, so a new default fails here, loudly. wasm-opt also
+# drops the name section (function names in a trap's stack trace; a Rust
+# panic's message still reaches the console through the panic hook).
+WASM_OPT="$WEB/node_modules/.bin/wasm-opt"
+WASM_OPT_ARGS=(-O2 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext
+    --enable-mutable-globals --enable-reference-types --enable-multivalue)
+WASM_OPT_CACHE="$TARGET_DIR/wasm-opt"
+
+# Optimise the wasm file $1 in place. The result is kept in target/wasm-opt/
+# under the hash of the input, the options and wasm-opt's version, so the
+# same input (e.g. `./build.sh dist` after `./build.sh test`) costs a copy.
+wasm_opt() {
+    local wasm="$1" key cached before t0=$SECONDS
+    [[ -x "$WASM_OPT" ]] || die "missing $WASM_OPT: run ./build.sh setup (npm ci in web/ installs binaryen)"
+    key="$( { cat "$wasm"; printf '%s\n' "${WASM_OPT_ARGS[@]}"; "$WASM_OPT" --version; } | sha256sum | cut -d' ' -f1)"
+    cached="$WASM_OPT_CACHE/$key.wasm"
+    before="$(stat -c %s "$wasm")"
+    if [[ -f "$cached" ]]; then
+        cp "$cached" "$wasm"
+        info "wasm-opt: unchanged input, cached result (${cached#"$ROOT/"})"
+    else
+        mkdir -p "$WASM_OPT_CACHE"
+        "$WASM_OPT" "${WASM_OPT_ARGS[@]}" "$wasm" -o "$cached.tmp" || { rm -f "$cached.tmp"; return 1; }
+        mv "$cached.tmp" "$cached"
+        cp "$cached" "$wasm"
+        info "wasm-opt ${WASM_OPT_ARGS[0]}: $((SECONDS - t0))s"
+    fi
+    info "wasm-opt: $before -> $(stat -c %s "$wasm") bytes ($(gzip -9c "$wasm" | wc -c) gzipped)"
 }
 
 # The layout libraries' browser builds (ES modules): Graphviz (its wasm
@@ -374,7 +421,11 @@ browser_tests() {
     [[ -d "$WEB/node_modules/playwright-core" ]] || die "web/node_modules lacks playwright-core: run ./build.sh setup"
     [[ -x "$CHROMIUM" ]] || die "$CHROMIUM missing: run ./build.sh setup"
     mkdir -p "$SCREENSHOTS"
-    EPIKE_SCREENSHOTS="$SCREENSHOTS" node --test --test-reporter=spec "$ROOT/tests/browser/"
+    # tests/browser/dist.test.mjs serves a dist folder under a sub-path: one
+    # assembled here from web/ as it is, so that it tests the page just built.
+    local dist="$TARGET_DIR/dist-under-test"
+    dist_build "$dist" || return
+    EPIKE_DIST="$dist" EPIKE_SCREENSHOTS="$SCREENSHOTS" node --test --test-reporter=spec "$ROOT/tests/browser/"
     info "screenshots: $(find "$SCREENSHOTS" -name '*.png' | wc -l) in ${SCREENSHOTS#"$ROOT/"}/"
 }
 
@@ -405,6 +456,102 @@ cmd_serve() {
     banner "serve"
     info "serving web/ at http://127.0.0.1:$port/  (Ctrl-C to stop)"
     exec python3 -m http.server "$port" --bind 127.0.0.1 --directory "$ROOT/web"
+}
+
+# ------------------------------------------------------------------- dist --
+
+# The deployable static folder (docs/embedding.md, "Deploy"): what the page
+# needs from web/ after `web_build`, nothing else, plus precompressed copies.
+DIST_DEFAULT="$ROOT/dist"
+# A file in every folder dist_build writes: it replaces only such folders.
+DIST_MARK=".epike-dist"
+# What of web/ stays out: the npm files and node_modules (development only),
+# web/README.md (notes for the page's developers), the TypeScript
+# declarations of web/pkg (no use to a browser).
+DIST_EXCLUDE=(node_modules package.json package-lock.json README.md pkg/epike.d.ts pkg/epike_bg.wasm.d.ts)
+# What the page cannot start without; checked after the copy.
+DIST_REQUIRED=(index.html main.js style.css worker.js pkg/epike.js pkg/epike_bg.wasm vendor/viz.js domains/index.json domains/models/index.json)
+# Files that get a .gz and a .br copy beside them: these extensions, at least
+# DIST_COMPRESS_MIN bytes (smaller ones gain nothing after the headers).
+DIST_COMPRESS_EXT=(html js mjs css json wasm svg txt)
+DIST_COMPRESS_MIN=1024
+
+# Brotli (quality 11) of every file named on stdin, to FILE.br, with Node's
+# built-in zlib: no tool to install and no network.
+BROTLI_JS='
+const fs = require("fs"), zlib = require("zlib");
+const files = fs.readFileSync(0, "utf8").split("\n").filter(Boolean);
+for (const f of files) {
+  const data = fs.readFileSync(f);
+  const mode = f.endsWith(".wasm") ? zlib.constants.BROTLI_MODE_GENERIC : zlib.constants.BROTLI_MODE_TEXT;
+  fs.writeFileSync(f + ".br", zlib.brotliCompressSync(data, { params: {
+    [zlib.constants.BROTLI_PARAM_QUALITY]: 11,
+    [zlib.constants.BROTLI_PARAM_MODE]: mode,
+    [zlib.constants.BROTLI_PARAM_SIZE_HINT]: data.length } }));
+}'
+
+# Absolute path of a DIR argument given relative to where build.sh was run.
+abs_path() {
+    if [[ "$1" == /* ]]; then printf '%s\n' "$1"; else printf '%s\n' "$CALLER_PWD/$1"; fi
+}
+
+# Copy the built page from web/ into the folder $1 (default dist/), replacing
+# an earlier dist folder there; refuse any other non-empty folder. Needs
+# web_build first (checked: DIST_REQUIRED).
+dist_build() {
+    local dir t0=$SECONDS f ext rel
+    dir="$(abs_path "${1:-$DIST_DEFAULT}")"
+    dir="${dir%/}"
+    [[ -n "$dir" ]] || die "dist: refusing to write to /"
+    case "$ROOT/" in "$dir"/*) die "dist: $dir contains the repository; choose a folder of its own" ;; esac
+    case "$dir/" in "$WEB"/*|"$ROOT/src/"*|"$ROOT/domains/"*|"$ROOT/docs/"*|"$ROOT/tests/"*) die "dist: $dir is inside a source folder; choose another" ;; esac
+    if [[ -e "$dir" && ! -f "$dir/$DIST_MARK" ]] && [[ ! -d "$dir" || -n "$(ls -A "$dir")" ]]; then
+        die "dist: $dir exists and was not written by ./build.sh dist (no $DIST_MARK); remove it or choose another folder"
+    fi
+    for f in "${DIST_REQUIRED[@]}"; do
+        [[ -e "$WEB/$f" ]] || die "dist: web/$f missing: build the page first (./build.sh dist does)"
+    done
+    local tmp="$dir.tmp.$$"
+    rm -rf "$tmp"
+    mkdir -p "$(dirname "$dir")"
+    cp -R "$WEB" "$tmp"
+    for f in "${DIST_EXCLUDE[@]}"; do rm -rf "${tmp:?}/$f"; done
+    # Dot files (editor and tool leftovers) are no part of the page.
+    find "$tmp" -mindepth 1 -name '.*' -exec rm -rf {} +
+    [[ ! -e "$tmp/node_modules" ]] || die "dist: node_modules still in $tmp"
+    git -C "$ROOT" rev-parse HEAD 2>/dev/null >"$tmp/$DIST_MARK" || printf 'unknown commit\n' >"$tmp/$DIST_MARK"
+    local -a squeeze=()
+    while IFS= read -r -d '' f; do
+        ext="${f##*.}"
+        [[ " ${DIST_COMPRESS_EXT[*]} " == *" $ext "* ]] || continue
+        (( $(stat -c %s "$f") >= DIST_COMPRESS_MIN )) || continue
+        squeeze+=("$f")
+    done < <(find "$tmp" -type f -print0 | sort -z)
+    for f in "${squeeze[@]}"; do gzip -9 -n -k "$f"; done
+    printf '%s\n' "${squeeze[@]}" | node -e "$BROTLI_JS" || die "dist: brotli (node zlib) failed"
+    rm -rf "$dir"
+    mv "$tmp" "$dir"
+    # Figures: the page's own files, their bytes, and what a server sends
+    # when every client takes gzip (a .gz where there is one).
+    local files=0 bytes=0 gz=0 size
+    while IFS= read -r -d '' f; do
+        rel="${f#"$dir"/}"
+        [[ "$rel" == "$DIST_MARK" || "$rel" == *.gz || "$rel" == *.br ]] && continue
+        size="$(stat -c %s "$f")"
+        files=$((files + 1))
+        bytes=$((bytes + size))
+        if [[ -f "$f.gz" ]]; then gz=$((gz + $(stat -c %s "$f.gz"))); else gz=$((gz + size)); fi
+    done < <(find "$dir" -type f -print0)
+    info "dist: ${dir#"$ROOT/"}/: $files files, $bytes bytes ($gz sent gzipped), plus ${#squeeze[@]} .gz and ${#squeeze[@]} .br copies; $(du -sb "$dir" | cut -f1) bytes in all; built in $((SECONDS - t0))s"
+}
+
+cmd_dist() {
+    local t0=$SECONDS
+    cmd_setup --for-web
+    banner "dist: web/ built with wasm-opt, copied to ${1:-dist/}"
+    web_build --wasm-opt
+    dist_build "$@"
+    info "./build.sh dist done in $((SECONDS - t0))s"
 }
 
 # ------------------------------------------------------------------- fuzz --
@@ -539,7 +686,7 @@ TEST_STEPS=(
     # cross-compiled to wasm32 are reported "ok" even when they fail (checked
     # with wasm-bindgen-test-runner 0.2.130); they run natively above.
     "test (wasm32, Node)|cargo test --target $WASM_TARGET --tests"
-    "web bundle|web_build"
+    "web bundle (wasm-opt)|web_build --wasm-opt"
     "browser tests|browser_tests"
     "fuzz (smoke)|fuzz_smoke"
 )
@@ -621,6 +768,7 @@ main() {
         setup) cmd_setup ;;
         test)  cmd_test ;;
         web)   cmd_web ;;
+        dist)  cmd_dist "$@" ;;
         browser-test) cmd_browser_test ;;
         web-unit-test) banner "web unit tests (Node)"; web_unit_tests ;;
         serve) cmd_serve "$@" ;;

@@ -8,15 +8,19 @@
 #   ./build.sh test          setup + fmt, clippy (native and wasm32), the
 #                            page's unit tests (Node), native tests, wasm32
 #                            release build, wasm32 tests (Node), web
-#                            bundle (wasm-opt), browser tests (headless
-#                            Chromium; one on a dist folder), fuzz smoke
-#                            (each fuzz target for a few seconds)
+#                            bundle (wasm-opt), npm package checks (Node),
+#                            browser tests (headless Chromium; one on a
+#                            dist folder), fuzz smoke (each fuzz target for
+#                            a few seconds)
 #   ./build.sh web           build the page: web/pkg (wasm-bindgen --target
 #                            web), web/vendor (Graphviz), web/domains (copy)
 #   ./build.sh dist [DIR]    the page as a deployable static folder (default
 #                            dist/): web/ without node_modules and package
 #                            files, the wasm shrunk by wasm-opt, .gz and .br
 #                            copies beside the files (docs/embedding.md)
+#   ./build.sh package [DIR] the npm package (default target/npm-package/):
+#                            web/pkg, npm/ (README, package.json, types),
+#                            the worker wrapper, domains/, the licences
 #   ./build.sh browser-test  only the browser tests (after ./build.sh web);
 #                            screenshots in target/screenshots/
 #   ./build.sh web-unit-test only the page's unit tests (tests/web/, Node)
@@ -554,6 +558,62 @@ cmd_dist() {
     info "./build.sh dist done in $((SECONDS - t0))s"
 }
 
+# ---------------------------------------------------------------- package --
+
+# The npm package (npm/README.md; docs/embedding.md, "Use the package"):
+# web/pkg as built (wasm-opt'd by `./build.sh package`), npm/'s README,
+# package.json (its version from Cargo.toml) and written types, the page's
+# worker wrapper (copied unchanged from web/), the case files, the licences.
+PACKAGE_DEFAULT="$TARGET_DIR/npm-package"
+PACKAGE_WEB_FILES=(worker.js worker-client.js protocol.js)
+PACKAGE_PKG_FILES=(epike.js epike_bg.wasm epike.d.ts epike_bg.wasm.d.ts)
+
+crate_version() {
+    sed -n 's/^version *= *"\([^"]*\)".*/\1/p' "$ROOT/Cargo.toml" | head -n1
+}
+
+package_build() {
+    local dir f version
+    dir="$(abs_path "${1:-$PACKAGE_DEFAULT}")"
+    dir="${dir%/}"
+    case "$ROOT/" in "$dir"/*) die "package: $dir contains the repository; choose a folder of its own" ;; esac
+    if [[ -e "$dir" && ! -f "$dir/$DIST_MARK" ]] && [[ ! -d "$dir" || -n "$(ls -A "$dir")" ]]; then
+        die "package: $dir exists and was not written by ./build.sh package (no $DIST_MARK); remove it or choose another folder"
+    fi
+    for f in "${PACKAGE_PKG_FILES[@]}"; do
+        [[ -f "$WEB_PKG/$f" ]] || die "package: web/pkg/$f missing: build first (./build.sh package does)"
+    done
+    version="$(crate_version)"
+    [[ -n "$version" ]] || die "package: no version in Cargo.toml"
+    rm -rf "$dir"
+    mkdir -p "$dir/pkg"
+    for f in "${PACKAGE_PKG_FILES[@]}"; do cp "$WEB_PKG/$f" "$dir/pkg/$f"; done
+    for f in "${PACKAGE_WEB_FILES[@]}"; do cp "$WEB/$f" "$dir/$f"; done
+    cp -R "$ROOT/domains" "$dir/domains"
+    cp "$ROOT/npm/README.md" "$ROOT/npm/types.d.ts" "$ROOT/LICENSE-MIT" "$ROOT/LICENSE-APACHE" "$dir/"
+    sed "s/@VERSION@/$version/" "$ROOT/npm/package.json" >"$dir/package.json"
+    node -e 'JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"))' "$dir/package.json" \
+        || die "package: $dir/package.json is not valid JSON"
+    git -C "$ROOT" rev-parse HEAD 2>/dev/null >"$dir/$DIST_MARK" || printf 'unknown commit\n' >"$dir/$DIST_MARK"
+    info "package: ${dir#"$ROOT/"}/ (epike $version): $(find "$dir" -type f ! -name "$DIST_MARK" | wc -l) files, $(du -sb --exclude="$DIST_MARK" "$dir" | cut -f1) bytes; \`npm pack\` there makes the tarball"
+}
+
+# The package's checks (tests/web/npm-package.mjs: contents, the README's
+# Node example, real replies against types.d.ts) on a package assembled from
+# web/ as it is. Not under tests/web/*.test.mjs: it needs the build.
+package_tests() {
+    local dir="$TARGET_DIR/npm-package-under-test"
+    package_build "$dir" || return
+    EPIKE_PACKAGE="$dir" node --test --test-reporter=spec "$ROOT/tests/web/npm-package.mjs"
+}
+
+cmd_package() {
+    cmd_setup --for-web
+    banner "package: the npm package in ${1:-target/npm-package/}"
+    web_build --wasm-opt
+    package_build "$@"
+}
+
 # ------------------------------------------------------------------- fuzz --
 
 # The fuzz targets of fuzz/ (cargo-fuzz and libFuzzer; fuzz/README.md), in
@@ -687,6 +747,7 @@ TEST_STEPS=(
     # with wasm-bindgen-test-runner 0.2.130); they run natively above.
     "test (wasm32, Node)|cargo test --target $WASM_TARGET --tests"
     "web bundle (wasm-opt)|web_build --wasm-opt"
+    "npm package|package_tests"
     "browser tests|browser_tests"
     "fuzz (smoke)|fuzz_smoke"
 )
@@ -769,6 +830,7 @@ main() {
         test)  cmd_test ;;
         web)   cmd_web ;;
         dist)  cmd_dist "$@" ;;
+        package) cmd_package "$@" ;;
         browser-test) cmd_browser_test ;;
         web-unit-test) banner "web unit tests (Node)"; web_unit_tests ;;
         serve) cmd_serve "$@" ;;

@@ -425,11 +425,13 @@ browser_tests() {
     [[ -d "$WEB/node_modules/playwright-core" ]] || die "web/node_modules lacks playwright-core: run ./build.sh setup"
     [[ -x "$CHROMIUM" ]] || die "$CHROMIUM missing: run ./build.sh setup"
     mkdir -p "$SCREENSHOTS"
-    # tests/browser/dist.test.mjs serves a dist folder under a sub-path: one
-    # assembled here from web/ as it is, so that it tests the page just built.
-    local dist="$TARGET_DIR/dist-under-test"
+    # tests/browser/dist.test.mjs serves a dist folder under a sub-path, and
+    # the npm package's page examples: both assembled here from web/ as it
+    # is, so that they test the page just built.
+    local dist="$TARGET_DIR/dist-under-test" package="$TARGET_DIR/npm-package-under-test"
     dist_build "$dist" || return
-    EPIKE_DIST="$dist" EPIKE_SCREENSHOTS="$SCREENSHOTS" node --test --test-reporter=spec "$ROOT/tests/browser/"
+    package_build "$package" || return
+    EPIKE_DIST="$dist" EPIKE_PACKAGE="$package" EPIKE_SCREENSHOTS="$SCREENSHOTS" node --test --test-reporter=spec "$ROOT/tests/browser/"
     info "screenshots: $(find "$SCREENSHOTS" -name '*.png' | wc -l) in ${SCREENSHOTS#"$ROOT/"}/"
 }
 

@@ -3,14 +3,17 @@
 // http://127.0.0.1:PORT/course/epike/, with nothing else on the server.
 // Opens a case, steps it, and checks that every request stays inside the
 // sub-path and succeeds, and that the folder holds the page and no
-// development files. Builds nothing: `./build.sh browser-test` (and so
-// `./build.sh test`) assembles the folder from web/ and passes it as
-// EPIKE_DIST; without it the test reads dist/ and fails if that is missing.
+// development files. Beside it on the same server, the npm package's two
+// page examples (npm/README.md, "In a plain page" and "In a Worker") run as
+// written. Builds nothing: `./build.sh browser-test` (and so `./build.sh
+// test`) assembles both folders from web/ and passes them as EPIKE_DIST and
+// EPIKE_PACKAGE; without them the test reads dist/ and target/npm-package/
+// (`./build.sh dist`, `./build.sh package`) and fails if they are missing.
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { existsSync, readFileSync, readdirSync, statSync } from "node:fs";
-import { mkdtemp, mkdir, rm, symlink } from "node:fs/promises";
+import { mkdtemp, mkdir, rm, symlink, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import { join, relative } from "node:path";
 import { gunzipSync, brotliDecompressSync } from "node:zlib";
@@ -18,7 +21,10 @@ import { ROOT, serve, launch, screenshot } from "./harness.mjs";
 import { installHooks } from "./hooks.mjs";
 
 const DIST = process.env.EPIKE_DIST || join(ROOT, "dist");
+const PACKAGE = process.env.EPIKE_PACKAGE || join(ROOT, "target", "npm-package");
 const SUBPATH = "/course/epike/";
+const EXAMPLES = "/examples/"; // the package at /examples/epike/, the example pages beside it
+let allowed = SUBPATH; // where the page under test may send requests
 
 let site; // a temporary server root: course/epike -> DIST
 let server;
@@ -26,6 +32,16 @@ let browser;
 let page;
 const problems = [];
 const requests = [];
+
+/** The html block under `heading` in the package's README. */
+function readmeBlock(heading) {
+  const text = readFileSync(join(PACKAGE, "README.md"), "utf8");
+  const at = text.indexOf(`\n${heading}\n`);
+  assert.ok(at >= 0, `the package README has no "${heading}"`);
+  const m = /```html\n([\s\S]*?)\n```/.exec(text.slice(at));
+  assert.ok(m, `the package README has no html block under "${heading}"`);
+  return m[1];
+}
 
 /** Every file under `dir`, relative to it. */
 function filesUnder(dir) {
@@ -49,27 +65,45 @@ before(async () => {
   site = await mkdtemp(join(tmpdir(), "epike-site-"));
   await mkdir(join(site, "course"));
   await symlink(DIST, join(site, "course", "epike"));
+  assert.ok(
+    existsSync(join(PACKAGE, "package.json")),
+    `no npm package at ${PACKAGE}: run ./build.sh package (or ./build.sh browser-test, which assembles one and sets EPIKE_PACKAGE)`,
+  );
+  await mkdir(join(site, "examples"));
+  await symlink(PACKAGE, join(site, "examples", "epike"));
+  for (const [name, heading] of [["plain.html", "## In a plain page (no bundler)"], ["worker.html", "## In a Worker (what the page does)"]]) {
+    await writeFile(join(site, "examples", name), `<!doctype html>\n<html><head><meta charset="utf-8"><link rel="icon" href="data:,"><title>${name}</title></head><body>\n${readmeBlock(heading)}\n</body></html>\n`);
+  }
   server = await serve(site);
   browser = await launch();
-  const base = new URL(SUBPATH, server.url).href;
-  await browser.context.route("**/*", (route) => {
+  await watch(browser.context);
+  await installHooks(browser.context);
+  page = await watchPage(await browser.context.newPage());
+});
+
+/** Refuse (and record) every request outside `allowed`. */
+async function watch(context) {
+  await context.route("**/*", (route) => {
     const url = route.request().url();
     requests.push(url);
-    if (url.startsWith(base) || url.startsWith("blob:") || url.startsWith("data:")) return route.continue();
-    problems.push(`request outside ${SUBPATH}: ${url}`);
+    if (url.startsWith(new URL(allowed, server.url).href) || url.startsWith("blob:") || url.startsWith("data:")) return route.continue();
+    problems.push(`request outside ${allowed}: ${url}`);
     return route.abort();
   });
-  await installHooks(browser.context);
-  page = await browser.context.newPage();
-  page.on("console", (m) => {
+}
+
+/** Record the page's console errors, page errors, failed requests and HTTP errors. */
+function watchPage(p) {
+  p.on("console", (m) => {
     if (m.type() === "error") problems.push(`console error: ${m.text()}`);
   });
-  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
-  page.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
-  page.on("response", (r) => {
+  p.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+  p.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  p.on("response", (r) => {
     if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`);
   });
-});
+  return p;
+}
 
 after(async () => {
   if (browser) await browser.stop();
@@ -119,5 +153,25 @@ test("served under a sub-path: open a case, step it; every request stays inside 
     const path = SUBPATH + (f === "index.html" ? "" : f);
     assert.ok(loaded.includes(path), `the page never requested ${path} (requests: ${loaded.join(", ")})`);
   }
+  assert.deepEqual(problems, []);
+});
+
+test("the npm package's page examples run as written: the bindings on the page, then in a worker", async (t) => {
+  allowed = EXAMPLES;
+  // A browser of its own: the test hooks (hooks.mjs) belong to the EPike page.
+  const plainBrowser = await launch();
+  t.after(() => plainBrowser.stop());
+  await watch(plainBrowser.context);
+  const page = watchPage(await plainBrowser.context.newPage());
+  const version = JSON.parse(readFileSync(join(PACKAGE, "package.json"), "utf8")).version;
+  // What the example appended to the body (its text nodes; the script is an element).
+  const said = () => page.evaluate(() => [...document.body.childNodes].filter((n) => n.nodeType === Node.TEXT_NODE).map((n) => n.textContent).join("").trim());
+  await page.goto(new URL(`${EXAMPLES}plain.html`, server.url).href);
+  await page.waitForFunction(() => /epike /.test(document.body.lastChild?.textContent ?? ""), null, { timeout: 60000 });
+  assert.equal(await said(), `epike ${version}: Breakfast, Case 1: the human does not know that the container must match the drink`);
+  await page.goto(new URL(`${EXAMPLES}worker.html`, server.url).href);
+  await page.waitForFunction(() => /worker: /.test(document.body.lastChild?.textContent ?? ""), null, { timeout: 60000 });
+  // EPike on Breakfast Case 1 succeeds (the paper's motivating example).
+  assert.match(await said(), /^worker: success in [1-9][0-9]* steps$/);
   assert.deepEqual(problems, []);
 });

@@ -5,14 +5,16 @@
 // sub-path and succeeds, and that the folder holds the page and no
 // development files. Beside it on the same server, the npm package's two
 // page examples (npm/README.md, "In a plain page" and "In a Worker") run as
-// written. Builds nothing: `./build.sh browser-test` (and so `./build.sh
+// written; and the recipe of docs/embedding.md that publishes the folder
+// as a branch, on a copy, to a local bare repository. Builds nothing: `./build.sh browser-test` (and so `./build.sh
 // test`) assembles both folders from web/ and passes them as EPIKE_DIST and
 // EPIKE_PACKAGE; without them the test reads dist/ and target/npm-package/
 // (`./build.sh dist`, `./build.sh package`) and fails if they are missing.
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { existsSync, readFileSync, readdirSync, statSync } from "node:fs";
+import { cpSync, existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync } from "node:fs";
+import { execFileSync } from "node:child_process";
 import { mkdtemp, mkdir, rm, symlink, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import { join, relative } from "node:path";
@@ -174,4 +176,30 @@ test("the npm package's page examples run as written: the bindings on the page, 
   // EPike on Breakfast Case 1 succeeds (the paper's motivating example).
   assert.match(await said(), /^worker: success in [1-9][0-9]* steps$/);
   assert.deepEqual(problems, []);
+});
+
+test("docs/embedding.md's branch recipe publishes exactly the dist folder (and .nojekyll) as gh-pages", () => {
+  const doc = readFileSync(join(ROOT, "docs", "embedding.md"), "utf8");
+  const at = doc.indexOf("\n### Any other static host");
+  assert.ok(at >= 0, "docs/embedding.md has no section \"Any other static host\"");
+  const block = /```sh\n([\s\S]*?)\n```/.exec(doc.slice(at));
+  assert.ok(block, "no sh block in that section");
+  const lines = block[1].split("\n");
+  assert.equal(lines[0], "./build.sh dist", "the recipe starts with ./build.sh dist");
+  const work = mkdtempSync(join(tmpdir(), "epike-branch-"));
+  try {
+    cpSync(DIST, join(work, "dist"), { recursive: true });
+    const remote = join(work, "remote.git");
+    execFileSync("git", ["init", "-q", "--bare", remote]);
+    // The recipe after its build line, as written, with REMOTE set.
+    execFileSync("bash", ["-euo", "pipefail", "-c", lines.slice(1).join("\n")], {
+      cwd: work,
+      env: { ...process.env, REMOTE: remote, GIT_CONFIG_GLOBAL: "/dev/null", GIT_CONFIG_NOSYSTEM: "1" },
+      stdio: ["ignore", "pipe", "pipe"],
+    });
+    const published = execFileSync("git", ["-C", remote, "ls-tree", "-r", "--name-only", "gh-pages"], { encoding: "utf8" }).trim().split("\n").sort();
+    assert.deepEqual(published, [...filesUnder(DIST), ".nojekyll"].sort());
+  } finally {
+    rmSync(work, { recursive: true, force: true });
+  }
 });

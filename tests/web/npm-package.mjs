@@ -154,3 +154,59 @@ test("real replies have exactly the fields of npm/types.d.ts", () => {
   conforms(bad, "Failure", "a failed open_run");
   conforms(bad.error, "CoreError", "a failed open_run's error");
 });
+
+test("types.d.ts compiles under tsc --strict and types the replies: narrowing on ok, team kinds, fields", () => {
+  const tsc = join(ROOT, "web", "node_modules", "typescript", "bin", "tsc");
+  assert.ok(existsSync(tsc), `no ${tsc}: run ./build.sh setup (npm ci in web/)`);
+  const dir = mkdtempSync(join(tmpdir(), "epike-types-"));
+  try {
+    mkdirSync(join(dir, "node_modules"));
+    symlinkSync(PKG, join(dir, "node_modules", "epike"));
+    writeFileSync(
+      join(dir, "tsconfig.json"),
+      JSON.stringify({ compilerOptions: { strict: true, noEmit: true, module: "nodenext", moduleResolution: "nodenext", target: "es2022", lib: ["es2022", "dom"], types: [] }, files: ["check.ts"] }),
+    );
+    writeFileSync(
+      join(dir, "check.ts"),
+      `import init, { initSync, version, case_info, case_index, open_run, run_advance, type RunData, type CaseSummary } from "epike";
+void init;
+void initSync;
+const v: string = version();
+const run = open_run("{}", "case.json", "x/y", { team: ["epike", "me"], iterations: 10, seed: "18446744073709551615" }, [], null);
+if (run.ok) {
+  const data: RunData = run;
+  const words: string = data.change.steps[0].words;
+  const next = run_advance(data.handle, true, null);
+  if (next.ok && next.status === "human_turn") console.log(next.people[0].options[0].action, words);
+} else {
+  const where: string = run.error.location;
+  console.log(where, v);
+}
+const info = case_info("{}");
+if (info.ok) {
+  const s: CaseSummary = info;
+  console.log(s.agents.map((a) => a.label), s.checks.every((c) => c.actual === c.expect));
+}
+const index = case_index("{}");
+if (index.ok) console.log(index.cases.map((c) => c.file));
+// @ts-expect-error a reply must be narrowed on ok before its data is read
+console.log(open_run("{}", null, null, { team: ["epike"] }, [], null).handle);
+// @ts-expect-error the team's kinds are checked
+open_run("{}", null, null, { team: ["robot"] }, [], null);
+// @ts-expect-error RunData has no such field
+console.log((run.ok && run.no_such_field) || 0);
+`,
+    );
+    const out = (() => {
+      try {
+        execFileSync(process.execPath, [tsc, "-p", dir], { encoding: "utf8" });
+        return "";
+      } catch (e) {
+        return `${e.stdout}${e.stderr}`;
+      }
+    })();
+    assert.equal(out, "", `tsc reported:\n${out}`);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});

@@ -292,9 +292,9 @@ web_build() {
 }
 
 # wasm-opt from npm `binaryen` (pinned in web/package.json; Debian's older
-# binaryen produces modules that fail to load). -O2 rather than -Oz: the
-# core's searches are the page's hot path, and -Oz saves only 2% more
-# (docs/embedding.md, "Sizes"). The feature flags are those rustc enables by
+# binaryen produces modules that fail to load). -O2, the level meant for
+# speed: -Oz saves only 2% more (docs/embedding.md, "Sizes"), and -O2 gives
+# the same run records at the speed of the unoptimised core. The feature flags are those rustc enables by
 # default on wasm32-unknown-unknown; wasm-opt refuses a module that uses a
 # feature not listed, so a new default fails here, loudly. wasm-opt also
 # drops the name section (function names in a trap's stack trace; a Rust
@@ -736,6 +736,25 @@ cmd_fuzz() {
 
 # ------------------------------------------------------------------- test --
 
+# `wasm-pack test --node` runs `cargo test --target wasm32-unknown-unknown`:
+# the wasm32 tests of the step "test (wasm32, Node)" and the doc tests,
+# cross-compiled, which wasm-bindgen-test-runner reports "ok" whatever they
+# assert. It runs the same tests as that step, then, exactly when every doc
+# test is ignored on wasm32 (```ignore-wasm32; they run natively). Checked by
+# listing them, which compiles none (docs/embedding.md, "wasm-pack").
+wasm_doctests_ignored() {
+    local all ignored n_all n_ignored
+    all="$(cargo test --target "$WASM_TARGET" --doc -- --list)" || return
+    ignored="$(cargo test --target "$WASM_TARGET" --doc -- --list --ignored)" || return
+    n_all="$(grep -c ': test$' <<<"$all" || true)"
+    n_ignored="$(grep -c ': test$' <<<"$ignored" || true)"
+    info "doc tests: $n_all, of which ignored on wasm32: $n_ignored"
+    if (( n_all != n_ignored )); then
+        comm -23 <(grep ': test$' <<<"$all" | sort) <(grep ': test$' <<<"$ignored" | sort) >&2
+        die "$((n_all - n_ignored)) doc test(s) above would run under wasm32 (wasm-pack test --node), where a failing one is reported ok: open their code block with \`\`\`ignore-wasm32 (they still run natively)"
+    fi
+}
+
 # Each step: "name|command". Run in order; the first failure stops the run.
 TEST_STEPS=(
     "fmt|cargo fmt --check"
@@ -748,6 +767,7 @@ TEST_STEPS=(
     # cross-compiled to wasm32 are reported "ok" even when they fail (checked
     # with wasm-bindgen-test-runner 0.2.130); they run natively above.
     "test (wasm32, Node)|cargo test --target $WASM_TARGET --tests"
+    "doc tests ignored on wasm32|wasm_doctests_ignored"
     "web bundle (wasm-opt)|web_build --wasm-opt"
     "npm package|package_tests"
     "browser tests|browser_tests"

@@ -5,9 +5,10 @@
 // sub-path and succeeds, and that the folder holds the page and no
 // development files. Beside it on the same server, the npm package's two
 // page examples (npm/README.md, "In a plain page" and "In a Worker") run as
-// written; and the recipe of docs/embedding.md that publishes the folder
-// as a branch, on a copy, to a local bare repository. Builds nothing: `./build.sh browser-test` (and so `./build.sh
-// test`) assembles both folders from web/ and passes them as EPIKE_DIST and
+// written; and docs/embedding.md's recipe that publishes the folder as a
+// branch runs on a copy of it, pushing to a local bare repository.
+// Builds nothing: `./build.sh browser-test` (and so `./build.sh test`)
+// assembles both folders from web/ and passes them as EPIKE_DIST and
 // EPIKE_PACKAGE; without them the test reads dist/ and target/npm-package/
 // (`./build.sh dist`, `./build.sh package`) and fails if they are missing.
 

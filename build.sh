@@ -564,7 +564,8 @@ cmd_dist() {
 
 # The npm package (npm/README.md; docs/embedding.md, "Use the package"):
 # web/pkg as built (wasm-opt'd by `./build.sh package`), npm/'s README,
-# package.json (its version from Cargo.toml) and written types, the page's
+# package.json (its version, and its repository once Cargo.toml has one,
+# from Cargo.toml) and written types, the page's
 # worker wrapper (copied unchanged from web/), the case files, the licences.
 PACKAGE_DEFAULT="$TARGET_DIR/npm-package"
 PACKAGE_WEB_FILES=(worker.js worker-client.js protocol.js)
@@ -593,9 +594,18 @@ package_build() {
     for f in "${PACKAGE_WEB_FILES[@]}"; do cp "$WEB/$f" "$dir/$f"; done
     cp -R "$ROOT/domains" "$dir/domains"
     cp "$ROOT/npm/README.md" "$ROOT/npm/types.d.ts" "$ROOT/LICENSE-MIT" "$ROOT/LICENSE-APACHE" "$dir/"
-    sed "s/@VERSION@/$version/" "$ROOT/npm/package.json" >"$dir/package.json"
-    node -e 'JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"))' "$dir/package.json" \
-        || die "package: $dir/package.json is not valid JSON"
+    # The version, and the repository when Cargo.toml names one, from Cargo.toml.
+    local repository
+    repository="$(sed -n 's/^repository *= *"\([^"]*\)".*/\1/p' "$ROOT/Cargo.toml" | head -n1)"
+    node -e '
+        const fs = require("fs");
+        const [src, out, version, repository] = process.argv.slice(1);
+        const m = JSON.parse(fs.readFileSync(src, "utf8"));
+        m.version = version;
+        if (repository) m.repository = { type: "git", url: repository };
+        fs.writeFileSync(out, JSON.stringify(m, null, 2) + "\n");
+    ' "$ROOT/npm/package.json" "$dir/package.json" "$version" "$repository" \
+        || die "package: cannot write $dir/package.json from npm/package.json"
     git -C "$ROOT" rev-parse HEAD 2>/dev/null >"$dir/$DIST_MARK" || printf 'unknown commit\n' >"$dir/$DIST_MARK"
     info "package: ${dir#"$ROOT/"}/ (epike $version): $(find "$dir" -type f ! -name "$DIST_MARK" | wc -l) files, $(du -sb --exclude="$DIST_MARK" "$dir" | cut -f1) bytes; \`npm pack\` there makes the tarball"
 }

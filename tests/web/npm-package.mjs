@@ -66,6 +66,8 @@ const ok = (reply, where) => {
 test("package.json: the crate's version and licence; every listed file and export exists", () => {
   assert.equal(manifest.name, "epike");
   assert.equal(manifest.version, cargoVersion);
+  const repository = /^repository\s*=\s*"([^"]+)"/m.exec(readFileSync(join(ROOT, "Cargo.toml"), "utf8"))?.[1];
+  assert.deepEqual(manifest.repository, repository ? { type: "git", url: repository } : undefined, "package.json's repository is Cargo.toml's");
   assert.equal(manifest.license, "MIT OR Apache-2.0");
   for (const f of manifest.files) assert.ok(existsSync(join(PKG, f)), `files lists ${f}, which is missing`);
   for (const [key, target] of Object.entries(manifest.exports)) {

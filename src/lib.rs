@@ -16,7 +16,7 @@
 //! Logic on Knowledge Bases"), on the model of its figure "Plausibility model
 //! for nested beliefs on plans":
 //!
-//! ```
+//! ```ignore-wasm32
 //! let text = include_str!("../domains/models/breakfast_case1.json");
 //! let mut m = epike::files::load_model(text, "breakfast_case1.json").unwrap();
 //! for f in [
@@ -34,7 +34,7 @@
 //! Example"): the robot waits for the human's drink, then fetches the
 //! matching container.
 //!
-//! ```
+//! ```ignore-wasm32
 //! use epike::agents::{run_team, AgentKind, Outcome, RunOptions};
 //! let text = include_str!("../domains/breakfast/case1.json");
 //! let case = epike::cases::load_case(text, "case1.json", "breakfast/case1").unwrap();

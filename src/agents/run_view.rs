@@ -3,11 +3,13 @@
 //! situation, an agent's own state, or a node of a decision's search tree,
 //! at some step), the search trees as data with people's words, and what
 //! changed since a reader last looked ([`RunChange`]), so that a page keeps
-//! the record and is sent only the new steps, decisions, lines and events.
+//! the record and is sent only the new steps, decisions, lines and events,
+//! with each new step's and decision's plain words beside them
+//! (`src/agents/words.rs`), which the record's bytes do not carry.
 
 use super::session::{RunEvent, RunSession, MAX_KEPT_TREE_NODES};
 use super::simulator::{DecisionRecord, Outcome, StepRecord};
-use super::words::{act_words, StateWords};
+use super::words::{act_sentence, belief_sentences, decision_words, step_words, DecisionWords, StateWords, StepWords};
 use crate::error::{Error, Result};
 use crate::files::LoadedModel;
 use crate::kb::Reasoner;
@@ -169,10 +171,14 @@ pub struct RunChange<'a> {
     pub steps_from: usize,
     /// The steps from `steps_from` on.
     pub steps: &'a [StepRecord],
+    /// The same steps in plain English, one for each of `steps`.
+    pub step_words: Vec<StepWords>,
     /// The reader's decisions are kept up to here.
     pub decisions_from: usize,
     /// The decisions from `decisions_from` on.
     pub decisions: &'a [DecisionRecord],
+    /// The same decisions in words (subroutine, choice, why), one for each of `decisions`.
+    pub decision_words: Vec<DecisionWords>,
     /// The reader's transcript lines are kept up to here.
     pub transcript_from: usize,
     /// The lines from `transcript_from` on.
@@ -213,11 +219,22 @@ impl RunSession {
         let r = self.sim().record();
         let events = self.events();
         let from = |seen: usize, len: usize| seen.min(len);
+        let (language, text) = (&self.sim().workspace().language, self.sim().text());
+        let steps = &r.steps[from(cursor.steps, r.steps.len())..];
+        let beliefs = if steps.is_empty() { Default::default() } else { belief_sentences(language, text) };
+        let decisions = &r.decisions[from(cursor.decisions, r.decisions.len())..];
+        let team = self.team();
+        let kind_of = |d: &DecisionRecord| {
+            let a = text.agents.iter().position(|x| *x == d.agent);
+            a.and_then(|a| team.get(a)).copied().unwrap_or(super::AgentKind::Epike)
+        };
         let change = RunChange {
             steps_from: from(cursor.steps, r.steps.len()),
-            steps: &r.steps[from(cursor.steps, r.steps.len())..],
+            steps,
+            step_words: steps.iter().map(|s| step_words(language, text, &beliefs, s)).collect(),
             decisions_from: from(cursor.decisions, r.decisions.len()),
-            decisions: &r.decisions[from(cursor.decisions, r.decisions.len())..],
+            decisions,
+            decision_words: decisions.iter().map(|d| decision_words(language, text, d, kind_of(d))).collect(),
             transcript_from: from(cursor.transcript, r.transcript.len()),
             transcript: &r.transcript[from(cursor.transcript, r.transcript.len())..],
             events_from: from(cursor.events, events.len()),
@@ -267,7 +284,7 @@ impl RunSession {
         let sim = self.sim();
         let n = &tree.nodes[view.id];
         let words = match (&n.act, n.agent) {
-            (Some(act), Some(a)) => Some(act_words(&sim.workspace().language, sim.text(), a, act)),
+            (Some(act), Some(a)) => Some(act_sentence(&sim.workspace().language, sim.text(), a, act)),
             _ => None,
         };
         let chain = chain_without_repeats(&view.perspective);

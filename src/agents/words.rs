@@ -1,12 +1,25 @@
-//! Actions, beliefs and states in the case's words, for transcripts ("Robot:
-//! the mug has to go with the coffee.") and for pictures of a run's states
-//! (each world's constraints as people read them).
+//! Actions, beliefs, formulas, decisions and states in the case's words
+//! (`docs/algorithm.md`, "The run session"): for transcripts ("Robot: the mug
+//! has to go with the coffee."), for the page's plain-English reading of any
+//! formula of `L_KB` (paper, "Conditional Doxastic Logic on Knowledge
+//! Bases"; `docs/formats.md`, "Formulas"), for the decisions of Algorithm 1
+//! (paper, "Epistemic Pike": the subroutine, the action and why), and for
+//! pictures of a run's states (each world's constraints and name as people
+//! read them). Every wording rule of the project lives here.
+//!
+//! [`act_words`] and [`formula_words`] are the run record's wording (its
+//! `steps[].words` and `changes[].now_believes` are built from them and must
+//! stay byte-identical); the page's plainer wording is [`act_sentence`],
+//! [`formula_sentence`] and [`question_sentence`], delivered beside the record.
 
+use super::agent::AgentKind;
+use super::simulator::{DecisionRecord, StepRecord};
 use crate::cases::CaseText;
 use crate::kb::Reasoner;
-use crate::logic::{ConstraintId, ConstraintKind, Expr, Formula, Language, TimePointId};
+use crate::logic::{parse_constraint, parse_formula, AgentId, ConstraintId, ConstraintKind, Expr, Formula, Language, TimePointId};
 use crate::model::State;
-use crate::search::Act;
+use crate::search::{Act, StopReason};
+use serde::Serialize;
 use std::collections::HashMap;
 
 /// How a constraint reads for people: its label, an intent as "the drink is coffee", or the formula.
@@ -122,6 +135,8 @@ pub struct StateWords {
     pub variables: Vec<String>,
     /// Value names, by variable and value index.
     pub values: Vec<Vec<String>>,
+    /// Time point phrases ("pick up the mug"), by time point index.
+    pub time_points: Vec<String>,
 }
 
 impl StateWords {
@@ -139,8 +154,61 @@ impl StateWords {
             agents: text.agents.clone(),
             variables: text.variables.clone(),
             values: text.values.clone(),
+            time_points: text.time_points.clone(),
         }
     }
+
+    /// Words from the language's own names, for a model file (no case text).
+    pub fn plain(language: &Language) -> StateWords {
+        let t = plain_text(language);
+        StateWords { constraints: HashMap::new(), agents: t.agents, variables: t.variables, values: t.values, time_points: t.time_points }
+    }
+
+    /// These words as a case's text (names the language has but these lack are the language's).
+    pub fn text(&self, language: &Language) -> CaseText {
+        let mut t = plain_text(language);
+        let take = |into: &mut Vec<String>, from: &[String]| {
+            for (i, x) in from.iter().enumerate().take(into.len()) {
+                into[i] = x.clone();
+            }
+        };
+        take(&mut t.agents, &self.agents);
+        take(&mut t.variables, &self.variables);
+        take(&mut t.time_points, &self.time_points);
+        for (v, vals) in self.values.iter().enumerate().take(t.values.len()) {
+            take(&mut t.values[v], vals);
+        }
+        t
+    }
+
+    /// A formula as a sentence in these words ([`formula_sentence`]).
+    pub fn sentence(&self, language: &Language, f: &Formula) -> String {
+        formula_sentence(language, &self.text(language), f)
+    }
+
+    /// A formula as a question in these words ([`question_sentence`]).
+    pub fn question(&self, language: &Language, f: &Formula) -> String {
+        question_sentence(language, &self.text(language), f)
+    }
+
+    /// A world's name for people ([`world_label`]).
+    pub fn world_label(&self, language: &Language, name: &str) -> String {
+        world_label(language, &self.text(language), name)
+    }
+}
+
+/// A case text made of the language's own names (agents `R`, variables, values, time points).
+pub fn plain_text(language: &Language) -> CaseText {
+    let v = language.vocabulary();
+    CaseText {
+        agents: language.agents().to_vec(),
+        variables: v.variables().iter().map(|x| x.name.clone()).collect(),
+        values: v.variables().iter().map(|x| x.values.clone()).collect(),
+        time_points: v.time_points().iter().map(|x| x.name.clone()).collect(),
+    }
+}
+
+impl StateWords {
 
     /// The words for a constraint as written, if it has any.
     pub fn constraint(&self, written: &str) -> Option<&str> {
@@ -175,6 +243,483 @@ pub fn world_words(graph: &crate::view::ModelGraph, words: Option<&StateWords>) 
                 .collect()
         })
         .collect()
+}
+
+// ------------------------------------------------------------ plain English --
+
+fn var_label(text: &CaseText, v: usize) -> &str {
+    text.variables.get(v).map_or("?", String::as_str)
+}
+
+fn value_label(text: &CaseText, v: usize, d: usize) -> &str {
+    text.values.get(v).and_then(|x| x.get(d)).map_or("?", String::as_str)
+}
+
+fn agent_label(text: &CaseText, a: AgentId) -> &str {
+    text.agents.get(a.0 as usize).map_or("?", String::as_str)
+}
+
+fn time_label<'a>(language: &'a Language, text: &'a CaseText, e: TimePointId) -> &'a str {
+    text.time_points.get(e.0 as usize).map_or_else(|| language.vocabulary().time_point(e).name.as_str(), String::as_str)
+}
+
+/// A constraint's expression in words: "the container is the mug and the drink is coffee".
+pub fn expr_sentence(language: &Language, text: &CaseText, e: &Expr) -> String {
+    let part = |x: &Expr| match x {
+        Expr::And(_) | Expr::Or(_) | Expr::Implies(..) | Expr::Iff(..) => format!("({})", expr_sentence(language, text, x)),
+        _ => expr_sentence(language, text, x),
+    };
+    match e {
+        Expr::True => "anything".to_string(),
+        Expr::False => "nothing".to_string(),
+        Expr::Assign(v, d) => {
+            format!("the {} is {}", var_label(text, v.0 as usize), value_label(text, v.0 as usize, *d as usize))
+        }
+        Expr::Time(t) => format!("‘{}’ is done", time_label(language, text, *t)),
+        Expr::Not(x) => match x.as_ref() {
+            Expr::Assign(v, d) => format!(
+                "the {} is not {}",
+                var_label(text, v.0 as usize),
+                value_label(text, v.0 as usize, *d as usize)
+            ),
+            Expr::Time(t) => format!("‘{}’ is not done", time_label(language, text, *t)),
+            other => format!("not {}", part(other)),
+        },
+        Expr::And(xs) => join(&xs.iter().map(part).collect::<Vec<_>>(), "and"),
+        Expr::Or(xs) => join(&xs.iter().map(part).collect::<Vec<_>>(), "or"),
+        Expr::Implies(a, b) => format!("if {}, then {}", part(a), part(b)),
+        Expr::Iff(a, b) => format!("{} exactly when {}", part(a), part(b)),
+    }
+}
+
+/// "a", "a and b", "a, b and c".
+fn join(parts: &[String], word: &str) -> String {
+    match parts {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} {word} {last}", init.join(", ")),
+    }
+}
+
+/// What `in(c)` says: an intent as "the drink is coffee", a task constraint as its label.
+fn in_sentence(language: &Language, text: &CaseText, c: ConstraintId) -> String {
+    let info = language.constraint(c);
+    if let Expr::Assign(v, d) = info.expr {
+        return format!("the {} is {}", var_label(text, v.0 as usize), value_label(text, v.0 as usize, d as usize));
+    }
+    if let Some(l) = &info.label {
+        return lower_first(trim_period(l));
+    }
+    match info.kind {
+        ConstraintKind::Task | ConstraintKind::Intent | ConstraintKind::Execution => {
+            expr_sentence(language, text, &info.expr)
+        }
+        _ => format!("the knowledge base holds “{}”", expr_sentence(language, text, &info.expr)),
+    }
+}
+
+/// What `!in(c)` says: "coffee has not been chosen for the drink", "“…” is not a rule of the task".
+fn not_in_sentence(language: &Language, text: &CaseText, c: ConstraintId) -> String {
+    let info = language.constraint(c);
+    match (&info.expr, info.kind) {
+        (Expr::Assign(v, d), ConstraintKind::Intent | ConstraintKind::Query) => format!(
+            "{} has not been chosen for the {}",
+            value_label(text, v.0 as usize, *d as usize),
+            var_label(text, v.0 as usize)
+        ),
+        (_, ConstraintKind::Task) => format!("“{}” is not a rule of the task", in_sentence(language, text, c)),
+        (_, ConstraintKind::Intent) => format!("nobody has settled that {}", in_sentence(language, text, c)),
+        _ => format!("the knowledge base does not hold “{}”", expr_sentence(language, text, &info.expr)),
+    }
+}
+
+/// A part of a compound formula, bracketed in words when it is compound itself.
+fn part_sentence(language: &Language, text: &CaseText, f: &Formula, inside_and: bool) -> String {
+    let s = formula_sentence(language, text, f);
+    match f {
+        Formula::Or(_) if inside_and => format!("either {s}"),
+        Formula::And(_) if !inside_and => format!("both {s}"),
+        Formula::And(_) | Formula::Or(_) | Formula::Implies(..) | Formula::Iff(..) => format!("({s})"),
+        _ => s,
+    }
+}
+
+/// Any formula of `L_KB` (whatever the parser accepts) as a sentence:
+/// "Robot believes that Human believes that the drink is coffee".
+pub fn formula_sentence(language: &Language, text: &CaseText, f: &Formula) -> String {
+    let c_words = |c: &ConstraintId| expr_sentence(language, text, &language.constraint(*c).expr);
+    match f {
+        Formula::True => "anything holds".to_string(),
+        Formula::False => "a contradiction holds".to_string(),
+        Formula::In(c) => in_sentence(language, text, *c),
+        Formula::Entailed(c) => format!("it follows that {}", c_words(c)),
+        Formula::Sat(c) => format!("it is possible that {}", c_words(c)),
+        Formula::Suc => "the task has succeeded".to_string(),
+        Formula::Not(inner) => negated_sentence(language, text, inner),
+        Formula::And(xs) => join(&xs.iter().map(|x| part_sentence(language, text, x, true)).collect::<Vec<_>>(), "and"),
+        Formula::Or(xs) => join(&xs.iter().map(|x| part_sentence(language, text, x, false)).collect::<Vec<_>>(), "or"),
+        Formula::Implies(a, b) => format!(
+            "if {}, then {}",
+            part_sentence(language, text, a, true),
+            part_sentence(language, text, b, true)
+        ),
+        Formula::Iff(a, b) => format!(
+            "{} exactly when {}",
+            part_sentence(language, text, a, true),
+            part_sentence(language, text, b, true)
+        ),
+        Formula::Believes { agent, condition: None, body } => {
+            format!("{} believes that {}", agent_label(text, *agent), formula_sentence(language, text, body))
+        }
+        Formula::Believes { agent, condition: Some(c), body } => format!(
+            "{}, supposing that {}, believes that {}",
+            agent_label(text, *agent),
+            formula_sentence(language, text, c),
+            formula_sentence(language, text, body)
+        ),
+    }
+}
+
+/// `!φ` as a sentence: the negation said where it belongs.
+fn negated_sentence(language: &Language, text: &CaseText, f: &Formula) -> String {
+    let c_words = |c: &ConstraintId| expr_sentence(language, text, &language.constraint(*c).expr);
+    match f {
+        Formula::True => "a contradiction holds".to_string(),
+        Formula::False => "anything holds".to_string(),
+        Formula::In(c) => not_in_sentence(language, text, *c),
+        Formula::Entailed(c) => format!("it does not follow that {}", c_words(c)),
+        Formula::Sat(c) => format!("it is impossible that {}", c_words(c)),
+        Formula::Suc => "the task has not succeeded".to_string(),
+        Formula::Not(x) => formula_sentence(language, text, x),
+        Formula::And(xs) => format!(
+            "not all of these hold: {}",
+            xs.iter().map(|x| formula_sentence(language, text, x)).collect::<Vec<_>>().join("; ")
+        ),
+        Formula::Or(xs) if xs.len() == 2 => format!(
+            "neither {} nor {}",
+            part_sentence(language, text, &xs[0], true),
+            part_sentence(language, text, &xs[1], true)
+        ),
+        Formula::Or(xs) => format!(
+            "none of these holds: {}",
+            xs.iter().map(|x| formula_sentence(language, text, x)).collect::<Vec<_>>().join("; ")
+        ),
+        Formula::Implies(a, b) => format!(
+            "{}, but {}",
+            part_sentence(language, text, a, true),
+            negated_sentence(language, text, b)
+        ),
+        Formula::Iff(a, b) => format!(
+            "it is not so that {} exactly when {}",
+            part_sentence(language, text, a, true),
+            part_sentence(language, text, b, true)
+        ),
+        Formula::Believes { agent, condition: None, body } => {
+            format!("{} does not believe that {}", agent_label(text, *agent), formula_sentence(language, text, body))
+        }
+        Formula::Believes { agent, condition: Some(c), body } => format!(
+            "{}, supposing that {}, does not believe that {}",
+            agent_label(text, *agent),
+            formula_sentence(language, text, c),
+            formula_sentence(language, text, body)
+        ),
+    }
+}
+
+/// A formula asked as a question: "Is the drink coffee?", "Does Human believe that …?".
+pub fn question_sentence(language: &Language, text: &CaseText, f: &Formula) -> String {
+    match f {
+        Formula::In(c) => match language.constraint(*c).expr {
+            Expr::Assign(v, d) => format!(
+                "Is the {} {}?",
+                var_label(text, v.0 as usize),
+                value_label(text, v.0 as usize, d as usize)
+            ),
+            _ if language.constraint(*c).kind == ConstraintKind::Task => {
+                format!("Is it a rule of the task that {}?", in_sentence(language, text, *c))
+            }
+            _ => format!("Is it so that {}?", in_sentence(language, text, *c)),
+        },
+        Formula::Suc => "Has the task succeeded?".to_string(),
+        Formula::Believes { agent, condition: None, body } => {
+            format!("Does {} believe that {}?", agent_label(text, *agent), formula_sentence(language, text, body))
+        }
+        other => format!("Is it true that {}?", formula_sentence(language, text, other)),
+    }
+}
+
+/// What an agent says or does, as a line of the page's transcript (plain English).
+pub fn act_sentence(language: &Language, text: &CaseText, actor: AgentId, act: &Act) -> String {
+    let who = agent_label(text, actor);
+    match act {
+        Act::Execute(e) => format!("{who}: {}.", upper_first(time_label(language, text, *e))),
+        Act::Intent(c) => match language.constraint(*c).expr {
+            Expr::Assign(v, d) => format!(
+                "{who}: Let's go with {} for the {}.",
+                value_label(text, v.0 as usize, d as usize),
+                var_label(text, v.0 as usize)
+            ),
+            _ => format!("{who}: I intend that {}.", in_sentence(language, text, *c)),
+        },
+        Act::Explain(f) => format!("{who}: {}.", upper_first(&formula_sentence(language, text, f))),
+        Act::Ask { to, formula } => {
+            format!("{who} (to {}): {}", agent_label(text, *to), question_sentence(language, text, formula))
+        }
+        Act::Answer { answer, .. } => format!("{who}: {}", ANSWERS[(*answer as usize).min(2)]),
+        Act::Noop => format!("{who} waits."),
+    }
+}
+
+const ANSWERS: [&str; 3] = ["Yes.", "No.", "I don't know."];
+
+/// What an action does, as a verb phrase for decision cards: "pick up the mug", "wait".
+pub fn act_phrase(language: &Language, text: &CaseText, act: &Act) -> String {
+    match act {
+        Act::Execute(e) => time_label(language, text, *e).to_string(),
+        Act::Intent(c) => match language.constraint(*c).expr {
+            Expr::Assign(v, d) => format!(
+                "propose {} for the {}",
+                value_label(text, v.0 as usize, d as usize),
+                var_label(text, v.0 as usize)
+            ),
+            _ => format!("say it intends that {}", in_sentence(language, text, *c)),
+        },
+        Act::Explain(f) => format!("tell that {}", formula_sentence(language, text, f)),
+        Act::Ask { to, formula } => {
+            format!("ask {}: “{}”", agent_label(text, *to), question_sentence(language, text, formula))
+        }
+        Act::Answer { answer, .. } => format!("answer “{}”", trim_period(ANSWERS[(*answer as usize).min(2)])),
+        Act::Noop => "wait".to_string(),
+    }
+}
+
+/// The action a record's machine text names ([`Act::text`]: `execute e_mug`,
+/// `ask H in(C1)`, `noop`, …), if it names one of `language`'s.
+pub fn act_from_text(language: &Language, machine: &str) -> Option<Act> {
+    let (verb, rest) = machine.split_once(' ').unwrap_or((machine, ""));
+    let formula = |src: &str| -> Option<Formula> {
+        let mut scratch = language.clone();
+        let f = parse_formula(src, &mut scratch).ok()?;
+        // A constraint the language did not have is no action of this run.
+        (scratch.constraint_count() == language.constraint_count()).then_some(f)
+    };
+    match verb {
+        "noop" if rest.is_empty() => Some(Act::Noop),
+        "execute" => language.vocabulary().time_point_id(rest).map(Act::Execute),
+        "intent" => {
+            let named = (0..language.constraint_count() as u32)
+                .map(ConstraintId)
+                .find(|&c| language.constraint(c).name.as_deref() == Some(rest));
+            let c = match named {
+                Some(c) => c,
+                None => {
+                    let expr = parse_constraint(rest, language.vocabulary()).ok()?;
+                    let mut scratch = language.clone();
+                    let c = scratch.intern(&expr, ConstraintKind::Query).ok()?;
+                    (scratch.constraint_count() == language.constraint_count()).then_some(c)?
+                }
+            };
+            Some(Act::Intent(c))
+        }
+        "explain" => formula(rest).map(Act::Explain),
+        "ask" => {
+            let (to, f) = rest.split_once(' ')?;
+            Some(Act::Ask { to: language.agent(to)?, formula: formula(f)? })
+        }
+        "answer" => {
+            let (f, word) = rest.rsplit_once(' ')?;
+            let answer = ["yes", "no", "unsure"].iter().position(|w| *w == word)? as u8;
+            Some(Act::Answer { formula: formula(f)?, answer })
+        }
+        _ => None,
+    }
+}
+
+/// A step of a run in plain English, for the page (beside the record's own words).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct StepWords {
+    /// The step's line: "Robot (to Human): Is the drink coffee? Human: Yes.".
+    pub line: String,
+    /// Each belief change of the step as a sentence, in the record's order:
+    /// "Human now believes that the drink is coffee.".
+    pub changes: Vec<String>,
+}
+
+/// The record's belief words ([`formula_words`]) of every topic of a run
+/// (`in(c)` and `!in(c)` for its task and intent constraints) → plain sentences.
+pub fn belief_sentences(language: &Language, text: &CaseText) -> HashMap<String, String> {
+    let mut out = HashMap::new();
+    for c in (0..language.constraint_count() as u32).map(ConstraintId) {
+        if !matches!(language.constraint(c).kind, ConstraintKind::Task | ConstraintKind::Intent) {
+            continue;
+        }
+        for f in [Formula::In(c), Formula::In(c).not()] {
+            out.insert(formula_words(language, text, &f), formula_sentence(language, text, &f));
+        }
+    }
+    out
+}
+
+/// A recorded step in plain English; `beliefs` is [`belief_sentences`] of the run.
+/// The actor's own words are said anew ([`act_sentence`]); what follows them
+/// in the record (an answer, a surprise) is kept as it is.
+pub fn step_words(language: &Language, text: &CaseText, beliefs: &HashMap<String, String>, s: &StepRecord) -> StepWords {
+    let actor = text.agents.iter().position(|a| *a == s.agent).map(|i| AgentId(i as u8));
+    let line = match (actor, act_from_text(language, &s.action)) {
+        (Some(a), Some(act)) => {
+            let old = act_words(language, text, a, &act);
+            match s.words.strip_prefix(&old) {
+                Some(rest) => format!("{}{rest}", act_sentence(language, text, a, &act)),
+                None => s.words.clone(),
+            }
+        }
+        _ => s.words.clone(),
+    };
+    let changes = s
+        .changes
+        .iter()
+        .map(|c| {
+            let what = beliefs.get(&c.now_believes).cloned().unwrap_or_else(|| c.now_believes.clone());
+            let verb = if c.gained { "now believes" } else { "no longer believes" };
+            format!("{} {verb} that {what}.", c.agent)
+        })
+        .collect();
+    StepWords { line, changes }
+}
+
+/// A decision of Algorithm 1 (paper, "Epistemic Pike") in words, for the page.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct DecisionWords {
+    /// The decision as a line of the transcript: "Robot waits — …" or "Robot chooses to pick up the mug.".
+    pub line: String,
+    /// The chosen action as a phrase ("pick up the mug", "wait").
+    pub choice: String,
+    /// The subroutine and what it does: "SearchAction: looking for the best next action"; none when nothing was searched.
+    pub subroutine: Option<String>,
+    /// Why, in sentences: what was searched, how it stopped, what scored best.
+    pub reason: String,
+    /// The root's actions in words, in the record's order.
+    pub root: Vec<String>,
+}
+
+/// How a search stopped, as a clause ("it ran all 300 iterations").
+fn stop_sentence(stop: Option<StopReason>, iterations: u32) -> String {
+    let it = if iterations == 1 { "iteration" } else { "iterations" };
+    match stop {
+        Some(StopReason::Iterations) | None => format!("it ran all {iterations} {it}"),
+        Some(StopReason::Deadline) => format!("the time limit stopped it after {iterations} {it}"),
+        Some(StopReason::NodeLimit) => format!("the tree reached its node limit after {iterations} {it}"),
+        Some(StopReason::StorageLimit) => format!("the storage limit stopped it after {iterations} {it}"),
+        Some(StopReason::Exhausted) => format!("every path was explored after {iterations} {it}"),
+    }
+}
+
+/// The subroutine of a record (`SearchAction`, …) with what it does.
+fn subroutine_sentence(name: &str) -> String {
+    let does = crate::search::Goal::ALL.iter().find(|g| g.wire_name() == name).map(|g| g.label());
+    match does {
+        Some(d) => format!("{name}: {d}"),
+        None => name.to_string(),
+    }
+}
+
+/// A recorded decision in words: `kind` is the deciding agent's (EPike, Pike or a person).
+pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, kind: AgentKind) -> DecisionWords {
+    let phrase = |machine: &str| act_from_text(language, machine).map_or_else(|| machine.to_string(), |a| act_phrase(language, text, &a));
+    let choice = d.action.as_deref().map_or_else(|| "wait".to_string(), phrase);
+    let root: Vec<String> = d.root.iter().map(|r| phrase(&r.action)).collect();
+    let who = &d.agent;
+    let Some(sub) = &d.subroutine else {
+        let reason = format!(
+            "{who} has nothing to decide: it believes the task is over (it succeeded or failed) and that everybody \
+             believes so too, so Algorithm 1 calls no subroutine and {who} waits."
+        );
+        return DecisionWords {
+            line: format!("{who} waits — nothing is left to decide: the task is over and everybody knows it."),
+            choice,
+            subroutine: None,
+            reason,
+            root,
+        };
+    };
+    let subroutine = Some(subroutine_sentence(sub));
+    let label = crate::search::Goal::ALL.iter().find(|g| g.wire_name() == sub).map_or(sub.as_str(), |g| g.label());
+    if d.iterations == 0 && d.root.is_empty() {
+        let reason = match kind {
+            AgentKind::Human => format!("{who} is played by a person, who decides on the page."),
+            AgentKind::Pike => format!("{who} runs Pike, which never explains or asks, so it does not go on {label}; it waits."),
+            AgentKind::Epike => format!("{who} ran no search iteration ({}), so it waits.", stop_sentence(d.stop, 0)),
+        };
+        let line = format!("{who} waits — {}", lower_first(&reason));
+        return DecisionWords { line, choice, subroutine, reason, root };
+    }
+    let chosen = d.action.as_deref().unwrap_or("noop");
+    let score_of = |machine: &str| d.root.iter().find(|r| r.action == machine);
+    let mut others: Vec<(usize, &crate::search::RootAction)> =
+        d.root.iter().enumerate().filter(|(_, r)| r.action != chosen).collect();
+    others.sort_by(|a, b| b.1.score.total_cmp(&a.1.score).then(b.1.visits.cmp(&a.1.visits)));
+    let mut reason = format!("{who} ran {sub} (Algorithm 1: {label}); {}.", stop_sentence(d.stop, d.iterations));
+    if let Some(r) = score_of(chosen) {
+        let what = if d.action.is_none() { "Waiting".to_string() } else { upper_first(&choice) };
+        reason.push_str(&format!(" {what} scored {:.2} over {} visits", r.score, r.visits));
+        match others.first() {
+            Some((i, o)) => reason.push_str(&format!("; the best other choice, {}, scored {:.2}.", root[*i], o.score)),
+            None => reason.push('.'),
+        }
+    }
+    if d.impatient {
+        reason.push_str(&format!(" {who} had run out of patience, so it took its best action other than waiting."));
+    }
+    let line = if d.action.is_none() {
+        match (score_of("noop"), others.first()) {
+            (Some(w), Some((i, o))) => format!(
+                "{who} waits — {sub} found waiting best ({:.2}; {} {:.2}).",
+                w.score, root[*i], o.score
+            ),
+            _ => format!("{who} waits — {sub} found nothing better to do."),
+        }
+    } else {
+        format!("{who} chooses to {choice} ({sub}).")
+    };
+    DecisionWords { line, choice, subroutine, reason, root }
+}
+
+/// A world's name for people: the internal name built by updates
+/// (`w1.exec.before_e_mug`: the world `w1` after an execution that came
+/// before ‘pick up the mug’) as "w1, before ‘pick up the mug’"; the parts
+/// that tell nothing (an execution without alternatives, an intent, an
+/// explanation, a wait) are left out, an answer is said.
+pub fn world_label(language: &Language, text: &CaseText, name: &str) -> String {
+    let mut parts = name.split('.');
+    let base = parts.next().unwrap_or_default().to_string();
+    let mut said: Vec<String> = Vec::new();
+    let mut before: Vec<String> = Vec::new();
+    let flush = |before: &mut Vec<String>, said: &mut Vec<String>| {
+        if !before.is_empty() {
+            said.push(format!("before {}", join(before, "and")));
+            before.clear();
+        }
+    };
+    for p in parts {
+        if let Some(tp) = p.strip_prefix("before_") {
+            let phrase = language.vocabulary().time_point_id(tp).map_or(tp, |e| time_label(language, text, e));
+            before.push(format!("‘{phrase}’"));
+            continue;
+        }
+        flush(&mut before, &mut said);
+        match p {
+            "exec" | "intent" | "explain" | "noop" => {}
+            "yes" | "no" => said.push(format!("answered {p}")),
+            "unsure" => said.push("answered “I don't know”".to_string()),
+            other => said.push(other.to_string()),
+        }
+    }
+    flush(&mut before, &mut said);
+    if said.is_empty() {
+        base
+    } else {
+        format!("{base}, {}", said.join("; "))
+    }
 }
 
 #[cfg(test)]

@@ -113,11 +113,15 @@ pub struct DotOptions<'a> {
     pub true_world: Option<usize>,
     /// Write the legend under the picture (the page draws its own).
     pub legend: bool,
+    /// Words pictures: list the constraints every world shares once, in a
+    /// box "In every world" (`common`: their words), and in each world's box
+    /// only the ones that differ.
+    pub common: Option<&'a [String]>,
 }
 
 impl Default for DotOptions<'_> {
     fn default() -> Self {
-        DotOptions { words: None, true_world: None, legend: true }
+        DotOptions { words: None, true_world: None, legend: true, common: None }
     }
 }
 
@@ -141,18 +145,23 @@ impl ModelGraph {
         w: &super::model_graph::WorldNode,
         words: &[Vec<String>],
         true_world: Option<usize>,
+        fold: bool,
         out: &mut String,
     ) -> std::fmt::Result {
         let mut rows = String::new();
-        let mut head = format!("<B>{}</B>", html_text(&w.name));
+        let mut head = format!("<B>{}</B>", html_text(&cut(&w.label)));
         if Some(w.index) == true_world {
             head.push_str("<BR/><FONT POINT-SIZE=\"10\" COLOR=\"#1e7b34\">the true world</FONT>");
         }
         write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{head}</TD></TR>")?;
-        let (mut hidden, mut shown) = (0, 0);
+        let (mut hidden, mut shown, mut shared) = (0, 0, 0);
         for (i, c) in w.constraints.iter().enumerate() {
             if c.kind == "encoding" && !c.differs {
                 hidden += 1;
+                continue;
+            }
+            if fold && !c.differs {
+                shared += 1;
                 continue;
             }
             shown += 1;
@@ -166,8 +175,15 @@ impl ModelGraph {
             let bg = if c.differs { format!(" BGCOLOR=\"{DIFFERS_BG}\"") } else { String::new() };
             write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\"{bg}>{}</TD></TR>", lines.join("<BR/>"))?;
         }
-        if shown == 0 {
+        if shown == 0 && shared == 0 {
             rows.push_str("<TR><TD ALIGN=\"LEFT\"><I>no constraints</I></TD></TR>");
+        }
+        if shared > 0 {
+            let s = if shared == 1 { "" } else { "s" };
+            write!(
+                rows,
+                "<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#666666\" POINT-SIZE=\"10\">+ {shared} constraint{s} of every world</FONT></TD></TR>"
+            )?;
         }
         if hidden > 0 {
             let s = if hidden == 1 { "" } else { "s" };
@@ -182,8 +198,9 @@ impl ModelGraph {
         let border = if w.designated { 3 } else { 1 };
         writeln!(
             out,
-            "  w{} [label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
-            w.index
+            "  w{} [tooltip=\"{}\", label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
+            w.index,
+            escape(&cut(&w.name))
         )
     }
 
@@ -193,8 +210,23 @@ impl ModelGraph {
         if let Some(words) = options.words {
             writeln!(out, "  node [shape=plain, fontname=\"Helvetica\", fontsize=12];")?;
             writeln!(out, "  edge [fontname=\"Helvetica\", fontsize=11];")?;
+            let fold = options.common.is_some_and(|c| !c.is_empty());
             for w in &self.worlds {
-                self.write_words_world(w, words, options.true_world, out)?;
+                self.write_words_world(w, words, options.true_world, fold, out)?;
+            }
+            if let Some(common) = options.common.filter(|c| !c.is_empty()) {
+                let mut rows = String::from("<TR><TD ALIGN=\"LEFT\"><B>In every world</B></TD></TR>");
+                for said in common.iter().take(MAX_BOX_LINES) {
+                    let lines: Vec<String> = wrap(&cut(said), WORDS_WIDTH).iter().map(|l| html_text(l)).collect();
+                    write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{}</TD></TR>", lines.join("<BR/>"))?;
+                }
+                if common.len() > MAX_BOX_LINES {
+                    write!(rows, "<TR><TD ALIGN=\"LEFT\">+ {} more</TD></TR>", common.len() - MAX_BOX_LINES)?;
+                }
+                writeln!(
+                    out,
+                    "  common [label=<<TABLE BORDER=\"1\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"#f6f6f6\">{rows}</TABLE>>];"
+                )?;
             }
         } else {
             writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
@@ -346,14 +378,14 @@ mod tests {
         let graph = ModelGraph::new(&m.language, &mut m.reasoner, &m.state);
         let words: Vec<Vec<String>> =
             graph.worlds.iter().map(|w| w.constraints.iter().map(|_| "p & q <b>".to_string()).collect()).collect();
-        let with = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: Some(0), legend: true });
+        let with = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: Some(0), legend: true, common: None });
         assert!(with.contains("shape=plain"), "{with}");
         assert!(with.contains("the true world"), "{with}");
         assert!(with.contains(&format!("BGCOLOR=\"{DIFFERS_BG}\">* P: p &amp; q &lt;b&gt;</TD>")), "{with}");
         assert!(with.contains("<I>no constraints</I>"), "{with}");
         assert!(with.contains("penwidth=1.5"), "{with}");
         assert!(with.contains("label=\"") && with.contains("labelloc=b"), "the legend is written");
-        let without = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: None, legend: false });
+        let without = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: None, legend: false, common: None });
         assert!(!without.contains("the true world") && !without.contains("labelloc"), "{without}");
         // The formula picture without its legend keeps an empty label.
         let bare = graph.to_dot_with(&DotOptions { legend: false, ..DotOptions::default() });

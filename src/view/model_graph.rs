@@ -35,8 +35,10 @@ pub struct ModelGraph {
 pub struct WorldNode {
     /// Index of the world in the model.
     pub index: usize,
-    /// The world's name.
+    /// The world's name (as updates build it: `w1.exec.before_e_mug`).
     pub name: String,
+    /// The world's name for people ("w1, before ‘pick up the mug’"); the name itself unless a view sets it.
+    pub label: String,
     /// Is it designated (drawn bold)?
     pub designated: bool,
     /// Is its knowledge base consistent (`¬entailed(false)`)?
@@ -89,6 +91,13 @@ pub fn kind_name(kind: ConstraintKind) -> &'static str {
 }
 
 impl ModelGraph {
+    /// Should pictures fold the constraints every world shares into one list
+    /// ("In every world: …")? When there are several worlds and some shared
+    /// constraint is not a plan-library one (those are only counted anyway).
+    pub fn folds_common(&self) -> bool {
+        self.worlds.len() > 1 && self.worlds[0].constraints.iter().any(|c| !c.differs && c.kind != "encoding")
+    }
+
     /// The picture of `state` (asks the reasoner whether each world is consistent).
     pub fn new(language: &Language, reasoner: &mut Reasoner, state: &State) -> ModelGraph {
         let model = state.model();
@@ -119,6 +128,7 @@ impl ModelGraph {
                 WorldNode {
                     index: w,
                     name: model.name(w).to_string(),
+                    label: model.name(w).to_string(),
                     designated: state.designated().contains(&w),
                     consistent: reasoner.consistent(language, kb),
                     constraints,

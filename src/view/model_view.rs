@@ -35,12 +35,20 @@ pub struct ModelView {
     pub graph: ModelGraph,
     /// People's words of each world's constraints, in the order of `graph`.
     pub words: Vec<Vec<String>>,
+    /// The words of the constraints every world shares (plan-library ones
+    /// aside), in the first world's order: pictures and lists fold them into
+    /// one "In every world" list. Empty when there is one world or none shared.
+    pub common: Vec<String>,
     /// The picture as Graphviz DOT, with its legend (for export).
     pub dot: String,
     /// The same without the legend, for the page (which draws its own).
     /// Both are empty, and the graph lists no arrows, when the model has more
     /// than [`MAX_DRAWN_WORLDS`] worlds; `no_picture` then says why.
     pub picture_dot: String,
+    /// The page's picture with every shared constraint in every world's box
+    /// (the page's toggle); `picture_dot` lists them once, in "In every world".
+    /// The same as `picture_dot` when nothing is folded.
+    pub picture_dot_unfolded: String,
     /// Why there is no picture, when there is none.
     pub no_picture: Option<String>,
 }
@@ -92,6 +100,10 @@ pub struct Evaluation {
     /// What its truth at the view's designated worlds says about the state:
     /// `B[R] B[H] φ` for the perspective `["R", "H"]`.
     pub reading: String,
+    /// The formula in plain English ("R believes that the drink is coffee").
+    pub sentence: String,
+    /// The reading in plain English.
+    pub reading_sentence: String,
     /// The perspective.
     pub perspective: Vec<String>,
     /// The truth at every world.
@@ -129,6 +141,20 @@ pub fn model_view(
     let Perspective { state, considered, .. } = Perspective::along(&m.language, &m.state, &chain)?;
     let mut graph = ModelGraph::new(&m.language, &mut m.reasoner, &state);
     let said = world_words(&graph, words);
+    name_worlds(&mut graph, &m.language, words);
+    let common: Vec<String> = match graph.folds_common() {
+        true => graph.worlds[0]
+            .constraints
+            .iter()
+            .zip(&said[0])
+            .filter(|(c, _)| !c.differs && c.kind != "encoding")
+            .map(|(c, w)| match &c.name {
+                Some(n) => format!("{n}: {w}"),
+                None => w.clone(),
+            })
+            .collect(),
+        false => vec![],
+    };
     let worlds = graph.worlds.len();
     let no_picture = (worlds > MAX_DRAWN_WORLDS).then(|| {
         format!(
@@ -136,12 +162,18 @@ pub fn model_view(
              Its worlds are listed below; a formula can still be checked on them."
         )
     });
-    let (dot, picture_dot) = if no_picture.is_some() {
+    let (dot, picture_dot, picture_dot_unfolded) = if no_picture.is_some() {
         graph.edges = Vec::new();
-        (String::new(), String::new())
+        (String::new(), String::new(), String::new())
     } else {
-        let options = DotOptions { words: words.map(|_| said.as_slice()), true_world, legend: true };
-        (graph.to_dot_with(&options), graph.to_dot_with(&DotOptions { legend: false, ..options }))
+        let options = DotOptions { words: words.map(|_| said.as_slice()), true_world, legend: true, common: None };
+        let page = DotOptions { legend: false, ..options };
+        let unfolded = graph.to_dot_with(&page);
+        let folded = match words.is_some() && !common.is_empty() {
+            true => graph.to_dot_with(&DotOptions { common: Some(&common), ..page }),
+            false => unfolded.clone(),
+        };
+        (graph.to_dot_with(&options), folded, unfolded)
     };
     Ok(ModelView {
         perspective: chain,
@@ -150,10 +182,33 @@ pub fn model_view(
         true_world,
         graph,
         words: said,
+        common,
         dot,
         picture_dot,
+        picture_dot_unfolded,
         no_picture,
     })
+}
+
+/// Give each world its name for people ([`StateWords::world_label`]); when
+/// two worlds would read alike, both keep their own names.
+fn name_worlds(graph: &mut ModelGraph, language: &Language, words: Option<&StateWords>) {
+    let plain;
+    let words = match words {
+        Some(w) => w,
+        None => {
+            plain = StateWords::plain(language);
+            &plain
+        }
+    };
+    let labels: Vec<String> = graph.worlds.iter().map(|w| words.world_label(language, &w.name)).collect();
+    let mut seen = std::collections::HashMap::new();
+    for l in &labels {
+        *seen.entry(l.as_str()).or_insert(0) += 1;
+    }
+    for (w, l) in graph.worlds.iter_mut().zip(&labels) {
+        w.label = if seen[l.as_str()] == 1 { l.clone() } else { w.name.clone() };
+    }
 }
 
 /// The agents of a model, with people's names from `words` when given.
@@ -190,6 +245,16 @@ pub fn formula_truths(m: &mut LoadedModel) -> Vec<FormulaTruth> {
 /// Evaluate `formula` (typed by a person) at every world of `m`, and at the
 /// designated worlds of the view along `chain`.
 pub fn evaluate(m: &mut LoadedModel, formula: &str, chain: Vec<String>) -> Result<Evaluation> {
+    evaluate_in(m, formula, chain, None)
+}
+
+/// [`evaluate`], its sentences in `words` (a run's state) when given, else in the model's own names.
+pub fn evaluate_in(
+    m: &mut LoadedModel,
+    formula: &str,
+    chain: Vec<String>,
+    words: Option<&StateWords>,
+) -> Result<Evaluation> {
     let view = Perspective::along(&m.language, &m.state, &chain)?;
     let parsed = parse_formula_at(formula, &mut m.language, "formula")?;
     let model = m.state.model();
@@ -197,16 +262,32 @@ pub fn evaluate(m: &mut LoadedModel, formula: &str, chain: Vec<String>) -> Resul
     let worlds: Vec<WorldTruth> = (0..model.len())
         .map(|w| WorldTruth { index: w, name: model.name(w).to_string(), holds: ext.contains(w) })
         .collect();
+    let reading = view.reading(&parsed);
+    let plain;
+    let said = match words {
+        Some(w) => w,
+        None => {
+            plain = StateWords::plain(&m.language);
+            &plain
+        }
+    };
     Ok(Evaluation {
         text: formula.to_string(),
         display: parsed.display(&m.language).to_string(),
-        reading: view.reading(&parsed).display(&m.language).to_string(),
+        reading: reading.display(&m.language).to_string(),
+        sentence: upper_first(&said.sentence(&m.language, &parsed)),
+        reading_sentence: upper_first(&said.sentence(&m.language, &reading)),
         perspective: chain,
         matching: worlds.iter().filter(|w| w.holds).map(|w| w.index).collect(),
         designated: view.state.designated().to_vec(),
         holds: view.state.designated().iter().all(|&w| ext.contains(w)),
         worlds,
     })
+}
+
+fn upper_first(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map_or_else(String::new, |f| f.to_uppercase().collect::<String>() + c.as_str())
 }
 
 /// The feasible subplans of world `w`'s knowledge base, in people's words when given.

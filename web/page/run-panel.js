@@ -1,8 +1,11 @@
 // The run panel: where the run is (position, outcome), the transcript with
-// the beliefs that changed, a person's turn (actions to take, a question to
-// answer), the decisions asked for at the shown point ("why"), the buttons
-// choosing whose state the model view shows, and the tree tab's decisions.
-// Drawn from the store; the buttons call the run's actions (run.js).
+// the beliefs that changed and every decision that waited (muted lines), a
+// person's turn (actions to take, a question to answer), the decisions that
+// produced the shown step ("why"), the buttons choosing whose state the
+// model view shows, and the tree tab's decisions. Drawn from the store; every
+// sentence comes from the core (run.stepWords, run.decisionWords: see
+// src/agents/words.rs), the machine form on demand. The buttons call the
+// run's actions (run.js).
 
 import { $, h, score } from "../lib/dom.js";
 import { store, views, currentCase } from "./app.js";
@@ -16,7 +19,7 @@ export function renderRun() {
   const rec = run.record;
   const p = app.position;
   $("position").textContent =
-    p === 0 ? `at the start (${run.steps} step${run.steps === 1 ? "" : "s"} so far)` : `after step ${p} of ${run.steps}: ${rec.steps[p - 1].words}`;
+    p === 0 ? `at the start (${run.steps} step${run.steps === 1 ? "" : "s"} so far)` : `after step ${p} of ${run.steps}: ${stepLine(run, p - 1)}`;
   $("back").disabled = p === 0;
   $("to-start").disabled = p === 0;
   const atEnd = p === run.steps;
@@ -44,6 +47,31 @@ export function renderRun() {
   renderStateButtons();
 }
 
+/** The core's plain line of step index `k` (0-based), else the record's. */
+function stepLine(run, k) {
+  const w = run.stepWords && run.stepWords[k];
+  return w ? w.line : run.record.steps[k].words;
+}
+
+/** The core's words of decision `i`, if sent. */
+function decisionWords(run, i) {
+  return (run.decisionWords && run.decisionWords[i]) || null;
+}
+
+/** Transcript lines of the decisions at position `q` that waited (muted: "Robot waits — …"). */
+function waitLines(run, q, p) {
+  const ids = (run.positions[q] || []).filter((i) => run.record.decisions[i] && !run.record.decisions[i].action);
+  return ids.map((i) => {
+    const w = decisionWords(run, i);
+    const d = run.record.decisions[i];
+    return h(
+      "li",
+      { class: `line decision-line${q >= p && q < run.steps ? " later" : ""}`, dataset: { decision: String(i) }, title: `decision #${i}: ${d.subroutine || "no subroutine"} → ${d.action || "noop"}` },
+      h("span", { class: "words" }, w ? w.line : `${d.agent} waits.`),
+    );
+  });
+}
+
 export function renderTranscript() {
   const run = app.run;
   const rec = run.record;
@@ -55,19 +83,24 @@ export function renderTranscript() {
       h("button", { type: "button", class: "goto", onclick: () => goTo(0) }, "Start"),
       h("span", { class: "words" }, " Nobody has acted yet."),
     ),
+    ...waitLines(run, 0, p),
   ];
-  for (const s of rec.steps) {
-    const changes = s.changes.map((c) => h("li", { class: c.gained ? "gained" : "lost" }, `${c.agent} ${c.gained ? "now believes" : "no longer believes"}: ${c.now_believes}.`));
+  rec.steps.forEach((s, k) => {
+    const said = run.stepWords && run.stepWords[k];
+    const changes = s.changes.map((c, j) =>
+      h("li", { class: c.gained ? "gained" : "lost" }, said && said.changes[j] ? said.changes[j] : `${c.agent} ${c.gained ? "now believes" : "no longer believes"}: ${c.now_believes}.`),
+    );
     items.push(
       h(
         "li",
         { class: `line${s.step === p ? " current" : ""}${s.step > p ? " later" : ""}`, dataset: { step: String(s.step) } },
         h("button", { type: "button", class: "goto", onclick: () => goTo(s.step), title: `Show the state after step ${s.step}` }, String(s.step)),
-        h("span", { class: "words" }, " ", s.words),
+        h("span", { class: "words", title: s.action }, " ", stepLine(run, k)),
         changes.length ? h("ul", { class: "changes" }, changes) : null,
       ),
     );
-  }
+    items.push(...waitLines(run, s.step, p));
+  });
   if (run.done) {
     const text = rec.transcript.length ? rec.transcript[rec.transcript.length - 1] : `Outcome: ${rec.outcome}.`;
     items.push(h("li", { class: `line outcome-line ${rec.outcome}` }, text));
@@ -155,43 +188,79 @@ function renderTurn() {
   box.replaceChildren(...parts);
 }
 
+/** One decision's card: its words (choice, subroutine, why), the root's actions in words, the machine form on demand. */
+function decisionCard(run, i) {
+  const d = run.record.decisions[i];
+  const w = decisionWords(run, i);
+  const order = d.root.map((r, j) => ({ r, j })).sort((a, b) => b.r.score - a.r.score || b.r.visits - a.r.visits).slice(0, 4);
+  const hasTree = run.trees.includes(i);
+  const chosen = d.action ?? "noop";
+  return h(
+    "article",
+    { class: "decision", dataset: { decision: String(i) } },
+    h("h4", {}, `${d.agent}: `, h("strong", {}, w ? w.choice : d.action || "wait"), w && w.subroutine ? h("span", { class: "subroutine" }, ` — ${w.subroutine}`) : null),
+    w ? h("p", { class: "reason" }, w.reason) : null,
+    order.length
+      ? h(
+          "table",
+          { class: "why-table small" },
+          h("thead", {}, h("tr", {}, h("th", {}, "what it could do"), h("th", {}, "score"), h("th", {}, "visits"))),
+          h(
+            "tbody",
+            {},
+            order.map(({ r, j }) =>
+              h(
+                "tr",
+                { class: r.action === chosen ? "chosen" : null },
+                h("td", { title: r.action }, w && w.root[j] ? w.root[j] : r.action),
+                h("td", { class: "num" }, score(r.score)),
+                h("td", { class: "num" }, String(r.visits)),
+              ),
+            ),
+          ),
+        )
+      : null,
+    h(
+      "details",
+      { class: "machine" },
+      h("summary", {}, "Machine form"),
+      h(
+        "code",
+        {},
+        `#${i} ${d.agent}: ${d.subroutine || "no subroutine"} (${d.iterations} iterations${d.stop ? `, stop: ${d.stop}` : ""}) → ${d.action || "noop"}`,
+        ...d.root.map((r) => `\n  ${r.action}  ${score(r.score)}  ${r.visits}`),
+      ),
+    ),
+    hasTree ? h("button", { type: "button", class: "open-tree", dataset: { decision: String(i) }, onclick: () => openTree(i, {}) }, "Open its search tree") : null,
+  );
+}
+
+/** The Why panel: the decisions that produced the step shown (and, after the last step, why nobody acted since). */
 function renderDecisions() {
   const run = app.run;
-  const ids = run.positions[app.position] || [];
+  const p = app.position;
   const rec = run.record;
-  if (!ids.length) {
-    $("decisions").replaceChildren(
-      h("p", { class: "hint" }, app.position === run.steps && !run.done ? "Nobody has been asked yet at this point: press Step." : "No decision was asked for here."),
-    );
-    return;
+  const parts = [];
+  if (p === 0) {
+    const first = run.positions[0] || [];
+    if (run.steps === 0 && first.length) {
+      parts.push(h("p", { class: "hint" }, "Nobody acted at the start:"), ...first.map((i) => decisionCard(run, i)));
+    } else {
+      parts.push(h("p", { class: "hint" }, run.steps ? "At the start nobody has acted yet. Go to step 1 to see why it happened." : "At the start nobody has acted yet: press Step to see the first decision."));
+    }
+  } else {
+    const step = rec.steps[p - 1];
+    parts.push(h("p", { class: "why-step" }, `Why step ${p} (${stepLine(run, p - 1)}):`));
+    if (!step.decisions.length) parts.push(h("p", { class: "hint" }, `Step ${p} was a person's move: nothing was searched for it.`));
+    parts.push(...step.decisions.map((i) => decisionCard(run, i)));
+    const after = p === run.steps ? run.positions[p] || [] : [];
+    if (after.length) {
+      parts.push(h("p", { class: "why-step" }, run.done ? `After step ${p} nobody acted, so the run ended:` : `After step ${p}:`), ...after.map((i) => decisionCard(run, i)));
+    } else if (p === run.steps && !run.done && !isPersonTurn(run)) {
+      parts.push(h("p", { class: "hint" }, "Nobody has been asked about the next step yet: press Step."));
+    }
   }
-  const cards = ids.map((i) => {
-    const d = rec.decisions[i];
-    const best = [...d.root].sort((a, b) => b.score - a.score || b.visits - a.visits).slice(0, 4);
-    const hasTree = run.trees.includes(i);
-    return h(
-      "article",
-      { class: "decision", dataset: { decision: String(i) } },
-      h(
-        "h4",
-        {},
-        `#${i} ${d.agent}: `,
-        d.subroutine ? `${label("goal", d.subroutine)} (${d.iterations} iterations${d.stop && d.stop !== "iterations" ? `, stopped: ${label("stop_reason", d.stop)}` : ""})` : "nothing to search",
-        " → ",
-        h("strong", {}, d.action ? d.action : "wait"),
-      ),
-      best.length
-        ? h(
-            "table",
-            { class: "why-table small" },
-            h("thead", {}, h("tr", {}, h("th", {}, "best actions"), h("th", {}, "score"), h("th", {}, "visits"))),
-            h("tbody", {}, best.map((r) => h("tr", { class: r.action === (d.action ?? "noop") ? "chosen" : null }, h("td", {}, h("code", {}, r.action)), h("td", { class: "num" }, score(r.score)), h("td", { class: "num" }, String(r.visits))))),
-          )
-        : null,
-      hasTree ? h("button", { type: "button", class: "open-tree", dataset: { decision: String(i) }, onclick: () => openTree(i, {}) }, "Open its search tree") : null,
-    );
-  });
-  $("decisions").replaceChildren(...cards);
+  $("decisions").replaceChildren(...parts);
 }
 
 export function renderStateButtons() {
@@ -231,7 +300,8 @@ export function fillTreeSelect() {
     ...run.trees.map((i) => {
       const d = run.record.decisions[i];
       const step = run.positions.findIndex((p) => p.includes(i));
-      return h("option", { value: String(i) }, `#${i} ${d.agent} before step ${step + 1} → ${d.action || "wait"}`);
+      const w = decisionWords(run, i);
+      return h("option", { value: String(i), title: d.action || "noop" }, `#${i} ${d.agent} before step ${step + 1} → ${w ? w.choice : d.action || "wait"}`);
     }),
   );
   sel.value = views.tree.data ? String(views.tree.data.decision) : "";

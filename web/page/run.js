@@ -22,6 +22,21 @@ export function isPersonTurn(run) {
 
 const limit = () => app.settings.timeLimit;
 
+/**
+ * `follow` (lib/run-record.js), keeping beside the record the core's plain
+ * words of its steps and decisions (`change.step_words`, `change.decision_words`,
+ * one for each step and decision of the change, cut at the same indices).
+ */
+function take(previous, reply) {
+  const change = reply.change;
+  const next = follow(previous, reply);
+  const same = previous && previous.handle === reply.handle;
+  const cut = (old, from, items) => (same && old ? old.slice(0, from) : []).concat(items || []);
+  next.stepWords = cut(previous && previous.stepWords, change.steps_from, change.step_words);
+  next.decisionWords = cut(previous && previous.decisionWords, change.decisions_from, change.decision_words);
+  return next;
+}
+
 /** Show an error unless the reply was stale (the page moved on). */
 function failed(title, e) {
   if (!isStale(e)) showError(title, e);
@@ -39,10 +54,10 @@ export async function startRun({ events = null, position = null, decision = null
   }
   let run;
   try {
-    run = follow(null, await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()])));
+    run = take(null, await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()])));
     // A link asks for a step (or a decision) not reached yet: step on to it.
     while (!run.done && !isPersonTurn(run) && ((position !== null && run.steps < position) || (decision !== null && run.record.decisions.length <= decision))) {
-      run = follow(run, await t.reply(core.call("run_advance", [run.handle, false, limit()])));
+      run = take(run, await t.reply(core.call("run_advance", [run.handle, false, limit()])));
     }
   } catch (e) {
     failed(`Cannot run ${c.id}`, e);
@@ -67,10 +82,10 @@ async function runCall(title, method, args, more = null) {
   if (!run) return false;
   const t = session.ticket();
   try {
-    const next = follow(run, await t.reply(core.call(method, [run.handle, ...args])));
+    const next = take(run, await t.reply(core.call(method, [run.handle, ...args])));
     store.update({ run: next });
     const again = more && more(next);
-    if (again) store.update({ run: follow(next, await t.reply(core.call(...again))) });
+    if (again) store.update({ run: take(next, await t.reply(core.call(...again))) });
     return true;
   } catch (e) {
     failed(title, e);
@@ -85,7 +100,7 @@ export async function advance(toEnd) {
   if (run.done || isPersonTurn(run)) return goTo(run.steps);
   const t = session.ticket();
   try {
-    store.update({ run: follow(run, await t.reply(core.call("run_advance", [run.handle, toEnd, limit()]))) });
+    store.update({ run: take(run, await t.reply(core.call("run_advance", [run.handle, toEnd, limit()]))) });
   } catch (e) {
     failed("The step failed", e);
     return;

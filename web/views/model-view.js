@@ -1,8 +1,12 @@
 // The belief-model view: one open model (a model file, or a state of a run
 // copied into a model by the core), its picture from a perspective, the
 // worlds with their constraints in the case's words and feasible subplans
-// on demand, and the formula box. Pictures: the core's DOT, laid out by
-// Graphviz in the layout worker, sanitized (render/model.js).
+// on demand, and the formula box with the formula read in words. Pictures:
+// the core's DOT, laid out by Graphviz in the layout worker, sanitized
+// (render/model.js), fitted whole into the frame when shown; the
+// constraints every world shares are listed once ("In every world", the
+// core's `common`) unless the reader unfolds them. World names are the
+// core's labels, the internal names on hover.
 
 import { Session } from "../lib/session.js";
 import { parts, h, fill, download, safeName, thinks } from "../lib/dom.js";
@@ -11,7 +15,7 @@ import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.j
 /** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
 const MAX_CHAIN = 6;
 /** Smallest scale "Fit" uses: below it the picture scrolls instead. */
-const MIN_FIT = 0.75;
+const MIN_FIT = 0.2;
 
 export class ModelView {
   /**
@@ -36,6 +40,7 @@ export class ModelView {
     this.formulaText = "";
     this.evaluation = null;
     this.formulas = [];
+    this.unfolded = false; // shared constraints listed in every world (the toggle)
     this.session = new Session(); // late replies of calls for an earlier model are dropped
     this.#wire();
   }
@@ -262,13 +267,20 @@ export class ModelView {
     const v = this.view;
     const designated = new Set(v.designated);
     const considered = this.perspective.length ? new Set(v.considered) : null;
+    const common = v.common || [];
+    const fold = common.length > 0 && !this.unfolded;
     const cards = v.graph.worlds.map((w) => {
       const words = (v.words && v.words[w.index]) || w.constraints.map((c) => c.label || c.text);
       const items = [];
       let hidden = 0;
+      let shared = 0;
       w.constraints.forEach((c, j) => {
         if (c.kind === "encoding" && !c.differs) {
           hidden++;
+          return;
+        }
+        if (fold && !c.differs) {
+          shared++;
           return;
         }
         items.push(
@@ -282,7 +294,8 @@ export class ModelView {
           ),
         );
       });
-      if (!items.length) items.push(h("li", { class: "hint" }, "no constraints"));
+      if (!items.length && !shared) items.push(h("li", { class: "hint" }, "no constraints"));
+      if (shared) items.push(h("li", { class: "hint shared-count" }, `+ ${shared} constraint${shared === 1 ? "" : "s"} of every world`));
       if (hidden) items.push(h("li", { class: "hint" }, `+ ${hidden} plan constraint${hidden === 1 ? "" : "s"}`));
       const tags = [];
       if (v.true_world === w.index) tags.push(h("span", { class: "tag true-world" }, "the true world"));
@@ -298,13 +311,34 @@ export class ModelView {
       return h(
         "article",
         { class: "world", dataset: { world: String(w.index), name: w.name } },
-        h("h4", {}, w.name, " ", tags),
+        h("h4", { title: w.name }, w.label || w.name, " ", tags),
         h("ul", { class: "kb" }, items),
         button,
         plans,
       );
     });
-    this.part("worlds").replaceChildren(...cards);
+    const toggle = common.length
+      ? h(
+          "button",
+          { type: "button", class: "unfold-common", "aria-pressed": this.unfolded ? "true" : "false", onclick: () => this.#toggleCommon() },
+          this.unfolded ? "List them once" : "Show them in every world",
+        )
+      : null;
+    const shared = common.length
+      ? h(
+          "article",
+          { class: "world common", dataset: { common: String(common.length) } },
+          h("h4", {}, `In every world (${common.length} constraint${common.length === 1 ? "" : "s"}) `, toggle),
+          fold ? h("ul", { class: "kb" }, common.map((c) => h("li", {}, c))) : h("p", { class: "hint" }, "Listed in each world below."),
+        )
+      : null;
+    this.part("worlds").replaceChildren(...(shared ? [shared] : []), ...cards);
+  }
+
+  /** Fold or unfold the constraints every world shares (the cards and the picture). */
+  async #toggleCommon() {
+    this.unfolded = !this.unfolded;
+    if (this.view) await this.#showView(this.view, this.session.ticket());
   }
 
   async #subplans(world, box, button) {
@@ -348,7 +382,8 @@ export class ModelView {
     }
     let svg;
     try {
-      const text = await this.layout.call("render_svg", [view.picture_dot]);
+      const dot = this.unfolded && view.picture_dot_unfolded ? view.picture_dot_unfolded : view.picture_dot;
+      const text = await this.layout.call("render_svg", [dot]);
       if (!t.live() || this.view !== view) return;
       svg = svgFromText(text);
     } catch (e) {
@@ -356,7 +391,7 @@ export class ModelView {
       return;
     }
     svg.setAttribute("role", "img");
-    svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.name).join(", ")}`);
+    svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.label || w.name).join(", ")}`);
     this.svg = svg;
     this.part("picture").replaceChildren(svg);
     fitLabels(svg);
@@ -382,11 +417,15 @@ export class ModelView {
     const { width, height } = this.#naturalSize(svg);
     let scale = this.zoom;
     if (scale === null || scale === undefined) {
-      const room = this.part("picture").clientWidth - 16;
-      scale = Math.max(MIN_FIT, Math.min(1, room / width));
+      // The whole picture in the frame: as wide as the frame, as tall as its most (70% of the window).
+      const frame = this.part("picture");
+      const roomWidth = frame.clientWidth - 16;
+      const roomHeight = Math.max(120, Math.round(window.innerHeight * 0.7) - 16);
+      scale = Math.max(MIN_FIT, Math.min(1, roomWidth / width, roomHeight / height));
     }
     svg.style.width = `${(width * scale).toFixed(1)}px`;
     svg.style.height = `${(height * scale).toFixed(1)}px`;
+    this.part("picture").scrollTo(0, 0);
     this.part("zoom-level").textContent = `${Math.round(scale * 100)}%${this.zoom === null ? " (fit)" : ""}`;
     this.scale = scale;
   }
@@ -487,6 +526,7 @@ export class ModelView {
         r.holds ? "true" : "false",
         h("span", { class: "where" }, labels.length ? ` at ${where}, the bold worlds of this view` : ` at the state (designated: ${where})`),
       ),
+      h("p", { class: "sentence" }, "In words: ", h("span", { class: "said" }, labels.length ? r.reading_sentence : r.sentence)),
       h("p", { class: "reading" }, "Read as: ", h("code", {}, reading)),
       h(
         "ul",

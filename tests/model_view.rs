@@ -1,0 +1,70 @@
+//! Model pictures that scale (`docs/formats.md`): the constraints every
+//! world shares are listed once ("In every world") and each world lists only
+//! the ones that differ; worlds built by updates get names for people.
+
+use epike::agents::{AgentKind, RunOptions, RunSession, StateRequest};
+use epike::files::load_model;
+use epike::view::{evaluate, model_view};
+use runs::registered as case;
+
+mod runs;
+
+/// The real situation of an EPike run of `id` after its last step, as a model view.
+fn last_truth(id: &str) -> epike::view::ModelView {
+    let options = RunOptions { iterations: 300, seed: 0, max_steps: 12, ..RunOptions::default() };
+    let mut s = RunSession::new(case(id), &[AgentKind::Epike, AgentKind::Epike], options).unwrap();
+    s.advance_to_end(&mut |_| false).unwrap();
+    let v = s.state_view(&StateRequest::Truth { step: None }).unwrap();
+    let mut m = v.to_model(&s);
+    model_view(&mut m, vec![], Some(&v.words), v.true_world).unwrap()
+}
+
+#[test]
+fn shared_constraints_are_folded_once_and_worlds_list_what_differs() {
+    for id in ["breakfast/case2", "word_puzzle/hat_or_cap", "sar/three_rooms"] {
+        let v = last_truth(id);
+        let n = v.graph.worlds.len();
+        let shared: Vec<usize> = (0..v.graph.worlds[0].constraints.len())
+            .filter(|&j| {
+                let c = &v.graph.worlds[0].constraints[j];
+                !c.differs && c.kind != "encoding"
+            })
+            .collect();
+        if n < 2 || shared.is_empty() {
+            assert!(v.common.is_empty(), "{id}");
+            assert_eq!(v.picture_dot, v.picture_dot_unfolded, "{id}");
+            continue;
+        }
+        assert_eq!(v.common.len(), shared.len(), "{id}");
+        assert!(v.picture_dot.contains("In every world"), "{id}");
+        assert!(!v.picture_dot_unfolded.contains("In every world"), "{id}");
+        // Each shared constraint's words appear once in the folded picture, in every box unfolded.
+        let first = v.words[0][shared[0]].clone();
+        let count = |dot: &str| dot.matches(first.split_whitespace().next().unwrap()).count();
+        assert!(count(&v.picture_dot_unfolded) >= count(&v.picture_dot), "{id}");
+        assert!(v.picture_dot.contains("of every world"), "{id}: the boxes count what they fold");
+    }
+}
+
+#[test]
+fn worlds_after_updates_have_names_for_people() {
+    let v = last_truth("breakfast/case1");
+    for w in &v.graph.worlds {
+        assert!(!w.label.contains(".exec") && !w.label.contains("before_"), "{} → {}", w.name, w.label);
+        assert!(w.label.starts_with(w.name.split('.').next().unwrap()), "{} → {}", w.name, w.label);
+        assert!(v.picture_dot.contains(&format!("tooltip=\"{}\"", w.name)), "the internal name on demand");
+    }
+    let labels: std::collections::HashSet<&str> = v.graph.worlds.iter().map(|w| w.label.as_str()).collect();
+    assert_eq!(labels.len(), v.graph.worlds.len(), "labels tell the worlds apart");
+}
+
+#[test]
+fn an_evaluation_reads_the_formula_and_its_reading_in_words() {
+    let text = include_str!("../domains/models/breakfast_case1.json");
+    let mut m = load_model(text, "breakfast_case1.json").unwrap();
+    let e = evaluate(&mut m, "!in((mug & coffee) | (glass & juice))", vec!["R".into(), "H".into()]).unwrap();
+    assert!(!e.sentence.contains("in(") && !e.sentence.contains('!'), "{}", e.sentence);
+    assert!(e.reading_sentence.starts_with("R believes that H believes that"), "{}", e.reading_sentence);
+    let e = evaluate(&mut m, "B[R] in(drink=coffee)", vec![]).unwrap();
+    assert_eq!(e.sentence, "R believes that the drink is coffee");
+}

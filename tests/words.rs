@@ -48,13 +48,22 @@ fn breakfast_formulas_read_as_sentences() {
         said(&c, &w, "in(drink=coffee) -> B[R] entailed(mug)"),
         "if the drink is coffee, then Robot believes that it follows that the container is the mug"
     );
-    assert_eq!(said(&c, &w, "!sat(mug & juice)"), "it is impossible that the container is the mug and the drink is orange juice");
-    assert_eq!(said(&c, &w, "!(suc -> in(drink=coffee))"), "the task has succeeded, but coffee has not been chosen for the drink");
+    assert_eq!(
+        said(&c, &w, "!sat(mug & juice)"),
+        "it is impossible that the container is the mug and the drink is orange juice"
+    );
+    assert_eq!(
+        said(&c, &w, "!(suc -> in(drink=coffee))"),
+        "the task has succeeded, but coffee has not been chosen for the drink"
+    );
     assert_eq!(
         said(&c, &w, "B[R | in(drink=coffee)] suc"),
         "Robot, supposing that the drink is coffee, believes that the task has succeeded"
     );
-    assert_eq!(said(&c, &w, "!(suc | in(drink=juice))"), "neither the task has succeeded nor the drink is orange juice");
+    assert_eq!(
+        said(&c, &w, "!(suc | in(drink=juice))"),
+        "neither the task has succeeded nor the drink is orange juice"
+    );
     // No machine syntax is left in any of them.
     for f in ["B[R] B[H] !in(C1)", "in(mug & coffee) <-> sat(juice)", "true & !false"] {
         let s = said(&c, &w, f);
@@ -79,10 +88,7 @@ fn questions_are_plain() {
 fn word_puzzle_negated_intents_and_nested_beliefs() {
     let (c, w) = reader("word_puzzle/hat_or_cap");
     assert_eq!(said(&c, &w, "!in(middle=a)"), "A has not been chosen for the middle letter");
-    assert_eq!(
-        said(&c, &w, "B[H] B[R] in(last=t)"),
-        "Human believes that Robot believes that the last letter is T"
-    );
+    assert_eq!(said(&c, &w, "B[H] B[R] in(last=t)"), "Human believes that Robot believes that the last letter is T");
     assert!(said(&c, &w, "in(C1)").starts_with("the clue is 'something you wear on your head'"));
 }
 

@@ -16,7 +16,9 @@ use super::agent::AgentKind;
 use super::simulator::{DecisionRecord, StepRecord};
 use crate::cases::CaseText;
 use crate::kb::Reasoner;
-use crate::logic::{parse_constraint, parse_formula, AgentId, ConstraintId, ConstraintKind, Expr, Formula, Language, TimePointId};
+use crate::logic::{
+    parse_constraint, parse_formula, AgentId, ConstraintId, ConstraintKind, Expr, Formula, Language, TimePointId,
+};
 use crate::model::State;
 use crate::search::{Act, StopReason};
 use serde::Serialize;
@@ -161,7 +163,13 @@ impl StateWords {
     /// Words from the language's own names, for a model file (no case text).
     pub fn plain(language: &Language) -> StateWords {
         let t = plain_text(language);
-        StateWords { constraints: HashMap::new(), agents: t.agents, variables: t.variables, values: t.values, time_points: t.time_points }
+        StateWords {
+            constraints: HashMap::new(),
+            agents: t.agents,
+            variables: t.variables,
+            values: t.values,
+            time_points: t.time_points,
+        }
     }
 
     /// These words as a case's text (names the language has but these lack are the language's).
@@ -209,7 +217,6 @@ pub fn plain_text(language: &Language) -> CaseText {
 }
 
 impl StateWords {
-
     /// The words for a constraint as written, if it has any.
     pub fn constraint(&self, written: &str) -> Option<&str> {
         self.constraints.get(written).map(String::as_str)
@@ -266,7 +273,9 @@ fn time_label<'a>(language: &'a Language, text: &'a CaseText, e: TimePointId) ->
 /// A constraint's expression in words: "the container is the mug and the drink is coffee".
 pub fn expr_sentence(language: &Language, text: &CaseText, e: &Expr) -> String {
     let part = |x: &Expr| match x {
-        Expr::And(_) | Expr::Or(_) | Expr::Implies(..) | Expr::Iff(..) => format!("({})", expr_sentence(language, text, x)),
+        Expr::And(_) | Expr::Or(_) | Expr::Implies(..) | Expr::Iff(..) => {
+            format!("({})", expr_sentence(language, text, x))
+        }
         _ => expr_sentence(language, text, x),
     };
     match e {
@@ -277,11 +286,9 @@ pub fn expr_sentence(language: &Language, text: &CaseText, e: &Expr) -> String {
         }
         Expr::Time(t) => format!("‘{}’ is done", time_label(language, text, *t)),
         Expr::Not(x) => match x.as_ref() {
-            Expr::Assign(v, d) => format!(
-                "the {} is not {}",
-                var_label(text, v.0 as usize),
-                value_label(text, v.0 as usize, *d as usize)
-            ),
+            Expr::Assign(v, d) => {
+                format!("the {} is not {}", var_label(text, v.0 as usize), value_label(text, v.0 as usize, *d as usize))
+            }
             Expr::Time(t) => format!("‘{}’ is not done", time_label(language, text, *t)),
             other => format!("not {}", part(other)),
         },
@@ -358,11 +365,9 @@ pub fn formula_sentence(language: &Language, text: &CaseText, f: &Formula) -> St
         Formula::Not(inner) => negated_sentence(language, text, inner),
         Formula::And(xs) => join(&xs.iter().map(|x| part_sentence(language, text, x, true)).collect::<Vec<_>>(), "and"),
         Formula::Or(xs) => join(&xs.iter().map(|x| part_sentence(language, text, x, false)).collect::<Vec<_>>(), "or"),
-        Formula::Implies(a, b) => format!(
-            "if {}, then {}",
-            part_sentence(language, text, a, true),
-            part_sentence(language, text, b, true)
-        ),
+        Formula::Implies(a, b) => {
+            format!("if {}, then {}", part_sentence(language, text, a, true), part_sentence(language, text, b, true))
+        }
         Formula::Iff(a, b) => format!(
             "{} exactly when {}",
             part_sentence(language, text, a, true),
@@ -404,11 +409,9 @@ fn negated_sentence(language: &Language, text: &CaseText, f: &Formula) -> String
             "none of these holds: {}",
             xs.iter().map(|x| formula_sentence(language, text, x)).collect::<Vec<_>>().join("; ")
         ),
-        Formula::Implies(a, b) => format!(
-            "{}, but {}",
-            part_sentence(language, text, a, true),
-            negated_sentence(language, text, b)
-        ),
+        Formula::Implies(a, b) => {
+            format!("{}, but {}", part_sentence(language, text, a, true), negated_sentence(language, text, b))
+        }
         Formula::Iff(a, b) => format!(
             "it is not so that {} exactly when {}",
             part_sentence(language, text, a, true),
@@ -430,11 +433,9 @@ fn negated_sentence(language: &Language, text: &CaseText, f: &Formula) -> String
 pub fn question_sentence(language: &Language, text: &CaseText, f: &Formula) -> String {
     match f {
         Formula::In(c) => match language.constraint(*c).expr {
-            Expr::Assign(v, d) => format!(
-                "Is the {} {}?",
-                var_label(text, v.0 as usize),
-                value_label(text, v.0 as usize, d as usize)
-            ),
+            Expr::Assign(v, d) => {
+                format!("Is the {} {}?", var_label(text, v.0 as usize), value_label(text, v.0 as usize, d as usize))
+            }
             _ if language.constraint(*c).kind == ConstraintKind::Task => {
                 format!("Is it a rule of the task that {}?", in_sentence(language, text, *c))
             }
@@ -563,7 +564,12 @@ pub fn belief_sentences(language: &Language, text: &CaseText) -> HashMap<String,
 /// A recorded step in plain English; `beliefs` is [`belief_sentences`] of the run.
 /// The actor's own words are said anew ([`act_sentence`]); what follows them
 /// in the record (an answer, a surprise) is kept as it is.
-pub fn step_words(language: &Language, text: &CaseText, beliefs: &HashMap<String, String>, s: &StepRecord) -> StepWords {
+pub fn step_words(
+    language: &Language,
+    text: &CaseText,
+    beliefs: &HashMap<String, String>,
+    s: &StepRecord,
+) -> StepWords {
     let actor = text.agents.iter().position(|a| *a == s.agent).map(|i| AgentId(i as u8));
     let line = match (actor, act_from_text(language, &s.action)) {
         (Some(a), Some(act)) => {
@@ -625,7 +631,9 @@ fn subroutine_sentence(name: &str) -> String {
 
 /// A recorded decision in words: `kind` is the deciding agent's (EPike, Pike or a person).
 pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, kind: AgentKind) -> DecisionWords {
-    let phrase = |machine: &str| act_from_text(language, machine).map_or_else(|| machine.to_string(), |a| act_phrase(language, text, &a));
+    let phrase = |machine: &str| {
+        act_from_text(language, machine).map_or_else(|| machine.to_string(), |a| act_phrase(language, text, &a))
+    };
     let choice = d.action.as_deref().map_or_else(|| "wait".to_string(), phrase);
     let root: Vec<String> = d.root.iter().map(|r| phrase(&r.action)).collect();
     let who = &d.agent;
@@ -647,7 +655,9 @@ pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, 
     if d.iterations == 0 && d.root.is_empty() {
         let reason = match kind {
             AgentKind::Human => format!("{who} is played by a person, who decides on the page."),
-            AgentKind::Pike => format!("{who} runs Pike, which never explains or asks, so it does not go on {label}; it waits."),
+            AgentKind::Pike => {
+                format!("{who} runs Pike, which never explains or asks, so it does not go on {label}; it waits.")
+            }
             AgentKind::Epike => format!("{who} ran no search iteration ({}), so it waits.", stop_sentence(d.stop, 0)),
         };
         let line = format!("{who} waits — {}", lower_first(&reason));
@@ -672,10 +682,9 @@ pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, 
     }
     let line = if d.action.is_none() {
         match (score_of("noop"), others.first()) {
-            (Some(w), Some((i, o))) => format!(
-                "{who} waits — {sub} found waiting best ({:.2}; {} {:.2}).",
-                w.score, root[*i], o.score
-            ),
+            (Some(w), Some((i, o))) => {
+                format!("{who} waits — {sub} found waiting best ({:.2}; {} {:.2}).", w.score, root[*i], o.score)
+            }
             _ => format!("{who} waits — {sub} found nothing better to do."),
         }
     } else {

@@ -378,14 +378,16 @@ mod tests {
         let graph = ModelGraph::new(&m.language, &mut m.reasoner, &m.state);
         let words: Vec<Vec<String>> =
             graph.worlds.iter().map(|w| w.constraints.iter().map(|_| "p & q <b>".to_string()).collect()).collect();
-        let with = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: Some(0), legend: true, common: None });
+        let with =
+            graph.to_dot_with(&DotOptions { words: Some(&words), true_world: Some(0), legend: true, common: None });
         assert!(with.contains("shape=plain"), "{with}");
         assert!(with.contains("the true world"), "{with}");
         assert!(with.contains(&format!("BGCOLOR=\"{DIFFERS_BG}\">* P: p &amp; q &lt;b&gt;</TD>")), "{with}");
         assert!(with.contains("<I>no constraints</I>"), "{with}");
         assert!(with.contains("penwidth=1.5"), "{with}");
         assert!(with.contains("label=\"") && with.contains("labelloc=b"), "the legend is written");
-        let without = graph.to_dot_with(&DotOptions { words: Some(&words), true_world: None, legend: false, common: None });
+        let without =
+            graph.to_dot_with(&DotOptions { words: Some(&words), true_world: None, legend: false, common: None });
         assert!(!without.contains("the true world") && !without.contains("labelloc"), "{without}");
         // The formula picture without its legend keeps an empty label.
         let bare = graph.to_dot_with(&DotOptions { legend: false, ..DotOptions::default() });

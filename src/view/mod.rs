@@ -12,8 +12,8 @@ pub use dot::{agent_colour, escape as dot_escape, html_text, wrap, DotOptions};
 pub use model_graph::{kind_name, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode};
 pub use model_text::{model_text, worlds_text};
 pub use model_view::{
-    evaluate, evaluate_in, formula_truths, model_agents, model_view, world_subplans, Evaluation, FormulaTruth, ModelAgent,
-    ModelView, SubplanList, WorldTruth, MAX_LISTED_SUBPLANS,
+    evaluate, evaluate_in, formula_truths, model_agents, model_view, world_subplans, Evaluation, FormulaTruth,
+    ModelAgent, ModelView, SubplanList, WorldTruth, MAX_LISTED_SUBPLANS,
 };
 pub use perspective::{chain_without_repeats, chain_words, Perspective};
 

@@ -1,0 +1,124 @@
+// The page as course material (src/agents/words.rs, web/page/run-panel.js,
+// web/views/model-view.js): every decision in the transcript, waits
+// included; the Why panel explains the step shown; decision cards in words
+// with the machine form only on demand; a big model opens fitted with the
+// constraints every world shares folded. Screenshots: target/screenshots/words-*.png.
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { missingBuild, screenshot } from "./harness.mjs";
+import { openTestPage } from "./hooks.mjs";
+
+const missing = missingBuild();
+const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
+
+let server;
+let browser;
+let page;
+const problems = [];
+
+before(async () => {
+  if (skip) return;
+  let newPage;
+  ({ server, browser, newPage } = await openTestPage(problems));
+  page = await newPage();
+  await page.setViewportSize({ width: 1400, height: 1000 });
+});
+
+after(async () => {
+  if (browser) await browser.stop();
+  if (server) await server.stop();
+});
+
+async function openPage(query) {
+  await page.goto(server.url + query);
+  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  await page.waitForFunction(() => window.epikePage, null, { timeout: 10000 });
+  await settled();
+}
+
+async function settled() {
+  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 120000 });
+  await page.waitForSelector("#picture svg, #picture .no-picture", { timeout: 60000 });
+}
+
+async function step() {
+  const before = Number(await page.getAttribute("body", "data-position"));
+  await page.click("#step");
+  await page.waitForFunction((b) => Number(document.body.dataset.position) > b, before, { timeout: 60000 });
+  await settled();
+}
+
+test("Case 1: a wait has its line in the transcript, and the Why panel explains the step shown", { skip }, async () => {
+  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&it=300");
+  await step();
+  const waits = await page.$$eval("#transcript .decision-line .words", (ws) => ws.map((w) => w.textContent.trim()));
+  assert.ok(waits.some((w) => /^Robot waits — /.test(w)), `a wait line: ${JSON.stringify(waits)}`);
+  const why = await page.textContent("#decisions");
+  assert.match(why, /Why step 1/);
+  assert.match(why, /Human: brew the coffee/);
+  assert.match(why, /Robot: wait/, "the robot's wait that let the human act is a decision of step 1");
+  assert.doesNotMatch(why, /press Step/, "the panel explains the step shown, not the next one");
+  // Decision cards: words, no machine syntax unless asked.
+  const visible = await page.$$eval("#decisions .decision", (cards) =>
+    cards.map((c) => [...c.querySelectorAll("h4, .reason, td")].map((e) => e.textContent).join(" ")),
+  );
+  for (const v of visible) assert.doesNotMatch(v, /execute e_|\bnoop\b|ask [A-Z] in\(|in\(/, v);
+  assert.equal(await page.isVisible("#decisions details.machine code"), false, "machine form folded");
+  await page.click("#decisions details.machine summary");
+  assert.match(await page.textContent("#decisions details.machine code"), /noop|execute e_/);
+  await screenshot(page, "words-case1-step1");
+  // The end: the Why panel says nothing was left to decide, and why.
+  await page.click("#to-end");
+  await page.waitForSelector("#outcome.success, #outcome.failure, #outcome.hang", { timeout: 60000 });
+  await settled();
+  const end = await page.textContent("#decisions");
+  assert.match(end, /nobody acted/i);
+  assert.match(end, /nothing to decide/);
+  assert.match(end, /Algorithm 1 calls no subroutine/);
+  await screenshot(page, "words-case1-end");
+});
+
+test("Plain English: questions, belief changes and a typed formula in words", { skip }, async () => {
+  await openPage("?case=breakfast/case2&team=epike,epike&seed=0&it=300");
+  await page.click("#to-end");
+  await page.waitForSelector("#outcome.success, #outcome.failure, #outcome.hang", { timeout: 60000 });
+  await settled();
+  const lines = await page.$$eval("#transcript .line", (ls) => ls.map((l) => l.textContent));
+  for (const l of lines) assert.doesNotMatch(l, /Is it so that|it is not settled|it is not the case/, l);
+  await page.fill("[data-part='formula']", "B[R] !in(drink=juice)");
+  await page.click("#evaluate");
+  await page.waitForSelector("[data-part='formula-result'] .sentence", { timeout: 30000 });
+  const said = await page.textContent("[data-part='formula-result'] .sentence");
+  assert.match(said, /believes that orange juice has not been chosen for the drink/, said);
+  await screenshot(page, "words-case2-formula");
+});
+
+test("A big model opens fitted, with the constraints every world shares folded", { skip }, async () => {
+  await openPage("?case=random/v8-d3-o14-c8-diff3-s0&team=epike,epike&seed=0&it=100");
+  const fit = await page.evaluate(() => {
+    const frame = document.querySelector("#picture");
+    const svg = frame.querySelector("svg");
+    if (!svg) return null;
+    const f = frame.getBoundingClientRect();
+    const s = svg.getBoundingClientRect();
+    return { frameW: f.width, frameH: f.height, svgW: s.width, svgH: s.height, left: s.left - f.left };
+  });
+  assert.ok(fit, "a picture");
+  assert.ok(fit.svgW <= fit.frameW + 1 && fit.svgH <= fit.frameH + 1, `the whole picture in the frame: ${JSON.stringify(fit)}`);
+  assert.ok(fit.left >= 0, "nothing cut off on the left");
+  const worlds = await page.$$eval("[data-part='worlds'] .world:not(.common)", (ws) => ws.length);
+  const common = await page.$("[data-part='worlds'] .world.common");
+  if (worlds > 1) {
+    assert.ok(common, "an 'In every world' card");
+    const folded = await page.$$eval("[data-part='worlds'] .world:not(.common) .shared-count", (xs) => xs.length);
+    assert.equal(folded, worlds, "each world counts the shared constraints instead of listing them");
+    await page.click("[data-part='worlds'] .unfold-common");
+    await settled();
+    assert.equal(await page.$$eval("[data-part='worlds'] .world:not(.common) .shared-count", (xs) => xs.length), 0);
+    await page.click("[data-part='worlds'] .unfold-common");
+    await settled();
+  }
+  await screenshot(page, "words-big-model");
+  assert.deepEqual(problems, []);
+});

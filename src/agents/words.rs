@@ -608,15 +608,15 @@ pub struct DecisionWords {
     pub root: Vec<String>,
 }
 
-/// How a search stopped, as a clause ("it ran all 300 iterations").
+/// How long a search ran and why it stopped, as a phrase ("for all 300 iterations").
 fn stop_sentence(stop: Option<StopReason>, iterations: u32) -> String {
     let it = if iterations == 1 { "iteration" } else { "iterations" };
     match stop {
-        Some(StopReason::Iterations) | None => format!("it ran all {iterations} {it}"),
-        Some(StopReason::Deadline) => format!("the time limit stopped it after {iterations} {it}"),
-        Some(StopReason::NodeLimit) => format!("the tree reached its node limit after {iterations} {it}"),
-        Some(StopReason::StorageLimit) => format!("the storage limit stopped it after {iterations} {it}"),
-        Some(StopReason::Exhausted) => format!("every path was explored after {iterations} {it}"),
+        Some(StopReason::Iterations) | None => format!("for all {iterations} {it}"),
+        Some(StopReason::Deadline) => format!("for {iterations} {it}, until the time limit stopped it"),
+        Some(StopReason::NodeLimit) => format!("for {iterations} {it}, until the tree reached its node limit"),
+        Some(StopReason::StorageLimit) => format!("for {iterations} {it}, until the storage limit stopped it"),
+        Some(StopReason::Exhausted) => format!("for {iterations} {it}, until every path was explored"),
     }
 }
 
@@ -658,7 +658,9 @@ pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, 
             AgentKind::Pike => {
                 format!("{who} runs Pike, which never explains or asks, so it does not go on {label}; it waits.")
             }
-            AgentKind::Epike => format!("{who} ran no search iteration ({}), so it waits.", stop_sentence(d.stop, 0)),
+            AgentKind::Epike => {
+                format!("{who} searched {}: too little to choose, so it waits.", stop_sentence(d.stop, 0))
+            }
         };
         let line = format!("{who} waits — {}", lower_first(&reason));
         return DecisionWords { line, choice, subroutine, reason, root };
@@ -668,7 +670,7 @@ pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, 
     let mut others: Vec<(usize, &crate::search::RootAction)> =
         d.root.iter().enumerate().filter(|(_, r)| r.action != chosen).collect();
     others.sort_by(|a, b| b.1.score.total_cmp(&a.1.score).then(b.1.visits.cmp(&a.1.visits)));
-    let mut reason = format!("{who} ran {sub} (Algorithm 1: {label}); {}.", stop_sentence(d.stop, d.iterations));
+    let mut reason = format!("{who} ran {sub} (Algorithm 1: {label}) {}.", stop_sentence(d.stop, d.iterations));
     if let Some(r) = score_of(chosen) {
         let what = if d.action.is_none() { "Waiting".to_string() } else { upper_first(&choice) };
         reason.push_str(&format!(" {what} scored {:.2} over {} visits", r.score, r.visits));

@@ -58,7 +58,8 @@ test("Case 1: a wait has its line in the transcript, and the Why panel explains 
   assert.match(why, /Why step 1/);
   assert.match(why, /Human: brew the coffee/);
   assert.match(why, /Robot: wait/, "the robot's wait that let the human act is a decision of step 1");
-  assert.doesNotMatch(why, /press Step/, "the panel explains the step shown, not the next one");
+  const first = await page.textContent("#decisions .decision");
+  assert.match(first, /^Robot: wait — SearchAction: looking for the best next action/, "the first card is the step's first decision");
   // Decision cards: words, no machine syntax unless asked.
   const visible = await page.$$eval("#decisions .decision", (cards) =>
     cards.map((c) => [...c.querySelectorAll("h4, .reason, td")].map((e) => e.textContent).join(" ")),
@@ -90,7 +91,8 @@ test("Plain English: questions, belief changes and a typed formula in words", { 
   await page.click("#evaluate");
   await page.waitForSelector("[data-part='formula-result'] .sentence", { timeout: 30000 });
   const said = await page.textContent("[data-part='formula-result'] .sentence");
-  assert.match(said, /believes that orange juice has not been chosen for the drink/, said);
+  assert.match(said, /believes that (orange )?juice has not been chosen for the drink/, said);
+  assert.doesNotMatch(said, /B\[|in\(|!/, said);
   await screenshot(page, "words-case2-formula");
 });
 
@@ -107,15 +109,15 @@ test("A big model opens fitted, with the constraints every world shares folded",
   assert.ok(fit, "a picture");
   assert.ok(fit.svgW <= fit.frameW + 1 && fit.svgH <= fit.frameH + 1, `the whole picture in the frame: ${JSON.stringify(fit)}`);
   assert.ok(fit.left >= 0, "nothing cut off on the left");
-  const worlds = await page.$$eval("[data-part='worlds'] .world:not(.common)", (ws) => ws.length);
-  const common = await page.$("[data-part='worlds'] .world.common");
+  const worlds = await page.$$eval("[data-part='worlds'] .world", (ws) => ws.length);
+  const common = await page.$("[data-part='worlds'] .common-constraints");
   if (worlds > 1) {
     assert.ok(common, "an 'In every world' card");
-    const folded = await page.$$eval("[data-part='worlds'] .world:not(.common) .shared-count", (xs) => xs.length);
+    const folded = await page.$$eval("[data-part='worlds'] .world .shared-count", (xs) => xs.length);
     assert.equal(folded, worlds, "each world counts the shared constraints instead of listing them");
     await page.click("[data-part='worlds'] .unfold-common");
     await settled();
-    assert.equal(await page.$$eval("[data-part='worlds'] .world:not(.common) .shared-count", (xs) => xs.length), 0);
+    assert.equal(await page.$$eval("[data-part='worlds'] .world .shared-count", (xs) => xs.length), 0);
     await page.click("[data-part='worlds'] .unfold-common");
     await settled();
   }

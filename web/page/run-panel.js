@@ -235,30 +235,31 @@ function decisionCard(run, i) {
   );
 }
 
-/** The Why panel: the decisions that produced the step shown (and, after the last step, why nobody acted since). */
+/**
+ * The Why panel: the decisions that produced the step shown (the start: none
+ * yet), then those asked for since, which lead to the next step or, after the
+ * last one, say why nobody acted.
+ */
 function renderDecisions() {
   const run = app.run;
   const p = app.position;
   const rec = run.record;
   const parts = [];
   if (p === 0) {
-    const first = run.positions[0] || [];
-    if (run.steps === 0 && first.length) {
-      parts.push(h("p", { class: "hint" }, "Nobody acted at the start:"), ...first.map((i) => decisionCard(run, i)));
-    } else {
-      parts.push(h("p", { class: "hint" }, run.steps ? "At the start nobody has acted yet. Go to step 1 to see why it happened." : "At the start nobody has acted yet: press Step to see the first decision."));
-    }
+    parts.push(h("p", { class: "hint" }, "At the start nobody has acted yet."));
   } else {
     const step = rec.steps[p - 1];
-    parts.push(h("p", { class: "why-step" }, `Why step ${p} (${stepLine(run, p - 1)}):`));
+    parts.push(h("p", { class: "why-step" }, `Why step ${p}: ${stepLine(run, p - 1)}`));
     if (!step.decisions.length) parts.push(h("p", { class: "hint" }, `Step ${p} was a person's move: nothing was searched for it.`));
     parts.push(...step.decisions.map((i) => decisionCard(run, i)));
-    const after = p === run.steps ? run.positions[p] || [] : [];
-    if (after.length) {
-      parts.push(h("p", { class: "why-step" }, run.done ? `After step ${p} nobody acted, so the run ended:` : `After step ${p}:`), ...after.map((i) => decisionCard(run, i)));
-    } else if (p === run.steps && !run.done && !isPersonTurn(run)) {
-      parts.push(h("p", { class: "hint" }, "Nobody has been asked about the next step yet: press Step."));
-    }
+  }
+  const next = run.positions[p] || [];
+  if (next.length) {
+    const end = p === run.steps;
+    const title = end && run.done ? (p ? `After step ${p} nobody acted, so the run ended:` : "Nobody acted, so the run ended:") : end ? "Since then:" : `Then, for step ${p + 1}:`;
+    parts.push(h("p", { class: "why-step" }, title), ...next.map((i) => decisionCard(run, i)));
+  } else if (p === run.steps && !run.done && !isPersonTurn(run)) {
+    parts.push(h("p", { class: "hint" }, "Nobody has been asked about the next step yet: press Step."));
   }
   $("decisions").replaceChildren(...parts);
 }

@@ -327,7 +327,7 @@ export class ModelView {
     const shared = common.length
       ? h(
           "article",
-          { class: "world common", dataset: { common: String(common.length) } },
+          { class: "common-constraints", dataset: { common: String(common.length) } },
           h("h4", {}, `In every world (${common.length} constraint${common.length === 1 ? "" : "s"}) `, toggle),
           fold ? h("ul", { class: "kb" }, common.map((c) => h("li", {}, c))) : h("p", { class: "hint" }, "Listed in each world below."),
         )

@@ -107,24 +107,83 @@ pub(crate) fn uncut<T>(answer: Option<T>) -> T {
 }
 
 /// Formulas a model's table of extensions first has room for.
-const FORMULAS_PER_MODEL: usize = 14;
+const FORMULAS_PER_MODEL: usize = 28;
+
+/// Formula ids below this are found in a model's table through a list
+/// indexed by id (4 bytes an id up to the largest one the model met); the
+/// rarer larger ones through a hash map, so that a model's index stays small
+/// however many formulas the table interns.
+const DENSE_IDS: usize = 2048;
+
+/// What is known of the formulas on one model slot: the entries in the order
+/// first recorded, and where each formula's entry is.
+#[derive(Default)]
+struct ModelMemo {
+    /// `at[id]`: 1 + the position in `entries` of formula `id`, 0 for none
+    /// (ids below [`DENSE_IDS`]).
+    at: Vec<u32>,
+    /// The positions of the formulas with larger ids.
+    far: FastMap<FormulaId, u32>,
+    entries: Vec<Partial>,
+}
+
+impl ModelMemo {
+    /// The position of `id`'s entry, if any.
+    #[inline]
+    fn position(&self, id: FormulaId) -> Option<usize> {
+        let i = id.0 as usize;
+        if i < DENSE_IDS {
+            match self.at.get(i) {
+                Some(&k) if k != 0 => Some(k as usize - 1),
+                _ => None,
+            }
+        } else {
+            self.far.get(&id).map(|&k| k as usize)
+        }
+    }
+
+    /// A new entry for `id` (which has none), at the returned position.
+    fn push(&mut self, id: FormulaId, entry: Partial) -> usize {
+        if self.entries.capacity() == 0 {
+            // A model's table is rarely small: start it at a size that saves
+            // the first few doublings (each a copy and an allocation).
+            self.entries.reserve(FORMULAS_PER_MODEL);
+        }
+        let k = self.entries.len();
+        self.entries.push(entry);
+        let i = id.0 as usize;
+        if i < DENSE_IDS {
+            if self.at.len() <= i {
+                self.at.resize(i + 1, 0);
+            }
+            self.at[i] = k as u32 + 1;
+        } else {
+            self.far.insert(id, k as u32);
+        }
+        k
+    }
+}
 
 /// Extensions remembered per (model slot, interned formula): the memo that
 /// [`extension_by_id`] and [`holds_on_by_id`] fill, one per set of models
 /// sharing a [`FormulaTable`]. One small table per model slot, so that a
 /// model's extensions sit together (a single table over every model and
-/// formula misses the processor's caches).
+/// formula misses the processor's caches); inside it a formula is found by
+/// its id without hashing (`docs/algorithm.md`, "Performance Optimization —
+/// the workspace").
 #[derive(Default)]
 pub struct ExtensionMemo {
-    per_model: Vec<FastMap<FormulaId, Partial>>,
+    per_model: Vec<ModelMemo>,
     /// An estimate of the bytes of the entries ([`ExtensionMemo::stored`]).
     stored: usize,
 }
 
 impl ExtensionMemo {
     /// What is known of `(slot, formula)`.
+    #[inline]
     pub fn get(&self, key: &(u32, FormulaId)) -> Option<&Partial> {
-        self.per_model.get(key.0 as usize).and_then(|m| m.get(&key.1))
+        let m = self.per_model.get(key.0 as usize)?;
+        m.position(key.1).map(|k| &m.entries[k])
     }
 
     /// The complete extension of `(slot, formula)`, if known at every world.
@@ -143,19 +202,17 @@ impl ExtensionMemo {
     fn record(&mut self, key: (u32, FormulaId), n: usize, at: &WorldSet, holds: &WorldSet) -> &Partial {
         let i = key.0 as usize;
         if i >= self.per_model.len() {
-            self.per_model.resize_with(i + 1, FastMap::default);
+            self.per_model.resize_with(i + 1, ModelMemo::default);
         }
-        let map = &mut self.per_model[i];
-        if map.capacity() == 0 {
-            // A model's table is rarely small: start it at a size that saves
-            // the first few doublings (each a rehash and an allocation).
-            map.reserve(FORMULAS_PER_MODEL);
-        }
-        let stored = &mut self.stored;
-        let p = map.entry(key.1).or_insert_with(|| {
-            *stored += 96 + n.div_ceil(4);
-            Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) }
-        });
+        let m = &mut self.per_model[i];
+        let k = match m.position(key.1) {
+            Some(k) => k,
+            None => {
+                self.stored += 96 + n.div_ceil(4);
+                m.push(key.1, Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) })
+            }
+        };
+        let p = &mut m.entries[k];
         p.known.or_with(at);
         p.value.or_with(holds);
         p
@@ -404,7 +461,11 @@ impl Eval<'_> {
         }
         let order = self.model.order();
         let (class, rank) = (order.classes_of(a), order.ranks_of(a));
-        let classes = order.class_count(a);
+        // Classes are numbered densely from 0 by first world
+        // (`Plausibility`), so there are at most as many as worlds: sets and
+        // tables of classes are sized by the worlds, which spares counting
+        // the classes (a pass over the worlds) at every belief.
+        let classes = n;
         let mut asked = WorldSet::empty(classes);
         for w in at.iter() {
             asked.insert(class[w] as usize);
@@ -476,5 +537,55 @@ impl State {
         let mut truth = Truth::new(self.model());
         let ext = truth.extension_ref(language, reasoner, f);
         self.designated().iter().all(|&w| ext.contains(w))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    #[test]
+    fn the_memo_keeps_what_a_map_of_every_recording_keeps_for_small_and_large_ids() {
+        let n = 5;
+        let mut memo = ExtensionMemo::default();
+        let mut want: HashMap<(u32, u32), (Vec<bool>, Vec<bool>)> = HashMap::new();
+        let mut entries = 0;
+        // Ids below and above the dense range, slots out of order, a formula recorded twice.
+        let ids = [3, DENSE_IDS as u32 + 7, 0, 40, DENSE_IDS as u32 - 1, 3, DENSE_IDS as u32 + 7, 900];
+        for (step, &id) in ids.iter().enumerate() {
+            for slot in [2u32, 0, 5] {
+                let (mut at, mut holds) = (WorldSet::empty(n), WorldSet::empty(n));
+                for w in 0..n {
+                    if (w + step + slot as usize) % 3 != 0 {
+                        at.insert(w);
+                        if (w * 7 + id as usize + step) % 2 == 0 {
+                            holds.insert(w);
+                        }
+                    }
+                }
+                let e = want.entry((slot, id)).or_insert_with(|| {
+                    entries += 1;
+                    (vec![false; n], vec![false; n])
+                });
+                for w in 0..n {
+                    e.0[w] |= at.contains(w);
+                    e.1[w] |= holds.contains(w);
+                }
+                let p = memo.record((slot, FormulaId(id)), n, &at, &holds);
+                assert_eq!((0..n).map(|w| p.covers_world(w)).collect::<Vec<_>>(), e.0);
+            }
+        }
+        for slot in 0..7u32 {
+            for id in [0, 1, 3, 40, 900, DENSE_IDS as u32 - 1, DENSE_IDS as u32, DENSE_IDS as u32 + 7] {
+                let got = memo.get(&(slot, FormulaId(id))).map(|p| {
+                    let known: Vec<bool> = (0..n).map(|w| p.covers_world(w)).collect();
+                    let value: Vec<bool> = (0..n).map(|w| p.value().contains(w)).collect();
+                    (known, value)
+                });
+                assert_eq!(got.as_ref(), want.get(&(slot, id)), "slot {slot}, formula {id}");
+            }
+        }
+        assert_eq!(memo.stored(), entries * (96 + n.div_ceil(4)));
     }
 }

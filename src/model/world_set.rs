@@ -22,6 +22,10 @@ pub struct WorldSet {
 
 impl PartialEq for WorldSet {
     fn eq(&self, other: &Self) -> bool {
+        if let (Bits::Inline(a), Bits::Inline(b)) = (&self.bits, &other.bits) {
+            // The words past the length are zero in both.
+            return self.len == other.len && a == b;
+        }
         self.len == other.len && self.words() == other.words()
     }
 }
@@ -92,8 +96,9 @@ impl WorldSet {
     }
 
     /// Is world `i` in the set?
+    #[inline]
     pub fn contains(&self, i: usize) -> bool {
-        i < self.len && self.words()[i / 64] >> (i % 64) & 1 == 1
+        i < self.len && self.raw()[i / 64] >> (i % 64) & 1 == 1
     }
 
     /// The complement.
@@ -116,15 +121,22 @@ impl WorldSet {
     }
 
     /// Remove the worlds of `other` (in place).
+    #[inline]
     pub fn minus_with(&mut self, other: &Self) {
+        if let Some((a, b)) = self.inline_pair(other) {
+            a[0] &= !b[0];
+            a[1] &= !b[1];
+            return;
+        }
         for (a, b) in self.words_mut().iter_mut().zip(other.words()) {
             *a &= !b;
         }
     }
 
     /// Is the set empty?
+    #[inline]
     pub fn is_empty(&self) -> bool {
-        self.words().iter().all(|&w| w == 0)
+        self.raw().iter().all(|&w| w == 0)
     }
 
     /// Intersection.
@@ -135,7 +147,13 @@ impl WorldSet {
     }
 
     /// Intersect with `other` in place.
+    #[inline]
     pub fn and_with(&mut self, other: &Self) {
+        if let Some((a, b)) = self.inline_pair(other) {
+            a[0] &= b[0];
+            a[1] &= b[1];
+            return;
+        }
         for (a, b) in self.words_mut().iter_mut().zip(other.words()) {
             *a &= b;
         }
@@ -149,35 +167,91 @@ impl WorldSet {
     }
 
     /// Unite with `other` in place.
+    #[inline]
     pub fn or_with(&mut self, other: &Self) {
+        if let Some((a, b)) = self.inline_pair(other) {
+            a[0] |= b[0];
+            a[1] |= b[1];
+            return;
+        }
         for (a, b) in self.words_mut().iter_mut().zip(other.words()) {
             *a |= b;
         }
     }
 
     /// The members in increasing order.
-    pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
-        self.words().iter().enumerate().flat_map(|(i, &word)| {
-            let mut w = word;
-            std::iter::from_fn(move || {
-                if w == 0 {
-                    return None;
-                }
-                let bit = w.trailing_zeros() as usize;
-                w &= w - 1;
-                Some(i * 64 + bit)
-            })
-        })
+    #[inline]
+    pub fn iter(&self) -> Members<'_> {
+        let words = self.raw();
+        Members { word: words.first().copied().unwrap_or(0), base: 0, rest: words.get(1..).unwrap_or(&[]) }
     }
 
     /// Is every member of `self` in `other`?
+    #[inline]
     pub fn is_subset(&self, other: &Self) -> bool {
+        if let (Bits::Inline(a), Bits::Inline(b)) = (&self.bits, &other.bits) {
+            if self.len == other.len {
+                return (a[0] & !b[0]) | (a[1] & !b[1]) == 0;
+            }
+        }
         self.words().iter().zip(other.words()).all(|(a, b)| a & !b == 0)
     }
 
     /// Number of members.
     pub fn count(&self) -> usize {
-        self.words().iter().map(|b| b.count_ones() as usize).sum()
+        self.raw().iter().map(|b| b.count_ones() as usize).sum()
+    }
+
+    /// Every word, for an inline set the words past its length included
+    /// (which are always zero: no operation sets a bit at or past `len`).
+    #[inline]
+    fn raw(&self) -> &[u64] {
+        match &self.bits {
+            Bits::Inline(a) => a,
+            Bits::Heap(v) => v,
+        }
+    }
+
+    /// Both sets' inline words when both are inline over the same number
+    /// of worlds: an operation may then combine all the words at once,
+    /// which gives what combining the words in use gives, as the words past
+    /// the length are zero in both.
+    #[inline]
+    fn inline_pair<'s>(
+        &'s mut self,
+        other: &'s Self,
+    ) -> Option<(&'s mut [u64; INLINE_WORDS], &'s [u64; INLINE_WORDS])> {
+        match (&mut self.bits, &other.bits) {
+            (Bits::Inline(a), Bits::Inline(b)) if self.len == other.len => Some((a, b)),
+            _ => None,
+        }
+    }
+}
+
+/// The members of a [`WorldSet`] in increasing order.
+pub struct Members<'a> {
+    /// The bits of the current word not yet returned.
+    word: u64,
+    /// The index of the current word's bit 0.
+    base: usize,
+    /// The words after the current one.
+    rest: &'a [u64],
+}
+
+impl Iterator for Members<'_> {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        while self.word == 0 {
+            let (&next, rest) = self.rest.split_first()?;
+            self.word = next;
+            self.rest = rest;
+            self.base += 64;
+        }
+        let bit = self.word.trailing_zeros() as usize;
+        self.word &= self.word - 1;
+        Some(self.base + bit)
     }
 }
 
@@ -206,6 +280,44 @@ mod tests {
             assert!(s.is_subset(&WorldSet::full(len)));
             assert_eq!(WorldSet::full(len).count(), len);
             assert!(!s.contains(len));
+        }
+    }
+
+    /// A set over `len` worlds from a seeded pseudo-random pattern, with
+    /// its members as booleans.
+    fn patterned(len: usize, seed: usize) -> (WorldSet, Vec<bool>) {
+        let members: Vec<bool> = (0..len).map(|i| (i * (seed * 2 + 3) + seed) % 7 < 3).collect();
+        let mut s = WorldSet::empty(len);
+        for (i, _) in members.iter().enumerate().filter(|(_, &m)| m) {
+            s.insert(i);
+        }
+        (s, members)
+    }
+
+    #[test]
+    fn operations_agree_with_vectors_of_booleans_inline_and_on_the_heap() {
+        for len in [0, 1, 2, 63, 64, 65, 100, 127, 128, 129, 200, 300] {
+            for (i, j) in [(0, 1), (2, 5), (3, 3), (4, 0)] {
+                let ((a, va), (b, vb)) = (patterned(len, i), patterned(len, j));
+                let of = |v: Vec<bool>| -> Vec<usize> { (0..len).filter(|&k| v[k]).collect() };
+                let zip = |f: fn(bool, bool) -> bool| -> Vec<bool> { (0..len).map(|k| f(va[k], vb[k])).collect() };
+                let mut x = a.clone();
+                x.and_with(&b);
+                assert_eq!(x.iter().collect::<Vec<_>>(), of(zip(|p, q| p && q)), "and, len {len}");
+                let mut x = a.clone();
+                x.or_with(&b);
+                assert_eq!(x.iter().collect::<Vec<_>>(), of(zip(|p, q| p || q)), "or, len {len}");
+                let mut x = a.clone();
+                x.minus_with(&b);
+                assert_eq!(x.iter().collect::<Vec<_>>(), of(zip(|p, q| p && !q)), "minus, len {len}");
+                assert_eq!(x.is_empty(), (0..len).all(|k| !(va[k] && !vb[k])), "empty, len {len}");
+                assert_eq!(a.is_subset(&b), (0..len).all(|k| !va[k] || vb[k]), "subset, len {len}");
+                assert_eq!(a == b, va == vb, "equal, len {len}");
+                assert_eq!(a.count(), va.iter().filter(|&&m| m).count(), "count, len {len}");
+                for k in 0..len + 2 {
+                    assert_eq!(a.contains(k), k < len && va[k], "contains {k}, len {len}");
+                }
+            }
         }
     }
 }

@@ -310,13 +310,12 @@ mod tests {
                 let mut x = a.clone();
                 x.minus_with(&b);
                 assert_eq!(x.iter().collect::<Vec<_>>(), of(zip(|p, q| p && !q)), "minus, len {len}");
-                assert_eq!(x.is_empty(), (0..len).all(|k| !(va[k] && !vb[k])), "empty, len {len}");
+                assert_eq!(x.is_empty(), (0..len).all(|k| !va[k] || vb[k]), "empty, len {len}");
                 assert_eq!(a.is_subset(&b), (0..len).all(|k| !va[k] || vb[k]), "subset, len {len}");
                 assert_eq!(a == b, va == vb, "equal, len {len}");
                 assert_eq!(a.count(), va.iter().filter(|&&m| m).count(), "count, len {len}");
-                for k in 0..len + 2 {
-                    assert_eq!(a.contains(k), k < len && va[k], "contains {k}, len {len}");
-                }
+                let members: Vec<usize> = (0..len + 2).filter(|&k| a.contains(k)).collect();
+                assert_eq!(members, of(va.clone()), "contains, len {len}");
             }
         }
     }

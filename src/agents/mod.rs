@@ -30,4 +30,7 @@ pub use simulator::{
     run_team, Advance, BeliefChange, DecisionRecord, Outcome, RunOptions, RunRecord, Simulation, StepRecord,
     StepStates, DEFAULT_MAX_STEPS, MAX_PATIENCE, MAX_STEPS,
 };
-pub use words::{act_words, constraint_words, formula_words, people_words, world_words, StateWords};
+pub use words::{
+    act_phrase, act_sentence, act_words, constraint_words, decision_words, formula_sentence, formula_words, people_words,
+    question_sentence, step_words, world_label, world_words, DecisionWords, StateWords, StepWords,
+};

@@ -7,7 +7,7 @@ use super::words::StateWords;
 use crate::error::Result;
 use crate::files::{load_model, LoadedModel};
 use crate::view::{
-    evaluate, formula_truths, model_agents, model_view, world_subplans, Evaluation, FormulaTruth, ModelAgent,
+    evaluate_in, formula_truths, model_agents, model_view, world_subplans, Evaluation, FormulaTruth, ModelAgent,
     ModelView, SubplanList,
 };
 use serde::Serialize;
@@ -55,9 +55,9 @@ impl OpenModel {
         model_view(&mut self.model, chain, self.words.as_ref(), self.true_world)
     }
 
-    /// A formula typed by a person, evaluated from a perspective.
+    /// A formula typed by a person, evaluated from a perspective (its sentences in the state's words).
     pub fn evaluate(&mut self, formula: &str, chain: Vec<String>) -> Result<Evaluation> {
-        evaluate(&mut self.model, formula, chain)
+        evaluate_in(&mut self.model, formula, chain, self.words.as_ref())
     }
 
     /// The feasible subplans of world `world`'s KB.

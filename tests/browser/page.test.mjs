@@ -140,7 +140,7 @@ test("Breakfast Case 1: EPike waits for the drink, fetches the matching containe
   await page.click("#transcript .line[data-step='0'] .goto");
   await settled();
   const first = await page.textContent("#decisions .decision");
-  assert.match(first, /Robot: looking for the best next action/);
+  assert.match(first, /Robot: wait — SearchAction: looking for the best next action/);
   assert.match(first, /→ wait|→ noop/);
   await screenshot(page, "02-case1-epike-waits");
   await page.click("#to-end");
@@ -155,7 +155,7 @@ test("Case 1 with the container first: EPike explains C1, and succeeds", { skip 
   await runToEnd();
   const lines = await transcript();
   assert.match(lines[1], /^Robot: The mug has to go with the coffee and the glass has to go with the orange juice\./, lines.join(" | "));
-  assert.match(await page.textContent("#transcript .line[data-step='1'] .changes"), /Human now believes: The mug has to go with the coffee/);
+  assert.match(await page.textContent("#transcript .line[data-step='1'] .changes"), /Human now believes that the mug has to go with the coffee/);
   assert.match(await page.textContent("#outcome"), /Success/);
   await screenshot(page, "04-container-first-explains");
   assert.deepEqual(takeProblems(), []);
@@ -457,7 +457,7 @@ test("me as the human: the page offers my actions; the robot answers them", { sk
   await page.waitForFunction(() => document.body.dataset.status !== "needs_answer" || document.querySelector("#transcript").textContent.includes("Human: No."));
   await settled();
   const asked = await transcript();
-  assert.ok(asked.some((l) => /Robot \(to Human\): Is it so that the drink is orange juice\? Human: No\./.test(l)), asked.join(" | "));
+  assert.ok(asked.some((l) => /Robot \(to Human\): Is the drink orange juice\? Human: No\./.test(l)), asked.join(" | "));
   assert.deepEqual(takeProblems(), []);
 });
 

@@ -38,7 +38,7 @@ fn assert_holds(case: &mut Case, s: &State, text: &str) {
 }
 
 fn agent(case: &Case, name: &str) -> usize {
-    case.language.agent(name).unwrap().0 as usize
+    case.language.agent(name).unwrap().index()
 }
 
 /// The task constraints and intents of world `w`'s KB, by name or text.
@@ -327,7 +327,7 @@ fn pieces(lang: &mut Language) -> Vec<BeliefPiece> {
     let c2 = lang.constraint_by_name("C2").unwrap();
     let x = lang.vocabulary().variable_id("x").unwrap();
     let ids: Vec<_> = (0..3).map(|d| lang.intern(&Expr::Assign(x, d), ConstraintKind::Intent).unwrap()).collect();
-    let (r, h, o) = (AgentId(0), AgentId(1), AgentId(2));
+    let (r, h, o) = (AgentId::new(0), AgentId::new(1), AgentId::new(2));
     let private =
         |constraint, present, knowers: Vec<AgentId>, others, think, distrust: Vec<AgentId>| BeliefPiece::Private {
             constraint,
@@ -421,7 +421,8 @@ fn product_beyond_the_world_limit_is_an_error() {
     let x = voc.add_variable("x", &["a", "b", "c", "d", "e", "f", "g", "h"]).unwrap();
     let mut lang = Language::new(voc, &["R", "H"]).unwrap();
     let ids: Vec<_> = (0..8).map(|d| lang.intern(&Expr::Assign(x, d), ConstraintKind::Intent).unwrap()).collect();
-    let choice = BeliefPiece::Choice { candidates: ids, chosen: 0, choosers: vec![AgentId(1)], others_believe: None };
+    let choice =
+        BeliefPiece::Choice { candidates: ids, chosen: 0, choosers: vec![AgentId::new(1)], others_believe: None };
     let local = choice.local_model(2).unwrap();
     assert!(product(2, &vec![local.clone(); 4]).is_ok(), "8^4 = 4096 worlds is the limit");
     let e = product(2, &vec![local; 5]).unwrap_err();
@@ -701,7 +702,7 @@ fn markup_in_labels_is_kept_as_text() {
     assert_eq!(case.language.constraint(c1).label.as_deref(), Some(script));
     assert_eq!(case.description[0], script);
     let drink = case.language.vocabulary().variable_id("drink").unwrap();
-    assert_eq!(case.text.values[drink.0 as usize][0], script);
+    assert_eq!(case.text.values[drink.index()][0], script);
     // The transcript's words carry it unchanged (escaping is the renderer's job).
     let words = act_words(&case.language, &case.text, r, &Act::Execute(e_mug));
     assert_eq!(words, format!("{script}: {script} pick up the mug."));

@@ -660,7 +660,7 @@ fn readme_complete_example_expands_as_the_readme_says() {
     assert_eq!(task_kb(&case, "w4"), set(&["drink=juice"]));
     let [w1, w2, w3, w4] = ["w1", "w2", "w3", "w4"].map(|n| m.world(n).unwrap());
     assert_eq!(case.initial.designated(), [w2]);
-    let (r, h) = (case.language.agent("R").unwrap().0 as usize, case.language.agent("H").unwrap().0 as usize);
+    let (r, h) = (case.language.agent("R").unwrap().index(), case.language.agent("H").unwrap().index());
     let o = m.order();
     let classes = |a: usize| {
         let mut cs: Vec<Vec<usize>> = Vec::new();

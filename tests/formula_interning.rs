@@ -90,7 +90,7 @@ fn truth_by_id_with_one_memo_for_many_models_matches_the_paper_semantics() {
 #[test]
 fn workspace_truth_by_formula_and_by_id_matches_the_paper_semantics() {
     let (mut lang, pool, atoms) = setup();
-    let owners = vec![AgentId(0), AgentId(1), AgentId(0), AgentId(1)];
+    let owners = vec![AgentId::new(0), AgentId::new(1), AgentId::new(0), AgentId::new(1)];
     let library = PlanLibrary::new(&mut lang, owners, vec![]).unwrap();
     let reasoner = Reasoner::new(&lang);
     let mut ws = Workspace::new(lang, reasoner, library).unwrap();

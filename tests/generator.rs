@@ -82,13 +82,13 @@ fn generator_steps_alternate_and_orderings_join_consecutive_steps() {
     let case = t.load().unwrap();
     let voc = case.language.vocabulary();
     for (e, tp) in voc.time_points().iter().enumerate() {
-        let step = tp.guard[0].0 .0;
-        let owner = case.library.owner(epike::logic::TimePointId(e as u32));
-        assert_eq!(owner.0 as u32, step % 2, "{}", tp.name);
+        let step = tp.guard[0].0.index() as u32;
+        let owner = case.library.owner(epike::logic::TimePointId::new(e as u32));
+        assert_eq!(owner.index() as u32, step % 2, "{}", tp.name);
     }
     for o in case.library.orderings() {
-        let before = voc.time_point(o.before).guard[0].0 .0;
-        let after = voc.time_point(o.after).guard[0].0 .0;
+        let before = voc.time_point(o.before).guard[0].0.index() as u32;
+        let after = voc.time_point(o.after).guard[0].0.index() as u32;
         assert_eq!(after, before + 1);
     }
 }

@@ -61,9 +61,9 @@ fn check_case(rng: &mut StdRng, lang: &mut Language, reasoner: &mut Reasoner, ta
     }
     for e in 0..lang.vocabulary().time_points().len() {
         let executed = table.executed(&kb, e);
-        let q = Query::Executed(TimePointId(e as u32));
+        let q = Query::Executed(TimePointId::new(e as u32));
         assert_eq!(ask_twice(reasoner, lang, case.kb, q), executed, "executed e{e} in {what}");
-        assert_eq!(reasoner.executed(lang, case.kb, TimePointId(e as u32)), executed);
+        assert_eq!(reasoner.executed(lang, case.kb, TimePointId::new(e as u32)), executed);
     }
     let success = table.success(&kb);
     assert_eq!(ask_twice(reasoner, lang, case.kb, Query::Success), success, "suc in {what}");

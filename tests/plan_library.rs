@@ -10,17 +10,17 @@ use rand::{RngExt, SeedableRng};
 /// Is the graph of the orderings active under `g` acyclic? (Kahn's algorithm.)
 fn acyclic(n: usize, orderings: &[OrderingConstraint], g: &[u32]) -> bool {
     let active: Vec<&OrderingConstraint> =
-        orderings.iter().filter(|o| o.guard.iter().all(|&(v, d)| g[v.0 as usize] == d)).collect();
+        orderings.iter().filter(|o| o.guard.iter().all(|&(v, d)| g[v.index()] == d)).collect();
     let mut indegree = vec![0; n];
     for o in &active {
-        indegree[o.after.0 as usize] += 1;
+        indegree[o.after.index()] += 1;
     }
     let mut ready: Vec<usize> = (0..n).filter(|&i| indegree[i] == 0).collect();
     let mut seen = 0;
     while let Some(i) = ready.pop() {
         seen += 1;
-        for o in active.iter().filter(|o| o.before.0 as usize == i) {
-            let j = o.after.0 as usize;
+        for o in active.iter().filter(|o| o.before.index() == i) {
+            let j = o.after.index();
             indegree[j] -= 1;
             if indegree[j] == 0 {
                 ready.push(j);
@@ -56,7 +56,7 @@ fn nogoods_forbid_exactly_the_cyclic_subplans() {
             // A guard of zero or one assignment.
             let guard: Vec<(VarId, u32)> = if rng.random_bool(0.6) {
                 let v = rng.random_range(0..nv);
-                vec![(VarId(v as u32), rng.random_range(0..domains[v] as u32))]
+                vec![(VarId::new(v as u32), rng.random_range(0..domains[v] as u32))]
             } else {
                 vec![]
             };
@@ -74,7 +74,7 @@ fn nogoods_forbid_exactly_the_cyclic_subplans() {
             let mut guard = [guards[a].clone(), guards[b].clone()].concat();
             if rng.random_bool(0.5) {
                 let v = rng.random_range(0..nv);
-                guard.push((VarId(v as u32), rng.random_range(0..domains[v] as u32)));
+                guard.push((VarId::new(v as u32), rng.random_range(0..domains[v] as u32)));
             }
             guard.sort();
             guard.dedup();
@@ -82,10 +82,14 @@ fn nogoods_forbid_exactly_the_cyclic_subplans() {
             if conflict {
                 continue;
             }
-            orderings.push(OrderingConstraint { before: TimePointId(a as u32), after: TimePointId(b as u32), guard });
+            orderings.push(OrderingConstraint {
+                before: TimePointId::new(a as u32),
+                after: TimePointId::new(b as u32),
+                guard,
+            });
         }
         let mut lang = Language::new(voc, &["P", "Q"]).unwrap();
-        let owners = (0..ne).map(|i| AgentId((i % 2) as u8)).collect();
+        let owners = (0..ne).map(|i| AgentId::new((i % 2) as u8)).collect();
         let lib = PlanLibrary::new(&mut lang, owners, orderings.clone()).unwrap();
         let mut reasoner = Reasoner::new(&lang);
         let kb = reasoner.kb(lib.encoding().iter().copied());
@@ -110,8 +114,9 @@ fn breakfast() -> Language {
 #[test]
 fn an_ordering_guard_must_imply_both_time_points_guards() {
     let mut lang = breakfast();
-    let owners = vec![AgentId(0), AgentId(0), AgentId(1), AgentId(1)];
-    let bad = OrderingConstraint { before: TimePointId(0), after: TimePointId(2), guard: vec![(VarId(0), 0)] };
+    let owners = vec![AgentId::new(0), AgentId::new(0), AgentId::new(1), AgentId::new(1)];
+    let bad =
+        OrderingConstraint { before: TimePointId::new(0), after: TimePointId::new(2), guard: vec![(VarId::new(0), 0)] };
     let err = PlanLibrary::new(&mut lang, owners.clone(), vec![bad]).unwrap_err();
     assert_eq!(err.location, "orderings[0]");
     assert!(err.to_string().contains("lacks drink=coffee"), "{err}");
@@ -122,7 +127,7 @@ fn an_ordering_guard_must_imply_both_time_points_guards() {
 #[test]
 fn breakfast_encoding_keeps_every_subplan_and_the_guards_bind_execution() {
     let mut lang = breakfast();
-    let owners = vec![AgentId(0), AgentId(0), AgentId(1), AgentId(1)];
+    let owners = vec![AgentId::new(0), AgentId::new(0), AgentId::new(1), AgentId::new(1)];
     let lib = PlanLibrary::new(&mut lang, owners, vec![]).unwrap();
     assert_eq!(lib.encoding().len(), 4);
     assert_eq!(lib.nogood_count(), 0);
@@ -130,7 +135,7 @@ fn breakfast_encoding_keeps_every_subplan_and_the_guards_bind_execution() {
     let kb = r.kb(lib.encoding().iter().copied());
     assert_eq!(feasible_subplans(&lang, &mut r, kb).unwrap().len(), 4);
     // Executing e_mug leaves only the subplans with the mug.
-    let mug = lang.intern(&Expr::Time(TimePointId(0)), epike::logic::ConstraintKind::Execution).unwrap();
+    let mug = lang.intern(&Expr::Time(TimePointId::new(0)), epike::logic::ConstraintKind::Execution).unwrap();
     let kb = r.edit(kb, mug, true);
     assert_eq!(feasible_subplans(&lang, &mut r, kb).unwrap(), vec![vec![0, 0], vec![0, 1]]);
 }

@@ -33,7 +33,7 @@ fn edges(ws: &mut Workspace, tree: &Tree) -> Vec<(bool, bool)> {
         if n.kind != NodeKind::Decision {
             continue;
         }
-        let agent = n.agent.unwrap().0 as usize;
+        let agent = n.agent.unwrap().index();
         let same = subjective_state(ws, n.state, agent) == n.state;
         for e in &n.actions {
             let shared = e.subjective == e.objective;

@@ -323,7 +323,7 @@ fn execution_adds_the_time_point_and_the_unmet_ordering_guards() {
         } else {
             Vec::new()
         };
-        let agent = AgentId(rng.random_range(0..AGENTS as u8));
+        let agent = AgentId::new(rng.random_range(0..AGENTS as u8));
         let act = actions::execution(&mut s.b.lang, agent, e, &preds).unwrap();
         assert_eq!(act.events().len(), 1 << preds.len());
         let lang = &s.b.lang;
@@ -416,7 +416,7 @@ fn random_explainable(rng: &mut StdRng, pool: &[ConstraintId], depth: usize) -> 
     if rng.random_bool(0.4) {
         sub.not()
     } else {
-        sub.believed_by(AgentId(rng.random_range(0..AGENTS as u8)))
+        sub.believed_by(AgentId::new(rng.random_range(0..AGENTS as u8)))
     }
 }
 
@@ -434,7 +434,7 @@ fn explanation_is_applicable_exactly_when_the_explainer_believes_it() {
         let global = state.pointed_at(vec![w]).unwrap();
         let depth = rng.random_range(1..=4);
         let phi = random_explainable(&mut rng, &s.pool, depth);
-        let agent = AgentId(rng.random_range(0..AGENTS as u8));
+        let agent = AgentId::new(rng.random_range(0..AGENTS as u8));
         let act = actions::explanation(lang, agent, phi.clone()).unwrap();
         let result = global.update(lang, &mut r, &act);
         if oracle.holds(lang, &r, state.model(), w, &phi.clone().believed_by(agent)) {
@@ -498,7 +498,7 @@ fn unconditional_belief_equals_belief_conditioned_on_true() {
         for _ in 0..8 {
             let depth = rng.random_range(1..=4);
             let body = random_formula(&mut rng, &s.atoms, AGENTS, depth);
-            let agent = AgentId(rng.random_range(0..AGENTS as u8));
+            let agent = AgentId::new(rng.random_range(0..AGENTS as u8));
             let plain = Formula::Believes { agent, condition: None, body: Box::new(body.clone()) };
             let on_true = Formula::Believes { agent, condition: Some(Box::new(Formula::True)), body: Box::new(body) };
             let a = epike::model::Truth::new(state.model()).extension(lang, &mut r, &plain);
@@ -691,7 +691,7 @@ fn perspectives_match_their_definitions() {
         let state = random_world_state(&mut rng, &s, &mut r);
         let order = state.model().order();
         for a in 0..AGENTS {
-            let agent = AgentId(a as u8);
+            let agent = AgentId::new(a as u8);
             let cc: BTreeSet<usize> = state.designated().iter().flat_map(|&w| cc_by_leq(order, a, w)).collect();
             let best: BTreeSet<usize> =
                 state.designated().iter().flat_map(|&w| min_by_leq(order, a, &cc_by_leq(order, a, w))).collect();
@@ -814,7 +814,7 @@ fn question_about_membership_tells_the_asker_the_answer() {
     for _ in 0..200 {
         let state = random_world_state(&mut rng, &s, &mut r);
         let from = rng.random_range(0..AGENTS as u8);
-        let (from, to) = (AgentId(from), AgentId(1 - from));
+        let (from, to) = (AgentId::new(from), AgentId::new(1 - from));
         let phi = Formula::In(s.pool[rng.random_range(0..s.pool.len())]);
         let q = actions::question(lang, from, to, phi.clone()).unwrap();
         let next = state.update(lang, &mut r, &q).expect("some answer is always possible");
@@ -845,7 +845,7 @@ fn intent_is_applicable_iff_believed_satisfiable_and_adds_the_intent_everywhere(
     let (mut applied, mut refused) = (0, 0);
     for _ in 0..300 {
         let state = random_world_state(&mut rng, &s, &mut r);
-        let agent = AgentId(rng.random_range(0..AGENTS as u8));
+        let agent = AgentId::new(rng.random_range(0..AGENTS as u8));
         let c = s.atoms[rng.random_range(0..s.atoms.len())];
         let act = actions::intent_of(lang, agent, c);
         let pre = Formula::Sat(c).believed_by(agent);
@@ -856,7 +856,11 @@ fn intent_is_applicable_iff_believed_satisfiable_and_adds_the_intent_everywhere(
                 for w in 0..next.model().len() {
                     assert!(r.contains(next.model().kb(w), c));
                 }
-                assert!(next.satisfies(lang, &mut r, &Formula::In(c).believed_by(AgentId(0)).believed_by(AgentId(1))));
+                assert!(next.satisfies(
+                    lang,
+                    &mut r,
+                    &Formula::In(c).believed_by(AgentId::new(0)).believed_by(AgentId::new(1))
+                ));
                 applied += 1;
             }
             Err(e) => {

@@ -123,7 +123,7 @@ fn outcome(ws: &Workspace, r: &SearchResult) -> Outcome {
 fn probes(ws: &Workspace, constraints: usize) -> Vec<Formula> {
     let agents: Vec<AgentId> = ws.language.agent_ids().collect();
     let mut out = vec![Formula::Suc, ws.failure().clone()];
-    for c in (0..constraints as u32).map(ConstraintId) {
+    for c in (0..constraints as u32).map(ConstraintId::new) {
         for f in [Formula::Entailed(c), Formula::Sat(c), Formula::In(c), Formula::In(c).not()] {
             for &a in &agents {
                 out.push(f.clone().believed_by(a));

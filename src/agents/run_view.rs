@@ -338,7 +338,7 @@ impl RunSession {
             StateRequest::Truth { .. } => (truth.clone(), vec![], vec![], None, true_world),
             StateRequest::Agent { agent, .. } => {
                 let a = self.agent(agent)?;
-                let Some(&id) = snap.agents.get(a.0 as usize) else {
+                let Some(&id) = snap.agents.get(a.index()) else {
                     return Err(Error::invalid("agent", format!("no state for agent {agent}")));
                 };
                 let s = ws.state(id).clone();

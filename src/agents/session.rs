@@ -316,7 +316,7 @@ impl RunSession {
             if k != AgentKind::Human {
                 continue;
             }
-            let a = AgentId(i as u8);
+            let a = AgentId::new(i as u8);
             let acts = self.sim.human_options(a);
             let language = &self.sim.workspace().language;
             let options = acts

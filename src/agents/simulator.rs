@@ -254,7 +254,7 @@ impl Simulation {
         let truth = ws.intern(&case.initial);
         let mut agents = Vec::new();
         for (i, &kind) in team.iter().enumerate() {
-            agents.push(TeamAgent::new(&mut ws, kind, AgentId(i as u8), &case.initial)?);
+            agents.push(TeamAgent::new(&mut ws, kind, AgentId::new(i as u8), &case.initial)?);
         }
         let history = vec![StepStates { truth, agents: agents.iter().map(|a| a.state).collect() }];
         let record = RunRecord {
@@ -347,8 +347,8 @@ impl Simulation {
     /// `seed` itself and its tree kept in the result, without recording or
     /// taking a step: the decision `epike bench --only decisions` times.
     pub fn decide_alone(&mut self, a: AgentId, iterations: u32, seed: u64) -> Result<Decision> {
-        let Some(agent) = self.agents.get(a.0 as usize) else {
-            return Err(Error::invalid("agent", format!("no agent {} in the team", a.0)));
+        let Some(agent) = self.agents.get(a.index()) else {
+            return Err(Error::invalid("agent", format!("no agent {} in the team", a.index())));
         };
         Ok(agent.decide(&mut self.ws, iterations, StdRng::seed_from_u64(seed), true, &mut |_| false))
     }
@@ -434,7 +434,7 @@ impl Simulation {
     fn rng(&self, agent: AgentId) -> StdRng {
         let step = self.record.steps.len() as u64;
         let mix = self.record.options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
-            ^ (step << 8 | agent.0 as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            ^ (step << 8 | agent.index() as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         // A round of asking again (patience) is a new callback: a new search.
         let mix = if self.round == 0 { mix } else { mix ^ u64::from(self.round).wrapping_mul(0x94d0_49bb_1331_11eb) };
         StdRng::seed_from_u64(mix)
@@ -445,10 +445,10 @@ impl Simulation {
     pub fn decide(&mut self, stop: &mut dyn FnMut(u32) -> bool) -> Option<(AgentId, Act, Vec<usize>)> {
         let n = self.agents.len();
         let order: Vec<AgentId> =
-            std::iter::once(self.ego).chain((0..n as u8).map(AgentId).filter(|&a| a != self.ego)).collect();
+            std::iter::once(self.ego).chain((0..n as u8).map(AgentId::new).filter(|&a| a != self.ego)).collect();
         let mut asked = Vec::new();
         for a in order {
-            if self.agents[a.0 as usize].kind == AgentKind::Human {
+            if self.agents[a.index()].kind == AgentKind::Human {
                 continue;
             }
             self.make_room();
@@ -456,15 +456,14 @@ impl Simulation {
             let keep = self.record.options.keep_tree.keeps(index);
             let rng = self.rng(a);
             // Out of patience: search without waiting at the root.
-            let out_of_patience = self.record.options.patience.is_some_and(|p| self.waited[a.0 as usize] >= p);
+            let out_of_patience = self.record.options.patience.is_some_and(|p| self.waited[a.index()] >= p);
             let iterations = self.record.options.iterations;
-            let mut d =
-                self.agents[a.0 as usize].decide_with(&mut self.ws, iterations, rng, keep, !out_of_patience, stop);
+            let mut d = self.agents[a.index()].decide_with(&mut self.ws, iterations, rng, keep, !out_of_patience, stop);
             let impatient = out_of_patience && d.act.is_some();
             self.record.decisions.push(DecisionRecord {
                 index,
                 agent: self.text.agent(a).to_string(),
-                subroutine: d.goal.map(|g| format!("{g:?}")),
+                subroutine: d.goal.map(|g| g.wire_name().to_string()),
                 action: d.act.as_ref().map(|x| x.text(&self.ws.language)),
                 root: d.root.clone(),
                 iterations: d.iterations,
@@ -507,15 +506,15 @@ impl Simulation {
             for t in topics {
                 for phi in [t.clone(), t.clone().not()] {
                     if self.ws.holds(self.truth, &phi.clone().believed_by(a)) {
-                        out.push((a.0 as usize, formula_words(&self.ws.language, &self.text, &phi)));
+                        out.push((a.index(), formula_words(&self.ws.language, &self.text, &phi)));
                     }
                 }
             }
             if self.ws.holds(self.truth, &failure.clone().believed_by(a)) {
-                out.push((a.0 as usize, "the task has failed".to_string()));
+                out.push((a.index(), "the task has failed".to_string()));
             }
             if self.ws.holds(self.truth, &Formula::Suc.believed_by(a)) {
-                out.push((a.0 as usize, "the task has succeeded".to_string()));
+                out.push((a.index(), "the task has succeeded".to_string()));
             }
         }
         out
@@ -536,7 +535,7 @@ impl Simulation {
         if let Act::Ask { to, formula } = &act {
             let answer = match given {
                 Some(a) => a.min(2),
-                None => self.agents[to.0 as usize].answer(&mut self.ws, formula),
+                None => self.agents[to.index()].answer(&mut self.ws, formula),
             };
             observed = vec![(*to, Act::Answer { formula: formula.clone(), answer })];
         }
@@ -689,7 +688,7 @@ impl Simulation {
         match self.decide(stop) {
             Some((a, act, asked)) => {
                 if let Act::Ask { to, .. } = &act {
-                    if self.agents[to.0 as usize].kind == AgentKind::Human {
+                    if self.agents[to.index()].kind == AgentKind::Human {
                         self.pending = Some((a, act, asked));
                         return self.advance(stop);
                     }
@@ -729,7 +728,7 @@ impl Simulation {
     /// would consider from `a`'s own state (executions it believes feasible,
     /// intents, explanations, questions), noop excluded.
     pub fn human_options(&mut self, a: AgentId) -> Vec<Act> {
-        let Some(agent) = self.agents.get(a.0 as usize) else { return vec![] };
+        let Some(agent) = self.agents.get(a.index()) else { return vec![] };
         let own = agent.state;
         let believed = {
             let s = self.ws.state(own).believed_by(a);
@@ -747,7 +746,7 @@ impl Simulation {
         if self.done {
             return Err(Error::invalid("action", "the run has ended"));
         }
-        if self.agents.get(a.0 as usize).map(|x| x.kind) != Some(AgentKind::Human) {
+        if self.agents.get(a.index()).map(|x| x.kind) != Some(AgentKind::Human) {
             return Err(Error::invalid("agent", "this agent is not played by a person"));
         }
         match act {
@@ -761,7 +760,7 @@ impl Simulation {
                     return Err(Error::invalid("action", "this action is not possible for the agent now"));
                 }
                 if let Act::Ask { to, .. } = &act {
-                    if self.agents[to.0 as usize].kind == AgentKind::Human {
+                    if self.agents[to.index()].kind == AgentKind::Human {
                         self.pending = Some((a, act, vec![]));
                         return Ok(());
                     }
@@ -773,7 +772,7 @@ impl Simulation {
 
     /// The state of agent `a` (its own beliefs).
     pub fn agent_state(&self, a: AgentId) -> Option<StateId> {
-        self.agents.get(a.0 as usize).map(|x| x.state)
+        self.agents.get(a.index()).map(|x| x.state)
     }
 
     /// Run to the end.

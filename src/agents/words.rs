@@ -31,7 +31,7 @@ pub fn constraint_words(language: &Language, text: &CaseText, c: ConstraintId) -
         return trim_period(l).to_string();
     }
     if let Expr::Assign(v, d) = info.expr {
-        return format!("the {} is {}", text.variables[v.0 as usize], text.values[v.0 as usize][d as usize]);
+        return format!("the {} is {}", text.variables[v.index()], text.values[v.index()][d as usize]);
     }
     language.constraint_text(c)
 }
@@ -84,7 +84,8 @@ pub fn act_words(language: &Language, text: &CaseText, actor: crate::logic::Agen
             match info.expr {
                 Expr::Assign(v, d) => format!(
                     "{who}: Let's go with {} for the {}.",
-                    text.values[v.0 as usize][d as usize], text.variables[v.0 as usize]
+                    text.values[v.index()][d as usize],
+                    text.variables[v.index()]
                 ),
                 _ => format!("{who}: I intend that {}.", lower_first(&constraint_words(language, text, *c))),
             }
@@ -115,7 +116,7 @@ pub fn people_words(language: &Language, text: &CaseText, c: ConstraintId) -> St
                 _ => None,
             }
         }
-        if let Some(label) = time(&info.expr).and_then(|t| text.time_points.get(t.0 as usize)) {
+        if let Some(label) = time(&info.expr).and_then(|t| text.time_points.get(t.index())) {
             return format!("done: {label}");
         }
     }
@@ -263,11 +264,11 @@ fn value_label(text: &CaseText, v: usize, d: usize) -> &str {
 }
 
 fn agent_label(text: &CaseText, a: AgentId) -> &str {
-    text.agents.get(a.0 as usize).map_or("?", String::as_str)
+    text.agents.get(a.index()).map_or("?", String::as_str)
 }
 
 fn time_label<'a>(language: &'a Language, text: &'a CaseText, e: TimePointId) -> &'a str {
-    text.time_points.get(e.0 as usize).map_or_else(|| language.vocabulary().time_point(e).name.as_str(), String::as_str)
+    text.time_points.get(e.index()).map_or_else(|| language.vocabulary().time_point(e).name.as_str(), String::as_str)
 }
 
 /// A constraint's expression in words: "the container is the mug and the drink is coffee".
@@ -282,12 +283,12 @@ pub fn expr_sentence(language: &Language, text: &CaseText, e: &Expr) -> String {
         Expr::True => "anything".to_string(),
         Expr::False => "nothing".to_string(),
         Expr::Assign(v, d) => {
-            format!("the {} is {}", var_label(text, v.0 as usize), value_label(text, v.0 as usize, *d as usize))
+            format!("the {} is {}", var_label(text, v.index()), value_label(text, v.index(), *d as usize))
         }
         Expr::Time(t) => format!("‘{}’ is done", time_label(language, text, *t)),
         Expr::Not(x) => match x.as_ref() {
             Expr::Assign(v, d) => {
-                format!("the {} is not {}", var_label(text, v.0 as usize), value_label(text, v.0 as usize, *d as usize))
+                format!("the {} is not {}", var_label(text, v.index()), value_label(text, v.index(), *d as usize))
             }
             Expr::Time(t) => format!("‘{}’ is not done", time_label(language, text, *t)),
             other => format!("not {}", part(other)),
@@ -312,7 +313,7 @@ fn join(parts: &[String], word: &str) -> String {
 fn in_sentence(language: &Language, text: &CaseText, c: ConstraintId) -> String {
     let info = language.constraint(c);
     if let Expr::Assign(v, d) = info.expr {
-        return format!("the {} is {}", var_label(text, v.0 as usize), value_label(text, v.0 as usize, d as usize));
+        return format!("the {} is {}", var_label(text, v.index()), value_label(text, v.index(), d as usize));
     }
     if let Some(l) = &info.label {
         return lower_first(trim_period(l));
@@ -331,8 +332,8 @@ fn not_in_sentence(language: &Language, text: &CaseText, c: ConstraintId) -> Str
     match (&info.expr, info.kind) {
         (Expr::Assign(v, d), ConstraintKind::Intent | ConstraintKind::Query) => format!(
             "{} has not been chosen for the {}",
-            value_label(text, v.0 as usize, *d as usize),
-            var_label(text, v.0 as usize)
+            value_label(text, v.index(), *d as usize),
+            var_label(text, v.index())
         ),
         (_, ConstraintKind::Task) => format!("“{}” is not a rule of the task", in_sentence(language, text, c)),
         (_, ConstraintKind::Intent) => format!("nobody has settled that {}", in_sentence(language, text, c)),
@@ -434,7 +435,7 @@ pub fn question_sentence(language: &Language, text: &CaseText, f: &Formula) -> S
     match f {
         Formula::In(c) => match language.constraint(*c).expr {
             Expr::Assign(v, d) => {
-                format!("Is the {} {}?", var_label(text, v.0 as usize), value_label(text, v.0 as usize, d as usize))
+                format!("Is the {} {}?", var_label(text, v.index()), value_label(text, v.index(), d as usize))
             }
             _ if language.constraint(*c).kind == ConstraintKind::Task => {
                 format!("Is it a rule of the task that {}?", in_sentence(language, text, *c))
@@ -457,8 +458,8 @@ pub fn act_sentence(language: &Language, text: &CaseText, actor: AgentId, act: &
         Act::Intent(c) => match language.constraint(*c).expr {
             Expr::Assign(v, d) => format!(
                 "{who}: Let's go with {} for the {}.",
-                value_label(text, v.0 as usize, d as usize),
-                var_label(text, v.0 as usize)
+                value_label(text, v.index(), d as usize),
+                var_label(text, v.index())
             ),
             _ => format!("{who}: I intend that {}.", in_sentence(language, text, *c)),
         },
@@ -478,11 +479,9 @@ pub fn act_phrase(language: &Language, text: &CaseText, act: &Act) -> String {
     match act {
         Act::Execute(e) => time_label(language, text, *e).to_string(),
         Act::Intent(c) => match language.constraint(*c).expr {
-            Expr::Assign(v, d) => format!(
-                "propose {} for the {}",
-                value_label(text, v.0 as usize, d as usize),
-                var_label(text, v.0 as usize)
-            ),
+            Expr::Assign(v, d) => {
+                format!("propose {} for the {}", value_label(text, v.index(), d as usize), var_label(text, v.index()))
+            }
             _ => format!("say it intends that {}", in_sentence(language, text, *c)),
         },
         Act::Explain(f) => format!("tell that {}", formula_sentence(language, text, f)),
@@ -509,7 +508,7 @@ pub fn act_from_text(language: &Language, machine: &str) -> Option<Act> {
         "execute" => language.vocabulary().time_point_id(rest).map(Act::Execute),
         "intent" => {
             let named = (0..language.constraint_count() as u32)
-                .map(ConstraintId)
+                .map(ConstraintId::new)
                 .find(|&c| language.constraint(c).name.as_deref() == Some(rest));
             let c = match named {
                 Some(c) => c,
@@ -550,7 +549,7 @@ pub struct StepWords {
 /// (`in(c)` and `!in(c)` for its task and intent constraints) → plain sentences.
 pub fn belief_sentences(language: &Language, text: &CaseText) -> HashMap<String, String> {
     let mut out = HashMap::new();
-    for c in (0..language.constraint_count() as u32).map(ConstraintId) {
+    for c in (0..language.constraint_count() as u32).map(ConstraintId::new) {
         if !matches!(language.constraint(c).kind, ConstraintKind::Task | ConstraintKind::Intent) {
             continue;
         }
@@ -570,7 +569,7 @@ pub fn step_words(
     beliefs: &HashMap<String, String>,
     s: &StepRecord,
 ) -> StepWords {
-    let actor = text.agents.iter().position(|a| *a == s.agent).map(|i| AgentId(i as u8));
+    let actor = text.agents.iter().position(|a| *a == s.agent).map(|i| AgentId::new(i as u8));
     let line = match (actor, act_from_text(language, &s.action)) {
         (Some(a), Some(act)) => {
             let old = act_words(language, text, a, &act);
@@ -767,7 +766,7 @@ mod tests {
     fn people_words_of_an_execution_record_say_done() {
         let mut case = load_case(CASE1, "case1.json", "breakfast/case1").unwrap();
         let label = case.text.time_points[0].clone();
-        let c = case.language.intern(&Expr::Time(TimePointId(0)), ConstraintKind::Execution).unwrap();
+        let c = case.language.intern(&Expr::Time(TimePointId::new(0)), ConstraintKind::Execution).unwrap();
         assert_eq!(people_words(&case.language, &case.text, c), format!("done: {label}"));
     }
 }

@@ -133,7 +133,7 @@ impl BeliefPiece {
                     ));
                 }
                 if let Some(d) = distrusted_by.iter().find(|d| knowers.contains(d)) {
-                    return Err(Error::invalid("distrusted_by", format!("agent {} knows the constraint", d.0)));
+                    return Err(Error::invalid("distrusted_by", format!("agent {} knows the constraint", d.index())));
                 }
                 // Layers of the others' opinion: the actual one, and the one the knowers think (if different).
                 let mut layers = vec![*others_believe];
@@ -167,7 +167,7 @@ impl BeliefPiece {
                             if l > 0 { "~" } else { "" }
                         ));
                         for a in 0..agents {
-                            let agent = AgentId(a as u8);
+                            let agent = AgentId::new(a as u8);
                             let (class, rank) = if knowers.contains(&agent) {
                                 // Class 0: worlds where the knowers believe the truth s (incl. the
                                 // wrong-belief worlds); class 1: the worlds of ¬s.
@@ -206,7 +206,7 @@ impl BeliefPiece {
                     truth: *chosen,
                 };
                 for a in 0..agents {
-                    if choosers.contains(&AgentId(a as u8)) {
+                    if choosers.contains(&AgentId::new(a as u8)) {
                         m.class.push((0..n as u32).collect());
                         m.rank.push(vec![0; n]);
                     } else {

@@ -24,12 +24,12 @@ pub struct CaseText {
 impl CaseText {
     /// The name of an agent for people.
     pub fn agent(&self, a: AgentId) -> &str {
-        &self.agents[a.0 as usize]
+        &self.agents[a.index()]
     }
 
     /// The phrase of a time point.
     pub fn time_point(&self, e: TimePointId) -> &str {
-        &self.time_points[e.0 as usize]
+        &self.time_points[e.index()]
     }
 }
 

@@ -97,7 +97,7 @@ impl CaseSummary {
             .collect();
         let language = &case.language;
         let constraints = (0..language.constraint_count() as u32)
-            .map(ConstraintId)
+            .map(ConstraintId::new)
             .filter_map(|c| {
                 let info = language.constraint(c);
                 Some(NamedConstraint {
@@ -113,7 +113,7 @@ impl CaseSummary {
             .map(|a| CaseAgent {
                 name: language.agent_name(a).to_string(),
                 label: case.text.agent(a).to_string(),
-                colour: agent_colour(a.0 as usize),
+                colour: agent_colour(a.index()),
                 ego: a == case.ego,
             })
             .collect();

@@ -77,7 +77,7 @@ fn guard_text(language: &Language, guard: &[(VarId, u32)]) -> String {
 /// The named task constraints of a case, in table order.
 fn named_constraints(language: &Language) -> Vec<ConstraintId> {
     (0..language.constraint_count() as u32)
-        .map(ConstraintId)
+        .map(ConstraintId::new)
         .filter(|&c| {
             let info = language.constraint(c);
             info.name.is_some() && info.kind == ConstraintKind::Task
@@ -185,7 +185,7 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
     writeln!(out, "  time points:")?;
     let width = voc.time_points().iter().map(|e| e.name.chars().count()).max().unwrap_or(0);
     for (i, e) in voc.time_points().iter().enumerate() {
-        let owner = case.library.owner(TimePointId(i as u32));
+        let owner = case.library.owner(TimePointId::new(i as u32));
         writeln!(
             out,
             "    {:width$}  owner {} · guard {} · \"{}\"",
@@ -257,7 +257,8 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
         writeln!(out, "  none: the task cannot succeed")?;
     }
     for g in &f.subplans {
-        let assigned: Vec<String> = g.iter().enumerate().map(|(v, &d)| assignment(lang, VarId(v as u32), d)).collect();
+        let assigned: Vec<String> =
+            g.iter().enumerate().map(|(v, &d)| assignment(lang, VarId::new(v as u32), d)).collect();
         let words: Vec<&str> = g.iter().enumerate().map(|(v, &d)| text.values[v][d as usize].as_str()).collect();
         writeln!(out, "  {}  ({})", assigned.join(", "), words.join(", "))?;
     }
@@ -324,7 +325,7 @@ fn case_json(case: &Case, summary: &CaseSummary, file: &str, f: &CaseFacts) -> V
         .map(|(i, e)| {
             json!({
                 "name": e.name,
-                "owner": lang.agent_name(case.library.owner(TimePointId(i as u32))),
+                "owner": lang.agent_name(case.library.owner(TimePointId::new(i as u32))),
                 "guard": guard_text(lang, &e.guard),
                 "label": text.time_points[i],
             })
@@ -359,7 +360,7 @@ fn case_json(case: &Case, summary: &CaseSummary, file: &str, f: &CaseFacts) -> V
     let subplans: Vec<Vec<String>> = f
         .subplans
         .iter()
-        .map(|g| g.iter().enumerate().map(|(v, &d)| assignment(lang, VarId(v as u32), d)).collect())
+        .map(|g| g.iter().enumerate().map(|(v, &d)| assignment(lang, VarId::new(v as u32), d)).collect())
         .collect();
     let perspectives: Vec<Value> = lang
         .agent_ids()

@@ -330,7 +330,7 @@ pub(crate) fn kb_member(entry: &KbEntry, language: &mut Language, here: &str) ->
     let voc = language.vocabulary();
     if is_identifier(text) && voc.symbol(text).is_none() && voc.assignments_with_value(text).is_empty() {
         let names: Vec<&str> = (0..language.constraint_count() as u32)
-            .filter_map(|c| language.constraint(ConstraintId(c)).name.as_deref())
+            .filter_map(|c| language.constraint(ConstraintId::new(c)).name.as_deref())
             .collect();
         let close = close_names(text, names.iter().copied());
         let known = if names.is_empty() {
@@ -459,7 +459,7 @@ mod tests {
             let mut out = Vec::new();
             guard_assignments(&parse_constraint(t, &voc).unwrap(), &voc, &mut out).map(|_| out)
         };
-        assert_eq!(guard("x=a & y=d"), Ok(vec![(VarId(0), 0), (VarId(1), 1)]));
+        assert_eq!(guard("x=a & y=d"), Ok(vec![(VarId::new(0), 0), (VarId::new(1), 1)]));
         assert_eq!(guard("true"), Ok(vec![]));
         assert!(guard("x=a | y=d").is_err());
         assert!(guard("!x=a").is_err());

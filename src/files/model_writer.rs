@@ -82,7 +82,7 @@ pub fn write_model(
     );
     doc.field("agents", compact(language.agents()));
     let constraints: Vec<Member> = (0..language.constraint_count() as u32)
-        .map(ConstraintId)
+        .map(ConstraintId::new)
         .filter_map(|c| {
             let info = language.constraint(c);
             let name = info.name.clone()?;
@@ -153,7 +153,7 @@ mod tests {
         assert!(text.contains(r#""drink=coffee""#), "{text}");
         let back = load_model(&text, "back.json").unwrap();
         assert_eq!(back.to_json(), text);
-        let e_mug = back.language.find(&Expr::Time(crate::logic::TimePointId(0))).unwrap();
+        let e_mug = back.language.find(&Expr::Time(crate::logic::TimePointId::new(0))).unwrap();
         assert_eq!(back.language.constraint(e_mug).kind, ConstraintKind::Execution);
     }
 

@@ -61,17 +61,17 @@ impl Encoding {
 
     /// The literal of `v = d`.
     pub fn value_lit(&self, v: VarId, d: u32) -> Lit {
-        self.value_lits[v.0 as usize][d as usize]
+        self.value_lits[v.index()][d as usize]
     }
 
     /// The literal of time point `e`.
     pub fn time_lit(&self, e: TimePointId) -> Lit {
-        self.time_lits[e.0 as usize]
+        self.time_lits[e.index()]
     }
 
     /// The defining (activation) literal of constraint `c`, encoding it on first use.
     pub fn constraint_lit(&mut self, solver: &mut Solver<'static>, c: ConstraintId, expr: &Expr) -> Lit {
-        let i = c.0 as usize;
+        let i = c.index();
         if i >= self.defined.len() {
             self.defined.resize(i + 1, None);
         }
@@ -101,12 +101,12 @@ impl Encoding {
 
     /// The literal of `¬guard(e)`.
     pub fn not_guard_lit(&mut self, solver: &mut Solver<'static>, e: TimePointId, vocabulary: &Vocabulary) -> Lit {
-        if let Some(l) = self.not_guards[e.0 as usize] {
+        if let Some(l) = self.not_guards[e.index()] {
             return l;
         }
         let guard = Expr::guard(&vocabulary.time_point(e).guard);
         let l = !self.define(solver, &guard);
-        self.not_guards[e.0 as usize] = Some(l);
+        self.not_guards[e.index()] = Some(l);
         l
     }
 
@@ -115,8 +115,8 @@ impl Encoding {
         match expr {
             Expr::True => self.truth,
             Expr::False => !self.truth,
-            Expr::Assign(v, d) => self.value_lits[v.0 as usize][*d as usize],
-            Expr::Time(e) => self.time_lits[e.0 as usize],
+            Expr::Assign(v, d) => self.value_lits[v.index()][*d as usize],
+            Expr::Time(e) => self.time_lits[e.index()],
             Expr::Not(c) => !self.define(solver, c),
             Expr::And(cs) => {
                 let parts: Vec<Lit> = cs.iter().map(|c| self.define(solver, c)).collect();

@@ -99,7 +99,7 @@ impl Exact {
             Exact { words, all, values, times, not_guards: Vec::new(), constraints: Vec::new(), last_kb: None };
         exact.not_guards = (0..vocabulary.time_points().len())
             .map(|e| {
-                let guard = Expr::guard(&vocabulary.time_point(TimePointId(e as u32)).guard);
+                let guard = Expr::guard(&vocabulary.time_point(TimePointId::new(e as u32)).guard);
                 exact.eval(&Expr::Not(Box::new(guard)))
             })
             .collect();
@@ -108,17 +108,17 @@ impl Exact {
 
     /// The rows where `v = d`.
     pub fn value(&self, v: VarId, d: u32) -> &[u64] {
-        &self.values[v.0 as usize][d as usize]
+        &self.values[v.index()][d as usize]
     }
 
     /// The rows where `e` holds.
     pub fn time(&self, e: TimePointId) -> &[u64] {
-        &self.times[e.0 as usize]
+        &self.times[e.index()]
     }
 
     /// The rows where `guard(e)` is false.
     pub fn not_guard(&self, e: TimePointId) -> &[u64] {
-        &self.not_guards[e.0 as usize]
+        &self.not_guards[e.index()]
     }
 
     fn eval(&self, expr: &Expr) -> Rows {
@@ -143,7 +143,7 @@ impl Exact {
 
     /// Compute the rows of constraint `c` if not yet done.
     pub fn prepare_constraint(&mut self, language: &Language, c: ConstraintId) {
-        let i = c.0 as usize;
+        let i = c.index();
         if i >= self.constraints.len() {
             self.constraints.resize(i + 1, None);
         }
@@ -154,7 +154,7 @@ impl Exact {
 
     /// The rows of constraint `c` ([`Exact::prepare_constraint`] first).
     pub fn constraint(&self, c: ConstraintId) -> &[u64] {
-        self.constraints.get(c.0 as usize).and_then(|m| m.as_deref()).unwrap_or(&[])
+        self.constraints.get(c.index()).and_then(|m| m.as_deref()).unwrap_or(&[])
     }
 
     /// Make `kb` the current knowledge base: compute the rows that satisfy all its constraints.

@@ -19,8 +19,26 @@ use varisat::{Lit, Solver};
 pub const MAX_KBS: usize = 1 << 22;
 
 /// A knowledge base: an interned set of constraints. Copying it is free.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct KbId(pub u32);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct KbId(u32);
+
+impl KbId {
+    /// The id of a knowledge base from its number.
+    pub const fn new(number: u32) -> KbId {
+        KbId(number)
+    }
+
+    /// Its number, as an index into the tables that hold a knowledge base.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for KbId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "kb{}", self.0)
+    }
+}
 
 /// A question about one knowledge base.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -99,7 +117,7 @@ struct KbFacts {
 
 impl KbFacts {
     fn key(c: ConstraintId, sat: bool) -> u32 {
-        (c.0 << 1) | u32::from(sat)
+        ((c.index() as u32) << 1) | u32::from(sat)
     }
 
     fn answer(&self, c: ConstraintId, sat: bool) -> Option<bool> {
@@ -115,7 +133,7 @@ impl KbFacts {
     }
 
     fn executed(&self, e: TimePointId) -> Option<bool> {
-        let i = 2 * e.0 as usize;
+        let i = 2 * e.index();
         let word = *self.executed.get(i / 64)?;
         ((word >> (i % 64)) & 1 == 1).then_some((word >> (i % 64 + 1)) & 1 == 1)
     }
@@ -124,7 +142,7 @@ impl KbFacts {
         if self.executed.is_empty() {
             self.executed = vec![0; (2 * time_points).div_ceil(64).max(1)].into_boxed_slice();
         }
-        let i = 2 * e.0 as usize;
+        let i = 2 * e.index();
         self.executed[i / 64] |= (1 | (u64::from(answer) << 1)) << (i % 64);
     }
 }
@@ -422,7 +440,7 @@ impl Reasoner {
 
     /// The time point `e` when constraint `c` is the atom `e` itself (computed once).
     fn time_atom(&mut self, language: &Language, c: ConstraintId) -> Option<TimePointId> {
-        let i = c.0 as usize;
+        let i = c.index();
         if i >= self.time_atoms.len() {
             self.time_atoms.resize(i + 1, None);
         }
@@ -471,13 +489,13 @@ impl Reasoner {
             for i in 0..self.kbs[kb.0 as usize].len() {
                 let c = self.kbs[kb.0 as usize][i];
                 for &t in self.asserted_by(language, c) {
-                    asserted[t.0 as usize] = true;
+                    asserted[t.index()] = true;
                 }
             }
         }
         let mut answer = false;
         for (i, &syntactic) in asserted.iter().enumerate() {
-            let e = TimePointId(i as u32);
+            let e = TimePointId::new(i as u32);
             let q = Query::Executed(e);
             let a = match self.cached(kb, q) {
                 Some(a) => a,
@@ -543,7 +561,7 @@ impl Reasoner {
     /// The time points `e` of the KB's consistent successors not executed: `X` of `suc`.
     fn unexecuted(&mut self, language: &Language, kb: KbId) -> Vec<TimePointId> {
         let n = language.vocabulary().time_points().len();
-        (0..n).map(|i| TimePointId(i as u32)).filter(|&e| !self.executed(language, kb, e)).collect()
+        (0..n).map(|i| TimePointId::new(i as u32)).filter(|&e| !self.executed(language, kb, e)).collect()
     }
 
     /// One solver call per query (the first release's engine).
@@ -610,7 +628,7 @@ impl Reasoner {
 
     /// The time points constraint `c` asserts as top-level conjuncts (computed once).
     fn asserted_by(&mut self, language: &Language, c: ConstraintId) -> &[TimePointId] {
-        let j = c.0 as usize;
+        let j = c.index();
         if j >= self.asserted.len() {
             self.asserted.resize(j + 1, None);
         }

@@ -67,8 +67,8 @@ fn mention(expr: &Expr, variables: usize, bits: &mut [u64]) {
     let mut set = |i: usize| bits[i / 64] |= 1 << (i % 64);
     match expr {
         Expr::True | Expr::False => {}
-        Expr::Assign(v, _) => set(v.0 as usize),
-        Expr::Time(e) => set(variables + e.0 as usize),
+        Expr::Assign(v, _) => set(v.index()),
+        Expr::Time(e) => set(variables + e.index()),
         Expr::Not(c) => mention(c, variables, bits),
         Expr::And(cs) | Expr::Or(cs) => cs.iter().for_each(|c| mention(c, variables, bits)),
         Expr::Implies(a, b) | Expr::Iff(a, b) => {
@@ -116,7 +116,7 @@ impl Witnesses {
 
     /// The bits of the variables and time points constraint `c` mentions (computed once).
     fn support(&mut self, language: &Language, c: ConstraintId) -> &[u64] {
-        let i = c.0 as usize;
+        let i = c.index();
         if i >= self.supports.len() {
             self.supports.resize(i + 1, None);
         }
@@ -222,12 +222,12 @@ impl Witnesses {
             let mut set = |i: usize| changed[i / 64] |= 1 << (i % 64);
             for f in force {
                 match *f {
-                    Force::Value(v, _) | Force::NotValue(v, _) => set(v.0 as usize),
+                    Force::Value(v, _) | Force::NotValue(v, _) => set(v.index()),
                     Force::Time(e, t) => {
-                        set(nv + e.0 as usize);
+                        set(nv + e.index());
                         if t {
                             for &(v, _) in &voc.time_point(e).guard {
-                                set(v.0 as usize);
+                                set(v.index());
                             }
                         }
                     }
@@ -278,12 +278,12 @@ impl Witnesses {
             let (values, times) = (&mut scratch.values, &mut scratch.times);
             for f in force {
                 match *f {
-                    Force::Value(v, d) => values[v.0 as usize] = d,
+                    Force::Value(v, d) => values[v.index()] = d,
                     Force::Time(e, t) => {
-                        times[e.0 as usize] = t;
+                        times[e.index()] = t;
                         if t {
                             for &(v, d) in &voc.time_point(e).guard {
-                                values[v.0 as usize] = d;
+                                values[v.index()] = d;
                             }
                         }
                     }
@@ -303,7 +303,7 @@ impl Witnesses {
                 let skip = match avoid {
                     Some((_, d)) if alt == d => true,
                     Some((v, _)) => {
-                        values[v.0 as usize] = alt;
+                        values[v.index()] = alt;
                         false
                     }
                     None => false,
@@ -329,12 +329,12 @@ impl Witnesses {
 
     /// The slots where `v = d`.
     pub fn value(&self, v: VarId, d: u32) -> Slots {
-        self.values[v.0 as usize][d as usize] & self.filled
+        self.values[v.index()][d as usize] & self.filled
     }
 
     /// The slots where time point `e` holds.
     pub fn time(&self, e: TimePointId) -> Slots {
-        self.times[e.0 as usize] & self.filled
+        self.times[e.index()] & self.filled
     }
 
     /// The slots that satisfy `expr`.
@@ -354,7 +354,7 @@ impl Witnesses {
 
     /// The slots that satisfy constraint `c`.
     pub fn constraint(&mut self, language: &Language, c: ConstraintId) -> Slots {
-        let i = c.0 as usize;
+        let i = c.index();
         if i >= self.constraints.len() {
             self.constraints.resize(i + 1, Stamped::default());
         }
@@ -367,7 +367,7 @@ impl Witnesses {
 
     /// The slots where `guard(e)` is false.
     pub fn not_guard(&mut self, vocabulary: &Vocabulary, e: TimePointId) -> Slots {
-        let i = e.0 as usize;
+        let i = e.index();
         if self.not_guards[i].epoch != self.epoch {
             let guard = vocabulary.time_point(e).guard.iter().fold(self.filled, |m, &(v, d)| m & self.value(v, d));
             self.not_guards[i] = Stamped { epoch: self.epoch, mask: !guard & self.filled };
@@ -377,7 +377,7 @@ impl Witnesses {
 
     /// The slots that satisfy every constraint of a knowledge base.
     pub fn kb(&mut self, language: &Language, kb: KbId, constraints: &[ConstraintId]) -> Slots {
-        let i = kb.0 as usize;
+        let i = kb.index();
         if i >= self.kbs.len() {
             self.kbs.resize(i + 1, Stamped::default());
         }

@@ -112,8 +112,8 @@ impl Expr {
         match self {
             Expr::True => true,
             Expr::False => false,
-            Expr::Assign(v, d) => values[v.0 as usize] == *d,
-            Expr::Time(e) => times[e.0 as usize],
+            Expr::Assign(v, d) => values[v.index()] == *d,
+            Expr::Time(e) => times[e.index()],
             Expr::Not(c) => !c.eval(values, times),
             Expr::And(cs) => cs.iter().all(|c| c.eval(values, times)),
             Expr::Or(cs) => cs.iter().any(|c| c.eval(values, times)),

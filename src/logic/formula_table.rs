@@ -14,8 +14,26 @@ use crate::kb::hash::{FastHasher, FastMap};
 use std::hash::Hasher;
 
 /// Index of an interned formula in its [`FormulaTable`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct FormulaId(pub u32);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FormulaId(u32);
+
+impl FormulaId {
+    /// The id of an interned formula from its number.
+    pub const fn new(number: u32) -> FormulaId {
+        FormulaId(number)
+    }
+
+    /// Its number, as an index into the tables that hold an interned formula.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for FormulaId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "f{}", self.0)
+    }
+}
 
 /// The operands of an interned `&` or `|`: a range of the table's argument list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -92,15 +110,15 @@ fn hash_key(key: Key<'_>) -> u64 {
         Key::Leaf(n) => match n {
             FormulaNode::True => pair(&mut h, 0, 0, 0),
             FormulaNode::False => pair(&mut h, 1, 0, 0),
-            FormulaNode::In(c) => pair(&mut h, 2, c.0, 0),
-            FormulaNode::Entailed(c) => pair(&mut h, 3, c.0, 0),
-            FormulaNode::Sat(c) => pair(&mut h, 4, c.0, 0),
+            FormulaNode::In(c) => pair(&mut h, 2, c.index() as u32, 0),
+            FormulaNode::Entailed(c) => pair(&mut h, 3, c.index() as u32, 0),
+            FormulaNode::Sat(c) => pair(&mut h, 4, c.index() as u32, 0),
             FormulaNode::Suc => pair(&mut h, 5, 0, 0),
             FormulaNode::Not(g) => pair(&mut h, 6, g.0, 0),
             FormulaNode::Implies(a, b) => pair(&mut h, 7, a.0, b.0),
             FormulaNode::Iff(a, b) => pair(&mut h, 8, a.0, b.0),
             FormulaNode::Believes { agent, condition, body } => {
-                pair(&mut h, 9, agent.0 as u32, body.0);
+                pair(&mut h, 9, agent.index() as u32, body.0);
                 h.write_u32(condition.map_or(u32::MAX, |c| c.0));
             }
             // Operand lists are hashed through Key::And / Key::Or.
@@ -286,13 +304,13 @@ mod tests {
     use super::*;
 
     fn c(i: u32) -> ConstraintId {
-        ConstraintId(i)
+        ConstraintId::new(i)
     }
 
     #[test]
     fn equal_formulas_built_apart_get_one_id_and_different_ones_do_not() {
         let mut t = FormulaTable::new();
-        let a = AgentId(0);
+        let a = AgentId::new(0);
         let f1 = Formula::And(vec![Formula::Sat(c(1)).believed_by(a), Formula::In(c(2)).not()]);
         let f2 = Formula::And(vec![Formula::Sat(c(1)).believed_by(a), Formula::In(c(2)).not()]);
         let id1 = t.intern(&f1);
@@ -309,7 +327,7 @@ mod tests {
         // Order, connective, arity and agents matter.
         let swapped = Formula::And(vec![Formula::In(c(2)).not(), Formula::Sat(c(1)).believed_by(a)]);
         let or = Formula::Or(vec![Formula::Sat(c(1)).believed_by(a), Formula::In(c(2)).not()]);
-        let other_agent = Formula::And(vec![Formula::Sat(c(1)).believed_by(AgentId(1)), Formula::In(c(2)).not()]);
+        let other_agent = Formula::And(vec![Formula::Sat(c(1)).believed_by(AgentId::new(1)), Formula::In(c(2)).not()]);
         let single = Formula::And(vec![Formula::Sat(c(1)).believed_by(a)]);
         let ids = [id1, t.intern(&swapped), t.intern(&or), t.intern(&other_agent), t.intern(&single), b];
         for (x, &p) in ids.iter().enumerate() {

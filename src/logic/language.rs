@@ -17,12 +17,48 @@ pub const MAX_AGENTS: usize = 8;
 pub const MAX_CONSTRAINTS: usize = 1 << 20;
 
 /// Index of an agent.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
-pub struct AgentId(pub u8);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+pub struct AgentId(u8);
+
+impl AgentId {
+    /// The id of an agent from its number.
+    pub const fn new(number: u8) -> AgentId {
+        AgentId(number)
+    }
+
+    /// Its number, as an index into the tables that hold an agent.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for AgentId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a{}", self.0)
+    }
+}
 
 /// Index of an interned constraint.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct ConstraintId(pub u32);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ConstraintId(u32);
+
+impl ConstraintId {
+    /// The id of a constraint from its number.
+    pub const fn new(number: u32) -> ConstraintId {
+        ConstraintId(number)
+    }
+
+    /// Its number, as an index into the tables that hold a constraint.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for ConstraintId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "c{}", self.0)
+    }
+}
 
 /// Where a constraint comes from; decides what may be explained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -282,9 +282,9 @@ const LISTED_NAMES: usize = 8;
 /// Why `name` means nothing here, with the names it may have been meant to be.
 fn unknown_name(name: &str, vocabulary: &Vocabulary, language: Option<&Language>) -> String {
     let constraints: Vec<&str> = match language {
-        Some(l) => {
-            (0..l.constraint_count() as u32).filter_map(|c| l.constraint(ConstraintId(c)).name.as_deref()).collect()
-        }
+        Some(l) => (0..l.constraint_count() as u32)
+            .filter_map(|c| l.constraint(ConstraintId::new(c)).name.as_deref())
+            .collect(),
         None => Vec::new(),
     };
     let values = vocabulary.variables().iter().flat_map(|v| v.values.iter().map(String::as_str));

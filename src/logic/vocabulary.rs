@@ -12,12 +12,48 @@ pub const MAX_DOMAIN: usize = 64;
 pub const MAX_TIME_POINTS: usize = 512;
 
 /// Index of a decision variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct VarId(pub u32);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct VarId(u32);
+
+impl VarId {
+    /// The id of a decision variable from its number.
+    pub const fn new(number: u32) -> VarId {
+        VarId(number)
+    }
+
+    /// Its number, as an index into the tables that hold a decision variable.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for VarId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "v{}", self.0)
+    }
+}
 
 /// Index of a time point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct TimePointId(pub u32);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TimePointId(u32);
+
+impl TimePointId {
+    /// The id of a time point from its number.
+    pub const fn new(number: u32) -> TimePointId {
+        TimePointId(number)
+    }
+
+    /// Its number, as an index into the tables that hold a time point.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for TimePointId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "e{}", self.0)
+    }
+}
 
 /// A decision variable `v` with its finite domain.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -192,7 +192,7 @@ impl State {
         let Buffers { scratch, ranks, sorter, ids, colour, world_sigs, keys, first, reps, label, sigs } = buffers;
         // The first colouring: the KBs, numbered by sorted order.
         keys.clear();
-        keys.extend(model.kbs().iter().map(|k| k.0));
+        keys.extend(model.kbs().iter().map(|k| k.index() as u32));
         let mut count = rank_slices_into(n, |w| std::slice::from_ref(&keys[w]), sorter, colour);
         // A world's signature in a round: its colour, then for each agent the
         // id of its class's signature (ids by sorted order, so comparing ids

@@ -57,13 +57,13 @@ impl State {
 
     /// `(M, min_a(W_d))`: what agent `a` believes of this state (the root of a search).
     pub fn believed_by(&self, a: AgentId) -> State {
-        self.with(self.model.order().min(a.0 as usize, self.designated.iter().copied()))
+        self.with(self.model.order().min(a.index(), self.designated.iter().copied()))
     }
 
     /// `(M, min_a(cc_a(W_d)))`: agent `a`'s most plausible worlds from every designated world.
     pub fn perspective(&self, a: AgentId) -> State {
         let order = self.model.order();
-        let a = a.0 as usize;
+        let a = a.index();
         let mut out = Vec::new();
         for &w in &self.designated {
             out.extend(order.min(a, order.cc(a, w)));
@@ -76,7 +76,7 @@ impl State {
         let order = self.model.order();
         let mut out = Vec::new();
         for &w in &self.designated {
-            out.extend(order.cc(a.0 as usize, w));
+            out.extend(order.cc(a.index(), w));
         }
         self.with(out)
     }

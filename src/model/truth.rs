@@ -131,7 +131,7 @@ impl ModelMemo {
     /// The position of `id`'s entry, if any.
     #[inline]
     fn position(&self, id: FormulaId) -> Option<usize> {
-        let i = id.0 as usize;
+        let i = id.index();
         if i < DENSE_IDS {
             match self.at.get(i) {
                 Some(&k) if k != 0 => Some(k as usize - 1),
@@ -151,7 +151,7 @@ impl ModelMemo {
         }
         let k = self.entries.len();
         self.entries.push(entry);
-        let i = id.0 as usize;
+        let i = id.index();
         if i < DENSE_IDS {
             if self.at.len() <= i {
                 self.at.resize(i + 1, 0);
@@ -435,7 +435,7 @@ impl Eval<'_> {
                 s
             }
             FormulaNode::Believes { agent, condition, body } => {
-                self.believes_on(reasoner, memo, agent.0 as usize, condition, body, at, poll)?
+                self.believes_on(reasoner, memo, agent.index(), condition, body, at, poll)?
             }
         })
     }
@@ -572,13 +572,13 @@ mod tests {
                     e.0[w] |= at.contains(w);
                     e.1[w] |= holds.contains(w);
                 }
-                let p = memo.record((slot, FormulaId(id)), n, &at, &holds);
+                let p = memo.record((slot, FormulaId::new(id)), n, &at, &holds);
                 assert_eq!((0..n).map(|w| p.covers_world(w)).collect::<Vec<_>>(), e.0);
             }
         }
         for slot in 0..7u32 {
             for id in [0, 1, 3, 40, 900, DENSE_IDS as u32 - 1, DENSE_IDS as u32, DENSE_IDS as u32 + 7] {
-                let got = memo.get(&(slot, FormulaId(id))).map(|p| {
+                let got = memo.get(&(slot, FormulaId::new(id))).map(|p| {
                     let known: Vec<bool> = (0..n).map(|w| p.covers_world(w)).collect();
                     let value: Vec<bool> = (0..n).map(|w| p.value().contains(w)).collect();
                     (known, value)

@@ -48,12 +48,12 @@ impl PlanLibrary {
         if owners.len() != n {
             return Err(Error::invalid("time_points", format!("{} time points but {} owners", n, owners.len())));
         }
-        if let Some(i) = owners.iter().position(|a| a.0 as usize >= language.agents().len()) {
+        if let Some(i) = owners.iter().position(|a| a.index() >= language.agents().len()) {
             return Err(Error::invalid(format!("time_points.{}", voc.time_points()[i].name), "owner is not an agent"));
         }
         for (k, o) in orderings.iter().enumerate() {
             let at = format!("orderings[{k}]");
-            if o.before.0 as usize >= n || o.after.0 as usize >= n {
+            if o.before.index() >= n || o.after.index() >= n {
                 return Err(Error::invalid(at, "names an unknown time point"));
             }
             if o.before == o.after {
@@ -81,10 +81,10 @@ impl PlanLibrary {
             if tp.guard.is_empty() {
                 continue;
             }
-            let c = Expr::Implies(Box::new(Expr::Time(TimePointId(i as u32))), Box::new(Expr::guard(&tp.guard)));
+            let c = Expr::Implies(Box::new(Expr::Time(TimePointId::new(i as u32))), Box::new(Expr::guard(&tp.guard)));
             encoding.push(language.intern(&c, ConstraintKind::Encoding)?);
         }
-        let edges: Vec<(usize, usize)> = orderings.iter().map(|o| (o.before.0 as usize, o.after.0 as usize)).collect();
+        let edges: Vec<(usize, usize)> = orderings.iter().map(|o| (o.before.index(), o.after.index())).collect();
         let mut nogoods = 0;
         for cycle in elementary_cycles(n, &edges)? {
             let mut guard: Vec<(VarId, u32)> = cycle.iter().flat_map(|&i| orderings[i].guard.clone()).collect();
@@ -103,7 +103,7 @@ impl PlanLibrary {
 
     /// `f(e)`: the agent who executes `e`.
     pub fn owner(&self, e: TimePointId) -> AgentId {
-        self.owners[e.0 as usize]
+        self.owners[e.index()]
     }
 
     /// The ordering constraints `O`.
@@ -123,7 +123,7 @@ impl PlanLibrary {
 
     /// The time points owned by `agent`.
     pub fn time_points_of(&self, agent: AgentId) -> impl Iterator<Item = TimePointId> + '_ {
-        self.owners.iter().enumerate().filter(move |(_, &a)| a == agent).map(|(i, _)| TimePointId(i as u32))
+        self.owners.iter().enumerate().filter(move |(_, &a)| a == agent).map(|(i, _)| TimePointId::new(i as u32))
     }
 
     /// The ordering constraints into `e` as predecessors of its execution.

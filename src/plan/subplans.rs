@@ -39,7 +39,7 @@ fn extend(
         out.push(prefix.iter().map(|&(_, d)| d).collect());
         return Ok(());
     }
-    let v = VarId(prefix.len() as u32);
+    let v = VarId::new(prefix.len() as u32);
     for d in 0..vars[prefix.len()].values.len() as u32 {
         prefix.push((v, d));
         extend(language, reasoner, kb, prefix, out)?;

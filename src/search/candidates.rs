@@ -68,7 +68,7 @@ pub(super) struct ConstraintFormulas {
 
 impl ConstraintFormulas {
     fn new(t: &mut FormulaTable, c: ConstraintId, agents: usize) -> Self {
-        let ids: Vec<AgentId> = (0..agents as u8).map(AgentId).collect();
+        let ids: Vec<AgentId> = (0..agents as u8).map(AgentId::new).collect();
         let entailed = t.entailed(c);
         let sat = t.sat(c);
         let yes = t.in_kb(c);
@@ -101,7 +101,7 @@ impl ConstraintFormulas {
 impl Workspace {
     /// The candidates' formulas about `c` (interned on first use).
     fn about(&mut self, c: ConstraintId) -> &ConstraintFormulas {
-        let i = c.0 as usize;
+        let i = c.index();
         if self.constraint_formulas.len() <= i {
             self.constraint_formulas.resize_with(i + 1, || None);
         }
@@ -114,7 +114,7 @@ impl Workspace {
 
     /// The query constraint `e` of time point `e` (interned once).
     fn time_constraint(&mut self, e: TimePointId) -> Option<ConstraintId> {
-        let i = e.0 as usize;
+        let i = e.index();
         if self.time_constraints.len() <= i {
             self.time_constraints.resize(i + 1, None);
         }
@@ -152,13 +152,13 @@ impl Workspace {
     fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<TimePointId>> {
         let mut out = Vec::new();
         for i in 0..self.language.vocabulary().time_points().len() {
-            let e = TimePointId(i as u32);
+            let e = TimePointId::new(i as u32);
             if self.library.owner(e) != a {
                 continue;
             }
             let Some(c) = self.time_constraint(e) else { continue };
             let f = self.about(c);
-            let (entailed, believed_sat) = (f.entailed, f.believes_sat[a.0 as usize]);
+            let (entailed, believed_sat) = (f.entailed, f.believes_sat[a.index()]);
             if !self.holds_within(s, entailed, poll)? && self.holds_within(s, believed_sat, poll)? {
                 out.push(e);
             }
@@ -197,7 +197,7 @@ impl Workspace {
         for v in 0..vars as u32 {
             let values = self.language.vocabulary().variables()[v as usize].values.len() as u32;
             let ids = (0..values)
-                .map(|d| self.language.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent).ok())
+                .map(|d| self.language.intern(&Expr::Assign(VarId::new(v), d), ConstraintKind::Intent).ok())
                 .collect();
             table.push(ids);
         }
@@ -218,7 +218,7 @@ impl Workspace {
         for values in table.iter() {
             let mut settled = false;
             for &c in values.iter().flatten() {
-                let f = self.about(c).believes_settled[a.0 as usize];
+                let f = self.about(c).believes_settled[a.index()];
                 if self.holds_within(s, f, poll)? {
                     settled = true;
                     break;
@@ -263,7 +263,7 @@ impl Workspace {
         poll: &mut Poll<'_>,
     ) -> Option<Rc<[Act]>> {
         // At most `MAX_AGENTS` (8) agents: their ids fit a bit set.
-        let asked = others.iter().fold(0u16, |m, b| m | 1u16.checked_shl(u32::from(b.0)).unwrap_or(0));
+        let asked = others.iter().fold(0u16, |m, b| m | 1u16.checked_shl(b.index() as u32).unwrap_or(0));
         let key = (s, a, types, asked);
         if let Some(known) = self.candidate_memo.get(&key) {
             return Some(known.clone());
@@ -295,7 +295,7 @@ impl Workspace {
             let n = self.state(s).model().len();
             for &c in &constraints {
                 let f = self.about(c);
-                let (believed, all_know) = (f.believes_in[a.0 as usize], f.believes_all_others_know[a.0 as usize]);
+                let (believed, all_know) = (f.believes_in[a.index()], f.believes_all_others_know[a.index()]);
                 for negated in [false, true] {
                     let (believed, all_know) = (believed[negated as usize], all_know[negated as usize]);
                     if !self.holds_within(s, believed, poll)? {
@@ -323,7 +323,7 @@ impl Workspace {
             let mine: Vec<usize> = {
                 let st = self.state(s);
                 let order = st.model().order();
-                let (class, rank) = (order.classes_of(a.0 as usize), order.ranks_of(a.0 as usize));
+                let (class, rank) = (order.classes_of(a.index()), order.ranks_of(a.index()));
                 (0..class.len())
                     .filter(|&v| rank[v] == 0 && st.designated().iter().any(|&w| class[w] == class[v]))
                     .collect()
@@ -333,7 +333,7 @@ impl Workspace {
                     continue;
                 }
                 for &c in &topics {
-                    let [yes_id, no_id] = self.about(c).believes_in[b.0 as usize];
+                    let [yes_id, no_id] = self.about(c).believes_in[b.index()];
                     let yes = self.extension_within(s, yes_id, poll)?.clone();
                     let no = self.extension_within(s, no_id, poll)?;
                     let answer = |w: usize| {
@@ -353,7 +353,7 @@ impl Workspace {
         }
         if types.intent {
             for c in self.intent_constraints(s, a, poll)? {
-                let f = self.about(c).believes_sat[a.0 as usize];
+                let f = self.about(c).believes_sat[a.index()];
                 if self.holds_within(s, f, poll)? {
                     out.push(Act::Intent(c));
                 }

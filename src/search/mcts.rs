@@ -304,7 +304,7 @@ impl<'w> Mcts<'w> {
     /// search (remembered only once answered).
     #[inline(never)]
     fn holds_remembered(&mut self, s: StateId, which: Truth, clock: &mut Clock<'_>) -> Result<bool, Cut> {
-        let i = s.0 as usize;
+        let i = s.index();
         if self.truths.len() <= i {
             self.truths.resize(i + 1, [None; 2]);
         }

@@ -26,8 +26,26 @@ use crate::update::ActionModel;
 use std::rc::Rc;
 
 /// Index of an interned state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
-pub struct StateId(pub u32);
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+pub struct StateId(u32);
+
+impl StateId {
+    /// The id of a state from its number.
+    pub const fn new(number: u32) -> StateId {
+        StateId(number)
+    }
+
+    /// Its number, as an index into the tables that hold a state.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Debug for StateId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "s{}", self.0)
+    }
+}
 
 /// The result of applying an action to an interned state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -280,7 +298,7 @@ impl Workspace {
         let mine: Vec<usize> = {
             let st = self.state(id);
             let order = st.model().order();
-            let (class, rank) = (order.classes_of(a.0 as usize), order.ranks_of(a.0 as usize));
+            let (class, rank) = (order.classes_of(a.index()), order.ranks_of(a.index()));
             let k = class[st.designated()[0]];
             (0..class.len()).filter(|&v| class[v] == k && rank[v] == 0).collect()
         };
@@ -569,7 +587,7 @@ fn revises(
     for &p in after.designated() {
         let w = pairs[p].0;
         for a in 0..old.agents() {
-            if a == actor.0 as usize {
+            if a == actor.index() {
                 continue;
             }
             if poll.spend(pairs.len()) {

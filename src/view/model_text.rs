@@ -28,7 +28,7 @@ fn write_text(language: &Language, graph: &ModelGraph, out: &mut String) -> std:
         writeln!(out, "time points: {}", tps.join(", "))?;
     }
     let named: Vec<ConstraintId> = (0..language.constraint_count() as u32)
-        .map(ConstraintId)
+        .map(ConstraintId::new)
         .filter(|&c| language.constraint(c).name.is_some())
         .collect();
     if !named.is_empty() {

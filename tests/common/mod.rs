@@ -247,7 +247,7 @@ impl Oracle {
             Formula::Implies(a, b) => !self.holds(lang, reasoner, m, w, a) || self.holds(lang, reasoner, m, w, b),
             Formula::Iff(a, b) => self.holds(lang, reasoner, m, w, a) == self.holds(lang, reasoner, m, w, b),
             Formula::Believes { agent, condition, body } => {
-                let a = agent.0 as usize;
+                let a = agent.index();
                 let cc = cc_by_leq(m.order(), a, w);
                 let cond: Vec<usize> = cc
                     .into_iter()
@@ -324,11 +324,11 @@ fn random_atom(rng: &mut StdRng, voc: &Vocabulary) -> Expr {
     match rng.random_range(0..10u32) {
         0 => Expr::True,
         1 => Expr::False,
-        2..=4 if has_times => Expr::Time(TimePointId(rng.random_range(0..voc.time_points().len() as u32))),
+        2..=4 if has_times => Expr::Time(TimePointId::new(rng.random_range(0..voc.time_points().len() as u32))),
         _ => {
             let v = rng.random_range(0..voc.variables().len() as u32);
-            let d = rng.random_range(0..voc.variable(VarId(v)).values.len() as u32);
-            Expr::Assign(VarId(v), d)
+            let d = rng.random_range(0..voc.variable(VarId::new(v)).values.len() as u32);
+            Expr::Assign(VarId::new(v), d)
         }
     }
 }
@@ -379,7 +379,7 @@ pub fn random_formula(rng: &mut StdRng, constraints: &[ConstraintId], agents: us
         3 => Formula::Implies(Box::new(sub(rng)), Box::new(sub(rng))),
         4 => Formula::Iff(Box::new(sub(rng)), Box::new(sub(rng))),
         k => {
-            let agent = AgentId(rng.random_range(0..agents as u8));
+            let agent = AgentId::new(rng.random_range(0..agents as u8));
             let condition = if k == 7 { Some(Box::new(sub(rng))) } else { None };
             Formula::Believes { agent, condition, body: Box::new(sub(rng)) }
         }

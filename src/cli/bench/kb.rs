@@ -37,8 +37,10 @@ struct Work {
 /// The constraints fresh KBs are drawn from: named ones, `var=value`, time points.
 fn pool(m: &mut LoadedModel) -> Result<Vec<ConstraintId>> {
     let lang = &mut m.language;
-    let mut out: Vec<ConstraintId> =
-        (0..lang.constraint_count() as u32).map(ConstraintId).filter(|&c| lang.constraint(c).name.is_some()).collect();
+    let mut out: Vec<ConstraintId> = (0..lang.constraint_count() as u32)
+        .map(ConstraintId::new)
+        .filter(|&c| lang.constraint(c).name.is_some())
+        .collect();
     let vars: Vec<(u32, u32)> = lang
         .vocabulary()
         .variables()
@@ -47,10 +49,10 @@ fn pool(m: &mut LoadedModel) -> Result<Vec<ConstraintId>> {
         .flat_map(|(v, var)| (0..var.values.len() as u32).map(move |d| (v as u32, d)))
         .collect();
     for (v, d) in vars {
-        out.push(lang.intern(&Expr::Assign(VarId(v), d), ConstraintKind::Intent)?);
+        out.push(lang.intern(&Expr::Assign(VarId::new(v), d), ConstraintKind::Intent)?);
     }
     for e in 0..lang.vocabulary().time_points().len() as u32 {
-        out.push(lang.intern(&Expr::Time(TimePointId(e)), ConstraintKind::Execution)?);
+        out.push(lang.intern(&Expr::Time(TimePointId::new(e)), ConstraintKind::Execution)?);
     }
     out.sort_unstable();
     out.dedup();

@@ -34,7 +34,7 @@ fn ids(cs: &[ConstraintId]) -> String {
     if cs.is_empty() {
         return "-".to_string();
     }
-    cs.iter().map(|c| format!("c{}", c.0)).collect::<Vec<_>>().join(",")
+    cs.iter().map(|c| format!("c{}", c.index())).collect::<Vec<_>>().join(",")
 }
 
 fn assignments(language: &Language, a: &[(VarId, u32)]) -> String {
@@ -52,8 +52,8 @@ fn assignments(language: &Language, a: &[(VarId, u32)]) -> String {
 pub fn query_line(language: &Language, reasoner: &Reasoner, e: &TraceEntry) -> String {
     let query = match &e.query {
         TracedQuery::Query(Query::Consistent) => "consistent".to_string(),
-        TracedQuery::Query(Query::Entails(c)) => format!("entails c{}", c.0),
-        TracedQuery::Query(Query::Satisfiable(c)) => format!("sat c{}", c.0),
+        TracedQuery::Query(Query::Entails(c)) => format!("entails c{}", c.index()),
+        TracedQuery::Query(Query::Satisfiable(c)) => format!("sat c{}", c.index()),
         TracedQuery::Query(Query::Executed(t)) => {
             format!("executed {}", language.vocabulary().time_point(*t).name)
         }
@@ -98,7 +98,7 @@ impl Trace {
             let _ = writeln!(head, "time {} {}", e.name, guard.display(voc));
         }
         for i in 0..language.constraint_count() {
-            let c = ConstraintId(i as u32);
+            let c = ConstraintId::new(i as u32);
             let info = language.constraint(c);
             let _ = writeln!(
                 head,

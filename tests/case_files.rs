@@ -4,7 +4,7 @@
 //! file and field, never a panic).
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use epike::agents::{act_words, constraint_words};
+use epike::agents::{act_sentence, constraint_words};
 use epike::cases::{load_case, load_case_file, product, BeliefPiece, Case, CaseIndex, LocalModel, Opinion};
 use epike::error::{Error, ErrorKind};
 use epike::logic::{parse_formula, AgentId, ConstraintKind, Expr, Language, Vocabulary};
@@ -704,11 +704,11 @@ fn markup_in_labels_is_kept_as_text() {
     let drink = case.language.vocabulary().variable_id("drink").unwrap();
     assert_eq!(case.text.values[drink.index()][0], script);
     // The transcript's words carry it unchanged (escaping is the renderer's job).
-    let words = act_words(&case.language, &case.text, r, &Act::Execute(e_mug));
+    let words = act_sentence(&case.language, &case.text, r, &Act::Execute(e_mug));
     assert_eq!(words, format!("{script}: {script} pick up the mug."));
     assert_eq!(constraint_words(&case.language, &case.text, c1), script);
     let f = parse_formula("in(C1)", &mut case.language).unwrap();
-    assert!(act_words(&case.language, &case.text, r, &Act::Explain(f)).contains(script));
+    assert!(act_sentence(&case.language, &case.text, r, &Act::Explain(f)).contains(script));
     // Its checks still run.
     assert!(case.run_checks().iter().all(|c| c.actual == c.expect));
 }

@@ -41,12 +41,13 @@ fn configs(goal: Goal, ego: epike::logic::AgentId, iterations: u32) -> [MctsConf
 
 /// The tree without its state handles (they number states in the order a workspace met them).
 fn without_state_ids(tree: &str) -> String {
+    // A state handle prints as `s` and its number (`state: s12`).
+    const FIELD: &str = "state: s";
     let mut out = String::new();
     let mut rest = tree;
-    while let Some(i) = rest.find("StateId(") {
-        out.push_str(&rest[..i + 8]);
-        rest = &rest[i + 8..];
-        rest = &rest[rest.find(')').unwrap_or(0)..];
+    while let Some(i) = rest.find(FIELD) {
+        out.push_str(&rest[..i + FIELD.len()]);
+        rest = rest[i + FIELD.len()..].trim_start_matches(|c: char| c.is_ascii_digit());
     }
     out.push_str(rest);
     out
@@ -79,6 +80,7 @@ fn the_same_search_twice_gives_the_same_root_and_tree() {
                 // same search, though its states may have other handles.
                 let other = search(&mut used, used_root, config, seed);
                 assert_eq!((&first.root, &first.choice), (&other.root, &other.choice), "{id} seed {seed}");
+                assert!(first.tree.contains("state: s"), "{id}: the tree names its states");
                 assert!(without_state_ids(&first.tree) == without_state_ids(&other.tree), "{id} seed {seed}");
             }
         }

@@ -31,6 +31,6 @@ pub use simulator::{
     StepStates, DEFAULT_MAX_STEPS, MAX_PATIENCE, MAX_STEPS,
 };
 pub use words::{
-    act_phrase, act_sentence, act_words, constraint_words, decision_words, formula_sentence, formula_words,
-    people_words, question_sentence, step_words, world_label, world_words, DecisionWords, StateWords, StepWords,
+    act_phrase, act_sentence, constraint_words, decision_words, formula_sentence, people_words, question_sentence,
+    step_words, world_label, world_words, DecisionWords, StateWords, StepWords,
 };

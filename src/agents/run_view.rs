@@ -9,7 +9,7 @@
 
 use super::session::{RunEvent, RunSession, MAX_KEPT_TREE_NODES};
 use super::simulator::{DecisionRecord, Outcome, StepRecord};
-use super::words::{act_sentence, belief_sentences, decision_words, step_words, DecisionWords, StateWords, StepWords};
+use super::words::{act_sentence, decision_words, step_words, DecisionWords, StateWords, StepWords};
 use crate::error::{Error, Result};
 use crate::files::LoadedModel;
 use crate::kb::Reasoner;
@@ -221,7 +221,6 @@ impl RunSession {
         let from = |seen: usize, len: usize| seen.min(len);
         let (language, text) = (&self.sim().workspace().language, self.sim().text());
         let steps = &r.steps[from(cursor.steps, r.steps.len())..];
-        let beliefs = if steps.is_empty() { Default::default() } else { belief_sentences(language, text) };
         let decisions = &r.decisions[from(cursor.decisions, r.decisions.len())..];
         let team = self.team();
         let kind_of = |d: &DecisionRecord| {
@@ -231,7 +230,7 @@ impl RunSession {
         let change = RunChange {
             steps_from: from(cursor.steps, r.steps.len()),
             steps,
-            step_words: steps.iter().map(|s| step_words(language, text, &beliefs, s)).collect(),
+            step_words: steps.iter().map(step_words).collect(),
             decisions_from: from(cursor.decisions, r.decisions.len()),
             decisions,
             decision_words: decisions.iter().map(|d| decision_words(language, text, d, kind_of(d))).collect(),

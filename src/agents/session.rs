@@ -9,7 +9,7 @@
 use super::agent::AgentKind;
 use super::kept_trees::KeptTrees;
 use super::simulator::{Advance, RunOptions, Simulation, MAX_STEPS};
-use super::words::act_words;
+use super::words::act_sentence;
 use crate::cases::Case;
 use crate::error::{Error, Result};
 use crate::logic::AgentId;
@@ -323,7 +323,7 @@ impl RunSession {
                 .into_iter()
                 .map(|act| ActionChoice {
                     action: act.text(language),
-                    words: act_words(language, self.sim.text(), a, &act),
+                    words: act_sentence(language, self.sim.text(), a, &act),
                     kind: act.kind(),
                     act,
                 })

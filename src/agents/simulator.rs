@@ -6,7 +6,7 @@
 
 use super::agent::{AgentKind, Decision, TeamAgent};
 use super::kept_trees::KeptTrees;
-use super::words::{act_words, formula_words};
+use super::words::{act_sentence, formula_sentence};
 use crate::cases::{Case, CaseText};
 use crate::error::{Error, Result};
 use crate::logic::{AgentId, ConstraintKind, Formula};
@@ -506,7 +506,7 @@ impl Simulation {
             for t in topics {
                 for phi in [t.clone(), t.clone().not()] {
                     if self.ws.holds(self.truth, &phi.clone().believed_by(a)) {
-                        out.push((a.index(), formula_words(&self.ws.language, &self.text, &phi)));
+                        out.push((a.index(), formula_sentence(&self.ws.language, &self.text, &phi)));
                     }
                 }
             }
@@ -539,10 +539,10 @@ impl Simulation {
             };
             observed = vec![(*to, Act::Answer { formula: formula.clone(), answer })];
         }
-        let mut words = vec![act_words(&self.ws.language, &self.text, actor, &act)];
+        let mut words = vec![act_sentence(&self.ws.language, &self.text, actor, &act)];
         for (who, a) in &observed {
             if *a != act {
-                words.push(act_words(&self.ws.language, &self.text, *who, a));
+                words.push(act_sentence(&self.ws.language, &self.text, *who, a));
             }
             let mut surprised = Vec::new();
             for agent in &mut self.agents {
@@ -602,7 +602,7 @@ impl Simulation {
         self.record.transcript.push(format!("{step}. {line}"));
         for c in &changes {
             let verb = if c.gained { "now believes" } else { "no longer believes" };
-            self.record.transcript.push(format!("   ({} {verb}: {}.)", c.agent, c.now_believes));
+            self.record.transcript.push(format!("   ({} {verb} that {}.)", c.agent, c.now_believes));
         }
         self.record.steps.push(StepRecord {
             step,
@@ -672,7 +672,7 @@ impl Simulation {
             return Ok(Advance::NeedsAnswer {
                 from: self.text.agent(*from).to_string(),
                 to: self.text.agent(*to).to_string(),
-                question: act_words(
+                question: act_sentence(
                     &self.ws.language,
                     &self.text,
                     *from,

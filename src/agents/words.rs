@@ -7,10 +7,9 @@
 //! pictures of a run's states (each world's constraints and name as people
 //! read them). Every wording rule of the project lives here.
 //!
-//! [`act_words`] and [`formula_words`] are the run record's wording (its
-//! `steps[].words` and `changes[].now_believes` are built from them and must
-//! stay byte-identical); the page's plainer wording is [`act_sentence`],
-//! [`formula_sentence`] and [`question_sentence`], delivered beside the record.
+//! One wording for the record and the page: a step's `words` are
+//! [`act_sentence`], a belief change's `now_believes` is
+//! [`formula_sentence`], a question reads as [`question_sentence`].
 
 use super::agent::AgentKind;
 use super::simulator::{DecisionRecord, StepRecord};
@@ -53,53 +52,6 @@ fn upper_first(s: &str) -> String {
     match c.next() {
         Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
         None => String::new(),
-    }
-}
-
-/// An explainable formula (`¬φ | B_b φ | in(c)`) as a sentence.
-pub fn formula_words(language: &Language, text: &CaseText, f: &Formula) -> String {
-    match f {
-        Formula::In(c) => constraint_words(language, text, *c),
-        Formula::Not(inner) => match inner.as_ref() {
-            Formula::In(c) if language.constraint(*c).kind == ConstraintKind::Intent => {
-                format!("it is not settled that {}", lower_first(&constraint_words(language, text, *c)))
-            }
-            Formula::In(c) => format!("it is not the case that {}", lower_first(&constraint_words(language, text, *c))),
-            other => format!("it is not the case that {}", lower_first(&formula_words(language, text, other))),
-        },
-        Formula::Believes { agent, condition: None, body } => {
-            format!("{} believes that {}", text.agent(*agent), lower_first(&formula_words(language, text, body)))
-        }
-        other => other.display(language).to_string(),
-    }
-}
-
-/// What an agent says or does, as a line of the transcript.
-pub fn act_words(language: &Language, text: &CaseText, actor: crate::logic::AgentId, act: &Act) -> String {
-    let who = text.agent(actor);
-    match act {
-        Act::Execute(e) => format!("{who}: {}.", upper_first(text.time_point(*e))),
-        Act::Intent(c) => {
-            let info = language.constraint(*c);
-            match info.expr {
-                Expr::Assign(v, d) => format!(
-                    "{who}: Let's go with {} for the {}.",
-                    text.values[v.index()][d as usize],
-                    text.variables[v.index()]
-                ),
-                _ => format!("{who}: I intend that {}.", lower_first(&constraint_words(language, text, *c))),
-            }
-        }
-        Act::Explain(f) => format!("{who}: {}.", upper_first(&formula_words(language, text, f))),
-        Act::Ask { to, formula } => format!(
-            "{who} (to {}): Is it so that {}?",
-            text.agent(*to),
-            lower_first(&formula_words(language, text, formula))
-        ),
-        Act::Answer { answer, .. } => {
-            format!("{who}: {}", ["Yes.", "No.", "I don't know."][(*answer as usize).min(2)])
-        }
-        Act::Noop => format!("{who} waits."),
     }
 }
 
@@ -545,51 +497,17 @@ pub struct StepWords {
     pub changes: Vec<String>,
 }
 
-/// The record's belief words ([`formula_words`]) of every topic of a run
-/// (`in(c)` and `!in(c)` for its task and intent constraints) → plain sentences.
-pub fn belief_sentences(language: &Language, text: &CaseText) -> HashMap<String, String> {
-    let mut out = HashMap::new();
-    for c in (0..language.constraint_count() as u32).map(ConstraintId::new) {
-        if !matches!(language.constraint(c).kind, ConstraintKind::Task | ConstraintKind::Intent) {
-            continue;
-        }
-        for f in [Formula::In(c), Formula::In(c).not()] {
-            out.insert(formula_words(language, text, &f), formula_sentence(language, text, &f));
-        }
-    }
-    out
-}
-
-/// A recorded step in plain English; `beliefs` is [`belief_sentences`] of the run.
-/// The actor's own words are said anew ([`act_sentence`]); what follows them
-/// in the record (an answer, a surprise) is kept as it is.
-pub fn step_words(
-    language: &Language,
-    text: &CaseText,
-    beliefs: &HashMap<String, String>,
-    s: &StepRecord,
-) -> StepWords {
-    let actor = text.agents.iter().position(|a| *a == s.agent).map(|i| AgentId::new(i as u8));
-    let line = match (actor, act_from_text(language, &s.action)) {
-        (Some(a), Some(act)) => {
-            let old = act_words(language, text, a, &act);
-            match s.words.strip_prefix(&old) {
-                Some(rest) => format!("{}{rest}", act_sentence(language, text, a, &act)),
-                None => s.words.clone(),
-            }
-        }
-        _ => s.words.clone(),
-    };
+/// A recorded step as the page says it: its line, and each belief change as a sentence.
+pub fn step_words(s: &StepRecord) -> StepWords {
     let changes = s
         .changes
         .iter()
         .map(|c| {
-            let what = beliefs.get(&c.now_believes).cloned().unwrap_or_else(|| c.now_believes.clone());
             let verb = if c.gained { "now believes" } else { "no longer believes" };
-            format!("{} {verb} that {what}.", c.agent)
+            format!("{} {verb} that {}.", c.agent, c.now_believes)
         })
         .collect();
-    StepWords { line, changes }
+    StepWords { line: s.words.clone(), changes }
 }
 
 /// A decision of Algorithm 1 (paper, "Epistemic Pike") in words, for the page.

@@ -6,7 +6,7 @@
 use super::args::Args;
 use super::source::{index_path, load_any, Loaded};
 use super::{usage, Env, Failure, Format, Outcome};
-use epike::agents::act_words;
+use epike::agents::act_sentence;
 use epike::cases::{Case, CaseSummary};
 use epike::error::ErrorKind;
 use epike::files::LoadedModel;
@@ -230,7 +230,7 @@ fn write_case_text(case: &Case, file: &str, f: &CaseFacts, out: &mut String) -> 
         writeln!(out, "  history (before the case starts):")?;
         for a in &case.history {
             match history_act(a) {
-                Some((who, act)) => writeln!(out, "    {}", act_words(lang, text, who, &act))?,
+                Some((who, act)) => writeln!(out, "    {}", act_sentence(lang, text, who, &act))?,
                 None => writeln!(out, "    (an action given event by event)")?,
             }
         }
@@ -352,7 +352,7 @@ fn case_json(case: &Case, summary: &CaseSummary, file: &str, f: &CaseFacts) -> V
             Some((who, act)) => json!({
                 "agent": lang.agent_name(who),
                 "action": act.text(lang),
-                "words": act_words(lang, text, who, &act),
+                "words": act_sentence(lang, text, who, &act),
             }),
             None => json!({"action": "custom"}),
         })

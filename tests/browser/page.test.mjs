@@ -451,7 +451,7 @@ test("me as the human: the page offers my actions; the robot answers them", { sk
   assert.equal(await page.getAttribute("body", "data-status"), "needs_answer");
   assert.match(await page.textContent("#turn"), /Robot asks Human — you:/);
   // The two questions tie (score 0.9 each); with seed 0 the robot asks about the juice.
-  assert.match(await page.textContent("#turn .question"), /Robot \(to Human\): Is it so that the drink is orange juice\?/);
+  assert.match(await page.textContent("#turn .question"), /Robot \(to Human\): Is the drink orange juice\?/);
   await screenshot(page, "14-robot-asks-me");
   await page.click("#turn button[data-answer='1']");
   await page.waitForFunction(() => document.body.dataset.status !== "needs_answer" || document.querySelector("#transcript").textContent.includes("Human: No."));

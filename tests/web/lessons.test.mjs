@@ -67,6 +67,10 @@ function run({ done = true, outcome = "success", robotAction = null } = {}) {
       all_believe_success: true,
       all_believe_failure: false,
     },
+    stepWords: [
+      { line: "Human: Brew the coffee.", changes: [] },
+      { line: "Robot: Pick up the mug.", changes: ["Human now believes that the task has succeeded."] },
+    ],
   };
 }
 
@@ -81,9 +85,11 @@ test("a step holds when the run shows what it says, and each mismatch is said", 
   assert.equal(got.length, 2, got.join(" | "));
   assert.match(got[0], /ran SearchAction, not ExplainFailure/);
 
-  const end = stepOf({ position: "end", expect: { step: { agent: "Robot", words: "Pick up the mug" }, changed: "Human now believes: the task has succeeded", outcome: "success", everybodyKnows: true } });
+  const end = stepOf({ position: "end", expect: { step: { agent: "Robot", words: "Pick up the mug" }, changed: "Human now believes that the task has succeeded", outcome: "success", everybodyKnows: true } });
   assert.deepEqual(checkStep(end, run(), 2), []);
   assert.match(checkStep(end, run({ outcome: "failure" }), 2).join(), /ended in failure, not success/);
+  const believes = stepOf({ position: "end", expect: { changed: "Robot now believes that the drink is" } });
+  assert.match(checkStep(believes, run(), 2).join(), /no belief change after step 2 matches/);
   assert.match(checkStep(end, run({ done: false }), 2).join(), /has not ended/);
   assert.match(checkStep(end, run(), 1).join(), /step 1 is “Human: Brew the coffee.”; the lesson expects Robot/);
   const first = stepOf({ position: 1, expect: { step: { agent: "Human", words: "Brew" } } });

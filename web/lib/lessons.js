@@ -120,7 +120,7 @@ export function stepPosition(step, run) {
 /**
  * What a step expects that the run does not show: a list of sentences
  * (empty: the step holds). `run`: the page's run data ({steps, done,
- * positions, record}); `position` the position shown; `compare` the two
+ * positions, record, stepWords: the core's words of each step}); `position` the position shown; `compare` the two
  * outcomes of EPike vs Pike, the EPike team's and the Pike team's (or null
  * when it has not run).
  */
@@ -136,7 +136,9 @@ export function checkStep(step, run, position, compare = null) {
     else if (shown.agent !== e.step.agent || !e.step.words.test(shown.words)) problems.push(`step ${position} is “${shown.words}”; the lesson expects ${e.step.agent}: /${e.step.words.source}/`);
   }
   if (e.changed) {
-    const lines = shown ? shown.changes.map((c) => `${c.agent} ${c.gained ? "now believes" : "no longer believes"}: ${c.now_believes}`) : [];
+    // The core's sentences for the step's belief changes (run.stepWords, one per step).
+    const said = shown && run.stepWords ? run.stepWords[position - 1] : null;
+    const lines = said ? said.changes : [];
     if (!lines.some((l) => e.changed.test(l))) problems.push(`no belief change after step ${position} matches /${e.changed.source}/`);
   }
   if (e.decision) {

@@ -131,11 +131,13 @@ test("every lesson, walked end to end: each step shows what it says", { skip }, 
       }
       if (e.decision) {
         // Why: the decision card of that agent, its subroutine, and the action it took.
-        const cards = await page.$$eval("#decisions .decision", (ds) => ds.map((d) => ({ head: d.querySelector("h4").textContent, action: d.querySelector("h4 strong").textContent })));
-        const card = cards.find((c) => c.head.includes(` ${e.decision.agent}: `));
+        // The card says the choice in words; its machine form (`data-action`) is what the lesson names.
+        const cards = await page.$$eval("#decisions .decision", (ds) => ds.map((d) => ({ agent: d.dataset.agent, head: d.querySelector("h4").textContent, choice: d.querySelector("h4 strong").textContent, action: d.dataset.action })));
+        const card = cards.find((c) => c.agent === e.decision.agent && c.head.startsWith(`${e.decision.agent}: `));
         assert.ok(card, `${where}: no decision of ${e.decision.agent} in ${JSON.stringify(cards)}`);
-        if (e.decision.action === null) assert.equal(card.action, "wait", where);
+        if (e.decision.action === null) assert.deepEqual([card.action, card.choice], ["noop", "wait"], where);
         else assert.match(card.action, e.decision.action, where);
+        assert.doesNotMatch(card.choice, /^(execute|noop)\b|\bin\(|=/, `${where}: the choice in words, not ${card.action}`);
       }
       if (e.outcome) assert.match(await page.getAttribute("#outcome", "class"), new RegExp(`\\b${e.outcome}\\b`), where);
       if (e.everybodyKnows) assert.match(await page.textContent("#outcome"), /everybody knows/, where);

@@ -74,7 +74,11 @@ export async function openTestPage(problems) {
   const newPage = async () => {
     const p = await browser.context.newPage();
     p.on("console", (m) => {
-      if (m.type() === "error") problems.push(`console error: ${m.text()}`);
+      if (m.type() === "error") {
+        const at = m.location();
+        const where = at && at.url ? ` (at ${at.url.replace(/^https?:\/\/[^/]+/, "")}:${at.lineNumber})` : "";
+        problems.push(`console error: ${m.text()}${where}`);
+      }
     });
     p.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
     p.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));

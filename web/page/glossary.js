@@ -20,16 +20,17 @@ function mark(el, t) {
 
 /** Put the definitions on every spot of every term below `root`. */
 export function annotate(root = document) {
-  for (const t of TERMS) {
-    for (const spot of t.spots) {
-      for (const el of root.querySelectorAll(spot[0])) if (spotMatches(spot, el.textContent)) mark(el, t);
-    }
-  }
-  // A decision's heading names its subroutine (in the core's words): that subroutine's term.
+  // A decision's heading names its subroutine (in the core's words): that
+  // subroutine's term, before the general spots (which would mark it "Algorithm 1").
   for (const el of root.querySelectorAll("#decisions .decision h4")) {
     for (const [name, id] of Object.entries(GOAL_TERMS)) {
       const label = goalLabels[name] || name;
       if (el.textContent.includes(label)) mark(el, termOf(id));
+    }
+  }
+  for (const t of TERMS) {
+    for (const spot of t.spots) {
+      for (const el of root.querySelectorAll(spot[0])) if (spotMatches(spot, el.textContent)) mark(el, t);
     }
   }
 }

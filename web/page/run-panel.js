@@ -197,7 +197,7 @@ function decisionCard(run, i) {
   const chosen = d.action ?? "noop";
   return h(
     "article",
-    { class: "decision", dataset: { decision: String(i) } },
+    { class: "decision", dataset: { decision: String(i), agent: d.agent, action: chosen } },
     h("h4", {}, `${d.agent}: `, h("strong", {}, w ? w.choice : d.action || "wait"), w && w.subroutine ? h("span", { class: "subroutine" }, ` — ${w.subroutine}`) : null),
     w ? h("p", { class: "reason" }, w.reason) : null,
     order.length

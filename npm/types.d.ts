@@ -18,6 +18,13 @@ export interface CoreError {
   /** 1-based line and column in the file, when the error has a position. */
   line?: number;
   column?: number;
+  /** Where the marked range ends (exclusive), when it is known. */
+  end_line?: number;
+  end_column?: number;
+  /** A line of the input with a caret under the error, for parse errors. */
+  caret?: string;
+  /** The error's character position in a one-line input (a formula). */
+  position?: number;
 }
 
 /** A call that failed. */
@@ -71,6 +78,11 @@ export interface CaseCheck {
   expect: boolean;
   actual: boolean;
   why: string;
+  /** Where the check's entry is in the case's text (1-based line, UTF-16 column; end exclusive), when the text is known. */
+  line?: number;
+  column?: number;
+  end_line?: number;
+  end_column?: number;
 }
 
 /** A case described (`case_info`, and `case` in a run's data). */
@@ -129,6 +141,31 @@ export interface RunChange {
   step_cap_hit: boolean;
   all_believe_failure: boolean;
   all_believe_success: boolean;
+  /** The words of each step from `steps_from` on (one per item of `steps`). */
+  step_words: StepWords[];
+  /** The words of each decision from `decisions_from` on (one per item of `decisions`). */
+  decision_words: DecisionWords[];
+}
+
+/** A step in people's words. */
+export interface StepWords {
+  line: string;
+  /** Each belief change as a sentence: "Human now believes that the drink is coffee.". */
+  changes: string[];
+}
+
+/** A decision of Algorithm 1 in people's words. */
+export interface DecisionWords {
+  /** The decision as a transcript line: "Robot waits — …". */
+  line: string;
+  /** The chosen action as a phrase ("pick up the mug", "wait"). */
+  choice: string;
+  /** The subroutine and what it does; null when nothing was searched. */
+  subroutine: string | null;
+  /** Why, in sentences. */
+  reason: string;
+  /** The root's actions in words, in the record's order. */
+  root: string[];
 }
 
 /** An action a person may take at their turn. */

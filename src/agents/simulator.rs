@@ -804,7 +804,7 @@ impl Simulation {
         self.record.all_believe_failure = outcome == Outcome::Failure && all_fail;
         self.record.all_believe_success = outcome == Outcome::Success && all_suc;
         let cap = if self.record.step_cap_hit { " (step cap reached)" } else { "" };
-        self.record.transcript.push(format!("Outcome: {outcome:?}{cap}."));
+        self.record.transcript.push(format!("Outcome: {}{cap}.", outcome.label()));
     }
 }
 

@@ -136,10 +136,10 @@ pub fn run(args: &[String], env: &mut Env<'_>) -> Result<Outcome, Failure> {
     if made <= step {
         return Err(Failure::Usage(
             format!(
-                "--step {step} is out of range: this run made {made} decision{} (0 to {}), then ended in {:?}",
+                "--step {step} is out of range: this run made {made} decision{} (0 to {}), then ended in {}",
                 if made == 1 { "" } else { "s" },
                 made.saturating_sub(1),
-                sim.record().outcome
+                sim.record().outcome.wire_name()
             ),
             "tree",
         ));

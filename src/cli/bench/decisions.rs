@@ -420,7 +420,7 @@ fn one_decision(
         );
         replayed = Some(replay(&sim.workspace().language, &sim.workspace().reasoner, &entries, env)?);
     }
-    let goal = d.goal.map_or("none".to_string(), |g| format!("{g:?}"));
+    let goal = d.goal.map_or("none".to_string(), |g| g.wire_name().to_string());
     let choice = d.act.as_ref().map_or("wait".to_string(), |a| a.text(&sim.workspace().language));
     let fingerprint =
         (choice.clone(), d.root.iter().map(|r| (r.action.clone(), r.score.to_bits(), r.visits)).collect());

@@ -51,7 +51,8 @@ pub struct Job {
 }
 
 impl Job {
-    /// The key identifying the job's row (for resuming).
+    /// The key identifying the job's row (for resuming). Its team part is the
+    /// kind's `Debug` form (`Epike`, `Pike`), kept so that existing CSVs resume.
     pub fn key(&self) -> String {
         let patience = self.patience.map_or(String::new(), |p| format!("|patience{p}"));
         format!("{}|{}|{:?}|{}|{}{patience}", self.condition, self.case_id(), self.team, self.seed, self.budget.label())

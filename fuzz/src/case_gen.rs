@@ -8,7 +8,7 @@
 //! errors. Counts are capped so that a run stays short.
 
 use arbitrary::Arbitrary;
-use epike::agents::{AgentKind, RunOptions};
+use epike::agents::{AgentKind, KeptTrees, RunOptions};
 use serde_json::{json, Map, Value};
 
 /// Most agents in a generated case.
@@ -527,7 +527,7 @@ impl CaseSpec {
             iterations: 1 + u32::from(self.iterations) % MAX_SIM_ITERATIONS,
             seed: self.seed,
             max_steps: 1 + u32::from(self.max_steps) % MAX_SIM_STEPS,
-            keep_tree: None,
+            keep_tree: KeptTrees::None,
             patience: None,
         }
     }

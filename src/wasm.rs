@@ -8,12 +8,12 @@
 //! and tested natively (`docs/algorithm.md`, "The run session").
 //!
 //! Conventions, for every function that returns a `JsValue`:
-//! - values in and out are JSON-shaped, made with serde-wasm-bindgen's
-//!   JSON-compatible serializer;
-//! - success is `{ok: true, ...fields}`, failure `{ok: false, error:
-//!   {message, location, kind, caret?, position?, line?, column?, end_line?,
-//!   end_column?}}` (`crate::agents::ErrorData`): errors are data, never
-//!   exceptions, and no panic crosses the boundary on bad input;
+//! - values in and out are JSON-shaped (serde-wasm-bindgen's JSON-compatible
+//!   serializer); each reply is the serde type its export names, typed for
+//!   JavaScript in `npm/types.d.ts` (checked against real replies by a test);
+//! - success is `{ok: true, ...fields}`, failure `{ok: false, error}`
+//!   (`crate::agents::ErrorData`): errors are data, never exceptions, and no
+//!   panic crosses the boundary on bad input;
 //! - open models and runs are named by a handle (a number); [`drop_model`]
 //!   and [`close_run`] free one;
 //! - a *perspective* is a chain of agent names: `["R", "H"]` reads "R thinks

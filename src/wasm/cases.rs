@@ -12,16 +12,14 @@ pub fn case_index(text: String, file: Option<String>) -> JsValue {
     reply_in(&text, &file, CaseIndex::parse(&text, &file))
 }
 
-/// Load a case file and describe it without keeping it (`crate::cases::CaseSummary::of_text`:
-/// each check with its `line`, `column`, `end_line`, `end_column` in `text`).
+/// Load a case file and describe it without keeping it (`crate::cases::CaseSummary::of_text`).
 #[wasm_bindgen]
 pub fn case_info(text: String, file: Option<String>, id: Option<String>) -> JsValue {
     let (file, id) = file_and_id(file, id, "case.json");
     reply_in(&text, &file, load_case(&text, &file, &id).map(|mut c| CaseSummary::of_text(&mut c, &text)))
 }
 
-/// The limits and defaults of runs and random tasks, and the labels of every
-/// wire name (`crate::agents::Limits`): `{ok, run, random, labels}`.
+/// The limits and defaults of runs and random tasks, and every wire name's label (`crate::agents::Limits`).
 #[wasm_bindgen]
 pub fn limits() -> JsValue {
     reply(Ok(Limits::new()))
@@ -33,14 +31,13 @@ pub fn random_limits() -> JsValue {
     reply(Ok(RandomLimits::new()))
 }
 
-/// A random task's parameters named by its id (`random/v3-d2-o4-c3-diff1-s0`):
-/// `{ok, variables, domain, orderings, constraints, diff, seed, knower}`, or the error naming the bad part.
+/// A random task's parameters from its id (`crate::agents::RandomTaskParams`), or the error naming the bad part.
 #[wasm_bindgen]
 pub fn random_task_of_id(id: String) -> JsValue {
     reply(RandomTask::from_id(&id).map(|t| RandomTaskParams::from(&t)))
 }
 
-/// Generate a random task (`crate::agents::RandomTaskRequest::generate`): `{ok, id, name, text, max_orderings}`.
+/// Generate a random task (`crate::agents::RandomTaskRequest::generate`).
 #[wasm_bindgen]
 pub fn generate_case(params: JsValue) -> JsValue {
     reply(parse::<RandomTaskRequest>(params, "random task").and_then(|r| r.generate()))

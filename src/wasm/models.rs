@@ -4,10 +4,7 @@ use super::{count, free, from_js, keep_model, reply, reply_in, with};
 use crate::agents::{file_and_id, OpenModel};
 use wasm_bindgen::prelude::*;
 
-/// Parse a model file (`docs/formats.md`; `file` names it in errors, default
-/// `model.json`) and keep it open (`crate::agents::ModelSummary`): `{ok, handle,
-/// description, agents: [{name, label, colour}], formulas: [{text, display,
-/// description, expect, holds}], view}` (`view` as [`model_view`] gives it).
+/// Parse a model file (`docs/formats.md`) and keep it open: its handle and `crate::agents::ModelSummary`.
 #[wasm_bindgen]
 pub fn load_model(text: String, file: Option<String>) -> JsValue {
     let (file, _) = file_and_id(file, None, "model.json");
@@ -15,8 +12,7 @@ pub fn load_model(text: String, file: Option<String>) -> JsValue {
     reply_in(&text, &file, opened.and_then(|(m, s)| keep_model(m, s)))
 }
 
-/// Evaluate a formula typed by a person (`crate::view::Evaluation`): `{ok, text, display,
-/// reading, perspective, worlds: [{index, name, holds}], matching, designated, holds}`.
+/// Evaluate a formula typed by a person from a perspective (`crate::view::Evaluation`).
 #[wasm_bindgen]
 pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
     reply(
@@ -25,8 +21,7 @@ pub fn evaluate(handle: u32, formula: String, perspective: JsValue) -> JsValue {
     )
 }
 
-/// The picture of an open model from a perspective (`crate::view::ModelView`): `{ok,
-/// perspective, designated, considered, true_world, graph, words, dot, picture_dot, no_picture}`.
+/// The picture of an open model from a perspective (`crate::view::ModelView`).
 #[wasm_bindgen]
 pub fn model_view(handle: u32, perspective: JsValue) -> JsValue {
     reply(from_js(perspective, "perspective").and_then(|chain| with(handle, |m: &mut OpenModel| m.view(chain))))
@@ -45,7 +40,7 @@ pub fn model_file(handle: u32) -> String {
     with(handle, |m: &mut OpenModel| Ok(m.file())).unwrap_or_default()
 }
 
-/// The feasible subplans of one world's KB (`crate::view::SubplanList`): `{ok, world, name, variables, plans, count}`.
+/// The feasible subplans of one world's KB (`crate::view::SubplanList`).
 #[wasm_bindgen]
 pub fn world_subplans(handle: u32, world: u32) -> JsValue {
     reply(with(handle, |m: &mut OpenModel| m.subplans(world as usize)))

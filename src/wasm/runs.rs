@@ -14,12 +14,8 @@ fn reply_run(handle: Result<u32, Error>) -> JsValue {
     data.unwrap_or_else(|e| reply::<()>(Err(e)))
 }
 
-/// Set up a team on a case and keep the run open (`crate::agents::OpenRun::open`).
-/// `text` is the case file, `file` names it in errors, `id` identifies it
-/// (`breakfast/case1`); `config` is `{team: ["epike"|"pike"|"me", …],
-/// iterations?, seed? (number or decimal string), max_steps?, patience?}`;
-/// `events`, when given, are an earlier run's events, replayed now. Returns
-/// the run's data (see the module doc).
+/// Set up a team on a case (`config`: `crate::agents::RunRequest`), replay `events` if given,
+/// and keep the run open (`crate::agents::OpenRun::open`): the run's data.
 #[wasm_bindgen]
 pub fn open_run(
     text: String,
@@ -38,10 +34,7 @@ pub fn open_run(
     reply_run(opened)
 }
 
-/// The run's data: `{ok, handle, case, team, seed, iterations, max_steps,
-/// patience?, steps, done, status, (from, to, question: for needs_answer),
-/// change, positions, people: [{agent, label, options: [{action, words,
-/// kind}]}], trees}`; `change` holds what changed since the previous reply.
+/// The run's data (`crate::agents::RunData`; `change`: what changed since the previous reply).
 #[wasm_bindgen]
 pub fn run_data_of(handle: u32) -> JsValue {
     reply_run(Ok(handle))
@@ -91,10 +84,7 @@ pub fn open_runs() -> usize {
     count::<OpenRun>()
 }
 
-/// Open a state of a run as a model of its own: `request` is `{of: "truth"|"agent"|"node",
-/// step?, agent?, decision?, node?}` (`crate::agents::StateSpec`). Returns what
-/// [`load_model`](super::load_model) returns plus `{of, step, chain, chain_labels,
-/// suggested_perspective, node}` (`crate::agents::RunStateData`).
+/// Open a state of a run (`request`: `crate::agents::StateSpec`) as a model of its own (`crate::agents::RunStateData`).
 #[wasm_bindgen]
 pub fn run_state(handle: u32, request: JsValue) -> JsValue {
     let spec = from_js::<StateSpec>(request, "state");
@@ -104,9 +94,7 @@ pub fn run_state(handle: u32, request: JsValue) -> JsValue {
     )
 }
 
-/// The search tree of a decision as data (`crate::agents::TreeInfo`): `{ok, decision, record,
-/// total_nodes, nodes: [{id, parent, kind, agent, action, words, view, perspective, chain,
-/// chain_words, score, visits, terminal, revision, state, children, depth, child_count}]}`.
+/// The search tree of a decision as data (`crate::agents::TreeInfo`).
 #[wasm_bindgen]
 pub fn run_tree(handle: u32, decision: u32, max_nodes: u32, min_visits: u32) -> JsValue {
     reply(with(handle, |run: &mut OpenRun| run.session().tree_info(decision as usize, max_nodes as usize, min_visits)))
@@ -119,10 +107,7 @@ pub fn run_tree_dot(handle: u32, decision: u32, max_nodes: u32, min_visits: u32)
         .unwrap_or_default()
 }
 
-/// The ego's first decision of an EPike team on a freshly loaded case, timed
-/// with `performance.now()` (`crate::agents::FirstDecision`). `config` is
-/// `{iterations?, seed?}`. Returns `{ok, agent, subroutine, action, root,
-/// iterations, stop, ms, tree_nodes, queries, cache_hits, sat_calls, states, updates}`.
+/// The ego's first decision on a fresh case (`config`: `crate::agents::DecideRequest`), timed by `performance.now()` (`crate::agents::FirstDecision`).
 #[wasm_bindgen]
 pub fn decide(text: String, file: Option<String>, id: Option<String>, config: JsValue) -> JsValue {
     let (file, id) = file_and_id(file, id, "case.json");

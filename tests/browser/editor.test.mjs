@@ -11,7 +11,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile, mkdir } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild } from "./harness.mjs";
+import { ROOT, missingBuild, replaceText } from "./harness.mjs";
 import { openTestPage } from "./hooks.mjs";
 
 const missing = missingBuild();
@@ -46,11 +46,7 @@ async function openPage(query) {
 const editorText = () => page.$eval("#editor", (e) => e.value);
 
 /** Replace the whole text by typing it (select all, then the keyboard's text input). */
-async function typeText(text) {
-  await page.click("#editor");
-  await page.keyboard.press("Control+a");
-  await page.keyboard.insertText(text);
-}
+const typeText = (text) => replaceText(page, "#editor", text);
 
 /** The diagnostics CodeMirror shows: the text under each underline. */
 async function diagnostics() {

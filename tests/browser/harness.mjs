@@ -119,3 +119,18 @@ export async function screenshot(page, name) {
   await page.screenshot({ path, fullPage: true });
   return path;
 }
+
+/**
+ * Replace the whole text of a code editor (`selector` is its editable
+ * element) as a person does: select all with the editor's own shortcut,
+ * then the keyboard's text input. Not playwright's `fill()`: that selects
+ * the editable element's DOM contents itself, and Chromium's editing then
+ * writes a `style` attribute on a line while merging the selected blocks,
+ * which the page's Content Security Policy blocks (a console error, in
+ * about one run in three).
+ */
+export async function replaceText(page, selector, text) {
+  await page.click(selector);
+  await page.keyboard.press("Control+a");
+  await page.keyboard.insertText(text);
+}

@@ -13,7 +13,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild, screenshot } from "./harness.mjs";
+import { ROOT, missingBuild, screenshot, replaceText } from "./harness.mjs";
 import { openTestPage } from "./hooks.mjs";
 
 const missing = missingBuild();
@@ -349,20 +349,20 @@ test("the case editor: a broken case names the field; edits load, run and surviv
   await page.click(".tab[data-tab='editor']");
   const good = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
   assert.equal(await page.$eval("#editor", (e) => e.value), good);
-  await page.fill("#editor", good.replace('"ego": "R"', '"ego": "Q"'));
+  await replaceText(page, "#editor", good.replace('"ego": "R"', '"ego": "Q"'));
   await page.click("#editor-validate");
   await page.waitForSelector("#editor-result[data-state='error']");
   assert.match(await page.textContent("#editor-result"), /yours\.json: ego/);
   assert.match(await page.textContent("#editor-result"), /unknown agent "Q"/);
   await screenshot(page, "10-editor-error");
   // A formula that does not parse: a caret under it.
-  await page.fill("#editor", good.replace('"formula": "B[H] in(C1)"', '"formula": "B[H] in(C1"'));
+  await replaceText(page, "#editor", good.replace('"formula": "B[H] in(C1)"', '"formula": "B[H] in(C1"'));
   await page.click("#editor-validate");
   await page.waitForSelector("#editor-result[data-state='error'] pre.caret");
   assert.match(await page.textContent("#editor-result"), /checks\[4\]\.formula/);
   // An edit that loads: the name changes and the run starts.
   const renamed = good.replace('"name": "Breakfast, Case 1:', '"name": "My Case 1:');
-  await page.fill("#editor", renamed);
+  await replaceText(page, "#editor", renamed);
   await page.click("#editor-load");
   await page.waitForFunction(() => /My Case 1/.test(document.querySelector("#case-title").textContent));
   await settled();
@@ -512,7 +512,7 @@ test("text from a case file is shown as text, never as markup", { skip }, async 
   hostile.constraints.C1.label = '<img src=y onerror="window.__pwned=4"> ]]> "\\ label';
   hostile.time_points.e_mug.label = "<u>pick</u> the mug";
   await page.click(".tab[data-tab='editor']");
-  await page.fill("#editor", JSON.stringify(hostile, null, 1));
+  await replaceText(page, "#editor", JSON.stringify(hostile, null, 1));
   await page.click("#editor-load");
   await page.waitForFunction(() => document.querySelector("#case-title").textContent.includes("<img"));
   await settled();

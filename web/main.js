@@ -34,6 +34,7 @@ import { installGlossary, openGlossary } from "./page/glossary.js";
 import { installShortcuts } from "./page/shortcuts.js";
 import { installRunLock } from "./page/run-lock.js";
 import { installAutoWait } from "./page/auto-wait.js";
+import { installEmbed, embedUrlChanged, embedReady } from "./page/embed.js";
 
 const app = store.state;
 /** The link the page was opened with; the URL follows the store once it is followed. */
@@ -71,6 +72,7 @@ function writeUrlNow() {
   if (app.restoring || !followed || (app.mode === "case" && !app.run)) return;
   const u = new URL(location.href);
   u.search = encode(link(), u.search);
+  if (embed) embedUrlChanged(u);
   if (u.href !== location.href) history.replaceState(null, "", u);
 }
 
@@ -204,14 +206,24 @@ for (const d of document.querySelectorAll("dialog.course-dialog")) {
 // ------------------------------------------------------------ start --
 
 async function main() {
-  if (embed) document.body.classList.add("embed");
+  if (embed) installEmbed();
+  // boot.js found that the page cannot run here (e.g. no WebAssembly): its message stays.
+  if (document.documentElement.dataset.boot === "failed") return;
+  // The start-up message (boot.js) hears how far the start got.
+  bootReport({ state: "running" });
+  core.whenReady.then(() => bootReport({ state: "part", part: "core" }), () => {});
+  layout.whenReady.then(() => bootReport({ state: "part", part: "layout" }), () => {});
   try {
     await Promise.all([core.whenReady, layout.whenReady]);
   } catch (e) {
     $("status").textContent = "Failed to start";
-    showError("The page cannot start (was ./build.sh web run?)", e);
+    bootReport({ state: "failed", message: e && e.message ? e.message : String(e) });
+    // Without boot.js (it did not load) the error area says it.
+    if (!document.documentElement.hasAttribute("data-boot")) showError("The page cannot start (was ./build.sh web run?)", e);
     return;
   }
+  bootReport({ state: "ready" });
+  $("boot").hidden = true; // also without boot.js
   updateStatus();
   try {
     await loadIndex();
@@ -232,6 +244,12 @@ async function main() {
   followed = true;
   if (link()) writeUrlNow();
   document.body.dataset.ready = "true";
+  if (embed) embedReady();
+}
+
+/** Tell the start-up message (boot.js) how far the start got. */
+function bootReport(detail) {
+  document.dispatchEvent(new CustomEvent("epike:boot", { detail }));
 }
 
 main();

@@ -54,7 +54,9 @@ pub const MAX_OPEN_RUNS: usize = 16;
 
 /// Runs once when the module is instantiated: routes Rust panics to
 /// `console.error` with their message instead of a bare `unreachable`.
-#[wasm_bindgen(start)]
+/// `private`: the generated glue calls it from its start-up
+/// (`__wbindgen_start`) but exports no `start()` of the package's API.
+#[wasm_bindgen(start, private)]
 fn start() {
     console_error_panic_hook::set_once();
 }

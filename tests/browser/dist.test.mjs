@@ -116,7 +116,7 @@ after(async () => {
 
 test("the dist folder holds the page and no development files", () => {
   const files = filesUnder(DIST);
-  for (const need of ["index.html", "main.js", "worker.js", "pkg/epike.js", "pkg/epike_bg.wasm", "vendor/viz.js", "domains/index.json"]) {
+  for (const need of ["index.html", "boot.js", "main.js", "worker.js", "embed-host.js", "pkg/epike.js", "pkg/epike_bg.wasm", "vendor/viz.js", "domains/index.json"]) {
     assert.ok(files.includes(need), `dist lacks ${need}`);
   }
   for (const f of files) {

@@ -79,6 +79,15 @@ test("package.json: the crate's version and licence; every listed file and expor
   assert.match(readFileSync(join(PKG, "LICENSE-MIT"), "utf8"), /Permission is hereby granted, free of charge/);
 });
 
+test("the package's API has no start(): the module's start-up runs inside init", () => {
+  assert.equal("start" in epike, false, "pkg/epike.js exports start");
+  const dts = readFileSync(join(PKG, "pkg/epike.d.ts"), "utf8");
+  assert.doesNotMatch(dts, /^export function start\b/m, "pkg/epike.d.ts declares start()");
+  // The start-up still runs: init calls it (wasm-bindgen's __wbindgen_start).
+  assert.match(readFileSync(join(PKG, "pkg/epike.js"), "utf8"), /wasm\.__wbindgen_start\(\)/);
+  assert.match(readFileSync(join(PKG, "README.md"), "utf8"), /\n## Source\n[\s\S]*built from the Epistemic Pike repository/);
+});
+
 test("npm pack ships the bindings, the types, the worker wrapper, every case file and the licences", () => {
   const out = execFileSync("npm", ["pack", "--dry-run", "--json", "--ignore-scripts"], { cwd: PKG, encoding: "utf8" });
   const shipped = new Set(JSON.parse(out)[0].files.map((f) => f.path));

@@ -49,7 +49,7 @@
   var FLAGS = "allow-scripts allow-same-origin allow-popups allow-popups-to-escape-sandbox";
 
   var root = document.documentElement;
-  var known = { running: false, core: false, layout: false };
+  var known = { running: false, core: false, layout: false, error: null };
   var settled = false; // ready, or a failure shown
   var timer = null;
 
@@ -258,6 +258,7 @@
         " and " +
         (known.layout ? "the layout worker answered" : "the layout worker (Graphviz, vendor/viz.js) has not answered") +
         ".";
+    if (known.error) facts += " The first error on the page: " + known.error;
     missingFiles(function (missing) {
       if (missing.length) return show(missingReport(missing), true);
       show(
@@ -279,6 +280,7 @@
     function (event) {
       var t = event.target;
       if (t && t.tagName === "SCRIPT") scriptFailed(t.getAttribute("src") || "a script");
+      else if (event.message && !known.error) known.error = event.message;
     },
     true,
   );

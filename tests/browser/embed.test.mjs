@@ -214,6 +214,11 @@ test("panels= shows the panels named, and says which names are not panels", asyn
   const b = await seen(second);
   assert.equal(b.errors, "");
   assert.deepEqual({ ...b, errors: undefined }, { model: true, stepper: false, transcriptTab: true, transcript: true, treeTab: false, tree: false, compareTab: false, editorTab: false, errors: undefined });
+  // The arrow keys move only between the tabs shown: the transcript is the second frame's only one.
+  await second.focus("#tab-run");
+  await second.press("#tab-run", "ArrowRight");
+  assert.equal(await second.getAttribute("#tab-run", "aria-selected"), "true");
+  assert.equal(await second.evaluate(() => document.activeElement.id), "tab-run");
   await fits(p, frame, 0);
   await fits(p, second, 1);
   await screenshot(p, "embed-host-panels");

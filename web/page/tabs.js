@@ -1,7 +1,8 @@
 // The left panel's tabs: transcript, search tree, EPike vs Pike, editor,
 // as a WAI-ARIA tab list: one tab in the Tab order (the selected one),
 // ArrowLeft / ArrowRight / Home / End move to another tab and select it
-// (hidden tabs, e.g. while a model file is open, are skipped).
+// (tabs not shown are skipped: hidden while a model file is open, or left
+// out of an embed by its `panels` option, which hides them by style).
 
 import { store } from "./app.js";
 import { fillTreeSelect } from "./run-panel.js";
@@ -25,7 +26,7 @@ export function setTab(tab) {
 /** Arrow keys on the tab list (installed once by main.js); a click selects as before. */
 export function installTabKeys(list) {
   list.addEventListener("keydown", (event) => {
-    const tabs = [...list.querySelectorAll(".tab")].filter((t) => !t.hidden);
+    const tabs = [...list.querySelectorAll(".tab")].filter((t) => !t.hidden && t.getClientRects().length > 0);
     const at = tabs.indexOf(document.activeElement);
     if (at < 0) return;
     const to = nextTab(event.key, at, tabs.length);

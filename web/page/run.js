@@ -9,6 +9,7 @@ import { $ } from "../lib/dom.js";
 import { clampInt } from "../lib/store.js";
 import { isStale } from "../lib/session.js";
 import { follow } from "../lib/run-record.js";
+import { timing } from "../lib/step-timing.js";
 import { core, store, session, views, currentCase, config } from "./app.js";
 import { showError } from "./errors.js";
 import { renderRun, renderStateButtons, fillTreeSelect } from "./run-panel.js";
@@ -21,6 +22,9 @@ export function isPersonTurn(run) {
 }
 
 const limit = () => app.settings.timeLimit;
+
+/** `core.call(method, args)`, measured (lib/step-timing.js). */
+const ask = (method, args) => timing.call("core", method, core.call(method, args));
 
 /**
  * `follow` (lib/run-record.js), keeping beside the record the core's plain
@@ -54,10 +58,10 @@ export async function startRun({ events = null, position = null, decision = null
   }
   let run;
   try {
-    run = take(null, await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()])));
+    run = take(null, await t.reply(ask("open_run", [c.text, c.file, c.id, config(), events, limit()])));
     // A link asks for a step (or a decision) not reached yet: step on to it.
     while (!run.done && !isPersonTurn(run) && ((position !== null && run.steps < position) || (decision !== null && run.record.decisions.length <= decision))) {
-      run = take(run, await t.reply(core.call("run_advance", [run.handle, false, limit()])));
+      run = take(run, await t.reply(ask("run_advance", [run.handle, false, limit()])));
     }
   } catch (e) {
     failed(`Cannot run ${c.id}`, e);
@@ -82,10 +86,10 @@ async function runCall(title, method, args, more = null) {
   if (!run) return false;
   const t = session.ticket();
   try {
-    const next = take(run, await t.reply(core.call(method, [run.handle, ...args])));
+    const next = take(run, await t.reply(ask(method, [run.handle, ...args])));
     store.update({ run: next });
     const again = more && more(next);
-    if (again) store.update({ run: take(next, await t.reply(core.call(...again))) });
+    if (again) store.update({ run: take(next, await t.reply(ask(...again))) });
     return true;
   } catch (e) {
     failed(title, e);
@@ -93,14 +97,18 @@ async function runCall(title, method, args, more = null) {
   }
 }
 
-export async function advance(toEnd) {
+export function advance(toEnd) {
+  return timing.span(toEnd ? "to-end" : "step", () => advanceNow(toEnd));
+}
+
+async function advanceNow(toEnd) {
   const run = app.run;
   if (!run) return;
   if (!toEnd && app.position < run.steps) return goTo(app.position + 1);
   if (run.done || isPersonTurn(run)) return goTo(run.steps);
   const t = session.ticket();
   try {
-    store.update({ run: take(run, await t.reply(core.call("run_advance", [run.handle, toEnd, limit()]))) });
+    store.update({ run: take(run, await t.reply(ask("run_advance", [run.handle, toEnd, limit()]))) });
   } catch (e) {
     failed("The step failed", e);
     return;
@@ -108,16 +116,24 @@ export async function advance(toEnd) {
   await goTo(app.run.steps);
 }
 
-export async function goTo(p) {
+export function goTo(p) {
+  return timing.span("goto", () => goToNow(p));
+}
+
+async function goToNow(p) {
   if (!app.run) return;
   store.update({ position: Math.max(0, Math.min(p, app.run.steps)) });
-  renderRun();
+  timing.dom("run-panel", renderRun);
   // Stepping keeps the view (e.g. "what Robot believes") on the new state.
   if (app.target.of !== "node") await showTarget({ perspective: views.model.perspective.length ? views.model.perspective : null });
 }
 
 /** A person's move (`run_act` or `run_answer`), then the automated agents' reply. */
-async function personMoves(method, args, failure) {
+function personMoves(method, args, failure) {
+  return timing.span("move", () => personMovesNow(method, args, failure));
+}
+
+async function personMovesNow(method, args, failure) {
   const handle = app.run.handle;
   const live = await runCall(failure, method, args, (next) => (next.done ? null : ["run_advance", [handle, true, limit()]]));
   if (live) await goTo(app.run.steps);
@@ -157,7 +173,7 @@ export async function showTarget({ perspective = null }) {
   const t = session.ticket(() => app.target === target);
   let data;
   try {
-    data = await t.reply(core.call("run_state", [run.handle, spec]), (late) => core.call("drop_model", [late.handle]).catch(() => {}));
+    data = await t.reply(ask("run_state", [run.handle, spec]), (late) => core.call("drop_model", [late.handle]).catch(() => {}));
   } catch (e) {
     failed("Cannot show this state", e);
     return;

@@ -11,6 +11,7 @@
 import { Session } from "../lib/session.js";
 import { parts, h, fill, download, safeName, thinks } from "../lib/dom.js";
 import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.js";
+import { timing } from "../lib/step-timing.js";
 
 /** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
 const MAX_CHAIN = 6;
@@ -108,7 +109,7 @@ export class ModelView {
     this.perspective = [];
     if (perspective.length) {
       try {
-        view = await this.core.call("model_view", [data.handle, perspective]);
+        view = await timing.call("core", "model_view", this.core.call("model_view", [data.handle, perspective]));
         this.perspective = view.perspective;
       } catch {
         view = data.view;
@@ -371,9 +372,11 @@ export class ModelView {
 
   async #showView(view, t) {
     this.view = view;
-    this.#renderPerspective();
-    this.#renderLegend();
-    this.#renderWorlds();
+    timing.dom("model-cards", () => {
+      this.#renderPerspective();
+      this.#renderLegend();
+      this.#renderWorlds();
+    });
     this.part("download-svg").disabled = this.part("download-dot").disabled = Boolean(view.no_picture);
     if (view.no_picture) {
       this.svg = null;
@@ -383,9 +386,9 @@ export class ModelView {
     let svg;
     try {
       const dot = this.unfolded && view.picture_dot_unfolded ? view.picture_dot_unfolded : view.picture_dot;
-      const text = await this.layout.call("render_svg", [dot]);
+      const text = await timing.call("layout", "render_svg", this.layout.call("render_svg", [dot]));
       if (!t.live() || this.view !== view) return;
-      svg = svgFromText(text);
+      svg = timing.dom("picture", () => svgFromText(text));
     } catch (e) {
       if (t.live()) this.showError("Cannot draw the model", e);
       return;
@@ -393,10 +396,12 @@ export class ModelView {
     svg.setAttribute("role", "img");
     svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.label || w.name).join(", ")}`);
     this.svg = svg;
-    this.part("picture").replaceChildren(svg);
-    fitLabels(svg);
-    this.#applyZoom();
-    this.#applyDecorations();
+    timing.dom("picture", () => {
+      this.part("picture").replaceChildren(svg);
+      fitLabels(svg);
+      this.#applyZoom();
+      this.#applyDecorations();
+    });
   }
 
   #naturalSize(svg) {

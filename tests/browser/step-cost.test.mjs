@@ -1,0 +1,188 @@
+// Where a step's time goes in the page: a benchmark, not a timed assertion.
+// Steps Breakfast Case 1 (and a bigger case, Search and Rescue's three
+// rooms) again and again, reads the User Timing entries the page records in
+// its step path (web/lib/step-timing.js: epike:step, epike:core,
+// epike:layout, epike:dom), and splits each step into
+//
+//   decision   the wasm's time in run_advance (the search), in the core worker
+//   core       the wasm's time in the other core calls of the step (the
+//              state's model and its view: run_state, model_view)
+//   transfer   the core and layout calls' round trips beyond the workers'
+//              own time: posting, structured clone, and a reply's wait for
+//              a busy page thread
+//   layout     Graphviz's time in the layout worker (render_svg)
+//   dom        drawing on the page's thread (run panel, model cards, picture)
+//   other      the rest of the step (the page's other tasks meanwhile:
+//              style, layout and paint of the browser, timers)
+//
+// The workers' own times are measured by this test only: it serves the two
+// worker scripts with each method wrapped in a clock (the page ships none of
+// that). Prints a table of medians and writes target/screenshots/step-cost.json.
+// It asserts only that every phase was measured — no timing assertions.
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { mkdir, writeFile } from "node:fs/promises";
+import { loadavg, cpus } from "node:os";
+import { join } from "node:path";
+import { missingBuild, SCREENSHOTS } from "./harness.mjs";
+import { openTestPage } from "./hooks.mjs";
+
+const missing = missingBuild();
+const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
+
+/** Steps measured per case (at least 10: the medians are over these). */
+const STEPS = 12;
+const CASES = [
+  { id: "breakfast/case1", team: "epike,epike" },
+  { id: "sar/three_rooms", team: "epike,epike" },
+];
+
+let server;
+let browser;
+let page;
+const problems = [];
+
+// Appended to worker.js and layout-worker.js as served: every method timed
+// inside the worker (the wasm's own time, its reply built), read back with
+// `selftest_timings`.
+const ANCHOR = "\nserve(methods,";
+const CLOCK = `
+// (added by tests/browser/step-cost.test.mjs) Each method's own time in this worker.
+const selftestTimes = [];
+for (const name of Object.keys(methods)) {
+  const f = methods[name];
+  methods[name] = (args, ctx) => {
+    const t0 = performance.now();
+    try {
+      return f(args, ctx);
+    } finally {
+      selftestTimes.push([name, performance.now() - t0]);
+    }
+  };
+}
+methods.selftest_timings = () => selftestTimes.splice(0);
+`;
+
+before(async () => {
+  if (skip) return;
+  let newPage;
+  ({ server, browser, newPage } = await openTestPage(problems));
+  // After hooks.mjs's routes: this one answers worker.js first.
+  await browser.context.route(/\/(layout-)?worker\.js(\?.*)?$/, async (route) => {
+    const response = await route.fetch();
+    const text = await response.text();
+    if (!text.includes(ANCHOR)) throw new Error("step-cost.test.mjs: the worker no longer calls serve(methods, …); update the clock");
+    await route.fulfill({ response, body: text.replace(ANCHOR, `${CLOCK}${ANCHOR}`) });
+  });
+  page = await newPage();
+});
+
+after(async () => {
+  if (browser) await browser.stop();
+  if (server) await server.stop();
+});
+
+/** Wait until neither worker is busy and the picture is drawn. */
+async function settled() {
+  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+  await page.waitForSelector("#picture svg", { timeout: 30000 });
+}
+
+/** Click Step (or Reset at the end of the run) and wait; the step's entries and the workers' times. */
+async function oneStep() {
+  return page.evaluate(async () => {
+    const E = window.epikePage;
+    const idle = () => new Promise((r) => {
+      const f = () => (!E.core.busy && !E.layout.busy && document.querySelector("#picture svg") ? r() : setTimeout(f, 2));
+      setTimeout(f, 2);
+    });
+    await E.core.call("selftest_timings", []);
+    await E.layout.call("selftest_timings", []);
+    performance.clearMeasures();
+    document.getElementById("step").click();
+    await idle();
+    // The step's span closes after its last await: let it.
+    await new Promise((r) => setTimeout(r, 0));
+    const entries = performance.getEntriesByType("measure").filter((e) => e.name.startsWith("epike:")).map((e) => ({ name: e.name, duration: e.duration, detail: e.detail }));
+    return { entries, core: await E.core.call("selftest_timings", []), layout: await E.layout.call("selftest_timings", []), steps: E.app.run.steps };
+  });
+}
+
+const sum = (xs) => xs.reduce((a, b) => a + b, 0);
+const sumOf = (times, names) => sum(times.filter(([m]) => names.includes(m)).map(([, ms]) => ms));
+
+/** One step's phases (ms) from its entries and the workers' own times. */
+function phasesOf({ entries, core, layout }) {
+  const steps = entries.filter((e) => e.name === "epike:step" && e.detail.kind === "step");
+  assert.equal(steps.length, 1, `one step span per Step click (${JSON.stringify(entries.map((e) => e.name))})`);
+  const id = steps[0].detail.step;
+  const mine = entries.filter((e) => e.detail.step === id);
+  const coreCalls = mine.filter((e) => e.name === "epike:core");
+  const methods = [...new Set(coreCalls.map((e) => e.detail.method))];
+  const decision = sumOf(core, ["run_advance"]);
+  const coreWork = sumOf(core, methods.filter((m) => m !== "run_advance"));
+  const layoutWork = sumOf(layout, ["render_svg"]);
+  const trips = sum(coreCalls.map((e) => e.duration)) + sum(mine.filter((e) => e.name === "epike:layout").map((e) => e.duration));
+  const dom = sum(mine.filter((e) => e.name === "epike:dom").map((e) => e.duration));
+  const total = steps[0].duration;
+  const transfer = trips - decision - coreWork - layoutWork;
+  return {
+    total,
+    decision,
+    core: coreWork,
+    transfer,
+    layout: layoutWork,
+    dom,
+    other: total - decision - coreWork - transfer - layoutWork - dom,
+    beyond: total - decision,
+    measured: { core: coreCalls.length, layout: mine.filter((e) => e.name === "epike:layout").length, dom: mine.filter((e) => e.name === "epike:dom").length, decision: core.some(([m]) => m === "run_advance") },
+  };
+}
+
+const median = (xs) => {
+  const v = [...xs].sort((a, b) => a - b);
+  const m = v.length >> 1;
+  return v.length % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
+};
+const COLUMNS = ["decision", "core", "transfer", "layout", "dom", "other", "total", "beyond"];
+
+test("where a step's time goes: decision, transfer, layout, DOM (medians)", { skip, timeout: 600000 }, async () => {
+  const report = { when: new Date().toISOString(), load: loadavg(), cpus: cpus().length, steps_per_case: STEPS, cases: {} };
+  await page.goto(server.url);
+  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  for (const c of CASES) {
+    await page.goto(`${server.url}?case=${c.id}&team=${c.team}&it=1000&seed=0&step=0`);
+    await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+    await settled();
+    const rows = [];
+    let guard = 0;
+    while (rows.length < STEPS && guard++ < STEPS * 4) {
+      if (await page.isDisabled("#step")) {
+        // The run ended: the same run again from its start (a new run, not a replay).
+        await page.click("#reset");
+        await page.waitForFunction(() => document.body.dataset.steps === "0");
+        await settled();
+        continue;
+      }
+      rows.push(phasesOf(await oneStep()));
+    }
+    assert.equal(rows.length, STEPS, `${c.id}: ${STEPS} steps measured`);
+    for (const r of rows) {
+      assert.ok(r.measured.decision, `${c.id}: the decision was measured`);
+      assert.ok(r.measured.core >= 2, `${c.id}: the step's core calls were measured (${r.measured.core})`);
+      assert.ok(r.measured.layout >= 1, `${c.id}: the layout was measured`);
+      assert.ok(r.measured.dom >= 1, `${c.id}: the drawing was measured`);
+    }
+    const med = Object.fromEntries(COLUMNS.map((k) => [k, median(rows.map((r) => r[k]))]));
+    report.cases[c.id] = { medians: med, steps: rows.map(({ measured: _, ...r }) => r) };
+  }
+  report.load_after = loadavg();
+  await mkdir(SCREENSHOTS, { recursive: true });
+  await writeFile(join(SCREENSHOTS, "step-cost.json"), JSON.stringify(report, null, 2) + "\n");
+  const pad = (s, n) => String(s).padStart(n);
+  const lines = [`per-step medians over ${STEPS} steps, ms (load ${report.load.map((x) => x.toFixed(2)).join(" ")} on ${report.cpus} cpus)`, pad("case", 22) + COLUMNS.map((k) => pad(k, 10)).join("")];
+  for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 10)).join(""));
+  console.log(lines.join("\n"));
+  assert.deepEqual(problems, [], "no console or page errors");
+});

@@ -62,6 +62,9 @@ for (const name of Object.keys(methods)) {
   };
 }
 methods.selftest_timings = () => selftestTimes.splice(0);
+methods.selftest_mark = () => performance.mark("epike-bench-thread:" + self.name) && null;
+// Names this thread in a trace (the CPU columns).
+performance.mark("epike-bench-thread:" + self.name);
 `;
 
 before(async () => {
@@ -100,16 +103,55 @@ async function oneStep() {
     await E.core.call("selftest_timings", []);
     await E.layout.call("selftest_timings", []);
     performance.clearMeasures();
+    await new Promise((r) => setTimeout(r, 20));
+    performance.mark("epike-bench-click");
     document.getElementById("step").click();
     await idle();
-    // The step's span closes after its last await: let it.
+    // The step's span closes after its last await: let it; and the frame after it.
     await new Promise((r) => setTimeout(r, 0));
+    await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+    performance.mark("epike-bench-done");
     const entries = performance.getEntriesByType("measure").filter((e) => e.name.startsWith("epike:")).map((e) => ({ name: e.name, duration: e.duration, detail: e.detail }));
     return { entries, core: await E.core.call("selftest_timings", []), layout: await E.layout.call("selftest_timings", []), steps: E.app.run.steps };
   });
 }
 
 const sum = (xs) => xs.reduce((a, b) => a + b, 0);
+
+/**
+ * CPU time (ms) of the page's thread and of each worker between each
+ * "epike-bench-click" and the next "epike-bench-done" mark of a Chromium
+ * trace: the top-level tasks' thread durations (`tdur`), a figure a busy
+ * machine inflates far less than wall time. [{page, core, layout}] in order.
+ */
+function cpuOfSteps(events) {
+  const clicks = events.filter((e) => e.name === "epike-bench-click").sort((a, b) => a.ts - b.ts);
+  const dones = events.filter((e) => e.name === "epike-bench-done").sort((a, b) => a.ts - b.ts);
+  if (!clicks.length) return [];
+  const thread = (e) => `${e.pid}:${e.tid}`;
+  const roles = new Map([[thread(clicks[0]), "page"]]);
+  for (const e of events) {
+    const m = /^epike-bench-thread:(.*)$/.exec(e.name);
+    if (m) roles.set(thread(e), m[1] === "layout" ? "layout" : "core");
+  }
+  // Top-level tasks only: a task inside another one of its thread is not counted twice.
+  const tasks = events.filter((e) => e.ph === "X" && e.name === "ThreadControllerImpl::RunTask" && roles.has(thread(e)) && Number.isFinite(e.tdur)).sort((a, b) => a.ts - b.ts);
+  const open = new Map();
+  const top = [];
+  for (const t of tasks) {
+    const k = thread(t);
+    const end = open.get(k);
+    if (end !== undefined && t.ts < end) continue;
+    open.set(k, t.ts + t.dur);
+    top.push(t);
+  }
+  return clicks.map((c, i) => {
+    const until = dones[i] ? dones[i].ts : Infinity;
+    const cpu = { page: 0, core: 0, layout: 0 };
+    for (const t of top) if (t.ts >= c.ts && t.ts < until) cpu[roles.get(thread(t))] += t.tdur / 1000;
+    return cpu;
+  });
+}
 const sumOf = (times, names) => sum(times.filter(([m]) => names.includes(m)).map(([, ms]) => ms));
 
 /** One step's phases (ms) from its entries and the workers' own times. */
@@ -146,15 +188,27 @@ const median = (xs) => {
   return v.length % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
 };
 const COLUMNS = ["decision", "core", "transfer", "layout", "dom", "other", "total", "beyond"];
+const CPU_COLUMNS = ["cpu_page", "cpu_core", "cpu_layout", "cpu_beyond"];
 
 test("where a step's time goes: decision, transfer, layout, DOM (medians)", { skip, timeout: 600000 }, async () => {
   const report = { when: new Date().toISOString(), load: loadavg(), cpus: cpus().length, steps_per_case: STEPS, cases: {} };
   await page.goto(server.url);
   await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  const cdp = await browser.context.newCDPSession(page);
   for (const c of CASES) {
     await page.goto(`${server.url}?case=${c.id}&team=${c.team}&it=1000&seed=0&step=0`);
     await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
     await settled();
+    const events = [];
+    const collect = (d) => events.push(...d.value);
+    cdp.on("Tracing.dataCollected", collect);
+    const traced = new Promise((r) => cdp.once("Tracing.tracingComplete", r));
+    await cdp.send("Tracing.start", { traceConfig: { includedCategories: ["toplevel", "blink.user_timing"] }, transferMode: "ReportEvents" });
+    // The workers name their threads in the trace: load them again now.
+    await page.evaluate(async () => {
+      const E = window.epikePage;
+      await Promise.all([E.core.call("selftest_mark", []).catch(() => {}), E.layout.call("selftest_mark", []).catch(() => {})]);
+    });
     const rows = [];
     let guard = 0;
     while (rows.length < STEPS && guard++ < STEPS * 4) {
@@ -167,14 +221,26 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
       }
       rows.push(phasesOf(await oneStep()));
     }
+    await cdp.send("Tracing.end");
+    await traced;
+    cdp.off("Tracing.dataCollected", collect);
+    const cpu = cpuOfSteps(events);
     assert.equal(rows.length, STEPS, `${c.id}: ${STEPS} steps measured`);
+    assert.equal(cpu.length, STEPS, `${c.id}: the trace has every step`);
+    rows.forEach((r, i) => {
+      r.cpu_page = cpu[i].page;
+      r.cpu_core = cpu[i].core;
+      r.cpu_layout = cpu[i].layout;
+      // The core's CPU beyond the decision (its wall time in the worker, at most its CPU).
+      r.cpu_beyond = cpu[i].page + cpu[i].layout + Math.max(0, cpu[i].core - r.decision);
+    });
     for (const r of rows) {
       assert.ok(r.measured.decision, `${c.id}: the decision was measured`);
       assert.ok(r.measured.core >= 2, `${c.id}: the step's core calls were measured (${r.measured.core})`);
       assert.ok(r.measured.layout >= 1, `${c.id}: the layout was measured`);
       assert.ok(r.measured.dom >= 1, `${c.id}: the drawing was measured`);
     }
-    const med = Object.fromEntries(COLUMNS.map((k) => [k, median(rows.map((r) => r[k]))]));
+    const med = Object.fromEntries([...COLUMNS, ...CPU_COLUMNS].map((k) => [k, median(rows.map((r) => r[k]))]));
     report.cases[c.id] = { medians: med, steps: rows.map(({ measured: _, ...r }) => r) };
   }
   report.load_after = loadavg();
@@ -183,6 +249,8 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
   const pad = (s, n) => String(s).padStart(n);
   const lines = [`per-step medians over ${STEPS} steps, ms (load ${report.load.map((x) => x.toFixed(2)).join(" ")} on ${report.cpus} cpus)`, pad("case", 22) + COLUMNS.map((k) => pad(k, 10)).join("")];
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 10)).join(""));
+  lines.push("CPU time, ms (page thread, core worker, layout worker; beyond: all but the decision)", pad("case", 22) + CPU_COLUMNS.map((k) => pad(k, 12)).join(""));
+  for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + CPU_COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 12)).join(""));
   console.log(lines.join("\n"));
   assert.deepEqual(problems, [], "no console or page errors");
 });

@@ -106,8 +106,23 @@ export function renderTranscript() {
     items.push(h("li", { class: `line outcome-line ${rec.outcome}` }, text));
   }
   $("transcript").replaceChildren(...items);
-  const cur = $("transcript").querySelector(".current");
-  if (cur && typeof cur.scrollIntoView === "function" && !document.body.classList.contains("embed")) cur.scrollIntoView({ block: "nearest" });
+  scrollToCurrent();
+}
+
+let scrollQueued = false;
+/**
+ * The shown step's line in view, just before the next frame: its layout is
+ * the frame's own then (scrolling at once would lay the page out here, and
+ * again after the rest of the step is drawn).
+ */
+function scrollToCurrent() {
+  if (scrollQueued || document.body.classList.contains("embed")) return;
+  scrollQueued = true;
+  requestAnimationFrame(() => {
+    scrollQueued = false;
+    const cur = $("transcript").querySelector(".current");
+    if (cur && typeof cur.scrollIntoView === "function") cur.scrollIntoView({ block: "nearest" });
+  });
 }
 
 /** The core's label of a wire name (`kind`: outcome, goal, act_kind, stop_reason, …), else the name. */

@@ -123,9 +123,15 @@ export function goTo(p) {
 async function goToNow(p) {
   if (!app.run) return;
   store.update({ position: Math.max(0, Math.min(p, app.run.steps)) });
-  timing.dom("run-panel", renderRun);
-  // Stepping keeps the view (e.g. "what Robot believes") on the new state.
-  if (app.target.of !== "node") await showTarget({ perspective: views.model.perspective.length ? views.model.perspective : null });
+  let drawn = false;
+  const draw = () => {
+    drawn = true;
+    timing.dom("run-panel", renderRun);
+  };
+  // Stepping keeps the view (e.g. "what Robot believes") on the new state;
+  // the run panel is drawn with the new state's model, in the same task.
+  if (app.target.of !== "node") await showTarget({ perspective: views.model.perspective.length ? views.model.perspective : null, beforeDraw: draw });
+  if (!drawn) draw();
 }
 
 /** A person's move (`run_act` or `run_answer`), then the automated agents' reply. */
@@ -163,8 +169,8 @@ export async function setTarget(target) {
   await showTarget({});
 }
 
-/** Show the state the store's target names (at its position) in the model view. */
-export async function showTarget({ perspective = null }) {
+/** Show the state the store's target names (at its position) in the model view (`beforeDraw()` just before it is drawn). */
+export async function showTarget({ perspective = null, beforeDraw = null }) {
   const run = app.run;
   if (!run) return;
   const target = app.target;
@@ -206,7 +212,7 @@ export async function showTarget({ perspective = null }) {
     };
   }
   const chain = perspective || (target.of === "agent" ? data.suggested_perspective : []);
-  await views.model.show(data, source, { perspective: chain });
+  await views.model.show(data, source, { perspective: chain, beforeDraw });
   store.update({ perspective: views.model.perspective });
   document.body.dataset.target = target.of === "node" ? `node:${target.decision}:${target.node}` : target.of === "agent" ? `agent:${target.agent}` : "truth";
 }

@@ -78,7 +78,9 @@ export function decorate(svg, { designated = [], considered = null, matching = n
  * must be in the document (it measures text).
  */
 export function fitLabels(svg) {
-  let squeezed = 0;
+  // Every measure first (one layout of the page), then every write: a write
+  // between two measures would lay the page out again for the next one.
+  const squeeze = [];
   for (const g of svg.querySelectorAll("g.node")) {
     const shape = g.querySelector("polygon, ellipse, path");
     if (!shape) continue;
@@ -91,14 +93,14 @@ export function fitLabels(svg) {
       const room =
         anchor === "middle" ? 2 * Math.min(x - left, right - x) : anchor === "end" ? x - left : right - x;
       if (!(room > 0)) continue;
-      if (t.getComputedTextLength() > room) {
-        t.setAttribute("textLength", room.toFixed(2));
-        t.setAttribute("lengthAdjust", "spacingAndGlyphs");
-        squeezed++;
-      }
+      if (t.getComputedTextLength() > room) squeeze.push([t, room]);
     }
   }
-  return squeezed;
+  for (const [t, room] of squeeze) {
+    t.setAttribute("textLength", room.toFixed(2));
+    t.setAttribute("lengthAdjust", "spacingAndGlyphs");
+  }
+  return squeeze.length;
 }
 
 /** A small inline SVG arrow for the legend: `double` for a double-headed one. */

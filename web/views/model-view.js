@@ -91,20 +91,12 @@ export class ModelView {
    * now owns its handle). `source`: {title, description, baseLabels (the
    * chain the state is already in, for people), name (for files)}.
    */
-  async show(data, source, { perspective = [], keepFormula = true } = {}) {
+  async show(data, source, { perspective = [], keepFormula = true, beforeDraw = null } = {}) {
     const t = this.session.begin();
     const previous = this.current;
     this.current = { handle: data.handle, data, source };
     if (previous) this.core.call("drop_model", [previous.handle]).catch(() => {});
-    if (!keepFormula) {
-      this.formulaText = "";
-      this.part("formula-result").replaceChildren();
-      this.part("formula-caret").hidden = true;
-    }
     this.evaluation = null;
-    this.part("model-title").textContent = source.title || "Belief model";
-    this.part("model-description").textContent = source.description || "";
-    for (const id of ["download-svg", "download-dot", "download-model"]) this.part(id).disabled = false;
     let view = data.view;
     this.perspective = [];
     if (perspective.length) {
@@ -116,9 +108,24 @@ export class ModelView {
       }
     }
     if (!t.live()) return false;
-    await this.#showView(view, t);
+    // The picture is laid out first; then the page is drawn in one go (one
+    // style, layout and paint for the whole step, not one per reply).
+    const picture = await this.#layOut(view, t);
+    if (!t.live()) return false;
+    if (beforeDraw) beforeDraw();
+    timing.dom("model-head", () => {
+      if (!keepFormula) {
+        this.formulaText = "";
+        this.part("formula-result").replaceChildren();
+        this.part("formula-caret").hidden = true;
+      }
+      this.part("model-title").textContent = source.title || "Belief model";
+      this.part("model-description").textContent = source.description || "";
+      for (const id of ["download-svg", "download-dot", "download-model"]) this.part(id).disabled = false;
+      this.renderFormulas();
+    });
+    this.#draw(view, picture);
     if (this.formulaText) await this.evaluate(this.formulaText);
-    this.renderFormulas();
     return true;
   }
 
@@ -371,6 +378,34 @@ export class ModelView {
   }
 
   async #showView(view, t) {
+    const picture = await this.#layOut(view, t);
+    if (t.live()) this.#draw(view, picture);
+  }
+
+  /**
+   * The view's picture, laid out by Graphviz and parsed (not yet in the
+   * page): {svg} or {none: reason} (no picture, or it failed: the error
+   * is shown, the cards are drawn all the same).
+   */
+  async #layOut(view, t) {
+    if (view.no_picture) return { none: view.no_picture };
+    try {
+      const dot = this.unfolded && view.picture_dot_unfolded ? view.picture_dot_unfolded : view.picture_dot;
+      const text = await timing.call("layout", "render_svg", this.layout.call("render_svg", [dot]));
+      if (!t.live()) return { none: null };
+      const svg = timing.dom("picture-parse", () => svgFromText(text));
+      svg.setAttribute("role", "img");
+      svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.label || w.name).join(", ")}`);
+      this.#naturalSize(svg);
+      return { svg };
+    } catch (e) {
+      if (t.live()) this.showError("Cannot draw the model", e);
+      return { none: null, failed: true };
+    }
+  }
+
+  /** Draw `view` with its laid-out `picture` (#layOut): the cards, the legend, the picture fitted. */
+  #draw(view, picture) {
     this.view = view;
     timing.dom("model-cards", () => {
       this.#renderPerspective();
@@ -378,28 +413,20 @@ export class ModelView {
       this.#renderWorlds();
     });
     this.part("download-svg").disabled = this.part("download-dot").disabled = Boolean(view.no_picture);
-    if (view.no_picture) {
+    if (!picture.svg) {
+      if (picture.failed) return;
       this.svg = null;
-      this.part("picture").replaceChildren(h("p", { class: "hint no-picture" }, view.no_picture));
-        return;
-    }
-    let svg;
-    try {
-      const dot = this.unfolded && view.picture_dot_unfolded ? view.picture_dot_unfolded : view.picture_dot;
-      const text = await timing.call("layout", "render_svg", this.layout.call("render_svg", [dot]));
-      if (!t.live() || this.view !== view) return;
-      svg = timing.dom("picture", () => svgFromText(text));
-    } catch (e) {
-      if (t.live()) this.showError("Cannot draw the model", e);
+      if (picture.none) this.part("picture").replaceChildren(h("p", { class: "hint no-picture" }, picture.none));
       return;
     }
-    svg.setAttribute("role", "img");
-    svg.setAttribute("aria-label", `Belief model with worlds ${view.graph.worlds.map((w) => w.label || w.name).join(", ")}`);
+    const svg = picture.svg;
     this.svg = svg;
     timing.dom("picture", () => {
       this.part("picture").replaceChildren(svg);
+      // One layout for the labels' and the frame's measures, then the writes.
+      const room = this.#fitRoom();
       fitLabels(svg);
-      this.#applyZoom();
+      this.#applyZoom(room);
       this.#applyDecorations();
     });
   }
@@ -416,17 +443,20 @@ export class ModelView {
     return { width: Number(svg.dataset.naturalWidth), height: Number(svg.dataset.naturalHeight) };
   }
 
-  #applyZoom() {
+  /** The room the picture may fill: as wide as the frame, as tall as 70% of the window at most. */
+  #fitRoom() {
+    return { width: this.part("picture").clientWidth - 16, height: Math.max(120, Math.round(window.innerHeight * 0.7) - 16) };
+  }
+
+  /** Size the picture: the zoom chosen, or (none) the whole picture in `room` (#fitRoom, measured now if not given). */
+  #applyZoom(room = null) {
     const svg = this.svg;
     if (!svg) return;
     const { width, height } = this.#naturalSize(svg);
     let scale = this.zoom;
     if (scale === null || scale === undefined) {
-      // The whole picture in the frame: as wide as the frame, as tall as its most (70% of the window).
-      const frame = this.part("picture");
-      const roomWidth = frame.clientWidth - 16;
-      const roomHeight = Math.max(120, Math.round(window.innerHeight * 0.7) - 16);
-      scale = Math.max(MIN_FIT, Math.min(1, roomWidth / width, roomHeight / height));
+      const r = room || this.#fitRoom();
+      scale = Math.max(MIN_FIT, Math.min(1, r.width / width, r.height / height));
     }
     svg.style.width = `${(width * scale).toFixed(1)}px`;
     svg.style.height = `${(height * scale).toFixed(1)}px`;

@@ -93,5 +93,6 @@ export function initialState() {
     editorBase: null, // the case the editor's text started from
     cancelNote: null, // what a cancel stopped, when it was not a search of the open run
     lesson: null, // {id, step}: the lesson shown (web/page/lessons.js), or null
+    hidden: false, // play without seeing the truth (web/page/hidden.js)
   };
 }

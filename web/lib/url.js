@@ -11,6 +11,8 @@
 //        [&lesson=ID[&lstep=K]]            a lesson (web/lessons/lessons.json) at its step K
 //   ?lesson=ID[&lstep=K]                   the same: the lesson names its case and settings
 //   &embed=1 (kept as it is)               just the model and the stepper (and the lesson)
+//   &hidden=1 (kept as it is)              play without seeing the truth: only what the
+//                                          person's character believes (web/page/hidden.js)
 
 /** A seed as the core takes it: up to 20 decimal digits. */
 export const SEED = /^\d{1,20}$/;
@@ -27,12 +29,13 @@ export function isRandomId(id) {
  * defaultMaxSteps (the core's; left out of the link), position, events
  * (null: none), target, perspective, tab, lesson ({id, step} or null)}; anything else
  * (or a missing case) gives a link without a case. `previous` is the
- * current query string: its `embed` is kept.
+ * current query string: its `embed` and `hidden` are kept.
  */
 export function encode(link, previous = "") {
   const before = new URLSearchParams(previous);
   const q = new URLSearchParams();
   if (before.has("embed")) q.set("embed", before.get("embed"));
+  if (before.has("hidden")) q.set("hidden", before.get("hidden"));
   if (link && link.model) {
     q.set("model", link.model);
   } else if (link && link.caseId && link.settings) {
@@ -63,7 +66,7 @@ export function encode(link, previous = "") {
 }
 
 /**
- * What a query string asks for: {embed, model, caseId, random (true if the
+ * What a query string asks for: {embed, hidden (play without seeing the truth), model, caseId, random (true if the
  * id is a random task's: the core reads its parameters), team, iterations,
  * seed, maxSteps, events, position, decision, target, perspective, tab,
  * lesson ({id, step} or null), problems}. Malformed parts are left out (null); `problems` lists the
@@ -95,6 +98,7 @@ export function decode(search) {
   const caseId = p.get("case") || null;
   return {
     embed: p.get("embed") === "1",
+    hidden: p.get("hidden") === "1",
     model: p.get("model") || null,
     caseId,
     random: isRandomId(caseId),

@@ -4,12 +4,14 @@
 // EPike agent wait, Algorithm 1 of the paper, arXiv 2307.03362, "Online
 // Execution Problem"), the page waits for the person, so the run ends as it
 // would with automated agents. The check asks the core (a formula on the
-// real situation) once per run and step.
+// real situation) once per run and step. Not while the person plays
+// without seeing the truth (page/hidden.js): they are not told it succeeded.
 
 import { isStale } from "../lib/session.js";
 import { core, store, session, currentCase } from "./app.js";
 import { personActs, isPersonTurn } from "./run.js";
 import { flash } from "./status.js";
+import { hiddenOn } from "./hidden.js";
 
 const checked = new Set();
 
@@ -46,6 +48,8 @@ export function installAutoWait() {
   store.subscribe((state) => {
     const run = state.run;
     if (!run || run.done || run.status !== "human_turn" || !isPersonTurn(run) || state.position !== run.steps) return;
+    // Without the truth the person is not told that the task succeeded: they decide to wait.
+    if (hiddenOn()) return;
     const key = `${run.handle}:${run.steps}:${run.events.length}`;
     if (checked.has(key)) return;
     checked.add(key);

@@ -5,11 +5,15 @@
 // model view shows, and the tree tab's decisions. Drawn from the store; every
 // sentence comes from the core (run.stepWords, run.decisionWords: see
 // src/agents/words.rs), the machine form on demand. The buttons call the
-// run's actions (run.js).
+// run's actions (run.js). Without the truth (page/hidden.js) the panel
+// keeps what the person's character observed: the steps, its own changes
+// of belief, its turn; no other agent's decisions, scores or outcome.
 
 import { $, h, score } from "../lib/dom.js";
 import { store, views, currentCase } from "./app.js";
 import { goTo, continueHere, personActs, personAnswers, openTree, setTarget, isPersonTurn } from "./run.js";
+import { hiddenOn, characterOf } from "./hidden.js";
+import { sessionTurnShown } from "./session-log.js";
 
 const app = store.state;
 
@@ -31,7 +35,10 @@ export function renderRun() {
   document.body.dataset.status = run.status;
   // Outcome.
   const out = $("outcome");
-  if (run.done) {
+  if (run.done && hiddenOn()) {
+    out.textContent = "The run has ended";
+    out.className = "outcome";
+  } else if (run.done) {
     const o = rec.outcome;
     const text = rec.outcome_label;
     const agree = rec.all_believe_success ? " · everybody knows" : rec.all_believe_failure ? " · everybody knows it failed" : "";
@@ -72,10 +79,18 @@ function waitLines(run, q, p) {
   });
 }
 
+/** Is a belief change `c` (its `agent`: a label or name) one the shown transcript keeps? In hidden mode only the character's own. */
+function keptChange(c, who) {
+  return !who || c.agent === who.label || c.agent === who.name;
+}
+
 export function renderTranscript() {
   const run = app.run;
   const rec = run.record;
   const p = app.position;
+  const hidden = hiddenOn();
+  const who = hidden ? characterOf(run) || { name: null, label: null } : null;
+  const waits = (q) => (hidden ? [] : waitLines(run, q, p));
   const items = [
     h(
       "li",
@@ -83,12 +98,14 @@ export function renderTranscript() {
       h("button", { type: "button", class: "goto", onclick: () => goTo(0) }, "Start"),
       h("span", { class: "words" }, " Nobody has acted yet."),
     ),
-    ...waitLines(run, 0, p),
+    ...waits(0),
   ];
   rec.steps.forEach((s, k) => {
     const said = run.stepWords && run.stepWords[k];
-    const changes = s.changes.map((c, j) =>
-      h("li", { class: c.gained ? "gained" : "lost" }, said && said.changes[j] ? said.changes[j] : `${c.agent} ${c.gained ? "now believes" : "no longer believes"}: ${c.now_believes}.`),
+    const changes = s.changes.flatMap((c, j) =>
+      keptChange(c, who)
+        ? [h("li", { class: c.gained ? "gained" : "lost" }, said && said.changes[j] ? said.changes[j] : `${c.agent} ${c.gained ? "now believes" : "no longer believes"}: ${c.now_believes}.`)]
+        : [],
     );
     items.push(
       h(
@@ -99,9 +116,11 @@ export function renderTranscript() {
         changes.length ? h("ul", { class: "changes" }, changes) : null,
       ),
     );
-    items.push(...waitLines(run, s.step, p));
+    items.push(...waits(s.step));
   });
-  if (run.done) {
+  if (run.done && hidden) {
+    items.push(h("li", { class: "line outcome-line" }, "The run has ended."));
+  } else if (run.done) {
     const text = rec.transcript.length ? rec.transcript[rec.transcript.length - 1] : `Outcome: ${rec.outcome}.`;
     items.push(h("li", { class: `line outcome-line ${rec.outcome}` }, text));
   }
@@ -154,11 +173,12 @@ function renderTurn() {
       h(
         "div",
         { class: "row answers" },
-        h("button", { type: "button", class: "primary", dataset: { answer: "0" }, onclick: () => personAnswers(0) }, "Yes"),
-        h("button", { type: "button", dataset: { answer: "1" }, onclick: () => personAnswers(1) }, "No"),
-        h("button", { type: "button", dataset: { answer: "2" }, onclick: () => personAnswers(2) }, "I don't know"),
+        h("button", { type: "button", class: "primary", dataset: { answer: "0" }, onclick: () => personAnswers(0, "Yes") }, "Yes"),
+        h("button", { type: "button", dataset: { answer: "1" }, onclick: () => personAnswers(1, "No") }, "No"),
+        h("button", { type: "button", dataset: { answer: "2" }, onclick: () => personAnswers(2, "I don't know") }, "I don't know"),
       ),
     );
+    sessionTurnShown();
     return;
   }
   if (run.status !== "human_turn") {
@@ -185,7 +205,7 @@ function renderTurn() {
             "span",
             { class: "options" },
             options.map((o) =>
-              h("button", { type: "button", class: "option", dataset: { action: o.action }, title: o.action, onclick: () => personActs(person.agent, o.action) }, o.words),
+              h("button", { type: "button", class: "option", dataset: { action: o.action }, title: o.action, onclick: () => personActs(person.agent, o.action, o.words) }, o.words),
             ),
           ),
         ),
@@ -196,11 +216,12 @@ function renderTurn() {
         "div",
         { class: "option-group" },
         h("span", { class: "label" }, "Wait"),
-        h("span", { class: "options" }, h("button", { type: "button", class: "option wait", onclick: () => personActs(person.agent, null) }, "Wait (if nobody acts, the run ends)")),
+        h("span", { class: "options" }, h("button", { type: "button", class: "option wait", onclick: () => personActs(person.agent, null, "Wait") }, "Wait (if nobody acts, the run ends)")),
       ),
     );
   }
   box.replaceChildren(...parts);
+  sessionTurnShown();
 }
 
 /** One decision's card: its words (choice, subroutine, why), the root's actions in words, the machine form on demand. */
@@ -256,6 +277,10 @@ function decisionCard(run, i) {
  * last one, say why nobody acted.
  */
 function renderDecisions() {
+  if (hiddenOn()) {
+    $("decisions").replaceChildren();
+    return;
+  }
   const run = app.run;
   const p = app.position;
   const rec = run.record;
@@ -283,6 +308,14 @@ export function renderStateButtons() {
   const info = currentCase() ? currentCase().info : null;
   if (!info || !app.run) {
     $("state-buttons").replaceChildren();
+    return;
+  }
+  if (hiddenOn()) {
+    // No choice of whose state: the person's character's own.
+    const who = characterOf(app.run);
+    const chip = h("span", { class: "state-chip", dataset: { of: "agent", agent: who ? who.name : "" } }, who ? `${who.label}'s beliefs (yours)` : "nobody played");
+    if (who) chip.style.borderColor = who.colour;
+    $("state-buttons").replaceChildren(chip);
     return;
   }
   const t = app.target;

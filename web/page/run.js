@@ -14,6 +14,8 @@ import { core, store, session, views, currentCase, config } from "./app.js";
 import { showError } from "./errors.js";
 import { renderRun, renderStateButtons, fillTreeSelect } from "./run-panel.js";
 import { setTab } from "./tabs.js";
+import { hiddenOn, characterOf } from "./hidden.js";
+import { sessionOpened, sessionMove } from "./session-log.js";
 
 const app = store.state;
 
@@ -68,8 +70,9 @@ export async function startRun({ events = null, position = null, decision = null
     return;
   }
   let shown = keepTarget ? app.target : target || { of: "truth" };
-  if (shown.of === "node" && !run.trees.includes(shown.decision)) shown = { of: "truth" };
+  if (shown.of === "node" && (hiddenOn() || !run.trees.includes(shown.decision))) shown = { of: "truth" };
   store.update({ run, position: position === null ? 0 : Math.min(position, run.steps), target: shown });
+  sessionOpened(run, { replay: events !== null });
   renderRun();
   if (shown.of === "node") {
     await openTree(shown.decision, { select: shown.node, perspective });
@@ -145,17 +148,21 @@ async function personMovesNow(method, args, failure) {
   if (live) await goTo(app.run.steps);
 }
 
-/** A person's action (`action` null: wait), then the team goes on until the person's next turn. */
-export function personActs(agent, action) {
+/** A person's action (`action` null: wait; `words`: the button's), then the team goes on until the person's next turn. */
+export function personActs(agent, action, words = null) {
+  sessionMove({ kind: action === null ? "wait" : "act", agent, action, words: words ?? (action === null ? "Wait" : action) });
   return personMoves("run_act", [agent, action], "Cannot take this action");
 }
 
-export function personAnswers(answer) {
+/** A person's answer to a question (0 yes, 1 no, 2 I don't know; `words`: the button's). */
+export function personAnswers(answer, words = null) {
+  sessionMove({ kind: "answer", agent: app.run ? app.run.to : null, answer, words: words ?? String(answer) });
   return personMoves("run_answer", [answer], "Cannot answer");
 }
 
 /** Drop the steps after the shown one, and go on from there. */
 export async function continueHere() {
+  sessionMove({ kind: "continue", agent: null, words: "Continue from here" });
   const handle = app.run.handle;
   const live = await runCall("Cannot go on from here", "run_truncate", [app.position], (next) =>
     next.done || isPersonTurn(next) ? null : ["run_advance", [handle, false, limit()]],
@@ -164,6 +171,7 @@ export async function continueHere() {
 }
 
 export async function setTarget(target) {
+  if (hiddenOn()) return;
   store.update({ target });
   renderStateButtons();
   await showTarget({});
@@ -173,6 +181,19 @@ export async function setTarget(target) {
 export async function showTarget({ perspective = null, beforeDraw = null }) {
   const run = app.run;
   if (!run) return;
+  const hidden = hiddenOn();
+  if (hidden) {
+    // Only the person's character's own state, from its own perspective.
+    const who = characterOf(run);
+    if (!who) {
+      if (beforeDraw) beforeDraw();
+      views.model.clear();
+      views.model.part("model-title").textContent = "Nobody to play";
+      views.model.part("model-description").textContent = "Without seeing the truth, the page shows only what your character believes: choose “me (you play)” for an agent of the team.";
+      return;
+    }
+    if (app.target.of !== "agent" || app.target.agent !== who.name) store.update({ target: { of: "agent", agent: who.name } });
+  }
   const target = app.target;
   const spec = target.of === "node" ? { of: "node", decision: target.decision, node: target.node } : { of: target.of, agent: target.agent, step: app.position };
   // Stale also when another state was asked for meanwhile; a late model is dropped.
@@ -187,7 +208,13 @@ export async function showTarget({ perspective = null, beforeDraw = null }) {
   const info = currentCase().info;
   const when = app.position === 0 ? "at the start" : `after step ${app.position}`;
   let source;
-  if (target.of === "truth") {
+  if (hidden) {
+    source = {
+      title: `What you believe (as ${characterOf(run).label}) ${when}`,
+      description: "Your own view: every world you cannot rule out; the bold ones are those you find most plausible. The real situation is not shown.",
+      name: `${info.id}-${target.agent}-${app.position}`,
+    };
+  } else if (target.of === "truth") {
     source = {
       title: `The real situation ${when}`,
       description: "What is actually the case: the true world is marked. Each agent's arrows show which worlds it finds plausible; follow an agent's view to see what it believes.",
@@ -211,14 +238,23 @@ export async function showTarget({ perspective = null, beforeDraw = null }) {
       name: `${info.id}-decision${target.decision}-node${target.node}`,
     };
   }
-  const chain = perspective || (target.of === "agent" ? data.suggested_perspective : []);
-  await views.model.show(data, source, { perspective: chain, beforeDraw });
+  const chain = hidden ? data.suggested_perspective : perspective || (target.of === "agent" ? data.suggested_perspective : []);
+  await views.model.show(data, source, { perspective: chain, beforeDraw, hideTruth: hidden });
   store.update({ perspective: views.model.perspective });
   document.body.dataset.target = target.of === "node" ? `node:${target.decision}:${target.node}` : target.of === "agent" ? `agent:${target.agent}` : "truth";
 }
 
+/** Draw the open run again (the run panel and the shown state): after the hidden mode is turned on or off. */
+export async function redrawRun() {
+  if (!app.run) return;
+  if (hiddenOn() && app.target.of === "node") store.update({ target: { of: "truth" } });
+  renderRun();
+  if (app.target.of !== "node") await showTarget({ perspective: hiddenOn() ? null : views.model.perspective.length ? views.model.perspective : null });
+}
+
 /** Open the search tree of `decision` on the tree tab (and show node `select`'s state). */
 export async function openTree(decision, { select = null, perspective = null } = {}) {
+  if (hiddenOn()) return false;
   setTab("tree");
   fillTreeSelect();
   $("tree-decision").value = String(decision);
@@ -238,7 +274,7 @@ export async function openTree(decision, { select = null, perspective = null } =
 
 /** A node of the shown tree was clicked: show its state. */
 export async function selectNode(n) {
-  if (!views.tree.data) return;
+  if (!views.tree.data || hiddenOn()) return;
   store.update({ target: { of: "node", decision: views.tree.data.decision, node: n.id } });
   renderStateButtons();
   await showTarget({});

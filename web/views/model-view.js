@@ -10,7 +10,7 @@
 
 import { Session } from "../lib/session.js";
 import { parts, h, fill, download, safeName, thinks } from "../lib/dom.js";
-import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.js";
+import { svgFromText, decorate, fitLabels, legendArrow, withoutTruth } from "../render/model.js";
 import { timing } from "../lib/step-timing.js";
 
 /** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
@@ -89,9 +89,11 @@ export class ModelView {
   /**
    * Show an opened model (the reply of load_model or run_state; this view
    * now owns its handle). `source`: {title, description, baseLabels (the
-   * chain the state is already in, for people), name (for files)}.
+   * chain the state is already in, for people), name (for files)};
+   * `beforeDraw()` runs just before the view is drawn (in the same task);
+   * `hideTruth`: the true world is not marked (render/model.js withoutTruth).
    */
-  async show(data, source, { perspective = [], keepFormula = true, beforeDraw = null } = {}) {
+  async show(data, source, { perspective = [], keepFormula = true, beforeDraw = null, hideTruth = false } = {}) {
     const t = this.session.begin();
     const previous = this.current;
     this.current = { handle: data.handle, data, source };
@@ -108,6 +110,7 @@ export class ModelView {
       }
     }
     if (!t.live()) return false;
+    if (hideTruth) view = withoutTruth(view);
     // The picture is laid out first; then the page is drawn in one go (one
     // style, layout and paint for the whole step, not one per reply).
     const picture = await this.#layOut(view, t);

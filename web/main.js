@@ -22,7 +22,7 @@ import { core, layout, store, views, config } from "./page/app.js";
 import { showError } from "./page/errors.js";
 import { updateStatus, flash } from "./page/status.js";
 import { loadIndex } from "./page/chooser.js";
-import { startRun, advance, goTo, openTree, selectNode } from "./page/run.js";
+import { startRun, advance, goTo, openTree, selectNode, redrawRun } from "./page/run.js";
 import { readSettings, settingsChanged } from "./page/settings.js";
 import { compareTeams, runBatch, cancelBatch } from "./page/compare.js";
 import { editorInput, checkEditor, editorLoad, editorOpenFile, editorDownload, editorRevert } from "./page/editor.js";
@@ -34,6 +34,8 @@ import { installGlossary, openGlossary } from "./page/glossary.js";
 import { installShortcuts } from "./page/shortcuts.js";
 import { installRunLock } from "./page/run-lock.js";
 import { installAutoWait } from "./page/auto-wait.js";
+import { installHidden } from "./page/hidden.js";
+import { installSessionLog } from "./page/session-log.js";
 
 const app = store.state;
 /** The link the page was opened with; the URL follows the store once it is followed. */
@@ -183,6 +185,8 @@ $("download-run").addEventListener("click", async () => {
 installTabKeys(document.querySelector(".tabs[role=tablist]"));
 installRunLock();
 installAutoWait();
+installHidden(() => redrawRun());
+installSessionLog();
 installTour();
 installLessons();
 installShortcuts({ glossary: () => openGlossary(), tour: () => startTour() });

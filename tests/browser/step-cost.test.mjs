@@ -166,7 +166,10 @@ function phasesOf({ entries, core, layout }) {
   const coreWork = sumOf(core, methods.filter((m) => m !== "run_advance"));
   const layoutWork = sumOf(layout, ["render_svg"]);
   const trips = sum(coreCalls.map((e) => e.duration)) + sum(mine.filter((e) => e.name === "epike:layout").map((e) => e.duration));
-  const dom = sum(mine.filter((e) => e.name === "epike:dom").map((e) => e.duration));
+  const domEntries = mine.filter((e) => e.name === "epike:dom");
+  const dom = sum(domEntries.map((e) => e.duration));
+  const domParts = {};
+  for (const e of domEntries) domParts[e.detail.part] = (domParts[e.detail.part] || 0) + e.duration;
   const total = steps[0].duration;
   const transfer = trips - decision - coreWork - layoutWork;
   return {
@@ -178,6 +181,7 @@ function phasesOf({ entries, core, layout }) {
     dom,
     other: total - decision - coreWork - transfer - layoutWork - dom,
     beyond: total - decision,
+    dom_parts: domParts,
     measured: { core: coreCalls.length, layout: mine.filter((e) => e.name === "epike:layout").length, dom: mine.filter((e) => e.name === "epike:dom").length, decision: core.some(([m]) => m === "run_advance") },
   };
 }
@@ -241,6 +245,8 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
       assert.ok(r.measured.dom >= 1, `${c.id}: the drawing was measured`);
     }
     const med = Object.fromEntries([...COLUMNS, ...CPU_COLUMNS].map((k) => [k, median(rows.map((r) => r[k]))]));
+    const parts = [...new Set(rows.flatMap((r) => Object.keys(r.dom_parts)))];
+    med.dom_parts = Object.fromEntries(parts.map((k) => [k, median(rows.map((r) => r.dom_parts[k] || 0))]));
     report.cases[c.id] = { medians: med, steps: rows.map(({ measured: _, ...r }) => r) };
   }
   report.load_after = loadavg();
@@ -251,6 +257,8 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 10)).join(""));
   lines.push("CPU time, ms (page thread, core worker, layout worker; beyond: all but the decision)", pad("case", 22) + CPU_COLUMNS.map((k) => pad(k, 12)).join(""));
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + CPU_COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 12)).join(""));
+  lines.push("drawing by part, ms (medians)");
+  for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + "  " + Object.entries(r.medians.dom_parts).map(([k, v]) => `${k} ${v.toFixed(1)}`).join(", "));
   console.log(lines.join("\n"));
   assert.deepEqual(problems, [], "no console or page errors");
 });

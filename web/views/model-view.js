@@ -41,6 +41,8 @@ export class ModelView {
     this.formulaText = "";
     this.evaluation = null;
     this.formulas = [];
+    this.formulasShown = null; // the list renderFormulas drew
+    this.legendKey = null; // what the legend drawn was for
     this.unfolded = false; // shared constraints listed in every world (the toggle)
     this.session = new Session(); // late replies of calls for an earlier model are dropped
     this.#wire();
@@ -125,7 +127,8 @@ export class ModelView {
       this.part("model-title").textContent = source.title || "Belief model";
       this.part("model-description").textContent = source.description || "";
       for (const id of ["download-svg", "download-dot", "download-model"]) this.part(id).disabled = false;
-      this.renderFormulas();
+      // The list is the same from state to state (setFormulas draws a new one).
+      if (this.formulasShown !== this.formulas) this.renderFormulas();
     });
     this.#draw(view, picture);
     if (this.formulaText) await this.evaluate(this.formulaText);
@@ -247,6 +250,11 @@ export class ModelView {
   }
 
   #renderLegend() {
+    // The same agents and the same kind of view: the legend drawn is still right.
+    const trueWorld = this.view.true_world !== null && this.view.true_world !== undefined;
+    const key = JSON.stringify([this.agents, trueWorld]);
+    if (key === this.legendKey && this.part("legend").childElementCount) return;
+    this.legendKey = key;
     const arrows = h("div", { class: "arrows" });
     for (const a of this.agents) {
       const swatch = h("span", { class: "swatch", dataset: { agent: a.name } }, a.name);
@@ -260,7 +268,6 @@ export class ModelView {
         h("span", {}, `${a.label} finds both worlds equally plausible`),
       );
     }
-    const trueWorld = this.view.true_world !== null && this.view.true_world !== undefined;
     this.part("legend").replaceChildren(
       arrows,
       h(
@@ -502,6 +509,7 @@ export class ModelView {
   }
 
   renderFormulas() {
+    this.formulasShown = this.formulas;
     const list = this.part("file-formulas");
     this.part("file-formulas-box").hidden = this.formulas.length === 0;
     list.replaceChildren(

@@ -5,7 +5,8 @@
 // decisions — and the downloaded session (web/lib/session-export.js) holds
 // the moves made, their times, what was on screen, and the outcome.
 // Turning the mode off shows the truth again (the checks can fail).
-// Screenshot: target/screenshots/hidden-mode.png.
+// Screenshots: target/screenshots/hidden-mode-turn.png (the person's first
+// turn) and hidden-mode.png (the end).
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
@@ -101,6 +102,7 @@ test("a person plays Case 1 without seeing the truth, and downloads the session"
       const words = (await option.textContent()).trim();
       const action = await option.getAttribute("data-action");
       const position = Number(await page.getAttribute("body", "data-position"));
+      if (!done.length) await screenshot(page, "hidden-mode-turn");
       await page.waitForTimeout(120); // the person thinks
       await option.click();
       done.push({ kind: action ? "act" : "wait", action, words: action ? words : "Wait", position });
@@ -118,7 +120,6 @@ test("a person plays Case 1 without seeing the truth, and downloads the session"
     assert.deepEqual(await leaks(info), [], `after ${done.length} moves`);
   }
   assert.ok(done.length >= 1, "the person moved");
-  console.log(`moves: ${JSON.stringify(done)}`);
   const run = await page.evaluate(() => {
     const r = window.epikePage.app.run;
     return { done: r.done, outcome: r.record.outcome, steps: r.steps, events: r.events, team: r.team, seed: r.seed };

@@ -31,8 +31,8 @@ import { openTestPage } from "./hooks.mjs";
 const missing = missingBuild();
 const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
 
-/** Steps measured per case (at least 10: the medians are over these). */
-const STEPS = 12;
+/** Steps measured per case (at least 10: the medians are over these; EPIKE_STEP_COST_STEPS asks for more). */
+const STEPS = Math.max(12, Number(process.env.EPIKE_STEP_COST_STEPS) || 0);
 const CASES = [
   { id: "breakfast/case1", team: "epike,epike" },
   { id: "sar/three_rooms", team: "epike,epike" },
@@ -145,10 +145,14 @@ function cpuOfSteps(events) {
     open.set(k, t.ts + t.dur);
     top.push(t);
   }
+  // The browser's own work on the page's thread: how many layouts and paints a step takes.
+  const page = thread(clicks[0]);
+  const rendering = events.filter((e) => e.ph === "X" && thread(e) === page && (e.name === "Layout" || e.name === "Paint"));
   return clicks.map((c, i) => {
     const until = dones[i] ? dones[i].ts : Infinity;
-    const cpu = { page: 0, core: 0, layout: 0 };
+    const cpu = { page: 0, core: 0, layout: 0, layouts: 0, paints: 0 };
     for (const t of top) if (t.ts >= c.ts && t.ts < until) cpu[roles.get(thread(t))] += t.tdur / 1000;
+    for (const e of rendering) if (e.ts >= c.ts && e.ts < until) cpu[e.name === "Layout" ? "layouts" : "paints"]++;
     return cpu;
   });
 }
@@ -192,7 +196,7 @@ const median = (xs) => {
   return v.length % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
 };
 const COLUMNS = ["decision", "core", "transfer", "layout", "dom", "other", "total", "beyond"];
-const CPU_COLUMNS = ["cpu_page", "cpu_core", "cpu_layout", "cpu_beyond"];
+const CPU_COLUMNS = ["cpu_page", "cpu_core", "cpu_layout", "cpu_beyond", "layouts", "paints"];
 
 test("where a step's time goes: decision, transfer, layout, DOM (medians)", { skip, timeout: 600000 }, async () => {
   const report = { when: new Date().toISOString(), load: loadavg(), cpus: cpus().length, steps_per_case: STEPS, cases: {} };
@@ -207,7 +211,7 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
     const collect = (d) => events.push(...d.value);
     cdp.on("Tracing.dataCollected", collect);
     const traced = new Promise((r) => cdp.once("Tracing.tracingComplete", r));
-    await cdp.send("Tracing.start", { traceConfig: { includedCategories: ["toplevel", "blink.user_timing"] }, transferMode: "ReportEvents" });
+    await cdp.send("Tracing.start", { traceConfig: { includedCategories: ["toplevel", "blink.user_timing", "devtools.timeline"] }, transferMode: "ReportEvents" });
     // The workers name their threads in the trace: load them again now.
     await page.evaluate(async () => {
       const E = window.epikePage;
@@ -235,6 +239,8 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
       r.cpu_page = cpu[i].page;
       r.cpu_core = cpu[i].core;
       r.cpu_layout = cpu[i].layout;
+      r.layouts = cpu[i].layouts;
+      r.paints = cpu[i].paints;
       // The core's CPU beyond the decision (its wall time in the worker, at most its CPU).
       r.cpu_beyond = cpu[i].page + cpu[i].layout + Math.max(0, cpu[i].core - r.decision);
     });
@@ -255,7 +261,7 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
   const pad = (s, n) => String(s).padStart(n);
   const lines = [`per-step medians over ${STEPS} steps, ms (load ${report.load.map((x) => x.toFixed(2)).join(" ")} on ${report.cpus} cpus)`, pad("case", 22) + COLUMNS.map((k) => pad(k, 10)).join("")];
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 10)).join(""));
-  lines.push("CPU time, ms (page thread, core worker, layout worker; beyond: all but the decision)", pad("case", 22) + CPU_COLUMNS.map((k) => pad(k, 12)).join(""));
+  lines.push("CPU time, ms (page thread, core worker, layout worker; beyond: all but the decision); the browser's layouts and paints in a step", pad("case", 22) + CPU_COLUMNS.map((k) => pad(k, 12)).join(""));
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + CPU_COLUMNS.map((k) => pad(r.medians[k].toFixed(1), 12)).join(""));
   lines.push("drawing by part, ms (medians)");
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + "  " + Object.entries(r.medians.dom_parts).map(([k, v]) => `${k} ${v.toFixed(1)}`).join(", "));

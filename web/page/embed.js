@@ -51,9 +51,8 @@ export function embedReady() {
   postHeight();
 }
 
-/** The URL `u` the page is about to show: keep its `panels`, follow it in the full-page link. */
+/** The URL `u` the page is about to show (its `panels` kept by lib/url.js): follow it in the full-page link. */
 export function embedUrlChanged(u) {
-  if (panels !== null) u.searchParams.set("panels", panels);
   $("full-page").href = fullPageHref(u.href);
 }
 

@@ -9,10 +9,13 @@ import { $ } from "../lib/dom.js";
 import { clampInt } from "../lib/store.js";
 import { isStale } from "../lib/session.js";
 import { follow } from "../lib/run-record.js";
+import { timing } from "../lib/step-timing.js";
 import { core, store, session, views, currentCase, config } from "./app.js";
 import { showError } from "./errors.js";
 import { renderRun, renderStateButtons, fillTreeSelect } from "./run-panel.js";
 import { setTab } from "./tabs.js";
+import { hiddenOn, characterOf } from "./hidden.js";
+import { sessionOpened, sessionMove } from "./session-log.js";
 
 const app = store.state;
 
@@ -21,6 +24,9 @@ export function isPersonTurn(run) {
 }
 
 const limit = () => app.settings.timeLimit;
+
+/** `core.call(method, args)`, measured (lib/step-timing.js). */
+const ask = (method, args) => timing.call("core", method, core.call(method, args));
 
 /**
  * `follow` (lib/run-record.js), keeping beside the record the core's plain
@@ -54,18 +60,19 @@ export async function startRun({ events = null, position = null, decision = null
   }
   let run;
   try {
-    run = take(null, await t.reply(core.call("open_run", [c.text, c.file, c.id, config(), events, limit()])));
+    run = take(null, await t.reply(ask("open_run", [c.text, c.file, c.id, config(), events, limit()])));
     // A link asks for a step (or a decision) not reached yet: step on to it.
     while (!run.done && !isPersonTurn(run) && ((position !== null && run.steps < position) || (decision !== null && run.record.decisions.length <= decision))) {
-      run = take(run, await t.reply(core.call("run_advance", [run.handle, false, limit()])));
+      run = take(run, await t.reply(ask("run_advance", [run.handle, false, limit()])));
     }
   } catch (e) {
     failed(`Cannot run ${c.id}`, e);
     return;
   }
   let shown = keepTarget ? app.target : target || { of: "truth" };
-  if (shown.of === "node" && !run.trees.includes(shown.decision)) shown = { of: "truth" };
+  if (shown.of === "node" && (hiddenOn() || !run.trees.includes(shown.decision))) shown = { of: "truth" };
   store.update({ run, position: position === null ? 0 : Math.min(position, run.steps), target: shown });
+  sessionOpened(run, { replay: events !== null });
   renderRun();
   if (shown.of === "node") {
     await openTree(shown.decision, { select: shown.node, perspective });
@@ -82,10 +89,10 @@ async function runCall(title, method, args, more = null) {
   if (!run) return false;
   const t = session.ticket();
   try {
-    const next = take(run, await t.reply(core.call(method, [run.handle, ...args])));
+    const next = take(run, await t.reply(ask(method, [run.handle, ...args])));
     store.update({ run: next });
     const again = more && more(next);
-    if (again) store.update({ run: take(next, await t.reply(core.call(...again))) });
+    if (again) store.update({ run: take(next, await t.reply(ask(...again))) });
     return true;
   } catch (e) {
     failed(title, e);
@@ -93,14 +100,18 @@ async function runCall(title, method, args, more = null) {
   }
 }
 
-export async function advance(toEnd) {
+export function advance(toEnd) {
+  return timing.span(toEnd ? "to-end" : "step", () => advanceNow(toEnd));
+}
+
+async function advanceNow(toEnd) {
   const run = app.run;
   if (!run) return;
   if (!toEnd && app.position < run.steps) return goTo(app.position + 1);
   if (run.done || isPersonTurn(run)) return goTo(run.steps);
   const t = session.ticket();
   try {
-    store.update({ run: take(run, await t.reply(core.call("run_advance", [run.handle, toEnd, limit()]))) });
+    store.update({ run: take(run, await t.reply(ask("run_advance", [run.handle, toEnd, limit()]))) });
   } catch (e) {
     failed("The step failed", e);
     return;
@@ -108,32 +119,50 @@ export async function advance(toEnd) {
   await goTo(app.run.steps);
 }
 
-export async function goTo(p) {
+export function goTo(p) {
+  return timing.span("goto", () => goToNow(p));
+}
+
+async function goToNow(p) {
   if (!app.run) return;
   store.update({ position: Math.max(0, Math.min(p, app.run.steps)) });
-  renderRun();
-  // Stepping keeps the view (e.g. "what Robot believes") on the new state.
-  if (app.target.of !== "node") await showTarget({ perspective: views.model.perspective.length ? views.model.perspective : null });
+  let drawn = false;
+  const draw = () => {
+    drawn = true;
+    timing.dom("run-panel", renderRun);
+  };
+  // Stepping keeps the view (e.g. "what Robot believes") on the new state;
+  // the run panel is drawn with the new state's model, in the same task.
+  if (app.target.of !== "node") await showTarget({ perspective: views.model.perspective.length ? views.model.perspective : null, beforeDraw: draw });
+  if (!drawn) draw();
 }
 
 /** A person's move (`run_act` or `run_answer`), then the automated agents' reply. */
-async function personMoves(method, args, failure) {
+function personMoves(method, args, failure) {
+  return timing.span("move", () => personMovesNow(method, args, failure));
+}
+
+async function personMovesNow(method, args, failure) {
   const handle = app.run.handle;
   const live = await runCall(failure, method, args, (next) => (next.done ? null : ["run_advance", [handle, true, limit()]]));
   if (live) await goTo(app.run.steps);
 }
 
-/** A person's action (`action` null: wait), then the team goes on until the person's next turn. */
-export function personActs(agent, action) {
+/** A person's action (`action` null: wait; `words`: the button's), then the team goes on until the person's next turn. */
+export function personActs(agent, action, words = null) {
+  sessionMove({ kind: action === null ? "wait" : "act", agent, action, words: words ?? (action === null ? "Wait" : action) });
   return personMoves("run_act", [agent, action], "Cannot take this action");
 }
 
-export function personAnswers(answer) {
+/** A person's answer to a question (0 yes, 1 no, 2 I don't know; `words`: the button's). */
+export function personAnswers(answer, words = null) {
+  sessionMove({ kind: "answer", agent: app.run ? app.run.to : null, answer, words: words ?? String(answer) });
   return personMoves("run_answer", [answer], "Cannot answer");
 }
 
 /** Drop the steps after the shown one, and go on from there. */
 export async function continueHere() {
+  sessionMove({ kind: "continue", agent: null, words: "Continue from here" });
   const handle = app.run.handle;
   const live = await runCall("Cannot go on from here", "run_truncate", [app.position], (next) =>
     next.done || isPersonTurn(next) ? null : ["run_advance", [handle, false, limit()]],
@@ -142,22 +171,36 @@ export async function continueHere() {
 }
 
 export async function setTarget(target) {
+  if (hiddenOn()) return;
   store.update({ target });
   renderStateButtons();
   await showTarget({});
 }
 
-/** Show the state the store's target names (at its position) in the model view. */
-export async function showTarget({ perspective = null }) {
+/** Show the state the store's target names (at its position) in the model view (`beforeDraw()` just before it is drawn). */
+export async function showTarget({ perspective = null, beforeDraw = null }) {
   const run = app.run;
   if (!run) return;
+  const hidden = hiddenOn();
+  if (hidden) {
+    // Only the person's character's own state, from its own perspective.
+    const who = characterOf(run);
+    if (!who) {
+      if (beforeDraw) beforeDraw();
+      views.model.clear();
+      views.model.part("model-title").textContent = "Nobody to play";
+      views.model.part("model-description").textContent = "Without seeing the truth, the page shows only what your character believes: choose “me (you play)” for an agent of the team.";
+      return;
+    }
+    if (app.target.of !== "agent" || app.target.agent !== who.name) store.update({ target: { of: "agent", agent: who.name } });
+  }
   const target = app.target;
   const spec = target.of === "node" ? { of: "node", decision: target.decision, node: target.node } : { of: target.of, agent: target.agent, step: app.position };
   // Stale also when another state was asked for meanwhile; a late model is dropped.
   const t = session.ticket(() => app.target === target);
   let data;
   try {
-    data = await t.reply(core.call("run_state", [run.handle, spec]), (late) => core.call("drop_model", [late.handle]).catch(() => {}));
+    data = await t.reply(ask("run_state", [run.handle, spec]), (late) => core.call("drop_model", [late.handle]).catch(() => {}));
   } catch (e) {
     failed("Cannot show this state", e);
     return;
@@ -165,7 +208,13 @@ export async function showTarget({ perspective = null }) {
   const info = currentCase().info;
   const when = app.position === 0 ? "at the start" : `after step ${app.position}`;
   let source;
-  if (target.of === "truth") {
+  if (hidden) {
+    source = {
+      title: `What you believe (as ${characterOf(run).label}) ${when}`,
+      description: "Your own view: every world you cannot rule out; the bold ones are those you find most plausible. The real situation is not shown.",
+      name: `${info.id}-${target.agent}-${app.position}`,
+    };
+  } else if (target.of === "truth") {
     source = {
       title: `The real situation ${when}`,
       description: "What is actually the case: the true world is marked. Each agent's arrows show which worlds it finds plausible; follow an agent's view to see what it believes.",
@@ -189,14 +238,23 @@ export async function showTarget({ perspective = null }) {
       name: `${info.id}-decision${target.decision}-node${target.node}`,
     };
   }
-  const chain = perspective || (target.of === "agent" ? data.suggested_perspective : []);
-  await views.model.show(data, source, { perspective: chain });
+  const chain = hidden ? data.suggested_perspective : perspective || (target.of === "agent" ? data.suggested_perspective : []);
+  await views.model.show(data, source, { perspective: chain, beforeDraw, hideTruth: hidden });
   store.update({ perspective: views.model.perspective });
   document.body.dataset.target = target.of === "node" ? `node:${target.decision}:${target.node}` : target.of === "agent" ? `agent:${target.agent}` : "truth";
 }
 
+/** Draw the open run again (the run panel and the shown state): after the hidden mode is turned on or off. */
+export async function redrawRun() {
+  if (!app.run) return;
+  if (hiddenOn() && app.target.of === "node") store.update({ target: { of: "truth" } });
+  renderRun();
+  if (app.target.of !== "node") await showTarget({ perspective: hiddenOn() ? null : views.model.perspective.length ? views.model.perspective : null });
+}
+
 /** Open the search tree of `decision` on the tree tab (and show node `select`'s state). */
 export async function openTree(decision, { select = null, perspective = null } = {}) {
+  if (hiddenOn()) return false;
   setTab("tree");
   fillTreeSelect();
   $("tree-decision").value = String(decision);
@@ -216,7 +274,7 @@ export async function openTree(decision, { select = null, perspective = null } =
 
 /** A node of the shown tree was clicked: show its state. */
 export async function selectNode(n) {
-  if (!views.tree.data) return;
+  if (!views.tree.data || hiddenOn()) return;
   store.update({ target: { of: "node", decision: views.tree.data.decision, node: n.id } });
   renderStateButtons();
   await showTarget({});

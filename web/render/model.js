@@ -78,7 +78,9 @@ export function decorate(svg, { designated = [], considered = null, matching = n
  * must be in the document (it measures text).
  */
 export function fitLabels(svg) {
-  let squeezed = 0;
+  // Every measure first (one layout of the page), then every write: a write
+  // between two measures would lay the page out again for the next one.
+  const squeeze = [];
   for (const g of svg.querySelectorAll("g.node")) {
     const shape = g.querySelector("polygon, ellipse, path");
     if (!shape) continue;
@@ -91,14 +93,27 @@ export function fitLabels(svg) {
       const room =
         anchor === "middle" ? 2 * Math.min(x - left, right - x) : anchor === "end" ? x - left : right - x;
       if (!(room > 0)) continue;
-      if (t.getComputedTextLength() > room) {
-        t.setAttribute("textLength", room.toFixed(2));
-        t.setAttribute("lengthAdjust", "spacingAndGlyphs");
-        squeezed++;
-      }
+      if (t.getComputedTextLength() > room) squeeze.push([t, room]);
     }
   }
-  return squeezed;
+  for (const [t, room] of squeeze) {
+    t.setAttribute("textLength", room.toFixed(2));
+    t.setAttribute("lengthAdjust", "spacingAndGlyphs");
+  }
+  return squeeze.length;
+}
+
+/** How the core's DOT names the true world in its box (src/view/dot.rs, a words picture). */
+export const TRUE_WORLD_MARK = '<BR/><FONT POINT-SIZE="10" COLOR="#1e7b34">the true world</FONT>';
+
+/**
+ * A model view (the core's `model_view` reply) that does not tell which
+ * world is the true one: no `true_world`, and its pictures' DOT without the
+ * mark (for a person playing without seeing the truth).
+ */
+export function withoutTruth(view) {
+  const strip = (dot) => (typeof dot === "string" ? dot.split(TRUE_WORLD_MARK).join("") : dot);
+  return { ...view, true_world: null, dot: strip(view.dot), picture_dot: strip(view.picture_dot), picture_dot_unfolded: strip(view.picture_dot_unfolded) };
 }
 
 /** A small inline SVG arrow for the legend: `double` for a double-headed one. */

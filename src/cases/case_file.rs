@@ -75,6 +75,9 @@ struct TimePointEntry {
     owner: String,
     guard: String,
     label: String,
+    /// Who sees it executed (default: everyone).
+    #[serde(default)]
+    observed_by: Option<Vec<String>>,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -153,15 +156,39 @@ struct WorldEntry {
     kb: Vec<KbEntry>,
 }
 
+/// One history entry as written: exactly one of `execute`, `intent` and
+/// `explain`; `observed_by` only with `execute`.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "lowercase")]
-enum HistoryEntry {
+#[serde(deny_unknown_fields)]
+struct HistoryEntry {
     /// A time point executed by its owner.
-    Execute(String),
-    /// An intent announced: `{"agent": …, "constraint": …}`.
-    Intent { agent: String, constraint: String },
-    /// An explanation: `{"agent": …, "formula": …}`.
-    Explain { agent: String, formula: String },
+    #[serde(default)]
+    execute: Option<String>,
+    /// Who sees that execution (default: the time point's `observed_by`).
+    #[serde(default)]
+    observed_by: Option<Vec<String>>,
+    /// An intent announced.
+    #[serde(default)]
+    intent: Option<IntentEntry>,
+    /// An explanation.
+    #[serde(default)]
+    explain: Option<ExplainEntry>,
+}
+
+/// An intent announced: `{"agent": …, "constraint": …}`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntentEntry {
+    agent: String,
+    constraint: String,
+}
+
+/// An explanation: `{"agent": …, "formula": …}`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExplainEntry {
+    agent: String,
+    formula: String,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -301,6 +328,15 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
         });
     }
     let library = PlanLibrary::new(&mut language, owners, orderings)?;
+    // Who sees each time point executed (default: everyone).
+    for (i, (name, entry)) in doc.time_points.0.iter().enumerate() {
+        if let Some(names) = &entry.observed_by {
+            let e = TimePointId::new(i as u32);
+            let at = format!("time_points.{name}.observed_by");
+            let observers = observers_of(&language, library.owner(e), names, &at)?;
+            language.set_observers(e, &observers).map_err(|err| err.within(&at))?;
+        }
+    }
 
     // Named constraints of the task.
     for (name, entry) in &doc.constraints.0 {
@@ -358,25 +394,61 @@ fn build(doc: CaseDocument, id: &str) -> Result<Case> {
 }
 
 fn history_action(h: &HistoryEntry, library: &PlanLibrary, language: &mut Language, here: &str) -> Result<ActionModel> {
-    match h {
-        HistoryEntry::Execute(name) => {
-            let e: TimePointId = language.vocabulary().time_point_id(name).ok_or_else(|| {
-                Error::invalid(format!("{here}.execute"), format!("unknown time point {:?}", echo(name)))
-            })?;
-            library.execution(language, e)
-        }
-        HistoryEntry::Intent { agent: a, constraint } => {
-            let who = agent(language, a, &format!("{here}.intent.agent"))?;
-            let expr = parse_constraint(constraint, language.vocabulary())
-                .map_err(|e| Error::parse(format!("{here}.intent.constraint"), e))?;
-            actions::intent(language, who, &expr)
-        }
-        HistoryEntry::Explain { agent: a, formula } => {
-            let who = agent(language, a, &format!("{here}.explain.agent"))?;
-            let f = parse_formula_at(formula, language, &format!("{here}.explain.formula"))?;
-            actions::explanation(language, who, f).map_err(|e| e.within(&format!("{here}.explain")))
-        }
+    let given = [h.execute.is_some(), h.intent.is_some(), h.explain.is_some()].iter().filter(|&&x| x).count();
+    if given != 1 {
+        return Err(Error::invalid(here, "give exactly one of \"execute\", \"intent\" and \"explain\""));
     }
+    if h.observed_by.is_some() && h.execute.is_none() {
+        return Err(Error::invalid(
+            format!("{here}.observed_by"),
+            "only an execution may be unobserved: communication is public",
+        ));
+    }
+    if let Some(name) = &h.execute {
+        let e: TimePointId = language
+            .vocabulary()
+            .time_point_id(name)
+            .ok_or_else(|| Error::invalid(format!("{here}.execute"), format!("unknown time point {:?}", echo(name))))?;
+        let Some(names) = &h.observed_by else { return library.execution(language, e) };
+        let at = format!("{here}.observed_by");
+        let owner = library.owner(e);
+        let observers = observers_of(language, owner, names, &at)?;
+        let predecessors = library.predecessors(e);
+        return actions::execution_seen_by(language, owner, e, &predecessors, Some(&observers))
+            .map_err(|err| err.within(&at));
+    }
+    if let Some(IntentEntry { agent: a, constraint }) = &h.intent {
+        let who = agent(language, a, &format!("{here}.intent.agent"))?;
+        let expr = parse_constraint(constraint, language.vocabulary())
+            .map_err(|e| Error::parse(format!("{here}.intent.constraint"), e))?;
+        return actions::intent(language, who, &expr);
+    }
+    let ExplainEntry { agent: a, formula } = h.explain.as_ref().expect("exactly one entry kind, checked above");
+    let who = agent(language, a, &format!("{here}.explain.agent"))?;
+    let f = parse_formula_at(formula, language, &format!("{here}.explain.formula"))?;
+    actions::explanation(language, who, f).map_err(|e| e.within(&format!("{here}.explain")))
+}
+
+/// The observers named at `at` (`observed_by`): known agents, each once,
+/// at least one, the actor `owner` among them.
+fn observers_of(language: &Language, owner: AgentId, names: &[String], at: &str) -> Result<Vec<AgentId>> {
+    if names.is_empty() {
+        return Err(Error::invalid(
+            at,
+            format!("must not be empty: {} always observes its own action", language.agent_name(owner)),
+        ));
+    }
+    let observers = agents_of(language, names, at)?;
+    if !observers.contains(&owner) {
+        return Err(Error::invalid(
+            at,
+            format!(
+                "must include {}: the agent who executes it always observes its own action",
+                language.agent_name(owner)
+            ),
+        ));
+    }
+    Ok(observers)
 }
 
 /// The agents named at `at`, each once.

@@ -7,7 +7,7 @@
 //! holds by name or by syntactic identity.
 
 use super::constraint::Expr;
-use super::vocabulary::{is_identifier, Vocabulary};
+use super::vocabulary::{is_identifier, TimePointId, Vocabulary};
 use crate::error::{echo, Error, Result};
 use std::collections::HashMap;
 
@@ -128,6 +128,11 @@ pub struct Language {
     constraints: Vec<ConstraintInfo>,
     by_expr: HashMap<Expr, ConstraintId>,
     by_name: HashMap<String, ConstraintId>,
+    /// Per time point, the agents who see it executed when not everyone does
+    /// (`docs/algorithm.md`, "Partially observable execution"); empty: everyone.
+    observers: Vec<Option<Vec<AgentId>>>,
+    /// Execution records of executions some agent did not see, with their time point.
+    unobserved_records: HashMap<ConstraintId, TimePointId>,
 }
 
 impl Language {
@@ -180,6 +185,62 @@ impl Language {
     /// The name of an agent.
     pub fn agent_name(&self, a: AgentId) -> &str {
         &self.agents[a.0 as usize]
+    }
+
+    /// Who sees time point `e` executed: `None` when everyone does (the
+    /// default, and what the paper assumes), else the observers in agent order.
+    pub fn observers(&self, e: TimePointId) -> Option<&[AgentId]> {
+        self.observers.get(e.index()).and_then(|o| o.as_deref())
+    }
+
+    /// Set who sees time point `e` executed (`docs/algorithm.md`, "Partially
+    /// observable execution"). A list naming every agent means everyone
+    /// (stored as `None`); an empty list, an unknown agent or an agent named
+    /// twice is an error. That the owner is among them is the caller's check.
+    pub fn set_observers(&mut self, e: TimePointId, observers: &[AgentId]) -> Result<()> {
+        let set = self.observer_set(observers)?;
+        if e.index() >= self.vocabulary.time_points().len() {
+            return Err(Error::invalid("", format!("no time point {}", e.index())));
+        }
+        if self.observers.len() <= e.index() {
+            self.observers.resize(e.index() + 1, None);
+        }
+        self.observers[e.index()] = set;
+        Ok(())
+    }
+
+    /// A set of observers checked and in agent order: `None` when it names every agent.
+    pub fn observer_set(&self, observers: &[AgentId]) -> Result<Option<Vec<AgentId>>> {
+        if observers.is_empty() {
+            return Err(Error::invalid("", "at least one agent observes an execution: the actor"));
+        }
+        if let Some(a) = observers.iter().find(|a| a.index() >= self.agents.len()) {
+            return Err(Error::invalid("", format!("no agent {}", a.index())));
+        }
+        let mut set = observers.to_vec();
+        set.sort_unstable();
+        for w in set.windows(2) {
+            if w[0] == w[1] {
+                return Err(Error::invalid("", format!("agent {} is named twice", self.agent_name(w[0]))));
+            }
+        }
+        Ok((set.len() < self.agents.len()).then_some(set))
+    }
+
+    /// Note that `record` is the execution record of an execution of `e`
+    /// that some agent did not see (its explanation is then a candidate).
+    pub fn note_unobserved_record(&mut self, record: ConstraintId, e: TimePointId) {
+        self.unobserved_records.insert(record, e);
+    }
+
+    /// The time point of an execution record some agent did not see executed.
+    pub fn unobserved_record(&self, record: ConstraintId) -> Option<TimePointId> {
+        self.unobserved_records.get(&record).copied()
+    }
+
+    /// Does some time point have observers other than everyone?
+    pub fn has_unobserved(&self) -> bool {
+        self.observers.iter().any(Option::is_some) || !self.unobserved_records.is_empty()
     }
 
     /// Intern a constraint (normalised); an existing one keeps its kind and name.

@@ -1,6 +1,8 @@
 //! The paper's actions as action models (paper, "Dynamic Model of
 //! Evolution"): execution (with the ordering postcondition), intent
-//! announcement, explanation, question (three events) and noop.
+//! announcement, explanation, question (three events) and noop; and,
+//! beyond the paper, an execution some agents do not see
+//! (`docs/algorithm.md`, "Partially observable execution").
 
 use super::action_model::{ActionKind, ActionModel, Event, PostLiteral};
 use crate::error::{Error, Result};
@@ -20,11 +22,56 @@ pub struct Predecessor {
     pub guard: Expr,
 }
 
-/// Execution of `e` by `agent`: pre `B_a sat(e)`; post adds `e ∧ ⋀ ¬guard(o)`
+/// Execution of `e` by `agent`, seen by the agents the language gives for
+/// `e` ([`Language::observers`]; everyone by default): [`execution_seen_by`].
+pub fn execution(
+    language: &mut Language,
+    agent: AgentId,
+    e: TimePointId,
+    predecessors: &[Predecessor],
+) -> Result<ActionModel> {
+    let observers = language.observers(e).map(<[AgentId]>::to_vec);
+    execution_seen_by(language, agent, e, predecessors, observers.as_deref())
+}
+
+/// Execution of `e` by `agent` seen by `observers` (`None`: everyone, the
+/// paper's public execution, [`public_execution`]). When some agent does not
+/// observe it, the public events plus `skip` ([`unobserved`]), and the
+/// execution records are noted in the language as unobserved
+/// ([`Language::note_unobserved_record`]). The actor must observe.
+pub fn execution_seen_by(
+    language: &mut Language,
+    agent: AgentId,
+    e: TimePointId,
+    predecessors: &[Predecessor],
+    observers: Option<&[AgentId]>,
+) -> Result<ActionModel> {
+    let public = public_execution(language, agent, e, predecessors)?;
+    let Some(observers) = observers else { return Ok(public) };
+    let Some(observers) = language.observer_set(observers)? else { return Ok(public) };
+    if !observers.contains(&agent) {
+        return Err(Error::invalid(
+            "",
+            format!(
+                "the observers of {} must include {}, who executes it",
+                language.vocabulary().time_point(e).name,
+                language.agent_name(agent)
+            ),
+        ));
+    }
+    for event in public.events() {
+        for lit in &event.postcondition {
+            language.note_unobserved_record(lit.constraint, e);
+        }
+    }
+    unobserved(&public, &observers)
+}
+
+/// Execution of `e` by `agent` seen by everyone: pre `B_a sat(e)`; post adds `e ∧ ⋀ ¬guard(o)`
 /// over the ordering constraints whose predecessor has not been executed.
 /// Built as the paper's cross product of equi-plausible events, one per
 /// subset of unexecuted predecessors (the preconditions are exclusive).
-pub fn execution(
+pub fn public_execution(
     language: &mut Language,
     agent: AgentId,
     e: TimePointId,
@@ -72,6 +119,41 @@ pub fn execution(
         Plausibility::uniform(agents, n),
         (0..n).collect(),
     )
+}
+
+/// The action `public` seen only by `observers` (`docs/algorithm.md`,
+/// "Partially observable execution"): its events plus a last event `skip`
+/// (pre `⊤`, no post). An observer keeps its classes and ranks of the
+/// events and has `skip` in a class of its own; every other agent has all
+/// of them in one class, `skip` strictly more plausible than every event
+/// (rank 0; an event of rank `r` gets `r + 1`). Designated: `public`'s.
+pub fn unobserved(public: &ActionModel, observers: &[AgentId]) -> Result<ActionModel> {
+    let n = public.events().len();
+    let order = public.order();
+    let agents = order.agents();
+    if let Some(a) = observers.iter().find(|a| a.index() >= agents) {
+        return Err(Error::invalid("observers", format!("no agent {}", a.index())));
+    }
+    let mut events = public.events().to_vec();
+    if events.iter().any(|e| e.name == "skip") {
+        return Err(Error::invalid("events", "the action already has an event named skip"));
+    }
+    events.push(Event { name: "skip".into(), precondition: Formula::True, postcondition: vec![] });
+    let mut class = Vec::with_capacity(agents);
+    let mut rank = Vec::with_capacity(agents);
+    for a in 0..agents {
+        let (c, r) = (order.classes_of(a), order.ranks_of(a));
+        if observers.iter().any(|o| o.index() == a) {
+            let fresh = c.iter().copied().max().unwrap_or(0) + 1;
+            class.push(c.iter().copied().chain([fresh]).collect());
+            rank.push(r.iter().copied().chain([0]).collect());
+        } else {
+            class.push(vec![0; n + 1]);
+            rank.push(r.iter().map(|&x| x + 1).chain([0]).collect());
+        }
+    }
+    let order = Plausibility::new(agents, n + 1, class, rank)?;
+    ActionModel::new(public.kind().clone(), events, order, public.designated().to_vec())
 }
 
 /// Intent announcement of `c` by `agent`: pre `B_a sat(c)`, post `in(c)`.

@@ -51,8 +51,30 @@ fn setup() -> Setup {
 
 /// A random action model: 1–3 events with random preconditions (often `true`),
 /// random postconditions over distinct pool constraints, random plausibility
-/// and random designated events.
+/// and random designated events; one in four seen only by a random non-empty
+/// set of observers (`actions::unobserved`: its events plus `skip`;
+/// `docs/algorithm.md`, "Partially observable execution (beyond the paper)").
 fn random_action(rng: &mut StdRng, s: &Setup) -> ActionModel {
+    let act = random_public_action(rng, s);
+    if !rng.random_bool(0.25) {
+        return act;
+    }
+    let observers = random_observers(rng);
+    actions::unobserved(&act, &observers).unwrap()
+}
+
+/// A random non-empty set of observers, in agent order.
+fn random_observers(rng: &mut StdRng) -> Vec<AgentId> {
+    loop {
+        let set: Vec<AgentId> = (0..AGENTS as u8).filter(|_| rng.random_bool(0.5)).map(AgentId::new).collect();
+        if !set.is_empty() {
+            return set;
+        }
+    }
+}
+
+/// [`random_action`] before observers are chosen: everyone sees it.
+fn random_public_action(rng: &mut StdRng, s: &Setup) -> ActionModel {
     let n = rng.random_range(1..=3);
     let events = (0..n)
         .map(|i| {
@@ -923,4 +945,76 @@ fn restricting_an_order_keeps_the_order_among_the_kept_worlds() {
         }
         check_axioms(&sub);
     }
+}
+
+// ---------------------------------------------------------------------------
+// Unobserved executions (`docs/algorithm.md`, "Partially observable execution
+// (beyond the paper)").
+
+#[test]
+fn an_unobserved_execution_changes_nothing_a_non_observer_believes_and_observers_see_it() {
+    let mut rng = StdRng::seed_from_u64(0xa1_0014);
+    let mut s = setup();
+    let mut r = Reasoner::new(&s.b.lang);
+    let points = [s.b.e_mug, s.b.e_glass, s.b.e_coffee, s.b.e_juice];
+    let (mut checked, mut private) = (0, 0);
+    for _ in 0..300 {
+        let state = random_world_state(&mut rng, &s, &mut r);
+        let e = points[rng.random_range(0..points.len())];
+        let actor = AgentId::new(rng.random_range(0..AGENTS as u8));
+        let mut observers = random_observers(&mut rng);
+        if !observers.contains(&actor) {
+            observers.push(actor);
+            observers.sort();
+        }
+        let public = actions::public_execution(&mut s.b.lang, actor, e, &[]).unwrap();
+        let act = actions::execution_seen_by(&mut s.b.lang, actor, e, &[], Some(&observers)).unwrap();
+        let lang = &s.b.lang;
+        if observers.len() == AGENTS {
+            // Everyone observes: exactly the public execution.
+            assert_eq!(act, public);
+            continue;
+        }
+        private += 1;
+        assert_eq!(act.events().len(), public.events().len() + 1);
+        check_axioms(act.order());
+        let done = Formula::Entailed(lang.find(&Expr::Time(e)).unwrap());
+        for w in 0..state.model().len() {
+            let at_w = state.pointed_at(vec![w]).unwrap();
+            let Ok(next) = at_w.update(lang, &mut r, &act) else {
+                assert!(at_w.update(lang, &mut r, &public).is_err(), "applicable exactly when the public one is");
+                continue;
+            };
+            let seen = at_w.update(lang, &mut r, &public).unwrap();
+            // The designated world is the public execution's.
+            assert_eq!(next.satisfies(lang, &mut r, &done), seen.satisfies(lang, &mut r, &done));
+            for a in (0..AGENTS as u8).map(AgentId::new) {
+                if observers.contains(&a) {
+                    assert!(next.satisfies(lang, &mut r, &done.clone().believed_by(a)), "an observer sees it");
+                    continue;
+                }
+                // A non-observer believes about the KBs what it believed before.
+                for &c in s.atoms.iter().chain([&lang.find(&Expr::Time(e)).unwrap()]) {
+                    for f in [Formula::In(c), Formula::Entailed(c), Formula::Sat(c)] {
+                        let f = f.believed_by(a);
+                        assert_eq!(
+                            next.satisfies(lang, &mut r, &f),
+                            at_w.satisfies(lang, &mut r, &f),
+                            "{} changed for a non-observer",
+                            f.display(lang)
+                        );
+                    }
+                }
+                // It can revise: given that it happened, it believes it happened.
+                let given = Formula::Believes {
+                    agent: a,
+                    condition: Some(Box::new(done.clone())),
+                    body: Box::new(done.clone()),
+                };
+                assert!(next.satisfies(lang, &mut r, &given));
+            }
+            checked += 1;
+        }
+    }
+    assert!(private > 60 && checked > 120, "private {private}, checked {checked}");
 }

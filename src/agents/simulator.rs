@@ -1,12 +1,14 @@
 //! The team simulator (paper, "Experiment Results"; `docs/algorithm.md` "The team
 //! simulator"): each agent starts from its own state, the ego is asked first
 //! after every action, every action is applied to every agent's state and to
-//! the truth, questions are answered by the asked agent from its own state,
-//! and the run ends when nobody acts or at a step cap.
+//! the truth (an execution some agents do not see with its observers:
+//! `docs/algorithm.md`, "Partially observable execution (beyond the paper)"),
+//! questions are answered by the asked agent from its own state, and the run
+//! ends when nobody acts or at a step cap.
 
 use super::agent::{AgentKind, Decision, TeamAgent};
 use super::kept_trees::KeptTrees;
-use super::words::{act_sentence, formula_sentence};
+use super::words::{act_sentence, formula_sentence, unseen_sentence};
 use crate::cases::{Case, CaseText};
 use crate::error::{Error, Result};
 use crate::logic::{AgentId, ConstraintKind, Formula};
@@ -163,6 +165,10 @@ pub struct StepRecord {
     pub decisions: Vec<usize>,
     /// Beliefs that changed (as seen at the true world).
     pub changes: Vec<BeliefChange>,
+    /// Who saw the execution, when not everybody did (`docs/algorithm.md`,
+    /// "Partially observable execution (beyond the paper)"); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub observed_by: Option<Vec<String>>,
 }
 
 /// A whole run.
@@ -540,15 +546,38 @@ impl Simulation {
             observed = vec![(*to, Act::Answer { formula: formula.clone(), answer })];
         }
         let mut words = vec![act_sentence(&self.ws.language, &self.text, actor, &act)];
+        // Who sees an execution (everyone, unless the case says otherwise).
+        let observers: Option<Vec<AgentId>> = match &act {
+            Act::Execute(e) => self.ws.language.observers(*e).map(<[AgentId]>::to_vec),
+            _ => None,
+        };
+        if let Some(seen) = &observers {
+            let unseen: Vec<AgentId> = self.ws.language.agent_ids().filter(|a| !seen.contains(a)).collect();
+            words.push(unseen_sentence(&self.text, &unseen));
+        }
         for (who, a) in &observed {
             if *a != act {
                 words.push(act_sentence(&self.ws.language, &self.text, *who, a));
             }
             let mut surprised = Vec::new();
             for agent in &mut self.agents {
+                // Pike assumes every action is public, but an agent who did not
+                // see an execution has nothing to apply it to. EPike applies the
+                // unobserved execution's action model, which says what it saw.
+                if agent.kind == AgentKind::Pike && observers.as_ref().is_some_and(|o| !o.contains(&agent.me)) {
+                    continue;
+                }
                 let name = self.text.agent(agent.me).to_string();
                 if agent.observe(&mut self.ws, *who, a).map_err(|e| e.within(&name))? {
                     surprised.push(name);
+                }
+                if observers.is_some() && agent.kind != AgentKind::Pike {
+                    // An agent's own state is every world it finds plausible,
+                    // `(M, cc_a(W_d))`: an unobserved execution designates only
+                    // its execution events, so a non-observer's state gets back
+                    // the "nothing happened" worlds it cannot tell apart.
+                    let own = self.ws.state(agent.state).local(agent.me);
+                    agent.state = self.ws.intern(&own);
                 }
             }
             match self.ws.observe(self.truth, *who, a) {
@@ -611,6 +640,7 @@ impl Simulation {
             words: line,
             decisions,
             changes,
+            observed_by: observers.map(|o| o.iter().map(|&a| self.text.agent(a).to_string()).collect()),
         });
         self.history.push(StepStates { truth: self.truth, agents: self.agents.iter().map(|a| a.state).collect() });
         Ok(())

@@ -402,6 +402,14 @@ pub fn question_sentence(language: &Language, text: &CaseText, f: &Formula) -> S
     }
 }
 
+/// The words after an execution that some agents did not see: "(Robot did
+/// not see it.)" (`docs/algorithm.md`, "Partially observable execution
+/// (beyond the paper)").
+pub fn unseen_sentence(text: &CaseText, unseen: &[AgentId]) -> String {
+    let names: Vec<String> = unseen.iter().map(|&a| agent_label(text, a).to_string()).collect();
+    format!("({} did not see it.)", join(&names, "and"))
+}
+
 /// What an agent says or does, as a line of the page's transcript (plain English).
 pub fn act_sentence(language: &Language, text: &CaseText, actor: AgentId, act: &Act) -> String {
     let who = agent_label(text, actor);

@@ -167,16 +167,25 @@ impl Workspace {
     }
 
     /// Task and intent constraints that occur in some world's KB of `s`'s
-    /// model; `None` if `poll` (one step per world) said stop.
+    /// model, and the execution records of executions some agent did not
+    /// see (`docs/algorithm.md`, "Partially observable execution (beyond
+    /// the paper)": telling the others what one did); `None` if `poll` (one
+    /// step per world) said stop.
     fn explainable_constraints(&self, s: StateId, poll: &mut Poll<'_>) -> Option<Vec<ConstraintId>> {
         let mut out: Vec<ConstraintId> = Vec::new();
+        let unobserved = self.language.has_unobserved();
         for &kb in self.state(s).model().kbs() {
             if poll.spend(1) {
                 return None;
             }
             for &c in self.reasoner.constraints(kb) {
                 let kind = self.language.constraint(c).kind;
-                if matches!(kind, ConstraintKind::Task | ConstraintKind::Intent) && !out.contains(&c) {
+                let told = match kind {
+                    ConstraintKind::Task | ConstraintKind::Intent => true,
+                    ConstraintKind::Execution => unobserved && self.language.unobserved_record(c).is_some(),
+                    _ => false,
+                };
+                if told && !out.contains(&c) {
                     out.push(c);
                 }
             }

@@ -294,3 +294,17 @@ fn cases_without_observers_have_no_observed_by_in_their_records() {
     let json = serde_json::to_string(&r).unwrap();
     assert!(!json.contains("observed_by"), "{json}");
 }
+
+#[test]
+fn unseen_juice_a_silent_pike_team_sometimes_fetches_the_mug_and_fails() {
+    let mut failures = 0;
+    for seed in seeds() {
+        let p = run("breakfast/unseen_juice", [P, P], seed);
+        // Pike's human never tells; its robot fetches either container.
+        assert!(!steps(&p).iter().any(|&(a, _)| a == "Human"), "{}", show(&p));
+        let mug = steps(&p).contains(&("Robot", "execute e_mug"));
+        assert_eq!(p.outcome == Outcome::Failure, mug, "{}", show(&p));
+        failures += usize::from(mug);
+    }
+    assert!(failures > 0, "a Pike robot that was not told should sometimes fetch the mug");
+}

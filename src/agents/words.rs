@@ -695,4 +695,12 @@ mod tests {
         let c = case.language.intern(&Expr::Time(TimePointId::new(0)), ConstraintKind::Execution).unwrap();
         assert_eq!(people_words(&case.language, &case.text, c), format!("done: {label}"));
     }
+
+    #[test]
+    fn unseen_sentence_names_who_did_not_see_it() {
+        let case = load_case(CASE1, "case1.json", "breakfast/case1").unwrap();
+        let (r, h) = (AgentId::new(0), AgentId::new(1));
+        assert_eq!(unseen_sentence(&case.text, &[r]), "(Robot did not see it.)");
+        assert_eq!(unseen_sentence(&case.text, &[r, h]), "(Robot and Human did not see it.)");
+    }
 }

@@ -402,6 +402,14 @@ pub fn question_sentence(language: &Language, text: &CaseText, f: &Formula) -> S
     }
 }
 
+/// The words after an execution that some agents did not see: "(Robot did
+/// not see it.)" (`docs/algorithm.md`, "Partially observable execution
+/// (beyond the paper)").
+pub fn unseen_sentence(text: &CaseText, unseen: &[AgentId]) -> String {
+    let names: Vec<String> = unseen.iter().map(|&a| agent_label(text, a).to_string()).collect();
+    format!("({} did not see it.)", join(&names, "and"))
+}
+
 /// What an agent says or does, as a line of the page's transcript (plain English).
 pub fn act_sentence(language: &Language, text: &CaseText, actor: AgentId, act: &Act) -> String {
     let who = agent_label(text, actor);
@@ -686,5 +694,13 @@ mod tests {
         let label = case.text.time_points[0].clone();
         let c = case.language.intern(&Expr::Time(TimePointId::new(0)), ConstraintKind::Execution).unwrap();
         assert_eq!(people_words(&case.language, &case.text, c), format!("done: {label}"));
+    }
+
+    #[test]
+    fn unseen_sentence_names_who_did_not_see_it() {
+        let case = load_case(CASE1, "case1.json", "breakfast/case1").unwrap();
+        let (r, h) = (AgentId::new(0), AgentId::new(1));
+        assert_eq!(unseen_sentence(&case.text, &[r]), "(Robot did not see it.)");
+        assert_eq!(unseen_sentence(&case.text, &[r, h]), "(Robot and Human did not see it.)");
     }
 }

@@ -124,6 +124,8 @@ export interface Step {
   /** Indices of the decisions (searches) taken for this step. */
   decisions: number[];
   changes: BeliefChange[];
+  /** Who saw an execution (names for people), present only when not everybody did. */
+  observed_by?: string[];
 }
 
 /** What changed since the previous reply about the same run. */

@@ -410,6 +410,21 @@ impl Reasoner {
         answer
     }
 
+    /// The answer to `query` about `kb` if it is cached — no computation,
+    /// nothing counted (`entailed(e)` of a time point is cached as
+    /// [`Query::Executed`]). A caller answering many questions at once asks
+    /// this first, so that a known "no" spares it the others' computations.
+    pub fn known(&self, kb: KbId, query: Query) -> Option<bool> {
+        let facts = self.facts.get(kb.0 as usize)?;
+        match query {
+            Query::Consistent => facts.consistent,
+            Query::Success => facts.success,
+            Query::Executed(e) => facts.executed(e),
+            Query::Entails(c) => facts.answer(c, false),
+            Query::Satisfiable(c) => facts.answer(c, true),
+        }
+    }
+
     /// The cached answer, if any.
     fn cached(&mut self, kb: KbId, query: Query) -> Option<bool> {
         let facts = self.facts.get(kb.0 as usize);

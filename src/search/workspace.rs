@@ -18,8 +18,8 @@ use super::act::Act;
 use super::config::DEFAULT_MAX_STORED;
 use crate::error::Result;
 use crate::kb::hash::FastMap;
-use crate::kb::{KbId, Reasoner};
-use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language};
+use crate::kb::{KbId, Query, Reasoner};
+use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language, TimePointId};
 use crate::model::{holds_on_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet};
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
@@ -87,6 +87,20 @@ pub struct WorkspaceStats {
     pub extensions: u64,
     /// Formula extensions asked for and answered from the cache.
     pub extension_hits: u64,
+}
+
+/// How [`Workspace::executable_among`] decides which time points an agent
+/// may execute (`docs/algorithm.md`, "Performance Optimization — the
+/// workspace"); both give the same time points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ExecutablePath {
+    /// All the time points in one pass over the state: the believer's most
+    /// plausible worlds found once, each distinct KB asked directly, cached
+    /// answers read first, and a time point dropped at its first "no".
+    Batched,
+    /// Per time point `e`, the formulas `entailed(e)` and `B_a sat(e)`
+    /// evaluated on the state through the truth memo (the first release's path).
+    PerTimePoint,
 }
 
 /// An action model with the ids of its events' preconditions.
@@ -380,6 +394,127 @@ impl Workspace {
         }
         let holds = self.holds_on(m, f, &need, poll)?;
         Some(holds == need)
+    }
+
+    /// Of the time points `points` (each with its query constraint `e`),
+    /// those that `a` may execute at `s`: not executed (`s ⊭ entailed(e)`)
+    /// and believed feasible (`s ⊨ B_a sat(e)`), in the order given; `path`
+    /// says how they are found (the same time points either way).
+    pub fn executable_among(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        points: &[(TimePointId, ConstraintId)],
+        path: ExecutablePath,
+    ) -> Vec<TimePointId> {
+        uncut(self.executable_among_within(s, a, points, path, &mut Poll::never()))
+    }
+
+    /// [`Workspace::executable_among`] asking `poll` (one step per KB
+    /// question, one per world for the believer's most plausible worlds);
+    /// `None` if it said stop.
+    pub(crate) fn executable_among_within(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        points: &[(TimePointId, ConstraintId)],
+        path: ExecutablePath,
+        poll: &mut Poll<'_>,
+    ) -> Option<Vec<TimePointId>> {
+        match path {
+            ExecutablePath::Batched => self.executable_batched(s, a, points, poll),
+            ExecutablePath::PerTimePoint => {
+                let mut out = Vec::new();
+                for &(e, c) in points {
+                    let entailed = self.formulas.entailed(c);
+                    let sat = self.formulas.sat(c);
+                    let believed_sat = self.formulas.believes(a, sat);
+                    if !self.holds_within(s, entailed, poll)? && self.holds_within(s, believed_sat, poll)? {
+                        out.push(e);
+                    }
+                }
+                Some(out)
+            }
+        }
+    }
+
+    /// [`ExecutablePath::Batched`]. `s ⊨ B_a sat(e)` holds iff `sat(e)` holds
+    /// at every most plausible world of `a` in the classes of `a` that meet
+    /// the designated worlds — ranks being dense from 0 in every class,
+    /// their rank-0 worlds — so those worlds are found once for all time
+    /// points and their KBs (without repeats) asked directly; `s ⊨
+    /// entailed(e)` likewise on the designated worlds' KBs. A time point is
+    /// dropped at its first KB that says no, and the KBs whose answer is
+    /// already cached are read first, so that a known "no" spares the
+    /// others' computations.
+    fn executable_batched(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        points: &[(TimePointId, ConstraintId)],
+        poll: &mut Poll<'_>,
+    ) -> Option<Vec<TimePointId>> {
+        let mut out = Vec::new();
+        if points.is_empty() {
+            return Some(out);
+        }
+        let model = &self.models[self.model_of[s.0 as usize]];
+        let designated = self.states[s.0 as usize].designated();
+        let n = model.len();
+        if poll.spend(n) {
+            return None;
+        }
+        let (language, reasoner) = (&self.language, &mut self.reasoner);
+        let push_new = |kbs: &mut Vec<KbId>, kb: KbId| {
+            if !kbs.contains(&kb) {
+                kbs.push(kb);
+            }
+        };
+        let mut here: Vec<KbId> = Vec::with_capacity(designated.len());
+        for &w in designated {
+            push_new(&mut here, model.kb(w));
+        }
+        let order = model.order();
+        let (class, rank) = (order.classes_of(a.index()), order.ranks_of(a.index()));
+        // Classes are numbered densely from 0, so there are at most `n`.
+        let mut asked = WorldSet::empty(n);
+        for &w in designated {
+            asked.insert(class[w] as usize);
+        }
+        let mut believed: Vec<KbId> = Vec::new();
+        for w in 0..n {
+            if rank[w] == 0 && asked.contains(class[w] as usize) {
+                push_new(&mut believed, model.kb(w));
+            }
+        }
+        'points: for &(e, c) in points {
+            let mut executed = true;
+            for &kb in &here {
+                if poll.spend(1) {
+                    return None;
+                }
+                if !reasoner.ask(language, kb, Query::Entails(c)) {
+                    executed = false;
+                    break;
+                }
+            }
+            if executed {
+                continue;
+            }
+            if believed.iter().any(|&kb| reasoner.known(kb, Query::Satisfiable(c)) == Some(false)) {
+                continue;
+            }
+            for &kb in &believed {
+                if poll.spend(1) {
+                    return None;
+                }
+                if !reasoner.ask(language, kb, Query::Satisfiable(c)) {
+                    continue 'points;
+                }
+            }
+            out.push(e);
+        }
+        Some(out)
     }
 
     /// `(M, w) ⊨ φ`.

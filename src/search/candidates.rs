@@ -3,7 +3,7 @@
 //! §2, "Candidate communication" and the further rules).
 
 use super::act::{Act, ActKind};
-use super::workspace::{StateId, Workspace};
+use super::workspace::{ExecutablePath, StateId, Workspace};
 use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, FormulaTable, TimePointId, VarId};
 use crate::model::{uncut, Poll};
 use std::rc::Rc;
@@ -54,8 +54,6 @@ impl ActionTypes {
 /// The formulas about one constraint `c` that the candidates test, interned
 /// once per workspace; indexed by the agent `a` who believes.
 pub(super) struct ConstraintFormulas {
-    /// `entailed(c)`
-    entailed: FormulaId,
     /// `B_a sat(c)`
     believes_sat: Vec<FormulaId>,
     /// `B_a in(c)` and `B_a ¬in(c)`
@@ -76,7 +74,6 @@ impl ConstraintFormulas {
         let everyone_entailed: Vec<FormulaId> = ids.iter().map(|&j| t.believes(j, entailed)).collect();
         let settled = t.all(&everyone_entailed);
         let mut f = ConstraintFormulas {
-            entailed,
             believes_sat: Vec::with_capacity(agents),
             believes_in: Vec::with_capacity(agents),
             believes_all_others_know: Vec::with_capacity(agents),
@@ -150,20 +147,17 @@ impl Workspace {
     }
 
     fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<TimePointId>> {
-        let mut out = Vec::new();
+        let mut points = Vec::new();
         for i in 0..self.language.vocabulary().time_points().len() {
             let e = TimePointId::new(i as u32);
             if self.library.owner(e) != a {
                 continue;
             }
-            let Some(c) = self.time_constraint(e) else { continue };
-            let f = self.about(c);
-            let (entailed, believed_sat) = (f.entailed, f.believes_sat[a.index()]);
-            if !self.holds_within(s, entailed, poll)? && self.holds_within(s, believed_sat, poll)? {
-                out.push(e);
+            if let Some(c) = self.time_constraint(e) {
+                points.push((e, c));
             }
         }
-        Some(out)
+        self.executable_among_within(s, a, &points, ExecutablePath::Batched, poll)
     }
 
     /// Task and intent constraints that occur in some world's KB of `s`'s

@@ -690,7 +690,7 @@ impl Reasoner {
         }
         let expr = &language.constraint(c).expr;
         if let Some(force) = forcing(expr, value) {
-            if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &force, expr, !value) {
+            if self.witnesses.repair(language, kb, kb_mask, &self.kbs[kb.0 as usize], &force, expr, !value) {
                 self.stats.witness_answers += 1;
                 return true;
             }
@@ -717,7 +717,8 @@ impl Reasoner {
             return true;
         }
         let goal = Expr::Time(e);
-        if self.witnesses.repair(language, kb_mask, &self.kbs[kb.0 as usize], &[Force::Time(e, false)], &goal, true) {
+        if self.witnesses.repair(language, kb, kb_mask, &self.kbs[kb.0 as usize], &[Force::Time(e, false)], &goal, true)
+        {
             self.stats.witness_answers += 1;
             return false;
         }
@@ -863,13 +864,23 @@ impl Reasoner {
         }
         if self.engine == Engine::Witness {
             if answer {
-                self.keep_model();
+                self.keep_model_of(language, kb);
             } else if let Some(q) = core_query {
                 self.keep_core(q, kb, &assumptions, members);
             }
         }
         self.assumptions = assumptions;
         answer
+    }
+
+    /// Keep the solver's last model, a model of `kb`, as a witness (the KB's
+    /// mask kept current, [`Witnesses::insert_model_of`]).
+    fn keep_model_of(&mut self, language: &Language, kb: KbId) {
+        if let Some(model) = self.solver.model() {
+            self.encoding.read_model(&model, &mut self.model_values, &mut self.model_times);
+            let members = &self.kbs[kb.0 as usize];
+            self.witnesses.insert_model_of(language, &self.model_values, &self.model_times, kb, members);
+        }
     }
 
     /// Keep the solver's last model as a witness.

@@ -182,16 +182,46 @@ impl Witnesses {
         self.row_times[slot * nt..(slot + 1) * nt].copy_from_slice(times);
     }
 
-    /// Look for a model of `KB ∧ goal` near the kept models of the KB (`kb_mask`):
+    /// [`Witnesses::insert`] of a model of the knowledge base `kb` (whose
+    /// members are `members`): when the KB's mask was current, it stays
+    /// current — the slot written now satisfies the KB, the others are as
+    /// they were — so that the KB's next question reads its mask instead of
+    /// recomputing it and its members' masks over every slot.
+    pub fn insert_model_of(
+        &mut self,
+        language: &Language,
+        values: &[u32],
+        times: &[bool],
+        kb: KbId,
+        members: &[ConstraintId],
+    ) {
+        debug_assert!(
+            members.iter().all(|&c| language.constraint(c).expr.eval(values, times)),
+            "a model of the KB satisfies its members"
+        );
+        let (before, slot) = (self.epoch, self.next);
+        self.insert(values, times);
+        if self.epoch != before {
+            if let Some(stamped) = self.kbs.get_mut(kb.index()) {
+                if stamped.epoch == before {
+                    *stamped = Stamped { epoch: self.epoch, mask: stamped.mask | (1 << slot) };
+                }
+            }
+        }
+    }
+
+    /// Look for a model of `KB ∧ goal` near the kept models of the KB `kb` (`kb_mask`):
     /// force the literals `force` into one of them (a time point forced true
     /// also gets its guard) and check `goal` and the members on the result.
     /// A kept model of the KB satisfies every member, so only the members
     /// that mention a variable or time point the literals may change are
     /// checked again. A model found is kept; the solver is not involved, and
     /// nothing is allocated.
+    #[allow(clippy::too_many_arguments)]
     pub fn repair(
         &mut self,
         language: &Language,
+        kb: KbId,
         kb_mask: Slots,
         members: &[ConstraintId],
         force: &[Force],
@@ -244,7 +274,7 @@ impl Witnesses {
         let found = self.repair_from(language, kb_mask, members, force, avoid, goal, negated, &mut scratch);
         if found {
             let Scratch { values, times, .. } = &scratch;
-            self.insert(values, times);
+            self.insert_model_of(language, values, times, kb, members);
         }
         self.scratch = scratch;
         found

@@ -186,7 +186,8 @@ impl Witnesses {
     /// members are `members`): when the KB's mask was current, it stays
     /// current — the slot written now satisfies the KB, the others are as
     /// they were — so that the KB's next question reads its mask instead of
-    /// recomputing it and its members' masks over every slot.
+    /// recomputing it and its members' masks over every slot; so do the
+    /// members' masks that were current.
     pub fn insert_model_of(
         &mut self,
         language: &Language,
@@ -202,9 +203,19 @@ impl Witnesses {
         let (before, slot) = (self.epoch, self.next);
         self.insert(values, times);
         if self.epoch != before {
-            if let Some(stamped) = self.kbs.get_mut(kb.index()) {
+            let (epoch, bit): (u64, Slots) = (self.epoch, 1 << slot);
+            let keep = |stamped: &mut Stamped| {
                 if stamped.epoch == before {
-                    *stamped = Stamped { epoch: self.epoch, mask: stamped.mask | (1 << slot) };
+                    *stamped = Stamped { epoch, mask: stamped.mask | bit };
+                }
+            };
+            if let Some(stamped) = self.kbs.get_mut(kb.index()) {
+                keep(stamped);
+            }
+            // Each member holds in the new slot too.
+            for &c in members {
+                if let Some(stamped) = self.constraints.get_mut(c.index()) {
+                    keep(stamped);
                 }
             }
         }
@@ -392,6 +403,11 @@ impl Witnesses {
             let mask = self.eval(&language.constraint(c).expr);
             self.constraints[i] = Stamped { epoch: self.epoch, mask };
         }
+        debug_assert_eq!(
+            self.constraints[i].mask,
+            self.eval(&language.constraint(c).expr),
+            "a current constraint mask (kept current by insert_model_of) is its value"
+        );
         self.constraints[i].mask
     }
 
@@ -421,6 +437,11 @@ impl Witnesses {
             }
             self.kbs[i] = Stamped { epoch: self.epoch, mask };
         }
+        debug_assert_eq!(
+            self.kbs[i].mask,
+            constraints.iter().fold(self.filled, |m, &c| m & self.eval(&language.constraint(c).expr)),
+            "a current KB mask (kept current by insert_model_of) is its value"
+        );
         self.kbs[i].mask
     }
 }

@@ -234,6 +234,14 @@ fn assert_observed_by_recorded(r: &RunRecord, unseen: &[&str], observers: &[&str
     }
 }
 
+/// A Pike run in which `actor` executes first, unseen by the other, and nothing follows (no communication).
+fn assert_acts_unseen_then_silence(r: &RunRecord, actor: &str) {
+    let s = steps(r);
+    assert_eq!(s.len(), 1, "{}", show(r));
+    assert!(s[0].0 == actor && s[0].1.starts_with("execute "), "{}", show(r));
+    assert!(r.steps[0].observed_by.is_some(), "{}", show(r));
+}
+
 #[test]
 fn unseen_juice_epike_human_tells_what_it_did_and_the_team_succeeds() {
     for seed in seeds() {
@@ -256,8 +264,10 @@ fn unseen_drink_first_pike_hangs_where_epike_tells_and_succeeds() {
         assert!(r.all_believe_success, "{}", show(&r));
         assert!(steps(&r).iter().any(|&(a, x)| a == "Human" && x.starts_with("explain in(e_")), "{}", show(&r));
         assert_observed_by_recorded(&r, &["execute e_coffee", "execute e_juice"], &["Human"]);
+        // Pike takes its action as seen by everyone: its human brews, says nothing, and the robot waits.
         let p = run("breakfast/unseen_drink_first", [P, P], seed);
-        assert_ne!(p.outcome, Outcome::Success, "{}", show(&p));
+        assert_eq!(p.outcome, Outcome::Hang, "{}", show(&p));
+        assert_acts_unseen_then_silence(&p, "Human");
     }
 }
 
@@ -272,7 +282,8 @@ fn unseen_mug_epike_robot_announces_what_it_did() {
         assert!(fetched.is_some() && told > fetched, "{}", show(&r));
         assert_observed_by_recorded(&r, &["execute e_mug", "execute e_glass"], &["Robot"]);
         let p = run("breakfast/unseen_mug", [P, P], seed);
-        assert_ne!(p.outcome, Outcome::Success, "{}", show(&p));
+        assert_eq!(p.outcome, Outcome::Hang, "{}", show(&p));
+        assert_acts_unseen_then_silence(&p, "Robot");
     }
 }
 

@@ -145,6 +145,12 @@ impl PlanLibrary {
         actions::execution(language, self.owner(e), e, &self.predecessors(e))
     }
 
+    /// The action model of executing `e` as if everyone saw it (the paper's
+    /// public execution, whoever observes `e`).
+    pub fn public_execution(&self, language: &mut Language, e: TimePointId) -> Result<ActionModel> {
+        actions::public_execution(language, self.owner(e), e, &self.predecessors(e))
+    }
+
     /// The formula `entailed(false)`: execution has failed.
     pub fn failure(language: &mut Language) -> Result<Formula> {
         Ok(Formula::Entailed(language.intern(&Expr::False, ConstraintKind::Query)?))

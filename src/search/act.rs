@@ -97,7 +97,20 @@ impl Act {
 
     /// The action model of `actor` taking this action.
     pub fn model(&self, actor: AgentId, language: &mut Language, library: &PlanLibrary) -> Result<ActionModel> {
+        self.model_seen(actor, language, library, false)
+    }
+
+    /// [`Act::model`], with an execution seen by everyone when `public`
+    /// (how Pike, assuming common knowledge, sees every action).
+    pub fn model_seen(
+        &self,
+        actor: AgentId,
+        language: &mut Language,
+        library: &PlanLibrary,
+        public: bool,
+    ) -> Result<ActionModel> {
         match self {
+            Act::Execute(e) if public => library.public_execution(language, *e),
             Act::Execute(e) => library.execution(language, *e),
             Act::Intent(c) => Ok(actions::intent_of(language, actor, *c)),
             Act::Explain(f) => actions::explanation(language, actor, f.clone()),

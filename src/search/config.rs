@@ -89,6 +89,12 @@ pub struct MctsConfig {
     /// other actions even when waiting would have kept them unexpanded.
     #[serde(skip)]
     pub root_noop: bool,
+    /// Search as if every execution were seen by everyone (Pike, which
+    /// assumes common knowledge; `docs/algorithm.md`, "Partially observable
+    /// execution (beyond the paper)"). Off for EPike: an execution some
+    /// agent does not observe is the private action model.
+    #[serde(skip)]
+    pub public_executions: bool,
 }
 
 impl MctsConfig {
@@ -124,14 +130,17 @@ impl MctsConfig {
             max_nodes: DEFAULT_MAX_NODES,
             skip_settled: false,
             root_noop: true,
+            public_executions: false,
         }
     }
 
-    /// Pike's configuration: execution and noop only, for everyone.
+    /// Pike's configuration: execution and noop only, for everyone, and every
+    /// execution seen by everyone.
     pub fn pike(goal: Goal, ego: AgentId) -> Self {
         MctsConfig {
             ego_actions: ActionTypes::PHYSICAL,
             other_actions: ActionTypes::PHYSICAL,
+            public_executions: true,
             ..Self::epike(goal, ego)
         }
     }

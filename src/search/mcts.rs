@@ -584,7 +584,8 @@ impl<'w> Mcts<'w> {
         node.horizon = horizon;
         node.depth = depth;
         node.penalty = self.config.penalties.of(act.kind());
-        match within(self.ws, clock, |ws, p| ws.apply_polled(state, agent, act, p)).ok()? {
+        let public = self.config.public_executions;
+        match within(self.ws, clock, |ws, p| ws.apply_polled(state, agent, act, public, p)).ok()? {
             Err(_) => {
                 node.terminal = true;
                 node.settled = true;
@@ -841,6 +842,7 @@ impl<'w> Mcts<'w> {
         let mut h = horizon;
         let mut first = true;
         let limit = self.config.horizon + self.ws.language.vocabulary().time_points().len() as u32 + 1;
+        let public = self.config.public_executions;
         for step in 0..limit {
             if let Some(v) = self.terminal(s, h, clock).ok()? {
                 return Some(v);
@@ -866,7 +868,7 @@ impl<'w> Mcts<'w> {
                     continue;
                 }
                 let e = options[self.rng.random_range(0..options.len())];
-                match within(self.ws, clock, |ws, p| ws.apply_polled(s, a, &Act::Execute(e), p)).ok()? {
+                match within(self.ws, clock, |ws, p| ws.apply_polled(s, a, &Act::Execute(e), public, p)).ok()? {
                     Ok(t) => {
                         s = t.state;
                         h += 1;

@@ -15,6 +15,8 @@
 //! truth (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up": Deadline).
 
 use super::act::Act;
+#[cfg(doc)]
+use super::config::MctsConfig;
 use super::config::DEFAULT_MAX_STORED;
 use crate::error::Result;
 use crate::kb::hash::FastMap;
@@ -24,6 +26,11 @@ use crate::model::{holds_on_within, uncut, ExtensionMemo, PlausibilityModel, Pol
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
 use std::rc::Rc;
+
+/// The bit of an action's cache key that marks an execution taken as seen
+/// by everyone ([`MctsConfig::public_executions`]); the interned index is
+/// the rest (far fewer than 2^31 actions are ever interned).
+const PUBLIC_ACT: u32 = 1 << 31;
 
 /// Index of an interned state.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
@@ -539,6 +546,18 @@ impl Workspace {
         i
     }
 
+    /// The interned action's key for the caches of action models and
+    /// transitions: its index, with [`PUBLIC_ACT`] set when `public` asks
+    /// for an execution seen by everyone that not everyone observes (for
+    /// every other action the two models are the same, so the key is too).
+    fn act_key(&mut self, act: &Act, public: bool) -> u32 {
+        let a = self.act_id(act);
+        match act {
+            Act::Execute(e) if public && self.language.observers(*e).is_some() => a | PUBLIC_ACT,
+            _ => a,
+        }
+    }
+
     /// The action model of `actor` taking `act` (cached).
     pub fn action_model(&mut self, actor: AgentId, act: &Act) -> Result<Rc<ActionModel>> {
         let a = self.act_id(act);
@@ -551,7 +570,8 @@ impl Workspace {
         if let Some((m, pres)) = self.action_models.get(&(actor, a)) {
             return Ok((m.clone(), pres.clone()));
         }
-        let m = Rc::new(self.acts[a as usize].model(actor, &mut self.language, &self.library)?);
+        let act = &self.acts[(a & !PUBLIC_ACT) as usize];
+        let m = Rc::new(act.model_seen(actor, &mut self.language, &self.library, a & PUBLIC_ACT != 0)?);
         let pres: Rc<[FormulaId]> = m.events().iter().map(|e| self.formulas.intern(&e.precondition)).collect();
         self.action_models.insert((actor, a), (m.clone(), pres.clone()));
         Ok((m, pres))
@@ -559,7 +579,7 @@ impl Workspace {
 
     /// `s ⊗ act` by `actor` (cached), with the implicit-belief-revision test.
     pub fn apply(&mut self, id: StateId, actor: AgentId, act: &Act) -> std::result::Result<Transition, String> {
-        uncut(self.apply_polled(id, actor, act, &mut Poll::never()))
+        uncut(self.apply_polled(id, actor, act, false, &mut Poll::never()))
     }
 
     /// [`Workspace::apply`] asking `stop` now and then while it works (at most
@@ -572,18 +592,20 @@ impl Workspace {
         act: &Act,
         stop: &mut dyn FnMut() -> bool,
     ) -> Option<std::result::Result<Transition, String>> {
-        self.apply_polled(id, actor, act, &mut Poll::new(stop))
+        self.apply_polled(id, actor, act, false, &mut Poll::new(stop))
     }
 
-    /// [`Workspace::apply`] asking `poll`.
+    /// [`Workspace::apply`] asking `poll`; with `public`, an execution as if
+    /// everyone saw it (Pike's search, [`MctsConfig::public_executions`]).
     pub(super) fn apply_polled(
         &mut self,
         id: StateId,
         actor: AgentId,
         act: &Act,
+        public: bool,
         poll: &mut Poll<'_>,
     ) -> Option<std::result::Result<Transition, String>> {
-        let a = self.act_id(act);
+        let a = self.act_key(act, public);
         let key = (id, actor, a);
         if let Some(t) = self.transitions.get(&key) {
             self.stats.transition_hits += 1;

@@ -95,10 +95,14 @@ after(async () => {
   if (hostDir) await rm(hostDir, { recursive: true, force: true });
 });
 
-/** Open a host page; the frame of its `index`th iframe, once its page runs. */
-async function openHost(url, index = 0) {
+/**
+ * Open a host page; the frame of its `index`th iframe, once its page runs.
+ * `height`: the host window's (tall enough for every frame to be on screen:
+ * Chromium may hold back the rendering of a cross-origin frame out of view).
+ */
+async function openHost(url, index = 0, height = 800) {
   const p = await browser.context.newPage();
-  await p.setViewportSize({ width: 1000, height: 800 });
+  await p.setViewportSize({ width: 1000, height });
   await p.goto(url);
   const frame = await (await p.locator("iframe").nth(index).elementHandle()).contentFrame();
   return { p, frame };
@@ -198,7 +202,7 @@ test("panels= shows the panels named, and says which names are not panels", asyn
   expected = [];
   const frames = [snippet({ query: "?case=breakfast/case1&embed=1&panels=tree,stepper,trees" }), snippet({ query: "?case=breakfast/case1&embed=1&panels=model,transcript" })].join("\n");
   const url = await hostPage("panels.html", frames);
-  const { p, frame } = await openHost(url, 0);
+  const { p, frame } = await openHost(url, 0, 2400);
   const second = await (await p.locator("iframe").nth(1).elementHandle()).contentFrame();
   await ready(frame);
   await ready(second);

@@ -101,6 +101,9 @@ export function renderTranscript() {
     ...waits(0),
   ];
   rec.steps.forEach((s, k) => {
+    // An execution some agent did not see: marked, with who saw it; in hidden mode, left out for a character who did not.
+    const seenBy = s.observed_by || null;
+    if (seenBy && who && !seenBy.includes(who.label) && !seenBy.includes(who.name)) return;
     const said = run.stepWords && run.stepWords[k];
     const changes = s.changes.flatMap((c, j) =>
       keptChange(c, who)
@@ -110,9 +113,10 @@ export function renderTranscript() {
     items.push(
       h(
         "li",
-        { class: `line${s.step === p ? " current" : ""}${s.step > p ? " later" : ""}`, dataset: { step: String(s.step) } },
+        { class: `line${s.step === p ? " current" : ""}${s.step > p ? " later" : ""}${seenBy ? " unseen" : ""}`, dataset: { step: String(s.step) } },
         h("button", { type: "button", class: "goto", onclick: () => goTo(s.step), title: `Show the state after step ${s.step}` }, String(s.step)),
         h("span", { class: "words", title: s.action }, " ", stepLine(run, k)),
+        seenBy ? h("span", { class: "seen-by", title: "An execution the others did not observe (docs/algorithm.md, “Partially observable execution”)" }, ` seen by ${seenBy.join(", ")} only`) : null,
         changes.length ? h("ul", { class: "changes" }, changes) : null,
       ),
     );

@@ -1,0 +1,77 @@
+// Executions some agent does not see (docs/algorithm.md, "Partially
+// observable execution (beyond the paper)") on the page: the transcript marks
+// such a step and says who saw it; in hidden mode a character who did not see
+// it is not shown it.
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { missingBuild, screenshot } from "./harness.mjs";
+import { openTestPage } from "./hooks.mjs";
+
+const missing = missingBuild();
+const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
+
+let server;
+let browser;
+let page;
+const problems = [];
+
+before(async () => {
+  if (skip) return;
+  let newPage;
+  ({ server, browser, newPage } = await openTestPage(problems));
+  page = await newPage();
+});
+
+after(async () => {
+  if (browser) await browser.stop();
+  if (server) await server.stop();
+});
+
+async function open(query) {
+  await page.goto(server.url + query);
+  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+}
+
+/** The transcript's step lines: {unseen, words, seenBy}. */
+const lines = () =>
+  page.$$eval("#transcript .line[data-step]:not([data-step='0'])", (ls) =>
+    ls.map((l) => ({ unseen: l.classList.contains("unseen"), words: l.querySelector(".words").textContent.trim(), seenBy: l.querySelector(".seen-by")?.textContent.trim() ?? null })),
+  );
+
+test("the robot fetches unseen: the transcript marks the step and names who saw it", { skip, timeout: 180000 }, async () => {
+  await open("?case=breakfast/unseen_mug&team=epike,epike&seed=0");
+  await page.click("#to-end");
+  await page.waitForSelector("#outcome.success, #outcome.failure, #outcome.hang", { timeout: 120000 });
+  const ls = await lines();
+  const record = await page.evaluate(() => window.epikePage.app.run.record.steps.map((s) => s.observed_by || null));
+  assert.equal(ls.length, record.length, "one line per step");
+  assert.ok(record.some((o) => o), "the run has an unseen step");
+  record.forEach((o, k) => {
+    assert.equal(ls[k].unseen, o !== null, `step ${k + 1}: marked as unseen exactly when not everybody saw it`);
+    assert.equal(ls[k].seenBy, o ? `seen by ${o.join(", ")} only` : null, `step ${k + 1}`);
+    if (o) assert.match(ls[k].words, /Human did not see it/);
+  });
+  await screenshot(page, "unseen-transcript");
+  assert.deepEqual(problems.splice(0), []);
+});
+
+test("in hidden mode the human is not shown the robot's unseen fetch, only what the robot then says", { skip, timeout: 180000 }, async () => {
+  await open("?case=breakfast/unseen_mug&team=epike,me&seed=0&hidden=1");
+  // Step until the person's turn.
+  for (let guard = 0; guard < 10; guard++) {
+    if ((await page.getAttribute("body", "data-status")) === "human_turn") break;
+    await page.click("#step");
+    await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+  }
+  assert.equal(await page.getAttribute("body", "data-status"), "human_turn");
+  const steps = await page.evaluate(() => window.epikePage.app.run.record.steps.map((s) => ({ agent: s.agent, action: s.action, observed_by: s.observed_by || null })));
+  const unseen = steps.filter((s) => s.observed_by && !s.observed_by.includes("Human"));
+  assert.ok(unseen.length > 0, `the robot acted unseen before the human's turn: ${JSON.stringify(steps)}`);
+  const ls = await lines();
+  assert.equal(ls.length, steps.length - unseen.length, "the unseen steps are left out");
+  assert.ok(ls.every((l) => !l.unseen && !/did not see it/.test(l.words)), JSON.stringify(ls));
+  await screenshot(page, "unseen-hidden-turn");
+  assert.deepEqual(problems.splice(0), []);
+});

@@ -1,7 +1,8 @@
 //! EPike against Pike over many seeds (paper, "Experiment Results": EPike
 //! succeeds more often than Pike and fails less often): on every registered
 //! case of the Breakfast, Word Puzzle and Search-and-Rescue families
-//! (`domains/README.md`; `docs/algorithm.md`, "Cases"), an EPike team
+//! (`domains/README.md`; `docs/algorithm.md`, "Cases") in which everybody
+//! sees every action, an EPike team
 //! succeeds at least and fails at most as often as a Pike team, and does
 //! strictly better wherever the agents' beliefs differ.
 //!
@@ -13,7 +14,7 @@
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
 use epike::agents::{AgentKind, Outcome};
-use epike::cases::CaseIndex;
+use epike::cases::{load_case_file, CaseIndex};
 use std::path::Path;
 mod runs;
 use runs::run_with;
@@ -31,10 +32,20 @@ struct Tally {
     hang: u32,
 }
 
-/// The registered cases of `families`, in registry order.
+/// The registered cases of `families` in which every agent sees every
+/// action (the paper's setting), in registry order. The cases with
+/// unobserved executions go beyond the paper; their EPike-vs-Pike behaviour
+/// is tested in `tests/partial_observation.rs`.
 fn cases_of(families: &[&str]) -> Vec<String> {
-    let index = CaseIndex::read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json")).unwrap();
-    index.cases.iter().filter(|c| families.contains(&c.family.as_str())).map(|c| c.id.clone()).collect()
+    let domains = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains");
+    let index = CaseIndex::read(&domains.join("index.json")).unwrap();
+    index
+        .cases
+        .iter()
+        .filter(|c| families.contains(&c.family.as_str()))
+        .filter(|c| !load_case_file(&domains.join(&c.file)).unwrap().language.has_unobserved())
+        .map(|c| c.id.clone())
+        .collect()
 }
 
 /// The tallies of an EPike team and of a Pike team on `id`, seeds `0..seeds`.

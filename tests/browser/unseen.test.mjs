@@ -53,6 +53,14 @@ test("the robot fetches unseen: the transcript marks the step and names who saw 
     assert.equal(ls[k].seenBy, o ? `seen by ${o.join(", ")} only` : null, `step ${k + 1}`);
     if (o) assert.match(ls[k].words, /Human did not see it/);
   });
+  // The view's caption names the designated worlds as the cards do, not by their internal names (w1.exec.exec.before_e_mug).
+  const caption = await page.textContent("#view-caption");
+  assert.doesNotMatch(caption, /\.exec\./, caption);
+  const designated = await page.evaluate(() => {
+    const v = window.epikePage.modelView.view;
+    return v.designated.map((w) => v.graph.worlds[w].label || v.graph.worlds[w].name);
+  });
+  for (const label of designated) assert.ok(caption.includes(label), `${caption} names ${label}`);
   await screenshot(page, "unseen-transcript");
   assert.deepEqual(problems.splice(0), []);
 });

@@ -231,8 +231,9 @@ export class ModelView {
     }
     this.part("perspective-buttons").replaceChildren(...buttons);
 
-    const names = this.view.graph.worlds.map((w) => w.name);
-    const des = this.view.designated.map((w) => names[w]).join(", ");
+    // The worlds by their readable labels (as on the cards), the internal names only on hover there.
+    const names = this.view.graph.worlds.map((w) => w.label || w.name);
+    const des = this.view.designated.map((w) => names[w]).join("; ");
     const labels = this.#chainLabels();
     let caption;
     if (!labels.length) {

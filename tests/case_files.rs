@@ -6,7 +6,7 @@
 
 use epike::agents::{act_sentence, constraint_words};
 use epike::cases::{load_case, load_case_file, product, BeliefPiece, Case, CaseIndex, LocalModel, Opinion};
-use epike::error::{Error, ErrorKind};
+use epike::error::ErrorKind;
 use epike::logic::{parse_formula, AgentId, ConstraintKind, Expr, Language, Vocabulary};
 use epike::model::{Plausibility, State};
 use epike::plan::MAX_CYCLES;
@@ -14,6 +14,8 @@ use epike::search::Act;
 use epike::update::actions;
 use serde_json::{json, Value};
 use std::collections::BTreeSet;
+mod runs;
+use runs::{assert_error, error_of, message};
 use std::path::Path;
 
 fn load(id: &str) -> Case {
@@ -431,26 +433,6 @@ fn product_beyond_the_world_limit_is_an_error() {
 
 // ---------------------------------------------------------------------------
 // (c) Bad case files: each error names the file and the JSON path.
-
-fn error_of(text: &str) -> Error {
-    match load_case(text, "case.json", "case") {
-        Ok(_) => panic!("the case should not load"),
-        Err(e) => e,
-    }
-}
-
-fn message(e: &Error) -> String {
-    match &e.kind {
-        ErrorKind::Invalid(m) | ErrorKind::Limit(m) | ErrorKind::NotApplicable(m) | ErrorKind::Io(m) => m.clone(),
-        ErrorKind::Parse(p) => p.message.clone(),
-    }
-}
-
-fn assert_error(text: &str, location: &str, says: &str) {
-    let e = error_of(text);
-    assert_eq!(e.location, location, "{e}");
-    assert!(message(&e).contains(says), "{e} should say {says:?}");
-}
 
 /// Case 1 as a JSON value (keys sorted; meaning unchanged).
 fn case1_value() -> Value {

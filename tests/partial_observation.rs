@@ -10,14 +10,14 @@
 
 use epike::agents::{run_team, AgentKind, Outcome, RunOptions, RunRecord};
 use epike::cases::{load_case, Case};
-use epike::error::{Error, ErrorKind};
+use epike::error::ErrorKind;
 use epike::logic::{parse_formula, ConstraintKind, Expr, Formula};
 use epike::model::State;
 use epike::update::actions;
 use serde_json::{json, Value};
 use std::path::Path;
 mod runs;
-use runs::{registered, show, steps};
+use runs::{error_of, message, registered, show, steps};
 
 const E: AgentKind = AgentKind::Epike;
 const P: AgentKind = AgentKind::Pike;
@@ -41,24 +41,8 @@ fn value(id: &str) -> Value {
     serde_json::from_str(&case_text(id)).unwrap()
 }
 
-fn error_of(v: &Value) -> Error {
-    match load_case(&v.to_string(), "case.json", "case") {
-        Ok(_) => panic!("the case should not load"),
-        Err(e) => e,
-    }
-}
-
-fn message(e: &Error) -> String {
-    match &e.kind {
-        ErrorKind::Invalid(m) | ErrorKind::Limit(m) | ErrorKind::NotApplicable(m) | ErrorKind::Io(m) => m.clone(),
-        ErrorKind::Parse(p) => p.message.clone(),
-    }
-}
-
 fn assert_error(v: &Value, location: &str, says: &str) {
-    let e = error_of(v);
-    assert_eq!(e.location, location, "{e}");
-    assert!(message(&e).contains(says), "{e} should say {says:?}");
+    runs::assert_error(&v.to_string(), location, says);
 }
 
 fn holds(case: &mut Case, s: &State, text: &str) -> bool {
@@ -85,13 +69,13 @@ fn bad_observers_are_errors_at_the_field() {
     ] {
         let mut v = base.clone();
         v["time_points"]["e_coffee"]["observed_by"] = list.clone();
-        let e = error_of(&v);
+        let e = error_of(&v.to_string());
         assert!(e.location.starts_with(at), "{list}: {e}");
         assert!(message(&e).contains(says), "{list}: {e} should say {says:?}");
     }
     let mut v = base.clone();
     v["time_points"]["e_coffee"]["observed_by"] = json!("H");
-    let e = error_of(&v);
+    let e = error_of(&v.to_string());
     assert!(e.location.starts_with("case.json"), "{e}");
     assert!(e.to_string().contains("observed_by") || e.to_string().contains("sequence"), "{e}");
 }

@@ -1,10 +1,11 @@
 //! Helpers shared by the behaviour and search tests: a registered case, a
 //! team's run on it, the root of the ego's search on it, a run for people,
-//! and its steps.
+//! and its steps; the error of a case file that must not load.
 #![allow(dead_code)]
 
 use epike::agents::{run_team, AgentKind, RunOptions, RunRecord};
-use epike::cases::{load_case_file, Case, CaseIndex};
+use epike::cases::{load_case, load_case_file, Case, CaseIndex};
+use epike::error::{Error, ErrorKind};
 use epike::logic::AgentId;
 use epike::search::{StateId, Workspace};
 use std::path::Path;
@@ -64,4 +65,27 @@ pub fn show(r: &RunRecord) -> String {
 /// The steps as (agent, action).
 pub fn steps(r: &RunRecord) -> Vec<(&str, &str)> {
     r.steps.iter().map(|s| (s.agent.as_str(), s.action.as_str())).collect()
+}
+
+/// The error of case-file text that must not load (as `case.json`, id `case`).
+pub fn error_of(text: &str) -> Error {
+    match load_case(text, "case.json", "case") {
+        Ok(_) => panic!("the case should not load"),
+        Err(e) => e,
+    }
+}
+
+/// An error's message, whatever its kind.
+pub fn message(e: &Error) -> String {
+    match &e.kind {
+        ErrorKind::Invalid(m) | ErrorKind::Limit(m) | ErrorKind::NotApplicable(m) | ErrorKind::Io(m) => m.clone(),
+        ErrorKind::Parse(p) => p.message.clone(),
+    }
+}
+
+/// Case-file text that fails to load at `location` with a message containing `says`.
+pub fn assert_error(text: &str, location: &str, says: &str) {
+    let e = error_of(text);
+    assert_eq!(e.location, location, "{e}");
+    assert!(message(&e).contains(says), "{e} should say {says:?}");
 }

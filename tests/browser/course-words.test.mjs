@@ -4,42 +4,20 @@
 // with the machine form only on demand; a big model opens fitted with the
 // constraints every world shares folded. Screenshots: target/screenshots/words-*.png.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+// A taller window than Chromium's default; a model too big to draw counts as drawn.
+const t = testPage({ viewport: { width: 1400, height: 1000 }, timeout: 120000, picture: "#picture svg, #picture .no-picture" });
+const { skip, settled } = t;
 let page;
-const problems = [];
-
-before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
-  await page.setViewportSize({ width: 1400, height: 1000 });
-});
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
+before(async () => (page = await t.ready));
 
 async function openPage(query) {
-  await page.goto(server.url + query);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  await page.waitForFunction(() => window.epikePage, null, { timeout: 10000 });
+  await t.open(query);
   await settled();
-}
-
-async function settled() {
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 120000 });
-  await page.waitForSelector("#picture svg, #picture .no-picture", { timeout: 60000 });
 }
 
 async function step() {
@@ -122,5 +100,5 @@ test("A big model opens fitted, with the constraints every world shares folded",
     await settled();
   }
   await screenshot(page, "words-big-model");
-  assert.deepEqual(problems, []);
+  assert.deepEqual(t.problems, []);
 });

@@ -7,40 +7,22 @@
 // (CodeMirror's styles go in a constructed stylesheet). A screenshot of the
 // editor with an inline error goes to target/screens/.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile, mkdir } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild, replaceText } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { ROOT, replaceText } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
 const SCREENS = join(ROOT, "target", "screens");
 
-let server;
-let browser;
+const t = testPage();
+const { skip } = t;
 let page;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
-  await mkdir(SCREENS, { recursive: true });
+  page = await t.ready;
+  if (!skip) await mkdir(SCREENS, { recursive: true });
 });
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-async function openPage(query) {
-  await page.goto(server.url + query);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy, null, { timeout: 60000 });
-}
 
 /** The editor's text, as the page reads it. */
 const editorText = () => page.$eval("#editor", (e) => e.value);
@@ -69,7 +51,7 @@ async function cursorOn(re) {
 }
 
 test("the editor shows a syntax error and a schema error at their place, jumps there, and the fixed case runs", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0");
   await page.click(".tab[data-tab='editor']");
   await page.waitForSelector("#editor-host .cm-editor .cm-lineNumbers");
   const good = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
@@ -155,11 +137,11 @@ test("the editor shows a syntax error and a schema error at their place, jumps t
   // The text is kept in this browser.
   const kept = await page.evaluate(() => JSON.parse(localStorage.getItem("epike.editor.v1")));
   assert.equal(kept.text, renamed);
-  assert.deepEqual(problems.splice(0), []);
+  assert.deepEqual(t.takeProblems(), []);
 });
 
 test("a model file shows its own text in the editor, never the previous case's", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0");
   await page.click(".tab[data-tab='editor']");
   const index = JSON.parse(await readFile(join(ROOT, "domains/models/index.json"), "utf8"));
   const entry = (index.models || index)[0];
@@ -180,5 +162,5 @@ test("a model file shows its own text in the editor, never the previous case's",
   // The case's kept text is untouched by the model file's edits.
   const kept = await page.evaluate(() => localStorage.getItem("epike.editor.v1"));
   assert.ok(kept === null || !JSON.parse(kept).text.includes('"worlds" ::'));
-  assert.deepEqual(problems.splice(0), []);
+  assert.deepEqual(t.takeProblems(), []);
 });

@@ -6,39 +6,24 @@
 // limits before any work that grows faster than the input.
 // Screenshots: target/screenshots/h*.png.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, WEB, missingBuild, serve, launch, screenshot } from "./harness.mjs";
+import { ROOT, screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip, problems } = t;
 let page;
 let case1;
-const problems = [];
 
 before(async () => {
   if (skip) return;
+  page = await t.ready;
   case1 = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
-  server = await serve(WEB);
-  browser = await launch();
-  page = await browser.context.newPage();
-  page.on("console", (m) => {
-    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
-  });
-  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
-  await page.goto(server.url + "?case=breakfast/case1&team=epike,epike&seed=0");
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0");
   await page.click(".tab[data-tab='editor']");
-});
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
 });
 
 /** Case 1 as an object, to be made hostile. */

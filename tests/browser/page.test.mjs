@@ -9,52 +9,18 @@
 // evaluate a formula, break a case in the editor, follow a link; and play
 // the human.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild, screenshot, replaceText } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { ROOT, screenshot, replaceText } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+// Offline by construction; window.epikePage and the core's selftest_trap: test-only, not in web/.
+const t = testPage();
+const { skip, settled, takeProblems } = t;
 let page;
-const problems = []; // console errors, page errors, failed and outside requests
-
-let newPage;
-
-before(async () => {
-  if (skip) return;
-  // Offline by construction; window.epikePage and the core's selftest_trap: test-only, not in web/.
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
-});
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-
-/** Take (and forget) the problems seen so far. */
-function takeProblems() {
-  return problems.splice(0);
-}
-
-async function openPage(query = "", p = page) {
-  await p.goto(server.url + query);
-  await p.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  await p.waitForFunction(() => window.epikePage, null, { timeout: 10000 });
-}
-
-/** Wait until no call to the workers is running and the picture is drawn. */
-async function settled(p = page) {
-  await p.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
-  await p.waitForSelector("#picture svg", { timeout: 30000 });
-}
+before(async () => (page = await t.ready));
 
 async function chooseCase(id) {
   if (!(await page.isVisible(`.case-choice[data-case='${id}']`))) await page.click("#chooser > summary");
@@ -98,7 +64,7 @@ async function evaluateFormula(text) {
 }
 
 test("the page lists the cases by family, with descriptions, from its own server only", { skip }, async () => {
-  await openPage();
+  await t.open();
   assert.equal(await page.textContent("header h1"), "Epistemic Pike");
   assert.match(await page.textContent("#status"), /ready/);
   const index = JSON.parse(await readFile(join(ROOT, "domains/index.json"), "utf8"));
@@ -116,7 +82,7 @@ test("the page lists the cases by family, with descriptions, from its own server
 });
 
 test("Breakfast Case 1: EPike waits for the drink, fetches the matching container, and succeeds", { skip }, async () => {
-  await openPage();
+  await t.open();
   await chooseCase("breakfast/case1");
   assert.match(await page.textContent("#case-title"), /Breakfast, Case 1/);
   assert.match(await page.textContent("#case-expected"), /EPike waits for the human's drink/);
@@ -150,7 +116,7 @@ test("Breakfast Case 1: EPike waits for the drink, fetches the matching containe
 });
 
 test("Case 1 with the container first: EPike explains C1, and succeeds", { skip }, async () => {
-  await openPage();
+  await t.open();
   await chooseCase("breakfast/case1_container_first");
   await runToEnd();
   const lines = await transcript();
@@ -162,7 +128,7 @@ test("Case 1 with the container first: EPike explains C1, and succeeds", { skip 
 });
 
 test("Pike fails on Case 1, and EPike vs Pike side by side", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=pike,pike&seed=0");
+  await t.open("?case=breakfast/case1&team=pike,pike&seed=0");
   await settled();
   await runToEnd();
   assert.match(await page.textContent("#outcome"), /Failure/, (await transcript()).join(" | "));
@@ -209,7 +175,7 @@ async function runBatch(size) {
 }
 
 test("a batch of seeds: a chart of success, failure and hang per team, with progress and cancel", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&it=200&tab=compare");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0&it=200&tab=compare");
   await settled();
   assert.equal(await page.inputValue("#compare-batch-size"), "20");
   const [epike, pike] = await runBatch(20);
@@ -273,7 +239,7 @@ test("a batch of seeds: a chart of success, failure and hang per team, with prog
 });
 
 test("a decision's search tree: click a node, see its state as Robot thinks Human thinks", { skip }, async () => {
-  await openPage("?case=breakfast/case1_container_first&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1_container_first&team=epike,epike&seed=0");
   await settled();
   await page.click("#step");
   await settled();
@@ -315,7 +281,7 @@ test("a decision's search tree: click a node, see its state as Robot thinks Huma
 });
 
 test("a formula on the run's state: matching worlds highlighted, parse errors with a caret", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0");
   await settled();
   assert.equal(await evaluateFormula("B[R] in(C1)"), "true");
   assert.deepEqual(await page.$$eval("#picture g.node.match", (gs) => gs.map((g) => g.dataset.name)), ["w1"]);
@@ -344,7 +310,7 @@ test("a formula on the run's state: matching worlds highlighted, parse errors wi
 });
 
 test("the case editor: a broken case names the field; edits load, run and survive a reload", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0");
   await settled();
   await page.click(".tab[data-tab='editor']");
   const good = await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8");
@@ -386,7 +352,7 @@ test("the case editor: a broken case names the field; edits load, run and surviv
 });
 
 test("a link reproduces the run, the step, the tree node and the view", { skip }, async () => {
-  await openPage("?case=breakfast/case1_container_first&team=epike,epike&seed=4&it=800");
+  await t.open("?case=breakfast/case1_container_first&team=epike,epike&seed=4&it=800");
   await settled();
   await runToEnd();
   await page.click("#transcript .line[data-step='1'] .goto");
@@ -409,7 +375,7 @@ test("a link reproduces the run, the step, the tree node and the view", { skip }
     target: await page.getAttribute("body", "data-target"),
     lines: await transcript(),
   };
-  const other = await newPage();
+  const other = await t.newPage();
   await other.goto(url);
   await other.waitForSelector("body[data-ready='true']");
   await settled(other);
@@ -425,7 +391,7 @@ test("a link reproduces the run, the step, the tree node and the view", { skip }
 });
 
 test("me as the human: the page offers my actions; the robot answers them", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,me&seed=0");
+  await t.open("?case=breakfast/case1&team=epike,me&seed=0");
   await settled();
   await runToEnd();
   assert.equal(await page.getAttribute("body", "data-status"), "human_turn");
@@ -445,7 +411,7 @@ test("me as the human: the page offers my actions; the robot answers them", { sk
   await screenshot(page, "13-played-human");
 
   // The robot asks me; I answer.
-  await openPage("?case=breakfast/case2_container_first&team=epike,me&seed=0");
+  await t.open("?case=breakfast/case2_container_first&team=epike,me&seed=0");
   await settled();
   await runToEnd();
   assert.equal(await page.getAttribute("body", "data-status"), "needs_answer");
@@ -462,7 +428,7 @@ test("me as the human: the page offers my actions; the robot answers them", { sk
 });
 
 test("embed mode shows just the model and the stepper", { skip }, async () => {
-  await openPage("?embed=1&case=breakfast/case1&team=epike,epike&seed=0&step=1");
+  await t.open("?embed=1&case=breakfast/case1&team=epike,epike&seed=0&step=1");
   await settled();
   assert.equal(await page.isVisible("#chooser"), false);
   assert.equal(await page.isVisible(".work > .left"), false);
@@ -477,7 +443,7 @@ test("embed mode shows just the model and the stepper", { skip }, async () => {
 });
 
 test("a long search shows progress and can be cancelled: the run comes back as it was", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&it=1000000");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0&it=1000000");
   await settled();
   await page.click("#step");
   await page.waitForSelector("#cancel", { state: "visible" });
@@ -502,7 +468,7 @@ test("a long search shows progress and can be cancelled: the run comes back as i
 });
 
 test("text from a case file is shown as text, never as markup", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0");
   await settled();
   const good = JSON.parse(await readFile(join(ROOT, "domains/breakfast/case1.json"), "utf8"));
   const hostile = structuredClone(good);
@@ -527,7 +493,7 @@ test("text from a case file is shown as text, never as markup", { skip }, async 
 });
 
 test("exports: the run's JSON, the model's SVG and DOT, the tree's SVG and DOT", { skip }, async () => {
-  await openPage("?case=breakfast/case1_container_first&team=epike,epike&seed=0");
+  await t.open("?case=breakfast/case1_container_first&team=epike,epike&seed=0");
   await settled();
   await runToEnd();
   const [run] = await Promise.all([page.waitForEvent("download"), page.click("#download-run")]);
@@ -553,7 +519,7 @@ test("exports: the run's JSON, the model's SVG and DOT, the tree's SVG and DOT",
 });
 
 test("the generator's knower goes into the id, and patience springs a wait trap", { skip }, async () => {
-  await openPage();
+  await t.open();
   await page.fill("#random-variables", "4");
   await page.fill("#random-diff", "2");
   await page.selectOption("#random-knower", "ego");
@@ -562,11 +528,11 @@ test("the generator's knower goes into the id, and patience springs a wait trap"
   await settled();
   assert.match(await page.textContent("#case-title"), /Random task: V=4.*knower ego/);
   // The link opens the same task again.
-  await openPage(new URL(page.url()).search);
+  await t.open(new URL(page.url()).search);
   await settled();
   assert.match(await page.textContent("#case-title"), /knower ego/);
   // A wait trap: the paper's agents hang; with patience 2 the team succeeds.
-  await openPage("?case=breakfast/wait_trap&it=100");
+  await t.open("?case=breakfast/wait_trap&it=100");
   await settled();
   await runToEnd();
   assert.match(await page.textContent("#outcome"), /Hang|Nobody acts/);
@@ -579,7 +545,7 @@ test("the generator's knower goes into the id, and patience springs a wait trap"
 });
 
 test("a random task from the generator's parameters runs", { skip }, async () => {
-  await openPage();
+  await t.open();
   await page.fill("#random-variables", "3");
   await page.fill("#random-seed", "11");
   await page.click("#random-form button[type='submit']");
@@ -589,7 +555,7 @@ test("a random task from the generator's parameters runs", { skip }, async () =>
   await runToEnd();
   assert.match(await page.textContent("#outcome"), /Success|Failure|Nobody acts/);
   const url = page.url();
-  await openPage(new URL(url).search);
+  await t.open(new URL(url).search);
   await settled();
   assert.match(await page.textContent("#case-title"), /Random task: V=3.*seed 11/);
   await screenshot(page, "18-random-task");
@@ -610,7 +576,7 @@ test("a random task from the generator's parameters runs", { skip }, async () =>
 });
 
 test("model files still show, with their formulas, and perspectives", { skip }, async () => {
-  await openPage("?model=breakfast_case1.json");
+  await t.open("?model=breakfast_case1.json");
   await settled();
   assert.deepEqual(await page.$$eval("#picture g.node", (gs) => gs.map((g) => g.dataset.name)), ["w1", "w2"]);
   assert.equal(await page.$$eval("#file-formulas .formula-choice", (f) => f.length), 4);
@@ -626,7 +592,7 @@ test("model files still show, with their formulas, and perspectives", { skip }, 
 });
 
 test("a crash of the core (a wasm trap) restarts its worker and brings the run back", { skip }, async () => {
-  await openPage("?case=breakfast/case1&team=epike,epike&seed=0&step=1");
+  await t.open("?case=breakfast/case1&team=epike,epike&seed=0&step=1");
   await settled();
   const kind = await page.evaluate(() => window.epikePage.core.call("selftest_trap").catch((e) => e.kind));
   assert.equal(kind, "internal");
@@ -640,9 +606,9 @@ test("a crash of the core (a wasm trap) restarts its worker and brings the run b
 });
 
 test("a bad link says what is wrong and the page goes on: an unknown case, events that are not JSON", { skip }, async () => {
-  await openPage("?case=nope&it=abc");
+  await t.open("?case=nope&it=abc");
   assert.match(await page.textContent("#errors .error"), /The link names an unknown case/);
-  await openPage("?case=breakfast/case1&events=%7Bbad&seed=123456789012345678901&step=-1");
+  await t.open("?case=breakfast/case1&events=%7Bbad&seed=123456789012345678901&step=-1");
   await settled();
   assert.match(await page.textContent("#errors"), /The link's events are not JSON/);
   const q = new URL(page.url()).searchParams;

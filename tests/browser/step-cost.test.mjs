@@ -20,16 +20,13 @@
 // that). Prints a table of medians and writes target/screenshots/step-cost.json.
 // It asserts only that every phase was measured — no timing assertions.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { mkdir, writeFile } from "node:fs/promises";
 import { loadavg, cpus } from "node:os";
 import { join } from "node:path";
-import { missingBuild, SCREENSHOTS } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
-
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
+import { SCREENSHOTS } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
 /** Steps measured per case (at least 10: the medians are over these; EPIKE_STEP_COST_STEPS asks for more). */
 const STEPS = Math.max(12, Number(process.env.EPIKE_STEP_COST_STEPS) || 0);
@@ -37,11 +34,6 @@ const CASES = [
   { id: "breakfast/case1", team: "epike,epike" },
   { id: "sar/three_rooms", team: "epike,epike" },
 ];
-
-let server;
-let browser;
-let page;
-const problems = [];
 
 // Appended to worker.js and layout-worker.js as served: every method timed
 // inside the worker (the wasm's own time, its reply built), read back with
@@ -67,30 +59,19 @@ methods.selftest_mark = () => performance.mark("epike-bench-thread:" + self.name
 performance.mark("epike-bench-thread:" + self.name);
 `;
 
-before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
+const t = testPage({
   // After hooks.mjs's routes: this one answers worker.js first.
-  await browser.context.route(/\/(layout-)?worker\.js(\?.*)?$/, async (route) => {
-    const response = await route.fetch();
-    const text = await response.text();
-    if (!text.includes(ANCHOR)) throw new Error("step-cost.test.mjs: the worker no longer calls serve(methods, …); update the clock");
-    await route.fulfill({ response, body: text.replace(ANCHOR, `${CLOCK}${ANCHOR}`) });
-  });
-  page = await newPage();
+  routes: (context) =>
+    context.route(/\/(layout-)?worker\.js(\?.*)?$/, async (route) => {
+      const response = await route.fetch();
+      const text = await response.text();
+      if (!text.includes(ANCHOR)) throw new Error("step-cost.test.mjs: the worker no longer calls serve(methods, …); update the clock");
+      await route.fulfill({ response, body: text.replace(ANCHOR, `${CLOCK}${ANCHOR}`) });
+    }),
 });
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-/** Wait until neither worker is busy and the picture is drawn. */
-async function settled() {
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
-  await page.waitForSelector("#picture svg", { timeout: 30000 });
-}
+const { skip, settled } = t;
+let page;
+before(async () => (page = await t.ready));
 
 /** Click Step (or Reset at the end of the run) and wait; the step's entries and the workers' times. */
 async function oneStep() {
@@ -200,12 +181,10 @@ const CPU_COLUMNS = ["cpu_page", "cpu_core", "cpu_layout", "cpu_beyond", "layout
 
 test("where a step's time goes: decision, transfer, layout, DOM (medians)", { skip, timeout: 600000 }, async () => {
   const report = { when: new Date().toISOString(), load: loadavg(), cpus: cpus().length, steps_per_case: STEPS, cases: {} };
-  await page.goto(server.url);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  const cdp = await browser.context.newCDPSession(page);
+  await t.open();
+  const cdp = await t.context.newCDPSession(page);
   for (const c of CASES) {
-    await page.goto(`${server.url}?case=${c.id}&team=${c.team}&it=1000&seed=0&step=0`);
-    await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
+    await t.open(`?case=${c.id}&team=${c.team}&it=1000&seed=0&step=0`);
     await settled();
     const events = [];
     const collect = (d) => events.push(...d.value);
@@ -266,5 +245,5 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
   lines.push("drawing by part, ms (medians)");
   for (const [id, r] of Object.entries(report.cases)) lines.push(pad(id, 22) + "  " + Object.entries(r.medians.dom_parts).map(([k, v]) => `${k} ${v.toFixed(1)}`).join(", "));
   console.log(lines.join("\n"));
-  assert.deepEqual(problems, [], "no console or page errors");
+  assert.deepEqual(t.problems, [], "no console or page errors");
 });

@@ -6,38 +6,21 @@
 // interaction is printed as a benchmark (never asserted: the machine is
 // shared). Screenshots: target/screens/tree-*.png.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile, mkdir } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { ROOT } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
 const SCREENS = process.env.EPIKE_TREE_SCREENS || join(ROOT, "target", "screens");
 const CASE = "?case=random/v12-d3-o22-c12-diff1-s0&team=epike,epike&seed=0&it=30000";
 
-let server;
-let browser;
+// A search of 30 000 iterations and a tree of 10^4 nodes take their time.
+const t = testPage({ timeout: 300000 });
+const { skip, idle } = t;
 let page;
-const problems = [];
-
-before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
-});
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-async function idle() {
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 300000 });
-}
+before(async () => (page = await t.ready));
 
 async function shot(name) {
   await mkdir(SCREENS, { recursive: true });
@@ -127,10 +110,7 @@ async function mainThreadCpu() {
 const near = (a, b, eps = 1.5) => Math.abs(a - b) <= eps;
 
 test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfold, keyboard, overview, export", { skip, timeout: 600000 }, async () => {
-  await page.goto(server.url + CASE);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  await page.waitForFunction(() => window.epikePage, null, { timeout: 10000 });
-  await idle();
+  await t.open(CASE);
   await page.click("#step");
   await idle();
   await page.click("#to-start");
@@ -359,5 +339,5 @@ test("a 10^4-node search tree: fit, zoom, pan, focus, breadcrumbs, search, unfol
   console.log("%s", ["interaction".padEnd(28), "CPU".padStart(7), "median".padStart(8), "max".padStart(8), "longest task".padStart(13), "  last layout/overview/draw"].join(""));
   for (const [name, cpu, median, max, longest, t] of figures)
     console.log("%s%s%s%s%s  %s", name.padEnd(28), cpu.toFixed(1).padStart(7), median.toFixed(1).padStart(8), max.toFixed(1).padStart(8), longest.toFixed(0).padStart(13), `${t.layout.toFixed(1)}/${t.overview.toFixed(1)}/${t.draw.toFixed(1)}`);
-  assert.deepEqual(problems.splice(0), []);
+  assert.deepEqual(t.takeProblems(), []);
 });

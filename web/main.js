@@ -70,6 +70,7 @@ function link() {
 /** The URL from the store now (not while a run is replayed after a restart). */
 function writeUrlNow() {
   urlQueued = false;
+  clearTimeout(urlTimer);
   // While a run opens (or after it failed to), the URL keeps the last run's link.
   if (app.restoring || !followed || (app.mode === "case" && !app.run)) return;
   const u = new URL(location.href);
@@ -78,14 +79,36 @@ function writeUrlNow() {
   if (u.href !== location.href) history.replaceState(null, "", u);
 }
 
+/**
+ * Longest a change of the store waits for the workers before the URL
+ * follows it, ms. Writing the URL (history.replaceState) takes Chromium
+ * milliseconds, so it is not done between a step's worker calls, where it
+ * would hold back the next call: the URL follows once the workers are
+ * idle (the step drawn), or after this long (a long search, a batch).
+ */
+const URL_WAIT_MS = 500;
+const workersBusy = () => core.busy || layout.busy;
+
 let urlQueued = false;
-/** The URL follows the store: once per turn of the event loop. */
+let urlTimer = null;
+/** Write the URL if it waits and no worker call runs: after this task (the next call of a step is posted in it). */
+function writeUrlWhenIdle() {
+  setTimeout(() => urlQueued && !workersBusy() && writeUrlNow(), 0);
+}
+/** The URL follows the store: once for the changes of a turn of the event loop, when the workers are idle. */
 function writeUrl() {
   if (urlQueued) return;
   urlQueued = true;
-  queueMicrotask(writeUrlNow);
+  urlTimer = setTimeout(writeUrlNow, URL_WAIT_MS);
+  writeUrlWhenIdle();
 }
 store.subscribe(writeUrl);
+/** A worker answered: the URL may follow now. */
+function workersAnswered() {
+  if (urlQueued && !workersBusy()) writeUrlWhenIdle();
+}
+core.addEventListener("state", workersAnswered);
+layout.addEventListener("state", workersAnswered);
 
 // ------------------------------------------------------------ status --
 

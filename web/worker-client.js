@@ -25,7 +25,7 @@ export class WorkerClient extends EventTarget {
     this.url = url;
     this.name = name;
     this.nextId = 1;
-    this.pending = new Map(); // id -> {resolve, reject, onProgress, method}
+    this.pending = new Map(); // id -> {resolve, reject, onProgress, method, promise}
     this.info = null;
     this.progress = null;
     this.#start();
@@ -78,6 +78,7 @@ export class WorkerClient extends EventTarget {
     }
     this.pending.delete(msg.id);
     this.progress = null;
+    if (Number.isFinite(msg.ms)) call.promise.ms = msg.ms;
     if (msg.ok) {
       call.resolve(msg.result);
     } else {
@@ -108,13 +109,18 @@ export class WorkerClient extends EventTarget {
 
   /**
    * Call `method(...args)` in the worker. Resolves with the result; rejects
-   * with a WorkerError (kind "cancelled" when cancel() stopped it).
+   * with a WorkerError (kind "cancelled" when cancel() stopped it). Once it
+   * has settled, the promise's `ms` is the worker's own time in the call
+   * (its reply's, protocol.js), when the worker answered.
    */
   call(method, args = [], { onProgress } = {}) {
     const id = this.nextId++;
     const worker = this.worker;
-    return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject, onProgress, method });
+    const entry = { resolve: null, reject: null, onProgress, method, promise: null };
+    entry.promise = new Promise((resolve, reject) => {
+      entry.resolve = resolve;
+      entry.reject = reject;
+      this.pending.set(id, entry);
       this.#changed();
       this.whenReady.then(
         () => {
@@ -128,6 +134,7 @@ export class WorkerClient extends EventTarget {
         },
       );
     });
+    return entry.promise;
   }
 
   /** Stop whatever runs: terminate the worker, reject its calls, start a new one. */

@@ -15,9 +15,9 @@
 //   other      the rest of the step (the page's other tasks meanwhile:
 //              style, layout and paint of the browser, timers)
 //
-// The workers' own times are measured by this test only: it serves the two
-// worker scripts with each method wrapped in a clock (the page ships none of
-// that). Prints a table of medians and writes target/screenshots/step-cost.json.
+// The workers' own times are those their replies carry (`ms`, web/protocol.js;
+// the page records them as detail.worker). Prints a table of medians and
+// writes target/screenshots/step-cost.json.
 // It asserts only that every phase was measured — no timing assertions.
 
 import { test, before } from "node:test";
@@ -35,27 +35,12 @@ const CASES = [
   { id: "sar/three_rooms", team: "epike,epike" },
 ];
 
-// Appended to worker.js and layout-worker.js as served: every method timed
-// inside the worker (the wasm's own time, its reply built), read back with
-// `selftest_timings`.
+// Appended to worker.js and layout-worker.js as served: the worker names its
+// thread in a trace (the CPU columns), when it starts and on `selftest_mark`.
 const ANCHOR = "\nserve(methods,";
-const CLOCK = `
-// (added by tests/browser/step-cost.test.mjs) Each method's own time in this worker.
-const selftestTimes = [];
-for (const name of Object.keys(methods)) {
-  const f = methods[name];
-  methods[name] = (args, ctx) => {
-    const t0 = performance.now();
-    try {
-      return f(args, ctx);
-    } finally {
-      selftestTimes.push([name, performance.now() - t0]);
-    }
-  };
-}
-methods.selftest_timings = () => selftestTimes.splice(0);
+const NAME = `
+// (added by tests/browser/step-cost.test.mjs) Names this thread in a trace.
 methods.selftest_mark = () => performance.mark("epike-bench-thread:" + self.name) && null;
-// Names this thread in a trace (the CPU columns).
 performance.mark("epike-bench-thread:" + self.name);
 `;
 
@@ -65,15 +50,15 @@ const t = testPage({
     context.route(/\/(layout-)?worker\.js(\?.*)?$/, async (route) => {
       const response = await route.fetch();
       const text = await response.text();
-      if (!text.includes(ANCHOR)) throw new Error("step-cost.test.mjs: the worker no longer calls serve(methods, …); update the clock");
-      await route.fulfill({ response, body: text.replace(ANCHOR, `${CLOCK}${ANCHOR}`) });
+      if (!text.includes(ANCHOR)) throw new Error("step-cost.test.mjs: the worker no longer calls serve(methods, …); update the thread's name");
+      await route.fulfill({ response, body: text.replace(ANCHOR, `${NAME}${ANCHOR}`) });
     }),
 });
 const { skip, settled } = t;
 let page;
 before(async () => (page = await t.ready));
 
-/** Click Step (or Reset at the end of the run) and wait; the step's entries and the workers' times. */
+/** Click Step (or Reset at the end of the run) and wait; the step's entries. */
 async function oneStep() {
   return page.evaluate(async () => {
     const E = window.epikePage;
@@ -81,8 +66,6 @@ async function oneStep() {
       const f = () => (!E.core.busy && !E.layout.busy && document.querySelector("#picture svg") ? r() : setTimeout(f, 2));
       setTimeout(f, 2);
     });
-    await E.core.call("selftest_timings", []);
-    await E.layout.call("selftest_timings", []);
     performance.clearMeasures();
     await new Promise((r) => setTimeout(r, 20));
     performance.mark("epike-bench-click");
@@ -93,7 +76,7 @@ async function oneStep() {
     await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
     performance.mark("epike-bench-done");
     const entries = performance.getEntriesByType("measure").filter((e) => e.name.startsWith("epike:")).map((e) => ({ name: e.name, duration: e.duration, detail: e.detail }));
-    return { entries, core: await E.core.call("selftest_timings", []), layout: await E.layout.call("selftest_timings", []), steps: E.app.run.steps };
+    return { entries, steps: E.app.run.steps };
   });
 }
 
@@ -137,20 +120,22 @@ function cpuOfSteps(events) {
     return cpu;
   });
 }
-const sumOf = (times, names) => sum(times.filter(([m]) => names.includes(m)).map(([, ms]) => ms));
+/** The workers' own time (detail.worker) in `calls`. */
+const own = (calls) => sum(calls.map((e) => e.detail.worker));
 
-/** One step's phases (ms) from its entries and the workers' own times. */
-function phasesOf({ entries, core, layout }) {
+/** One step's phases (ms) from its entries (the calls' with the workers' own times). */
+function phasesOf({ entries }) {
   const steps = entries.filter((e) => e.name === "epike:step" && e.detail.kind === "step");
   assert.equal(steps.length, 1, `one step span per Step click (${JSON.stringify(entries.map((e) => e.name))})`);
   const id = steps[0].detail.step;
   const mine = entries.filter((e) => e.detail.step === id);
   const coreCalls = mine.filter((e) => e.name === "epike:core");
-  const methods = [...new Set(coreCalls.map((e) => e.detail.method))];
-  const decision = sumOf(core, ["run_advance"]);
-  const coreWork = sumOf(core, methods.filter((m) => m !== "run_advance"));
-  const layoutWork = sumOf(layout, ["render_svg"]);
-  const trips = sum(coreCalls.map((e) => e.duration)) + sum(mine.filter((e) => e.name === "epike:layout").map((e) => e.duration));
+  const layoutCalls = mine.filter((e) => e.name === "epike:layout");
+  const timed = [...coreCalls, ...layoutCalls].every((e) => Number.isFinite(e.detail.worker));
+  const decision = own(coreCalls.filter((e) => e.detail.method === "run_advance"));
+  const coreWork = own(coreCalls.filter((e) => e.detail.method !== "run_advance"));
+  const layoutWork = own(layoutCalls);
+  const trips = sum(coreCalls.map((e) => e.duration)) + sum(layoutCalls.map((e) => e.duration));
   const domEntries = mine.filter((e) => e.name === "epike:dom");
   const dom = sum(domEntries.map((e) => e.duration));
   const domParts = {};
@@ -167,7 +152,8 @@ function phasesOf({ entries, core, layout }) {
     other: total - decision - coreWork - transfer - layoutWork - dom,
     beyond: total - decision,
     dom_parts: domParts,
-    measured: { core: coreCalls.length, layout: mine.filter((e) => e.name === "epike:layout").length, dom: mine.filter((e) => e.name === "epike:dom").length, decision: core.some(([m]) => m === "run_advance") },
+    methods: coreCalls.map((e) => e.detail.method),
+    measured: { core: coreCalls.length, layout: layoutCalls.length, dom: domEntries.length, decision: coreCalls.some((e) => e.detail.method === "run_advance"), timed },
   };
 }
 
@@ -225,6 +211,7 @@ test("where a step's time goes: decision, transfer, layout, DOM (medians)", { sk
     });
     for (const r of rows) {
       assert.ok(r.measured.decision, `${c.id}: the decision was measured`);
+      assert.ok(r.measured.timed, `${c.id}: every worker call's reply carried its own time`);
       assert.ok(r.measured.core >= 2, `${c.id}: the step's core calls were measured (${r.measured.core})`);
       assert.ok(r.measured.layout >= 1, `${c.id}: the layout was measured`);
       assert.ok(r.measured.dom >= 1, `${c.id}: the drawing was measured`);

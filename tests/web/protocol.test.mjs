@@ -48,6 +48,12 @@ test("ready first, then answers, results and errors as data", async () => {
     ],
   );
   assert.deepEqual(out[0], { ready: true, info: { version: "t" } });
+  // Every answer says the worker's own time in the call; the rest is compared without it.
+  for (const m of out.slice(1)) {
+    if ("progress" in m) continue;
+    assert.ok(Number.isFinite(m.ms) && m.ms >= 0, `an answer's own time: ${JSON.stringify(m)}`);
+    delete m.ms;
+  }
   const byId = (id) => out.filter((m) => m.id === id);
   assert.deepEqual(byId(1), [{ id: 1, ok: true, result: 5 }]);
   assert.deepEqual(byId(2), [{ id: 2, ok: true, result: "x" }]);

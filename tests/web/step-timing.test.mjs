@@ -15,7 +15,7 @@ function fakeClock() {
   return c;
 }
 
-test("a step's calls and drawing carry its number; the step's span covers them", async () => {
+test("a step's calls and drawing carry its number; the step's span covers them; a reply's own time splits the transfer off", async () => {
   const clock = fakeClock();
   const timing = new StepTiming(clock);
   let answer;
@@ -23,6 +23,8 @@ test("a step's calls and drawing carry its number; the step's span covers them",
   const stepped = timing.span("step", async () => {
     const call = timing.call("core", "run_advance", reply);
     clock.t = 5;
+    // The worker's own time, as web/worker-client.js puts it on the call's promise.
+    reply.ms = 2;
     answer("ok");
     await call;
     clock.t = 8;
@@ -35,7 +37,8 @@ test("a step's calls and drawing carry its number; the step's span covers them",
   timing.dom("picture", () => {});
   const steps = bySteps(clock.entries);
   assert.equal(steps.length, 1);
-  assert.deepEqual(steps[0], { step: 1, kind: "step", total: 11, core: { run_advance: 5 }, layout: 0, dom: { "run-panel": 3 } });
+  assert.deepEqual(steps[0], { step: 1, kind: "step", total: 11, core: { run_advance: 5 }, layout: 0, dom: { "run-panel": 3 }, worker: { run_advance: 2 }, transfer: 3 });
+  assert.equal(clock.entries.find((e) => e.name === `${PREFIX}core`).detail.worker, 2);
   assert.ok(clock.entries.some((e) => e.name === `${PREFIX}dom` && e.detail.step === null));
 });
 
@@ -53,6 +56,8 @@ test("a span inside an open step is part of it; a failed call is measured too", 
   assert.equal(steps[0].kind, "step");
   assert.equal(steps[0].layout, 0);
   assert.equal(clock.entries.filter((e) => e.name === `${PREFIX}layout`).length, 1);
+  assert.equal(clock.entries.find((e) => e.name === `${PREFIX}layout`).detail.worker, null, "no time from the worker: none recorded");
+  assert.deepEqual(steps[0].worker, { render_svg: 0 });
 });
 
 test("the entries are cleared after MAX_STEPS steps; a clock without User Timing records nothing", () => {

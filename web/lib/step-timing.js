@@ -6,8 +6,13 @@
 //   epike:step     the whole step, from the click to the picture drawn
 //   epike:core     a call to the core worker, posted to answered (the
 //                  wasm's time in it, e.g. the decision, plus the transfer)
-//                  — detail.method names the call (run_advance, run_state, …)
-//   epike:layout   a call to the layout worker (Graphviz), posted to answered
+//                  — detail.method names the call (run_advance, run_state, …),
+//                  detail.worker is the worker's own time in it (its reply's
+//                  `ms`, web/protocol.js; null if it sent none): the rest of
+//                  the entry is the transfer (posting, structured clone, the
+//                  reply waiting for a busy page thread)
+//   epike:layout   a call to the layout worker (Graphviz), posted to answered,
+//                  with detail.method and detail.worker as for the core
 //   epike:dom      drawing on the page's thread (the run panel, the model
 //                  view's cards, the picture) — detail.part names which
 //
@@ -74,11 +79,15 @@ export class StepTiming {
     this.step = null;
   }
 
-  /** `promise` (a worker call, `phase` "core" or "layout"), measured until it settles; returns it. */
+  /**
+   * `promise` (a worker call, `phase` "core" or "layout"), measured until it
+   * settles; returns it. The worker's own time is the settled promise's
+   * `ms` (web/worker-client.js), if any.
+   */
   call(phase, method, promise) {
     const start = this.clock.now();
     const step = this.current;
-    const done = () => this.#measure(phase, start, step, { method });
+    const done = () => this.#measure(phase, start, step, { method, worker: Number.isFinite(promise.ms) ? promise.ms : null });
     promise.then(done, done);
     return promise;
   }
@@ -108,12 +117,15 @@ export const timing = new StepTiming();
 /**
  * Entries (`{name, duration, detail}`, as `getEntriesByType("measure")`
  * gives) grouped by step: [{step, kind, total, core: {method: ms}, layout,
- * dom: {part: ms}}] in step order; entries of no step are left out.
+ * dom: {part: ms}, worker: {method: ms}, transfer}] in step order, where
+ * `worker` is the workers' own time by method and `transfer` the calls'
+ * round trips beyond it (calls that sent no time count whole); entries of
+ * no step are left out.
  */
 export function bySteps(entries) {
   const steps = new Map();
   const of = (id) => {
-    if (!steps.has(id)) steps.set(id, { step: id, kind: null, total: null, core: {}, layout: 0, dom: {} });
+    if (!steps.has(id)) steps.set(id, { step: id, kind: null, total: null, core: {}, layout: 0, dom: {}, worker: {}, transfer: 0 });
     return steps.get(id);
   };
   for (const e of entries) {
@@ -123,9 +135,13 @@ export function bySteps(entries) {
     if (phase === "step") {
       s.total = e.duration;
       s.kind = e.detail.kind;
-    } else if (phase === "core") s.core[e.detail.method] = (s.core[e.detail.method] || 0) + e.duration;
-    else if (phase === "layout") s.layout += e.duration;
-    else if (phase === "dom") s.dom[e.detail.part] = (s.dom[e.detail.part] || 0) + e.duration;
+    } else if (phase === "core" || phase === "layout") {
+      if (phase === "core") s.core[e.detail.method] = (s.core[e.detail.method] || 0) + e.duration;
+      else s.layout += e.duration;
+      const own = Number.isFinite(e.detail.worker) ? e.detail.worker : 0;
+      s.worker[e.detail.method] = (s.worker[e.detail.method] || 0) + own;
+      s.transfer += e.duration - own;
+    } else if (phase === "dom") s.dom[e.detail.part] = (s.dom[e.detail.part] || 0) + e.duration;
   }
   return [...steps.values()].sort((a, b) => a.step - b.step);
 }

@@ -1,7 +1,8 @@
 // The glossary on the page: every term of web/lib/glossary.js gets its
 // definition as a tooltip where it appears (marked `.term`, with
 // `data-term`), in the page's own markup and in what the views draw later
-// (a MutationObserver annotates new elements); and a panel lists them all.
+// (a MutationObserver annotates the parts whose children changed, once the
+// page has drawn); and a panel lists them all.
 // Definitions follow docs/algorithm.md and the paper (arXiv 2307.03362).
 
 import { $, h } from "../lib/dom.js";
@@ -11,18 +12,31 @@ import { TERMS, spotMatches, tooltip, filterTerms, termOf } from "../lib/glossar
 let goalLabels = {};
 const GOAL_TERMS = { SearchAction: "search-action", ExplainFailure: "explain-failure", AskIfFailure: "ask-if-failure", ExplainSuccess: "explain-success" };
 
+/** Mark `el` as term `t` (unless it is another term's already); writes only what changes. */
 function mark(el, t) {
   if (el.dataset.term && el.dataset.term !== t.id && el.classList.contains("term")) return;
   el.classList.add("term");
-  el.dataset.term = t.id;
-  el.title = tooltip(t);
+  if (el.dataset.term !== t.id) el.dataset.term = t.id;
+  const tip = tooltip(t);
+  if (el.title !== tip) el.title = tip;
 }
 
-/** Put the definitions on every spot of every term below `root`. */
+/**
+ * The elements matching `selector` in `root`'s part of the page: below it,
+ * and (`root` an element) it and its ancestors, whose text includes what
+ * changed below them.
+ */
+function spotsIn(root, selector) {
+  const found = [...root.querySelectorAll(selector)];
+  if (root.nodeType === 1) for (let el = root; el; el = el.parentElement) if (el.matches(selector)) found.push(el);
+  return found;
+}
+
+/** Put the definitions on every spot of every term below `root` (an element, or the document), and on it and its ancestors. */
 export function annotate(root = document) {
   // A decision's heading names its subroutine (in the core's words): that
   // subroutine's term, before the general spots (which would mark it "Algorithm 1").
-  for (const el of root.querySelectorAll("#decisions .decision h4")) {
+  for (const el of spotsIn(root, "#decisions .decision h4")) {
     for (const [name, id] of Object.entries(GOAL_TERMS)) {
       const label = goalLabels[name] || name;
       if (el.textContent.includes(label)) mark(el, termOf(id));
@@ -30,19 +44,34 @@ export function annotate(root = document) {
   }
   for (const t of TERMS) {
     for (const spot of t.spots) {
-      for (const el of root.querySelectorAll(spot[0])) if (spotMatches(spot, el.textContent)) mark(el, t);
+      for (const el of spotsIn(root, spot[0])) if (spotMatches(spot, el.textContent)) mark(el, t);
     }
   }
 }
 
+/** The elements whose children changed since the last annotation. */
+const changed = new Set();
 let queued = false;
-/** Annotate once the page has drawn (views redraw often: once per turn of the event loop). */
-function later() {
+/** Annotate the changed parts once the page has drawn (views redraw often: once per turn of the event loop). */
+function later(parts) {
+  for (const el of parts) changed.add(el);
   if (queued) return;
   queued = true;
   setTimeout(() => {
     queued = false;
-    annotate();
+    const roots = [...changed].filter((el) => el.isConnected);
+    changed.clear();
+    // A part inside another changed part is annotated with it.
+    const outer = new Set(roots);
+    for (const el of roots) {
+      for (let up = el.parentElement; up; up = up.parentElement) {
+        if (outer.has(up)) {
+          outer.delete(el);
+          break;
+        }
+      }
+    }
+    for (const el of outer) annotate(el);
   }, 0);
 }
 
@@ -79,7 +108,8 @@ export function installGlossary(labels) {
     return Boolean(el && el.closest("#tree-frame, #picture"));
   };
   new MutationObserver((records) => {
-    if (records.some((r) => !drawing(r.target))) later();
+    const parts = records.filter((r) => r.type === "childList" && !drawing(r.target)).map((r) => r.target);
+    if (parts.length) later(parts);
   }).observe(document.body, { childList: true, subtree: true });
   annotate();
 }

@@ -9,6 +9,16 @@ const SHOW_BUSY_AFTER = 300;
 
 let busyTimer = null;
 
+// The status line is updated on every change of the workers' state (a few
+// times a step): only what differs is written, so that a step does not
+// redraw the line (nor re-annotate it, page/glossary.js) to say the same.
+const setText = (el, text) => {
+  if (el.textContent !== text) el.textContent = text;
+};
+const setHidden = (el, hidden) => {
+  if (el.hidden !== hidden) el.hidden = hidden;
+};
+
 /** The batch of seeds while it runs (it is busy between its calls too), else null. */
 export function runningBatch() {
   const batch = store.state.batch;
@@ -26,20 +36,20 @@ export function updateStatus() {
     bar.max = batch.n * batch.teams.length;
     bar.value = batch.teams.reduce((k, t) => k + t.results.length, 0);
     const search = progress && progress.total > 0 && progress.phase !== "replay" ? ` · ${progress.done}/${progress.total} iterations` : "";
-    text.textContent = `Batch: seed ${batch.seed + 1} of ${batch.n}, ${batch.teams[batch.team].name}${search}`;
+    setText(text, `Batch: seed ${batch.seed + 1} of ${batch.n}, ${batch.teams[batch.team].name}${search}`);
   } else if (progress && Number.isFinite(progress.total) && progress.total > 0) {
     bar.max = progress.total;
     bar.value = progress.done ?? 0;
     const what = progress.phase === "replay" ? "Replaying" : "Searching";
-    text.textContent = `${what}: step ${(progress.steps ?? 0) + 1}, decision #${progress.decision ?? 0}, ${progress.done}/${progress.total} iterations`;
+    setText(text, `${what}: step ${(progress.steps ?? 0) + 1}, decision #${progress.decision ?? 0}, ${progress.done}/${progress.total} iterations`);
   } else {
-    bar.removeAttribute("value");
-    text.textContent = "";
+    if (bar.hasAttribute("value")) bar.removeAttribute("value");
+    setText(text, "");
   }
   if (busy && !busyTimer) {
     busyTimer = setTimeout(() => {
       if (core.busy || layout.busy || runningBatch()) {
-        $("status").textContent = "Working…";
+        setText($("status"), "Working…");
         bar.hidden = false;
         text.hidden = false;
         $("cancel").hidden = false;
@@ -50,11 +60,11 @@ export function updateStatus() {
   if (!busy) {
     clearTimeout(busyTimer);
     busyTimer = null;
-    bar.hidden = true;
-    text.hidden = true;
-    $("cancel").hidden = true;
-    delete document.body.dataset.busy;
-    $("status").textContent = readyText();
+    setHidden(bar, true);
+    setHidden(text, true);
+    setHidden($("cancel"), true);
+    if ("busy" in document.body.dataset) delete document.body.dataset.busy;
+    setText($("status"), readyText());
   }
   // For what follows the core's work (page/run-lock.js).
   document.dispatchEvent(new CustomEvent("epike:status"));

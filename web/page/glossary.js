@@ -21,30 +21,39 @@ function mark(el, t) {
   if (el.title !== tip) el.title = tip;
 }
 
+/** A decision's heading: it names its subroutine. */
+const GOAL_SPOT = "#decisions .decision h4";
+/** Every spot's selector in one, for finding the candidates of a part of the page in one query. */
+const ANY_SPOT = [GOAL_SPOT, ...TERMS.flatMap((t) => t.spots.map((s) => s[0]))].join(", ");
+/** The spots that depend on an element's text (a change below it may make it match): the candidates among a part's ancestors. */
+const TEXT_SPOT = [GOAL_SPOT, ...TERMS.flatMap((t) => t.spots.filter((s) => s.length > 1).map((s) => s[0]))].join(", ");
+
 /**
- * The elements matching `selector` in `root`'s part of the page: below it,
- * and (`root` an element) it and its ancestors, whose text includes what
+ * The elements of `root`'s part of the page that may be spots: below it,
+ * and (`root` an element) it, and its ancestors whose text includes what
  * changed below them.
  */
-function spotsIn(root, selector) {
-  const found = [...root.querySelectorAll(selector)];
-  if (root.nodeType === 1) for (let el = root; el; el = el.parentElement) if (el.matches(selector)) found.push(el);
+function candidates(root) {
+  const found = [...root.querySelectorAll(ANY_SPOT)];
+  if (root.nodeType !== 1) return found;
+  if (root.matches(ANY_SPOT)) found.push(root);
+  for (let el = root.parentElement; el; el = el.parentElement) if (el.matches(TEXT_SPOT)) found.push(el);
   return found;
 }
 
 /** Put the definitions on every spot of every term below `root` (an element, or the document), and on it and its ancestors. */
 export function annotate(root = document) {
-  // A decision's heading names its subroutine (in the core's words): that
-  // subroutine's term, before the general spots (which would mark it "Algorithm 1").
-  for (const el of spotsIn(root, "#decisions .decision h4")) {
-    for (const [name, id] of Object.entries(GOAL_TERMS)) {
-      const label = goalLabels[name] || name;
-      if (el.textContent.includes(label)) mark(el, termOf(id));
+  for (const el of candidates(root)) {
+    // A decision's heading names its subroutine (in the core's words): that
+    // subroutine's term, before the general spots (which would mark it "Algorithm 1").
+    if (el.matches(GOAL_SPOT)) {
+      for (const [name, id] of Object.entries(GOAL_TERMS)) {
+        const label = goalLabels[name] || name;
+        if (el.textContent.includes(label)) mark(el, termOf(id));
+      }
     }
-  }
-  for (const t of TERMS) {
-    for (const spot of t.spots) {
-      for (const el of spotsIn(root, spot[0])) if (spotMatches(spot, el.textContent)) mark(el, t);
+    for (const t of TERMS) {
+      for (const spot of t.spots) if (el.matches(spot[0]) && spotMatches(spot, el.textContent)) mark(el, t);
     }
   }
 }

@@ -22,6 +22,9 @@ import { WEB, serve, launch, screenshot, missingBuild } from "./harness.mjs";
 let server; // web/ as people serve it
 let browser;
 
+// Its own set-up, not testPage() (hooks.mjs): the page must fail to start, from
+// servers of this test and from file:, in tabs each with its own allowed
+// origins, and without the test hooks (they import the page's modules).
 before(async () => {
   const missing = missingBuild();
   assert.deepEqual(missing, [], `run ./build.sh web first; missing in web/: ${missing.join(", ")}`);

@@ -60,6 +60,9 @@ function filesUnder(dir) {
   return out.sort();
 }
 
+// Its own set-up, not testPage() (hooks.mjs): it serves the dist folder and the
+// npm package under sub-paths of a temporary site, not web/, records every
+// request, and runs the package's examples in a browser without the hooks.
 before(async () => {
   assert.ok(
     existsSync(join(DIST, "index.html")),

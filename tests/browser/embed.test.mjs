@@ -64,6 +64,9 @@ function watch(p) {
   });
 }
 
+// Its own set-up, not testPage() (hooks.mjs): two servers on two origins (the
+// page and the course page that embeds it), both allowed; console errors a
+// test expects; no test hooks in the frames.
 before(async () => {
   const missing = missingBuild();
   assert.deepEqual(missing, [], `run ./build.sh web first; missing in web/: ${missing.join(", ")}`);

@@ -11,7 +11,9 @@
 // And the set-up every browser test of the page shares: `testPage()`
 // registers the node:test hooks that serve web/, launch Chromium offline
 // with these hooks, and stop both; it returns the page and the waits the
-// tests use (`open`, `idle`, `settled`).
+// tests use (`open`, `idle`, `settled`). Files that serve something else
+// than web/ as it is (boot, embed, dist) keep a set-up of their own and say
+// why at their `before` hook.
 
 import { before, after } from "node:test";
 import { WEB, serve, launch, missingBuild } from "./harness.mjs";

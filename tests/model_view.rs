@@ -68,3 +68,52 @@ fn an_evaluation_reads_the_formula_and_its_reading_in_words() {
     let e = evaluate(&mut m, "B[R] in(drink=coffee)", vec![]).unwrap();
     assert_eq!(e.sentence, "R believes that the drink is coffee");
 }
+
+/// The model view of `request` in an EPike run of `id` (run to its end).
+fn view_of(id: &str, request: StateRequest) -> epike::view::ModelView {
+    let options = RunOptions { iterations: 300, seed: 0, max_steps: 12, ..RunOptions::default() };
+    let mut s = RunSession::new(case(id), &[AgentKind::Epike, AgentKind::Epike], options).unwrap();
+    s.advance_to_end(&mut |_| false).unwrap();
+    let v = s.state_view(&request).unwrap();
+    let mut m = v.to_model(&s);
+    model_view(&mut m, vec![], Some(&v.words), v.true_world).unwrap()
+}
+
+#[test]
+fn worlds_where_an_unseen_execution_did_not_happen_are_marked_and_drawn_dashed() {
+    // After the robot picks up the glass unseen, the human's model has the
+    // world where it did and the one the human believes: nothing happened.
+    let v = view_of("breakfast/unseen_mug", StateRequest::Agent { step: Some(1), agent: "H".into() });
+    let skip: Vec<&epike::view::WorldNode> = v.graph.worlds.iter().filter(|w| w.name.ends_with(".skip")).collect();
+    assert!(!skip.is_empty(), "{:?}", v.graph.worlds.iter().map(|w| &w.name).collect::<Vec<_>>());
+    for w in &v.graph.worlds {
+        let from_skip = w.name.split('.').any(|p| p == "skip");
+        assert_eq!(w.nothing_happened.is_some(), from_skip, "{}", w.name);
+        if from_skip {
+            assert_eq!(w.not_happened, ["e_glass"], "{}", w.name);
+            assert_eq!(w.nothing_happened.as_deref(), Some("as if ‘pick up the glass’ had not happened"));
+            assert!(w.label.ends_with(", if nothing happened"), "{}", w.label);
+            assert!(!w.label.contains("skip"), "{}", w.label);
+        }
+    }
+    for dot in [&v.dot, &v.picture_dot, &v.picture_dot_unfolded] {
+        assert!(dot.contains("STYLE=\"dashed\""), "{dot}");
+        assert!(dot.contains("as if ‘pick up the glass’ had not"), "{dot}");
+    }
+    assert_eq!(v.dot.matches("STYLE=\"dashed\"").count(), skip.len(), "only those worlds are dashed");
+    assert!(v.graph.legend.iter().any(|l| l == epike::view::NOTHING_HAPPENED_LEGEND));
+    // A case in which everybody sees everything has no such world, and no legend line for one.
+    let public = last_truth("breakfast/case1");
+    assert!(public.graph.worlds.iter().all(|w| w.nothing_happened.is_none()));
+    assert!(!public.dot.contains("dashed") && !public.graph.legend.iter().any(|l| l.contains("dashed")));
+}
+
+#[test]
+fn a_world_after_an_execution_before_a_predecessor_names_the_executed_step() {
+    // At the end of unseen_mug the true world is w1.exec.exec.before_e_mug:
+    // the glass was fetched, then the juice taken before ‘pick up the mug’.
+    let v = view_of("breakfast/unseen_mug", StateRequest::Truth { step: None });
+    let truth = &v.graph.worlds[v.true_world.unwrap()];
+    assert_eq!(truth.name, "w1.exec.exec.before_e_mug");
+    assert_eq!(truth.label, "w1, ‘take the orange juice from the fridge’ done before ‘pick up the mug’");
+}

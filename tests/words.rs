@@ -162,11 +162,22 @@ fn step_words_say_questions_and_belief_changes_plainly() {
 #[test]
 fn world_labels_after_updates_are_readable() {
     let (c, w) = reader("breakfast/case1");
-    assert_eq!(w.world_label(&c.language, "w1"), "w1");
-    assert_eq!(w.world_label(&c.language, "w1.exec.before_e_mug"), "w1, before ‘pick up the mug’");
-    assert_eq!(w.world_label(&c.language, "w2.exec.noop.yes"), "w2, answered yes");
+    let l = |name: &str| w.world_label(&c.language, name, &[]);
+    assert_eq!(l("w1"), "w1");
+    // Without the world's execution records, the executed step is not named: the words stay true.
+    assert_eq!(l("w1.exec.before_e_mug"), "w1, a step done before ‘pick up the mug’");
+    assert_eq!(l("w2.exec.noop.yes"), "w2, answered yes");
     assert_eq!(
-        w.world_label(&c.language, "w1.exec.before_e_mug.before_e_glass.exec"),
-        "w1, before ‘pick up the mug’ and ‘pick up the glass’"
+        l("w1.exec.before_e_mug.before_e_glass.exec"),
+        "w1, a step done before ‘pick up the mug’ and ‘pick up the glass’"
+    );
+    assert_eq!(l("w1.skip"), "w1, if nothing happened");
+    assert_eq!(l("w1.exec.skip.unsure"), "w1, if nothing happened; answered “I don't know”");
+    // With them, it is.
+    let juice = c.language.vocabulary().time_point_id("e_juice").unwrap();
+    let done = [epike::view::Executed { time_point: juice, before_some: true }];
+    assert_eq!(
+        w.world_label(&c.language, "w1.exec.exec.before_e_mug", &done),
+        "w1, ‘take the orange juice from the fridge’ done before ‘pick up the mug’"
     );
 }

@@ -20,6 +20,7 @@ use crate::logic::{
 };
 use crate::model::State;
 use crate::search::{Act, StopReason};
+use crate::view::{executed_before, nothing_happened_line, Executed, NamedEvent, WorldName};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -152,9 +153,14 @@ impl StateWords {
         question_sentence(language, &self.text(language), f)
     }
 
-    /// A world's name for people ([`world_label`]).
-    pub fn world_label(&self, language: &Language, name: &str) -> String {
-        world_label(language, &self.text(language), name)
+    /// A world's name for people ([`world_label`]; `executed`: its execution records, `[]` if unknown).
+    pub fn world_label(&self, language: &Language, name: &str, executed: &[Executed]) -> String {
+        world_label(language, &self.text(language), name, executed)
+    }
+
+    /// The line of a "nothing happened" world in these words ([`nothing_happened_words`]).
+    pub fn nothing_happened(&self, language: &Language, time_points: &[String]) -> String {
+        nothing_happened_words(language, &self.text(language), time_points)
     }
 }
 
@@ -621,41 +627,56 @@ pub fn decision_words(language: &Language, text: &CaseText, d: &DecisionRecord, 
 }
 
 /// A world's name for people: the internal name built by updates
-/// (`w1.exec.before_e_mug`: the world `w1` after an execution that came
-/// before ‘pick up the mug’) as "w1, before ‘pick up the mug’"; the parts
-/// that tell nothing (an execution without alternatives, an intent, an
-/// explanation, a wait) are left out, an answer is said.
-pub fn world_label(language: &Language, text: &CaseText, name: &str) -> String {
-    let mut parts = name.split('.');
-    let base = parts.next().unwrap_or_default().to_string();
-    let mut said: Vec<String> = Vec::new();
-    let mut before: Vec<String> = Vec::new();
-    let flush = |before: &mut Vec<String>, said: &mut Vec<String>| {
-        if !before.is_empty() {
-            said.push(format!("before {}", join(before, "and")));
-            before.clear();
-        }
+/// ([`WorldName`]) as "w1, ‘take the orange juice from the fridge’ done
+/// before ‘pick up the mug’" (`w1.exec.before_e_mug`: an execution that came
+/// before ‘pick up the mug’, the executed time point named when `executed`,
+/// the world's execution records, tell it; else "a step done before …"),
+/// "w1, if nothing happened" (`w1.skip`: an execution some agent did not see
+/// did not take place there); the parts that tell nothing (an execution
+/// without alternatives, an intent, an explanation, a wait) are left out, an
+/// answer is said.
+pub fn world_label(language: &Language, text: &CaseText, name: &str, executed: &[Executed]) -> String {
+    let parsed = WorldName::parse(name);
+    let phrase = |tp: &str| {
+        let p = language.vocabulary().time_point_id(tp).map_or(tp, |e| time_label(language, text, e));
+        format!("‘{p}’")
     };
-    for p in parts {
-        if let Some(tp) = p.strip_prefix("before_") {
-            let phrase = language.vocabulary().time_point_id(tp).map_or(tp, |e| time_label(language, text, e));
-            before.push(format!("‘{phrase}’"));
-            continue;
-        }
-        flush(&mut before, &mut said);
-        match p {
-            "exec" | "intent" | "explain" | "noop" => {}
-            "yes" | "no" => said.push(format!("answered {p}")),
-            "unsure" => said.push("answered “I don't know”".to_string()),
-            other => said.push(other.to_string()),
-        }
-    }
-    flush(&mut before, &mut said);
+    let said: Vec<String> = parsed
+        .events
+        .iter()
+        .filter_map(|e| match e {
+            NamedEvent::Execution { before } if before.is_empty() => None,
+            NamedEvent::Execution { before } => {
+                let after: Vec<String> = before.iter().map(|b| phrase(b)).collect();
+                let what = executed_before(language, before, executed)
+                    .map_or_else(|| "a step".to_string(), |e| format!("‘{}’", time_label(language, text, e)));
+                Some(format!("{what} done before {}", join(&after, "and")))
+            }
+            NamedEvent::Skip => Some("if nothing happened".to_string()),
+            NamedEvent::Answer("unsure") => Some("answered “I don't know”".to_string()),
+            NamedEvent::Answer(a) => Some(format!("answered {a}")),
+            NamedEvent::Silent => None,
+            NamedEvent::Other(p) => Some(p.to_string()),
+        })
+        .collect();
     if said.is_empty() {
-        base
+        parsed.base.to_string()
     } else {
-        format!("{base}, {}", said.join("; "))
+        format!("{}, {}", parsed.base, said.join("; "))
     }
+}
+
+/// The line of a world where unseen executions did not take place
+/// ([`crate::view::WorldNode::nothing_happened`]), the time points (names
+/// in formulas) in the case's words.
+pub fn nothing_happened_words(language: &Language, text: &CaseText, time_points: &[String]) -> String {
+    let phrases: Vec<String> = time_points
+        .iter()
+        .map(|tp| {
+            language.vocabulary().time_point_id(tp).map_or(tp.as_str(), |e| time_label(language, text, e)).to_string()
+        })
+        .collect();
+    nothing_happened_line(&phrases)
 }
 
 #[cfg(test)]

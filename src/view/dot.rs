@@ -17,6 +17,8 @@ use super::model_graph::{EdgeKind, ModelGraph};
 use std::collections::HashSet;
 use std::fmt::Write;
 
+/// The colour of a "nothing happened" world's line (its box is dashed).
+const NOTHING_HAPPENED_COLOUR: &str = "#6a4c93";
 /// Most constraints listed in one world's box; the rest are counted.
 const MAX_BOX_LINES: usize = 12;
 /// Longest line (a constraint, a world name, a tooltip entry) in characters; longer ones are cut with `…`.
@@ -153,6 +155,13 @@ impl ModelGraph {
         if Some(w.index) == true_world {
             head.push_str("<BR/><FONT POINT-SIZE=\"10\" COLOR=\"#1e7b34\">the true world</FONT>");
         }
+        if let Some(line) = &w.nothing_happened {
+            write!(
+                head,
+                "<BR/><FONT POINT-SIZE=\"10\" COLOR=\"{NOTHING_HAPPENED_COLOUR}\"><I>{}</I></FONT>",
+                wrap(&cut(line), WORDS_WIDTH).iter().map(|l| html_text(l)).collect::<Vec<_>>().join("<BR/>")
+            )?;
+        }
         write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{head}</TD></TR>")?;
         let (mut hidden, mut shown, mut shared) = (0, 0, 0);
         for (i, c) in w.constraints.iter().enumerate() {
@@ -196,9 +205,10 @@ impl ModelGraph {
             rows.push_str("<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#a12a2a\">inconsistent: the plan has failed here</FONT></TD></TR>");
         }
         let border = if w.designated { 3 } else { 1 };
+        let style = if w.nothing_happened.is_some() { " STYLE=\"dashed\"" } else { "" };
         writeln!(
             out,
-            "  w{} [tooltip=\"{}\", label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
+            "  w{} [tooltip=\"{}\", label=<<TABLE BORDER=\"{border}\"{style} CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
             w.index,
             escape(&cut(&w.name))
         )
@@ -241,6 +251,10 @@ impl ModelGraph {
         for w in &self.worlds {
             let mut label = escape(&cut(&w.name));
             label.push_str("\\n");
+            if let Some(line) = &w.nothing_happened {
+                label.push_str(&escape(&cut(&format!("({line})"))));
+                label.push_str("\\l");
+            }
             let mut tooltip = Vec::new();
             let (mut hidden, mut listed, mut unlisted) = (0, 0, 0);
             if w.constraints.is_empty() {
@@ -280,8 +294,11 @@ impl ModelGraph {
             if !tooltip.is_empty() {
                 attrs.push_str(&format!(", tooltip=\"{}\"", escape(&tooltip.join("\n"))));
             }
-            if w.designated {
-                attrs.push_str(", style=bold, penwidth=2");
+            match (w.designated, w.nothing_happened.is_some()) {
+                (true, true) => attrs.push_str(", style=\"bold,dashed\", penwidth=2"),
+                (true, false) => attrs.push_str(", style=bold, penwidth=2"),
+                (false, true) => attrs.push_str(", style=dashed"),
+                (false, false) => {}
             }
             writeln!(out, "  w{} [{attrs}];", w.index)?;
         }

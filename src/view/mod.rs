@@ -7,15 +7,19 @@ mod model_graph;
 mod model_text;
 mod model_view;
 mod perspective;
+mod world_name;
 
 pub use dot::{agent_colour, escape as dot_escape, html_text, wrap, DotOptions};
-pub use model_graph::{kind_name, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode};
+pub use model_graph::{
+    kind_name, nothing_happened_line, EdgeKind, NOTHING_HAPPENED_LEGEND, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode,
+};
 pub use model_text::{model_text, worlds_text};
 pub use model_view::{
     evaluate, evaluate_in, formula_truths, model_agents, model_view, world_subplans, Evaluation, FormulaTruth,
     ModelAgent, ModelView, SubplanList, WorldTruth, MAX_LISTED_SUBPLANS,
 };
 pub use perspective::{chain_without_repeats, chain_words, Perspective};
+pub use world_name::{executed_before, executed_in, Executed, NamedEvent, WorldName, SKIP_EVENT};
 
 /// Most worlds a picture of a model is drawn for: beyond it a layout is
 /// unreadable (and Graphviz in the page runs out of memory near a thousand

@@ -10,8 +10,9 @@
 //! levels of a class (transitivity), and equi-plausibility arrows except
 //! between consecutive worlds of a level. [`ModelGraph::legend`] says so.
 
+use super::world_name::{executed_in, Executed, WorldName};
 use crate::kb::Reasoner;
-use crate::logic::{ConstraintId, ConstraintKind, Language};
+use crate::logic::{ConstraintId, ConstraintKind, Language, TimePointId};
 use crate::model::State;
 use serde::Serialize;
 
@@ -45,6 +46,37 @@ pub struct WorldNode {
     pub consistent: bool,
     /// The constraints of its knowledge base, in constraint-table order.
     pub constraints: Vec<KbConstraint>,
+    /// For a world from the `skip` event of an execution some agent did not
+    /// see (the world a non-observer believes, where it did not take place,
+    /// [`WorldName::nothing_happened`]): what that means, for people ("as if
+    /// ‘pick up the glass’ had not happened"); `None` for every other world.
+    pub nothing_happened: Option<String>,
+    /// For such a world: the time points (names in formulas) whose unseen
+    /// execution did not take place here, as far as the model tells (an
+    /// unseen execution's record is in another world and not in this one).
+    pub not_happened: Vec<String>,
+    /// The time points executed here, from its execution records (for its label).
+    #[serde(skip)]
+    pub executed: Vec<Executed>,
+}
+
+/// The legend's line for dashed boxes (only when such a world is drawn).
+pub const NOTHING_HAPPENED_LEGEND: &str = "A dashed box is a world where an execution some agent did not see did not take place: what those who did not see it believe (nothing happened).";
+
+/// The line for a world where unseen executions did not take place, given
+/// the time points' phrases (`[]`: the model does not tell which).
+pub fn nothing_happened_line(phrases: &[String]) -> String {
+    match phrases {
+        [] => "as if nothing had happened, for those who did not see it".to_string(),
+        _ => {
+            let quoted: Vec<String> = phrases.iter().map(|p| format!("‘{p}’")).collect();
+            let joined = match quoted.split_last() {
+                Some((last, init)) if !init.is_empty() => format!("{} and {last}", init.join(", ")),
+                _ => quoted.join(""),
+            };
+            format!("as if {joined} had not happened")
+        }
+    }
 }
 
 /// A constraint in a world's knowledge base.
@@ -98,6 +130,14 @@ impl ModelGraph {
         self.worlds.len() > 1 && self.worlds[0].constraints.iter().any(|c| !c.differs && c.kind != "encoding")
     }
 
+    /// The legend's line about dashed boxes, when some world is a "nothing happened" one.
+    fn with_nothing_happened_legend(mut self) -> ModelGraph {
+        if self.worlds.iter().any(|w| w.nothing_happened.is_some()) {
+            self.legend.push(NOTHING_HAPPENED_LEGEND.to_string());
+        }
+        self
+    }
+
     /// The picture of `state` (asks the reasoner whether each world is consistent).
     pub fn new(language: &Language, reasoner: &mut Reasoner, state: &State) -> ModelGraph {
         let model = state.model();
@@ -108,6 +148,20 @@ impl ModelGraph {
             .copied()
             .filter(|&c| (1..n).all(|w| reasoner.contains(model.kb(w), c)))
             .collect();
+        // The time points of unseen executions recorded in some world: a
+        // `skip` world without one's record is one where it did not happen.
+        let unseen_in: Vec<Vec<TimePointId>> = (0..n)
+            .map(|w| {
+                let mut v: Vec<TimePointId> =
+                    reasoner.constraints(model.kb(w)).iter().filter_map(|&c| language.unobserved_record(c)).collect();
+                v.sort_unstable_by_key(|t| t.index());
+                v.dedup();
+                v
+            })
+            .collect();
+        let mut unseen_anywhere: Vec<TimePointId> = unseen_in.iter().flatten().copied().collect();
+        unseen_anywhere.sort_unstable_by_key(|t| t.index());
+        unseen_anywhere.dedup();
         let worlds = (0..n)
             .map(|w| {
                 let kb = model.kb(w);
@@ -125,7 +179,23 @@ impl ModelGraph {
                         }
                     })
                     .collect();
+                let skipped = WorldName::parse(model.name(w)).nothing_happened();
+                let not_happened: Vec<String> = match skipped {
+                    true => {
+                        let here = &unseen_in[w];
+                        let voc = language.vocabulary();
+                        unseen_anywhere
+                            .iter()
+                            .filter(|t| !here.contains(t))
+                            .map(|&t| voc.time_point(t).name.clone())
+                            .collect()
+                    }
+                    false => vec![],
+                };
                 WorldNode {
+                    nothing_happened: skipped.then(|| nothing_happened_line(&not_happened)),
+                    not_happened,
+                    executed: executed_in(language, reasoner, kb),
                     index: w,
                     name: model.name(w).to_string(),
                     label: model.name(w).to_string(),
@@ -183,6 +253,7 @@ impl ModelGraph {
                 "Constraints marked * are not in every world's knowledge base.".to_string(),
             ],
         }
+        .with_nothing_happened_legend()
     }
 }
 

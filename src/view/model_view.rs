@@ -190,8 +190,9 @@ pub fn model_view(
     })
 }
 
-/// Give each world its name for people ([`StateWords::world_label`]); when
-/// two worlds would read alike, both keep their own names.
+/// Give each world its name for people ([`StateWords::world_label`]; when
+/// two worlds would read alike, both keep their own names) and a "nothing
+/// happened" world its line in people's words.
 fn name_worlds(graph: &mut ModelGraph, language: &Language, words: Option<&StateWords>) {
     let plain;
     let words = match words {
@@ -201,7 +202,11 @@ fn name_worlds(graph: &mut ModelGraph, language: &Language, words: Option<&State
             &plain
         }
     };
-    let labels: Vec<String> = graph.worlds.iter().map(|w| words.world_label(language, &w.name)).collect();
+    let labels: Vec<String> =
+        graph.worlds.iter().map(|w| words.world_label(language, &w.name, &w.executed)).collect();
+    for w in graph.worlds.iter_mut().filter(|w| w.nothing_happened.is_some()) {
+        w.nothing_happened = Some(words.nothing_happened(language, &w.not_happened));
+    }
     let mut seen = std::collections::HashMap::new();
     for l in &labels {
         *seen.entry(l.as_str()).or_insert(0) += 1;

@@ -253,7 +253,8 @@ export class ModelView {
   #renderLegend() {
     // The same agents and the same kind of view: the legend drawn is still right.
     const trueWorld = this.view.true_world !== null && this.view.true_world !== undefined;
-    const key = JSON.stringify([this.agents, trueWorld]);
+    const nothing = this.view.graph.worlds.some((w) => w.nothing_happened);
+    const key = JSON.stringify([this.agents, trueWorld, nothing]);
     if (key === this.legendKey && this.part("legend").childElementCount) return;
     this.legendKey = key;
     const arrows = h("div", { class: "arrows" });
@@ -277,6 +278,9 @@ export class ModelView {
         h("li", {}, "No arrow of an agent between two worlds: that agent tells them apart. Self-loops and arrows implied by transitivity are not drawn."),
         h("li", {}, h("span", { class: "box bold" }), h("span", {}, "a designated world of this view"), h("span", { class: "box differs" }), h("span", {}, "* a constraint that is not in every world")),
         trueWorld ? h("li", {}, "The true world (what is really the case) is named in its box.") : null,
+        nothing
+          ? h("li", { class: "legend-nothing-happened" }, h("span", { class: "box nothing-happened" }), " a world where an action some agent did not see did not take place: what those who did not see it believe (nothing happened)")
+          : null,
         h("li", {}, h("span", { class: "box match" }), " the formula holds there ", h("span", { class: "box no-match" }), " it does not ", h("span", { class: "box ruled-out" }), " ruled out in this view"),
       ),
     );
@@ -329,8 +333,9 @@ export class ModelView {
       );
       return h(
         "article",
-        { class: "world", dataset: { world: String(w.index), name: w.name } },
+        { class: w.nothing_happened ? "world nothing-happened" : "world", dataset: { world: String(w.index), name: w.name } },
         h("h4", { title: w.name }, w.label || w.name, " ", tags),
+        w.nothing_happened ? h("p", { class: "nothing-happened-line" }, w.nothing_happened) : null,
         h("ul", { class: "kb" }, items),
         button,
         plans,

@@ -83,7 +83,7 @@ fn view_of(id: &str, request: StateRequest) -> epike::view::ModelView {
 fn worlds_where_an_unseen_execution_did_not_happen_are_marked_and_drawn_dashed() {
     // After the robot picks up the glass unseen, the human's model has the
     // world where it did and the one the human believes: nothing happened.
-    let v = view_of("breakfast/unseen_mug", StateRequest::Agent { step: Some(1), agent: "H".into() });
+    let v = view_of("breakfast/unseen_mug", StateRequest::Agent { step: Some(1), agent: "H".into(), without_truth: false });
     let skip: Vec<&epike::view::WorldNode> = v.graph.worlds.iter().filter(|w| w.name.ends_with(".skip")).collect();
     assert!(!skip.is_empty(), "{:?}", v.graph.worlds.iter().map(|w| &w.name).collect::<Vec<_>>());
     for w in &v.graph.worlds {
@@ -116,4 +116,27 @@ fn a_world_after_an_execution_before_a_predecessor_names_the_executed_step() {
     let truth = &v.graph.worlds[v.true_world.unwrap()];
     assert_eq!(truth.name, "w1.exec.exec.before_e_mug");
     assert_eq!(truth.label, "w1, ‘take the orange juice from the fridge’ done before ‘pick up the mug’");
+}
+
+#[test]
+fn a_model_files_picture_folds_the_constraints_every_world_shares() {
+    let text = include_str!("../domains/models/breakfast_case2.json");
+    let mut m = load_model(text, "breakfast_case2.json").unwrap();
+    let v = model_view(&mut m, vec![], None, None).unwrap();
+    assert!(!v.common.is_empty(), "C1 is in every world");
+    let boxes = |dot: &str| -> Vec<String> {
+        dot.lines().filter(|l| l.trim_start().starts_with('w') && l.contains(" [label=") && !l.contains("->")).map(String::from).collect()
+    };
+    assert!(v.picture_dot.contains("common [label=\"In every world\\n"), "{}", v.picture_dot);
+    for b in boxes(&v.picture_dot) {
+        assert!(!b.contains("C1 ="), "a world's box does not repeat a shared constraint: {b}");
+        assert!(b.contains("+ 1 constraint of every world"), "{b}");
+    }
+    let common_line = v.picture_dot.lines().find(|l| l.contains("common [")).unwrap();
+    assert!(common_line.contains("C1 = "), "{common_line}");
+    // Unfolded, every box lists it again and there is no shared box.
+    assert!(!v.picture_dot_unfolded.contains("In every world"));
+    for b in boxes(&v.picture_dot_unfolded) {
+        assert!(b.contains("C1 ="), "{b}");
+    }
 }

@@ -115,6 +115,19 @@ mod native {
         );
         assert!(data["view"]["true_world"].is_number(), "the truth marks its true world");
         assert!(model.view(vec!["R".into()]).is_ok());
+        // An agent's state shares the truth's worlds here: it names the true
+        // world, unless asked without it (a person playing without seeing the truth).
+        for (without_truth, named) in [(false, true), (true, false)] {
+            let spec = StateSpec { of: "agent".into(), agent: Some("H".into()), step: Some(0), without_truth, ..StateSpec::default() };
+            let (mut model, data) = run.state(&spec).unwrap();
+            let data = serde_json::to_value(Reply::of(&Ok::<_, epike::agents::ErrorData>(data))).unwrap();
+            assert_eq!(data["view"]["true_world"].is_number(), named, "without_truth {without_truth}");
+            let dot = data["view"]["picture_dot"].as_str().unwrap().to_string();
+            assert_eq!(dot.contains("the true world"), named, "without_truth {without_truth}: {dot}");
+            assert_eq!(model.view(vec!["H".into()]).unwrap().true_world.is_some(), named, "later views too");
+        }
+        let truth_without = StateSpec { of: "truth".into(), without_truth: true, ..StateSpec::default() };
+        assert_eq!(run.state(&truth_without).err().map(|e| e.location), Some("without_truth".to_string()));
         let bad = StateSpec { of: "dream".into(), ..StateSpec::default() };
         assert_eq!(run.state(&bad).err().map(|e| e.location), Some("of".to_string()));
         run.truncate(1, &mut |_| false).unwrap();

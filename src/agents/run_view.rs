@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 pub const MAX_TREE_VIEW_NODES: usize = 20_000;
 
 /// A [`StateRequest`] as data: `{of: "truth"|"agent"|"node", step?, agent?,
-/// decision?, node?}`; [`StateSpec::request`] checks it, naming the field.
+/// decision?, node?, without_truth?}`; [`StateSpec::request`] checks it, naming the field.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StateSpec {
@@ -41,6 +41,10 @@ pub struct StateSpec {
     /// The node (for `node`).
     #[serde(default)]
     pub node: Option<usize>,
+    /// For `agent`: do not tell which world is the true one (for a person
+    /// playing without seeing the truth); the real situation cannot be asked for so.
+    #[serde(default)]
+    pub without_truth: bool,
 }
 
 impl StateSpec {
@@ -48,10 +52,15 @@ impl StateSpec {
     pub fn request(&self) -> Result<StateRequest> {
         let need = |x: Option<usize>, what: &str, question: &str| x.ok_or_else(|| Error::invalid(what, question));
         match self.of.as_str() {
+            "truth" if self.without_truth => Err(Error::invalid(
+                "without_truth",
+                "the real situation is the truth itself: ask for an agent's state without the truth",
+            )),
             "truth" => Ok(StateRequest::Truth { step: self.step }),
             "agent" => Ok(StateRequest::Agent {
                 step: self.step,
                 agent: self.agent.clone().ok_or_else(|| Error::invalid("agent", "whose state?"))?,
+                without_truth: self.without_truth,
             }),
             "node" => Ok(StateRequest::Node {
                 decision: need(self.decision, "decision", "which decision's tree?")?,
@@ -77,6 +86,8 @@ pub enum StateRequest {
         step: Option<usize>,
         /// The agent's name in formulas.
         agent: String,
+        /// Leave the true world out ([`RunStateView::true_world`] is `None`).
+        without_truth: bool,
     },
     /// The state of a node of a decision's search tree.
     Node {
@@ -335,14 +346,15 @@ impl RunSession {
         let true_world = truth.designated().first().copied();
         let (state, chain, suggested, node, true_world) = match request {
             StateRequest::Truth { .. } => (truth.clone(), vec![], vec![], None, true_world),
-            StateRequest::Agent { agent, .. } => {
+            StateRequest::Agent { agent, without_truth, .. } => {
                 let a = self.agent(agent)?;
                 let Some(&id) = snap.agents.get(a.index()) else {
                     return Err(Error::invalid("agent", format!("no state for agent {agent}")));
                 };
                 let s = ws.state(id).clone();
                 let same = s.model().kbs() == truth.model().kbs() && s.model().order() == truth.model().order();
-                (s, vec![], vec![agent.clone()], None, if same { true_world } else { None })
+                let shown = if same && !without_truth { true_world } else { None };
+                (s, vec![], vec![agent.clone()], None, shown)
             }
             StateRequest::Node { decision, node } => {
                 let tree = self.tree(*decision)?;

@@ -241,13 +241,44 @@ impl ModelGraph {
         } else {
             writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
             writeln!(out, "  edge [fontname=\"Helvetica\"];")?;
-            self.write_formula_worlds(out)?;
+            let fold = options.common.is_some_and(|c| !c.is_empty());
+            self.write_formula_worlds(fold, out)?;
+            if fold {
+                self.write_formula_common(out)?;
+            }
         }
         self.write_arrows(options, out)
     }
 
-    /// Every world's box listing its constraints as formulas.
-    fn write_formula_worlds(&self, out: &mut String) -> std::fmt::Result {
+    /// A constraint as a line of a formula picture: `* C1 = p=yes`.
+    fn formula_line(c: &super::model_graph::KbConstraint) -> String {
+        let mark = if c.differs { "* " } else { "" };
+        match &c.name {
+            Some(n) => format!("{mark}{n} = {}", c.text),
+            None => format!("{mark}{}", c.text),
+        }
+    }
+
+    /// The box "In every world" of a formula picture: the constraints every
+    /// world shares (plan-library ones aside, as in the boxes), as formulas.
+    fn write_formula_common(&self, out: &mut String) -> std::fmt::Result {
+        let Some(first) = self.worlds.first() else { return Ok(()) };
+        let shared: Vec<String> =
+            first.constraints.iter().filter(|c| !c.differs && c.kind != "encoding").map(Self::formula_line).collect();
+        let mut label = String::from("In every world\\n");
+        for line in shared.iter().take(MAX_BOX_LINES) {
+            label.push_str(&escape(&cut(line)));
+            label.push_str("\\l");
+        }
+        if shared.len() > MAX_BOX_LINES {
+            label.push_str(&format!("+ {} more\\l", shared.len() - MAX_BOX_LINES));
+        }
+        writeln!(out, "  common [label=\"{label}\", style=filled, fillcolor=\"#f6f6f6\"];")
+    }
+
+    /// Every world's box listing its constraints as formulas; `fold`: the
+    /// ones every world shares are counted, not listed (they are in "In every world").
+    fn write_formula_worlds(&self, fold: bool, out: &mut String) -> std::fmt::Result {
         for w in &self.worlds {
             let mut label = escape(&cut(&w.name));
             label.push_str("\\n");
@@ -256,7 +287,7 @@ impl ModelGraph {
                 label.push_str("\\l");
             }
             let mut tooltip = Vec::new();
-            let (mut hidden, mut listed, mut unlisted) = (0, 0, 0);
+            let (mut hidden, mut listed, mut unlisted, mut shared) = (0, 0, 0, 0);
             if w.constraints.is_empty() {
                 label.push_str("{}\\l");
             }
@@ -265,17 +296,16 @@ impl ModelGraph {
                     hidden += 1;
                     continue;
                 }
+                if fold && !c.differs {
+                    shared += 1;
+                    continue;
+                }
                 if listed == MAX_BOX_LINES {
                     unlisted += 1;
                     continue;
                 }
                 listed += 1;
-                let mark = if c.differs { "* " } else { "" };
-                let line = match &c.name {
-                    Some(n) => format!("{mark}{n} = {}", c.text),
-                    None => format!("{mark}{}", c.text),
-                };
-                label.push_str(&escape(&cut(&line)));
+                label.push_str(&escape(&cut(&Self::formula_line(c))));
                 label.push_str("\\l");
                 if let (Some(n), Some(l)) = (&c.name, &c.label) {
                     tooltip.push(cut(&format!("{n}: {l}")));
@@ -283,6 +313,9 @@ impl ModelGraph {
             }
             if unlisted > 0 {
                 label.push_str(&format!("+ {unlisted} more constraint{}\\l", if unlisted == 1 { "" } else { "s" }));
+            }
+            if shared > 0 {
+                label.push_str(&format!("+ {shared} constraint{} of every world\\l", if shared == 1 { "" } else { "s" }));
             }
             if hidden > 0 {
                 label.push_str(&format!("+ {hidden} encoding constraint{}\\l", if hidden == 1 { "" } else { "s" }));

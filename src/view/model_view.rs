@@ -169,7 +169,8 @@ pub fn model_view(
         let options = DotOptions { words: words.map(|_| said.as_slice()), true_world, legend: true, common: None };
         let page = DotOptions { legend: false, ..options };
         let unfolded = graph.to_dot_with(&page);
-        let folded = match words.is_some() && !common.is_empty() {
+        // Folded in both kinds of picture: a run's state's (in words) and a model file's (formulas).
+        let folded = match !common.is_empty() {
             true => graph.to_dot_with(&DotOptions { common: Some(&common), ..page }),
             false => unfolded.clone(),
         };

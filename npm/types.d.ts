@@ -48,6 +48,8 @@ export interface CaseEntry {
   id: string;
   family: string;
   file: string;
+  /** The subheading the chooser lists it under within its family; absent: none. */
+  group?: string;
 }
 
 /** The checked case registry (`case_index`). */

@@ -40,3 +40,29 @@ fn every_case_file_in_domains_is_registered() {
         }
     }
 }
+
+#[test]
+fn the_registry_groups_each_familys_cases_under_subheadings() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains");
+    let index = CaseIndex::read(&root.join("index.json")).unwrap();
+    let group_of = |id: &str| index.find(id).and_then(|c| c.group.clone());
+    assert_eq!(group_of("breakfast/case1").as_deref(), Some("The paper's cases"));
+    assert_eq!(group_of("breakfast/unseen_mug").as_deref(), Some("Unobserved actions (beyond the paper)"));
+    for c in index.cases.iter().filter(|c| c.id.contains("/unseen_")) {
+        assert_eq!(c.group.as_deref(), Some("Unobserved actions (beyond the paper)"), "{}", c.id);
+    }
+    // The group goes through to the page's case index; a case without one has none.
+    let json = serde_json::to_value(&index).unwrap();
+    assert_eq!(json["cases"][0]["group"], "The paper's cases");
+    let text = r#"{"families": [{"id": "f", "name": "F", "description": "d"}],
+                   "cases": [{"id": "f/a", "family": "f", "file": "f/a.json"}]}"#;
+    let plain = CaseIndex::parse(text, "i.json").unwrap();
+    assert_eq!(plain.cases[0].group, None);
+    assert!(serde_json::to_value(&plain).unwrap()["cases"][0].get("group").is_none());
+    // A group is a short subheading.
+    for bad in ["\"\"", "\" x\"", &format!("\"{}\"", "x".repeat(61))] {
+        let text = text.replace(r#""file": "f/a.json""#, &format!(r#""file": "f/a.json", "group": {bad}"#));
+        let e = CaseIndex::parse(&text, "i.json").unwrap_err();
+        assert!(e.to_string().contains("cases[0].group"), "{bad}: {e}");
+    }
+}

@@ -28,7 +28,15 @@ pub struct CaseEntry {
     pub family: String,
     /// The file, relative to the registry.
     pub file: String,
+    /// The subheading the chooser lists it under within its family ("The
+    /// paper's cases"); a family's groups come in the order of their first
+    /// case. Absent: listed without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group: Option<String>,
 }
+
+/// Longest group name of a case entry, in characters (a subheading, not a description).
+pub const MAX_GROUP_CHARS: usize = 60;
 
 /// `domains/index.json`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -57,6 +65,18 @@ impl CaseIndex {
                     Error::invalid(format!("{at}.id"), format!("case {} is listed twice", c.id)),
                     file,
                 ));
+            }
+            if let Some(g) = &c.group {
+                let n = g.trim().chars().count();
+                if n == 0 || n > MAX_GROUP_CHARS || g.trim() != g {
+                    return Err(at_file(
+                        Error::invalid(
+                            format!("{at}.group"),
+                            format!("a group is a subheading of 1 to {MAX_GROUP_CHARS} characters, without spaces around it"),
+                        ),
+                        file,
+                    ));
+                }
             }
             if c.file.contains("..") || c.file.starts_with('/') {
                 return Err(at_file(

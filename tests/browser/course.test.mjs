@@ -92,10 +92,38 @@ test("a first visit: the welcome note, the tour over the page's parts by keyboar
   assert.deepEqual(takeProblems(), []);
 });
 
+/** The model's world cards: {label, designated, nothing (marked "nothing happened"), line}. */
+const worldCards = () =>
+  page.$$eval("#worlds .world", (cs) =>
+    cs.map((c) => ({ label: c.querySelector("h4").firstChild.textContent.trim(), designated: Boolean(c.querySelector(".tag.designated")), nothing: c.classList.contains("nothing-happened"), line: c.querySelector(".nothing-happened-line")?.textContent ?? null })),
+  );
+
+/**
+ * What the unobserved-action lesson says at its step `k`, read from the
+ * page: the human's (and the robot-thinks-human) bold world after the unseen
+ * fetch is the dashed "nothing happened" one; after the robot tells, it is gone.
+ */
+async function unseenLessonShows(k, where) {
+  const cards = await worldCards();
+  if (k === 2) {
+    const line = await page.$eval("#transcript .line[data-step='1']", (l) => ({ unseen: l.classList.contains("unseen"), seenBy: l.querySelector(".seen-by")?.textContent.trim() }));
+    assert.deepEqual(line, { unseen: true, seenBy: "seen by Robot only" }, where);
+  }
+  if (k === 3 || k === 4) {
+    const bold = cards.filter((c) => c.designated);
+    assert.ok(bold.length === 1 && bold[0].nothing, `${where}: the bold world is the "nothing happened" one: ${JSON.stringify(cards)}`);
+    assert.match(bold[0].label, /if nothing happened/, where);
+    assert.equal(bold[0].line, "as if ‘pick up the glass’ had not happened", where);
+    assert.ok(cards.some((c) => !c.nothing), `${where}: beside the world where the glass was fetched`);
+    assert.equal(await page.locator("#picture svg g.node").count() >= 2, true, where);
+  }
+  if (k === 6) assert.ok(cards.length === 1 && !cards[0].nothing, `${where}: one world left, not a "nothing happened" one: ${JSON.stringify(cards)}`);
+}
+
 test("every lesson, walked end to end: each step shows what it says", { skip }, async () => {
   const lessons = await lessonsFile();
   assert.ok(lessons.length >= 6, "at least the six lessons of the course");
-  for (const id of ["case1", "container_first", "distrust", "case2_ask", "case3", "pike_fails"]) assert.ok(lessons.some((l) => l.id === id), id);
+  for (const id of ["case1", "container_first", "distrust", "case2_ask", "case3", "pike_fails", "unseen_fetch"]) assert.ok(lessons.some((l) => l.id === id), id);
   await openPage();
   for (const lesson of lessons) {
     // From the lesson list, as a person starts one.
@@ -132,8 +160,10 @@ test("every lesson, walked end to end: each step shows what it says", { skip }, 
       if (e.decision) {
         // Why: the decision card of that agent, its subroutine, and the action it took.
         // The card says the choice in words; its machine form (`data-action`) is what the lesson names.
-        const cards = await page.$$eval("#decisions .decision", (ds) => ds.map((d) => ({ agent: d.dataset.agent, head: d.querySelector("h4").textContent, choice: d.querySelector("h4 strong").textContent, action: d.dataset.action })));
-        const card = cards.find((c) => c.agent === e.decision.agent && c.head.startsWith(`${e.decision.agent}: `));
+        // The decisions asked for at the position shown (after the cards of the step that led there), as the lesson's check reads them.
+        const asked = await page.evaluate((p) => window.epikePage.app.run.positions[p] || [], position);
+        const cards = await page.$$eval("#decisions .decision", (ds) => ds.map((d) => ({ decision: Number(d.dataset.decision), agent: d.dataset.agent, head: d.querySelector("h4").textContent, choice: d.querySelector("h4 strong").textContent, action: d.dataset.action })));
+        const card = cards.find((c) => asked.includes(c.decision) && c.agent === e.decision.agent && c.head.startsWith(`${e.decision.agent}: `));
         assert.ok(card, `${where}: no decision of ${e.decision.agent} in ${JSON.stringify(cards)}`);
         if (e.decision.action === null) assert.deepEqual([card.action, card.choice], ["noop", "wait"], where);
         else assert.match(card.action, e.decision.action, where);
@@ -159,7 +189,14 @@ test("every lesson, walked end to end: each step shows what it says", { skip }, 
       assert.ok(seen.bottom > seen.cardBottom + 20 && seen.top < seen.inner, `${where}: ${JSON.stringify(seen)}`);
       if (seen.fits) assert.ok(seen.top >= seen.cardBottom - 1, `${where}: the panel's top is under the card: ${JSON.stringify(seen)}`);
       if (step.panel === "tree") assert.equal(await page.getAttribute("#tab-tree", "aria-selected"), "true");
-      if (k === 1 || k === lesson.steps.length - 1) await screenshot(page, `course-03-lesson-${lesson.id}-${k + 1}`);
+      if (step.panel === "model") {
+        // Whose state and which perspective the step names (the real situation, outside, by default).
+        const shown = await page.evaluate(() => ({ target: window.epikePage.app.target, perspective: window.epikePage.modelView.perspective }));
+        assert.deepEqual(shown.target.of === "agent" ? shown.target.agent : null, step.state, `${where}: the state shown`);
+        assert.deepEqual(shown.perspective, step.view || (step.state ? [step.state] : []), `${where}: the perspective`);
+      }
+      if (lesson.id === "unseen_fetch") await unseenLessonShows(k, where);
+      if (k === 1 || k === lesson.steps.length - 1 || lesson.id === "unseen_fetch") await screenshot(page, `course-03-lesson-${lesson.id}-${k + 1}`);
       // Next (the last step's is Finish); by key for every other step.
       if (k % 2) await page.keyboard.press("]");
       else await page.click("#lesson-next");

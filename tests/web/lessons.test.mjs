@@ -22,7 +22,7 @@ test("the page's lessons read, name registered cases, and cover what the course 
     assert.ok(l.steps.some((s) => s.expect.outcome), `${l.id} says how the run ends`);
   }
   const ids = lessons.map((l) => l.id);
-  for (const id of ["case1", "container_first", "distrust", "case2_ask", "case3", "pike_fails"]) assert.ok(ids.includes(id), id);
+  for (const id of ["case1", "container_first", "distrust", "case2_ask", "case3", "pike_fails", "unseen_fetch"]) assert.ok(ids.includes(id), id);
   assert.ok(lessons.find((l) => l.id === "pike_fails").team.every((k) => k === "pike"));
 });
 
@@ -42,9 +42,28 @@ test("bad lessons: each error names its field", () => {
     [lesson([{ ...step, panel: "compare" }]), /a compare step says what both teams do/],
     [lesson([{ ...step, expect: { compare: ["success", "failure"] } }]), /only a compare step/],
     [{ lessons: [lesson([step]).lessons[0], lesson([step]).lessons[0]] }, /"l" is used twice/],
+    [lesson([{ ...step, panel: "transcript", state: "H" }]), /steps\[0\]\.state: only a model step names a state or a view/],
+    [lesson([{ ...step, state: "the human" }]), /steps\[0\]\.state: must be "truth" or an agent's name/],
+    [lesson([{ ...step, view: [] }]), /steps\[0\]\.view: must be a chain of 1 to 6 agent names/],
+    [lesson([{ ...step, view: ["R", 3] }]), /steps\[0\]\.view/],
   ];
   for (const [data, message] of bad) assert.throws(() => readLessons(data), message);
   assert.deepEqual(PANELS, ["model", "transcript", "why", "tree", "compare"]);
+});
+
+test("a model step may name whose state and which perspective it shows (the real situation, outside, by default)", () => {
+  const [plain, agent, chain, truth] = readLessons(
+    lesson([
+      { text: "x", position: 0, panel: "model" },
+      { text: "x", position: 0, panel: "model", state: "H" },
+      { text: "x", position: 0, panel: "model", state: "R", view: ["R", "H"] },
+      { text: "x", position: 0, panel: "model", state: "truth" },
+    ]),
+  )[0].steps;
+  assert.deepEqual([plain.state, plain.view], [null, null]);
+  assert.deepEqual([agent.state, agent.view], ["H", null]);
+  assert.deepEqual([chain.state, chain.view], ["R", ["R", "H"]]);
+  assert.deepEqual([truth.state, truth.view], [null, null]);
 });
 
 /** A run of two steps: Human brews the coffee, Robot picks up the mug; success. */

@@ -2,7 +2,9 @@
 // errors, and checking that a run still does what a lesson step says.
 // A lesson runs one case with one team, seed and budget; a step is a text,
 // the run position it is about (a step number, or "end"), the panel to
-// look at, and what the run must show there (`expect`). Pure: no DOM, no
+// look at (a model step may name whose state, `state`: "truth" or an
+// agent's name in formulas, and a perspective, `view`: a chain of agent
+// names), and what the run must show there (`expect`). Pure: no DOM, no
 // worker; unit-tested in tests/web/lessons.test.mjs.
 
 /** The panels a lesson step can point at (web/page/lessons.js shows each). */
@@ -69,7 +71,7 @@ function readExpect(e, where) {
 }
 
 function readStep(s, where, n) {
-  only(s, ["text", "position", "panel", "decision", "expect"], where);
+  only(s, ["text", "position", "panel", "decision", "state", "view", "expect"], where);
   const position = s.position;
   if (!(position === "end" || (Number.isInteger(position) && position >= 0 && position <= 1000))) fail(`${where}.position`, 'must be a step number (0 to 1000) or "end"');
   if (!PANELS.includes(s.panel)) fail(`${where}.panel`, `must be one of ${PANELS.join(", ")}`);
@@ -78,10 +80,15 @@ function readStep(s, where, n) {
     if (!Number.isInteger(s.decision) || s.decision < 0) fail(`${where}.decision`, "a tree step names its decision (a number from 0)");
     decision = s.decision;
   } else if (s.decision !== undefined) fail(`${where}.decision`, "only a tree step names a decision");
+  if ((s.state !== undefined || s.view !== undefined) && s.panel !== "model") fail(`${where}.${s.state !== undefined ? "state" : "view"}`, "only a model step names a state or a view");
+  const name = /^[A-Za-z_][A-Za-z0-9_]{0,39}$/;
+  if (s.state !== undefined && !(typeof s.state === "string" && name.test(s.state))) fail(`${where}.state`, 'must be "truth" or an agent\'s name in formulas');
+  if (s.view !== undefined && !(Array.isArray(s.view) && s.view.length >= 1 && s.view.length <= 6 && s.view.every((a) => typeof a === "string" && name.test(a)))) fail(`${where}.view`, "must be a chain of 1 to 6 agent names in formulas");
   const expect = s.expect === undefined ? {} : readExpect(s.expect, `${where}.expect`);
   if (expect.compare && s.panel !== "compare") fail(`${where}.expect.compare`, "only a compare step expects a comparison");
   if (s.panel === "compare" && !expect.compare) fail(`${where}.expect`, "a compare step says what both teams do (expect.compare)");
-  return { index: n, text: text(s.text, `${where}.text`), position, panel: s.panel, decision, expect };
+  const model = s.panel === "model" ? { state: s.state === undefined || s.state === "truth" ? null : s.state, view: s.view ? [...s.view] : null } : { state: null, view: null };
+  return { index: n, text: text(s.text, `${where}.text`), position, panel: s.panel, decision, ...model, expect };
 }
 
 /** The lessons of a lessons file (its parsed JSON), checked; an error names the bad field. */

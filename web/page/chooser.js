@@ -1,6 +1,9 @@
-// The case chooser: the registry's families and cases (each with its
-// description and expected behaviour), the random task generator's form
-// (family "random"), and the model files of domains/models/.
+// The case chooser: a pointer to the lessons for a first visit, the
+// registry's families and cases (each with its description and expected
+// behaviour), a family's cases under the subheadings the registry gives
+// them (`group` in domains/index.json, passed on by the core's case index),
+// the random task generator's form (family "random"), and the model files
+// of domains/models/.
 
 import { $, h } from "../lib/dom.js";
 import { defaultSettings } from "../lib/store.js";
@@ -59,13 +62,27 @@ export function renderChooser() {
       h("h3", {}, f.name),
       h("p", { class: "family-description" }, f.description),
       random,
-      cases.length
-        ? h("ul", { class: "case-list" }, cases.map((c) => h("li", {}, caseCard(c, shared))))
-        : random
-          ? null
-          : h("p", { class: "hint" }, "No cases in this family yet."),
+      ...(cases.length
+        ? groupsOf(cases).map(({ name, cases: list }) =>
+            h(
+              "div",
+              { class: "case-group", dataset: { group: name || "" } },
+              name ? h("h4", { class: "case-group-title" }, name) : null,
+              h("ul", { class: "case-list" }, list.map((c) => h("li", {}, caseCard(c, shared)))),
+            ),
+          )
+        : [random ? null : h("p", { class: "hint" }, "No cases in this family yet.")]),
     );
   });
+  sections.unshift(
+    h(
+      "p",
+      { class: "new-here", id: "new-here" },
+      "New here? ",
+      h("button", { type: "button", class: "primary", id: "new-here-lessons", onclick: () => $("lessons-open").click() }, "Start with the lessons"),
+      " — each walks through one case, one step at a time.",
+    ),
+  );
   if (app.models.length) {
     sections.push(
       h(
@@ -93,6 +110,21 @@ export function renderChooser() {
     );
   }
   $("families").replaceChildren(...sections);
+}
+
+/**
+ * A family's cases by the registry's groups (`group`), in the order of each
+ * group's first case; cases without a group form a group without a name.
+ */
+export function groupsOf(cases) {
+  const out = [];
+  for (const c of cases) {
+    const name = c.group || null;
+    let g = out.find((x) => x.name === name);
+    if (!g) out.push((g = { name, cases: [] }));
+    g.cases.push(c);
+  }
+  return out;
 }
 
 /** The random task generator's parameters, as a form. */

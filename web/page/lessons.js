@@ -9,10 +9,10 @@
 import { $, h } from "../lib/dom.js";
 import { readLessons, checkStep } from "../lib/lessons.js";
 import { settingsFrom } from "../lib/store.js";
-import { store, fetchText } from "./app.js";
+import { store, views, fetchText } from "./app.js";
 import { showError } from "./errors.js";
 import { chooseCase } from "./open.js";
-import { advance, goTo, openTree, isPersonTurn } from "./run.js";
+import { advance, goTo, openTree, isPersonTurn, setTarget } from "./run.js";
 import { setTab } from "./tabs.js";
 import { compareTeams } from "./compare.js";
 import { allOf } from "./settings.js";
@@ -130,6 +130,19 @@ async function openLessonRun(lesson) {
   if (!(await chooseCase(lesson.caseId, { team: lesson.team, iterations: lesson.iterations, seed: lesson.seed, maxSteps: d.max_steps }))) throw new Error(`cannot open ${lesson.caseId}`);
 }
 
+/**
+ * A model step's state: the real situation (no `state`), or an agent's own
+ * (its view of its beliefs), seen along `view` when the step names one.
+ */
+async function showModelState(step) {
+  const target = step.state ? { of: "agent", agent: step.state } : { of: "truth" };
+  const shown = app.target;
+  if (shown.of !== target.of || shown.agent !== target.agent) await setTarget(target);
+  const chain = step.view || (step.state ? [step.state] : []);
+  const now = views.model.perspective;
+  if (chain.length !== now.length || chain.some((a, i) => a !== now[i])) await views.model.setPerspective(chain);
+}
+
 /** Compute the run until it has `need` steps (or ends, or a person must act). */
 async function computeTo(need) {
   while (app.run && !app.run.done && !isPersonTurn(app.run) && app.run.steps < need) {
@@ -182,6 +195,7 @@ export async function showStep(k) {
     const part = PANEL_PARTS[step.panel];
     if (step.panel === "tree") await openTree(step.decision, {});
     else setTab(part.tab);
+    if (step.panel === "model") await showModelState(step);
     if (step.panel === "compare") {
       // A compare step is about the EPike team against the Pike team (the selects' defaults).
       const n = lesson.team.length;

@@ -83,7 +83,8 @@ fn view_of(id: &str, request: StateRequest) -> epike::view::ModelView {
 fn worlds_where_an_unseen_execution_did_not_happen_are_marked_and_drawn_dashed() {
     // After the robot picks up the glass unseen, the human's model has the
     // world where it did and the one the human believes: nothing happened.
-    let v = view_of("breakfast/unseen_mug", StateRequest::Agent { step: Some(1), agent: "H".into(), without_truth: false });
+    let v =
+        view_of("breakfast/unseen_mug", StateRequest::Agent { step: Some(1), agent: "H".into(), without_truth: false });
     let skip: Vec<&epike::view::WorldNode> = v.graph.worlds.iter().filter(|w| w.name.ends_with(".skip")).collect();
     assert!(!skip.is_empty(), "{:?}", v.graph.worlds.iter().map(|w| &w.name).collect::<Vec<_>>());
     for w in &v.graph.worlds {
@@ -125,7 +126,10 @@ fn a_model_files_picture_folds_the_constraints_every_world_shares() {
     let v = model_view(&mut m, vec![], None, None).unwrap();
     assert!(!v.common.is_empty(), "C1 is in every world");
     let boxes = |dot: &str| -> Vec<String> {
-        dot.lines().filter(|l| l.trim_start().starts_with('w') && l.contains(" [label=") && !l.contains("->")).map(String::from).collect()
+        dot.lines()
+            .filter(|l| l.trim_start().starts_with('w') && l.contains(" [label=") && !l.contains("->"))
+            .map(String::from)
+            .collect()
     };
     assert!(v.picture_dot.contains("common [label=\"In every world\\n"), "{}", v.picture_dot);
     for b in boxes(&v.picture_dot) {

@@ -118,7 +118,13 @@ mod native {
         // An agent's state shares the truth's worlds here: it names the true
         // world, unless asked without it (a person playing without seeing the truth).
         for (without_truth, named) in [(false, true), (true, false)] {
-            let spec = StateSpec { of: "agent".into(), agent: Some("H".into()), step: Some(0), without_truth, ..StateSpec::default() };
+            let spec = StateSpec {
+                of: "agent".into(),
+                agent: Some("H".into()),
+                step: Some(0),
+                without_truth,
+                ..StateSpec::default()
+            };
             let (mut model, data) = run.state(&spec).unwrap();
             let data = serde_json::to_value(Reply::of(&Ok::<_, epike::agents::ErrorData>(data))).unwrap();
             assert_eq!(data["view"]["true_world"].is_number(), named, "without_truth {without_truth}");

@@ -315,7 +315,10 @@ impl ModelGraph {
                 label.push_str(&format!("+ {unlisted} more constraint{}\\l", if unlisted == 1 { "" } else { "s" }));
             }
             if shared > 0 {
-                label.push_str(&format!("+ {shared} constraint{} of every world\\l", if shared == 1 { "" } else { "s" }));
+                label.push_str(&format!(
+                    "+ {shared} constraint{} of every world\\l",
+                    if shared == 1 { "" } else { "s" }
+                ));
             }
             if hidden > 0 {
                 label.push_str(&format!("+ {hidden} encoding constraint{}\\l", if hidden == 1 { "" } else { "s" }));

@@ -1,6 +1,8 @@
 //! Pictures of states as plain data, built and tested natively: the model
-//! graph of the paper's Figure 1 legend ("Background"), its Graphviz DOT, and
-//! a text rendering for terminals, and perspectives ("Robot thinks Human thinks").
+//! graph of the paper's Figure 1 legend ("Background"), its Graphviz DOT,
+//! a text rendering for terminals, perspectives ("Robot thinks Human thinks"),
+//! and what a world's name says about the updates that made it (the "nothing
+//! happened" worlds of `docs/algorithm.md`, "Partially observable execution").
 
 mod dot;
 mod model_graph;
@@ -11,7 +13,8 @@ mod world_name;
 
 pub use dot::{agent_colour, escape as dot_escape, html_text, wrap, DotOptions};
 pub use model_graph::{
-    kind_name, nothing_happened_line, EdgeKind, NOTHING_HAPPENED_LEGEND, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode,
+    kind_name, nothing_happened_line, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode,
+    NOTHING_HAPPENED_LEGEND,
 };
 pub use model_text::{model_text, worlds_text};
 pub use model_view::{

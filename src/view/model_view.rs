@@ -203,8 +203,7 @@ fn name_worlds(graph: &mut ModelGraph, language: &Language, words: Option<&State
             &plain
         }
     };
-    let labels: Vec<String> =
-        graph.worlds.iter().map(|w| words.world_label(language, &w.name, &w.executed)).collect();
+    let labels: Vec<String> = graph.worlds.iter().map(|w| words.world_label(language, &w.name, &w.executed)).collect();
     for w in graph.worlds.iter_mut().filter(|w| w.nothing_happened.is_some()) {
         w.nothing_happened = Some(words.nothing_happened(language, &w.not_happened));
     }

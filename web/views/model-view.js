@@ -112,7 +112,9 @@ export class ModelView {
       }
     }
     if (!t.live()) return false;
-    if (hideTruth) view = withoutTruth(view);
+    // A state asked for without the truth (the core's StateSpec.without_truth) names no true world;
+    // one asked for with it is stripped here (web/page/run.js does not ask so yet).
+    if (hideTruth && view.true_world !== null && view.true_world !== undefined) view = withoutTruth(view);
     // The picture is laid out first; then the page is drawn in one go (one
     // style, layout and paint for the whole step, not one per reply).
     const picture = await this.#layOut(view, t);
@@ -279,7 +281,7 @@ export class ModelView {
         h("li", {}, h("span", { class: "box bold" }), h("span", {}, "a designated world of this view"), h("span", { class: "box differs" }), h("span", {}, "* a constraint that is not in every world")),
         trueWorld ? h("li", {}, "The true world (what is really the case) is named in its box.") : null,
         nothing
-          ? h("li", { class: "legend-nothing-happened" }, h("span", { class: "box nothing-happened" }), " a world where an action some agent did not see did not take place: what those who did not see it believe (nothing happened)")
+          ? h("li", { class: "legend-nothing-happened" }, h("span", { class: "box nothing-happened" }), h("span", {}, "a world where a step some agent did not see did not happen: what that agent believes"))
           : null,
         h("li", {}, h("span", { class: "box match" }), " the formula holds there ", h("span", { class: "box no-match" }), " it does not ", h("span", { class: "box ruled-out" }), " ruled out in this view"),
       ),

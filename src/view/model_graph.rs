@@ -38,7 +38,7 @@ pub struct WorldNode {
     pub index: usize,
     /// The world's name (as updates build it: `w1.exec.before_e_mug`).
     pub name: String,
-    /// The world's name for people ("w1, before ‘pick up the mug’"); the name itself unless a view sets it.
+    /// The world's name for people ("w1, if nothing happened"); the name itself unless a view sets it.
     pub label: String,
     /// Is it designated (drawn bold)?
     pub designated: bool,

@@ -54,7 +54,13 @@ test("the chooser lists each family's cases under the registry's subheadings, an
   }
   const breakfast = await page.$$eval("#families .family[data-family='breakfast'] .case-group-title", (ts) => ts.map((t) => t.textContent));
   assert.deepEqual(breakfast, ["The paper's cases", "Variations", "Unobserved actions (beyond the paper)"]);
-  // The pointer is the chooser's first line, and opens the lessons.
+  // The pointer is the chooser's first line, and opens the lessons; it is not
+  // shown beside the first visit's welcome note, which offers the lessons itself.
+  if (await page.isVisible("#welcome")) {
+    assert.equal(await page.isVisible("#new-here"), false, "said once");
+    await page.click("#welcome-dismiss");
+  }
+  assert.equal(await page.isVisible("#new-here"), true);
   const first = await page.$eval("#families", (f) => f.firstElementChild.id);
   assert.equal(first, "new-here");
   assert.match(await page.textContent("#new-here"), /^New here\? Start with the lessons/);

@@ -59,6 +59,17 @@ fn the_registry_groups_each_familys_cases_under_subheadings() {
     let plain = CaseIndex::parse(text, "i.json").unwrap();
     assert_eq!(plain.cases[0].group, None);
     assert!(serde_json::to_value(&plain).unwrap()["cases"][0].get("group").is_none());
+    // A family's cases of one group are listed together (the chooser keeps the registry's order).
+    let split = r#"{"families": [{"id": "f", "name": "F", "description": "d"}, {"id": "g", "name": "G", "description": "d"}],
+                    "cases": [{"id": "f/a", "family": "f", "file": "f/a.json", "group": "One"},
+                              {"id": "g/x", "family": "g", "file": "g/x.json", "group": "Two"},
+                              {"id": "f/b", "family": "f", "file": "f/b.json", "group": "One"},
+                              {"id": "f/c", "family": "f", "file": "f/c.json"},
+                              {"id": "f/d", "family": "f", "file": "f/d.json", "group": "One"}]}"#;
+    let e = CaseIndex::parse(split, "i.json").unwrap_err();
+    assert!(e.to_string().contains("cases[4].group") && e.to_string().contains("not listed together"), "{e}");
+    let together = split.replace(r#", "group": "One"}]}"#, r#"}]}"#);
+    assert!(CaseIndex::parse(&together, "i.json").is_ok(), "another family between a group's cases is fine");
     // A group is a short subheading.
     for bad in ["\"\"", "\" x\"", &format!("\"{}\"", "x".repeat(61))] {
         let text = text.replace(r#""file": "f/a.json""#, &format!(r#""file": "f/a.json", "group": {bad}"#));

@@ -103,10 +103,12 @@ fn worlds_where_an_unseen_execution_did_not_happen_are_marked_and_drawn_dashed()
     }
     assert_eq!(v.dot.matches("STYLE=\"dashed\"").count(), skip.len(), "only those worlds are dashed");
     assert!(v.graph.legend.iter().any(|l| l == epike::view::NOTHING_HAPPENED_LEGEND));
+    assert_eq!(v.nothing_happened_legend, Some(epike::view::NOTHING_HAPPENED_LEGEND), "the page's legend line");
     // A case in which everybody sees everything has no such world, and no legend line for one.
     let public = last_truth("breakfast/case1");
     assert!(public.graph.worlds.iter().all(|w| w.nothing_happened.is_none()));
     assert!(!public.dot.contains("dashed") && !public.graph.legend.iter().any(|l| l.contains("dashed")));
+    assert_eq!(public.nothing_happened_legend, None);
 }
 
 #[test]

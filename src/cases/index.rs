@@ -29,8 +29,8 @@ pub struct CaseEntry {
     /// The file, relative to the registry.
     pub file: String,
     /// The subheading the chooser lists it under within its family ("The
-    /// paper's cases"); a family's groups come in the order of their first
-    /// case. Absent: listed without one.
+    /// paper's cases"); a family's cases of one group are listed one after
+    /// the other. Absent: listed without one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub group: Option<String>,
 }
@@ -65,6 +65,23 @@ impl CaseIndex {
                     Error::invalid(format!("{at}.id"), format!("case {} is listed twice", c.id)),
                     file,
                 ));
+            }
+            // A family's cases of one group are listed together: the chooser shows them in the registry's order.
+            let earlier = index.cases[..i].iter().filter(|d| d.family == c.family);
+            if let Some(last) = earlier.clone().last() {
+                if last.group != c.group && earlier.clone().any(|d| d.group == c.group) {
+                    return Err(at_file(
+                        Error::invalid(
+                            format!("{at}.group"),
+                            format!(
+                                "the cases of group {:?} in family {} are not listed together (list a group's cases one after the other)",
+                                c.group.as_deref().unwrap_or("(none)"),
+                                c.family
+                            ),
+                        ),
+                        file,
+                    ));
+                }
             }
             if let Some(g) = &c.group {
                 let n = g.trim().chars().count();

@@ -61,7 +61,8 @@ pub struct WorldNode {
 }
 
 /// The legend's line for dashed boxes (only when such a world is drawn).
-pub const NOTHING_HAPPENED_LEGEND: &str = "A dashed box is a world where an execution some agent did not see did not take place: what those who did not see it believe (nothing happened).";
+pub const NOTHING_HAPPENED_LEGEND: &str =
+    "A dashed box is a world where a step some agent did not see did not happen: what that agent believes.";
 
 /// The line for a world where unseen executions did not take place, given
 /// the time points' phrases (`[]`: the model does not tell which).

@@ -6,7 +6,7 @@
 //! bindings only pass these values on.
 
 use super::dot::{agent_colour, DotOptions};
-use super::model_graph::ModelGraph;
+use super::model_graph::{ModelGraph, NOTHING_HAPPENED_LEGEND};
 use super::perspective::Perspective;
 use super::MAX_DRAWN_WORLDS;
 use crate::agents::{world_words, StateWords};
@@ -51,6 +51,9 @@ pub struct ModelView {
     pub picture_dot_unfolded: String,
     /// Why there is no picture, when there is none.
     pub no_picture: Option<String>,
+    /// The legend's line for the dashed "nothing happened" worlds
+    /// ([`NOTHING_HAPPENED_LEGEND`]), when the view has one; else `None`.
+    pub nothing_happened_legend: Option<&'static str>,
 }
 
 /// An agent of a model, for the page.
@@ -176,6 +179,7 @@ pub fn model_view(
         };
         (graph.to_dot_with(&options), folded, unfolded)
     };
+    let graph_has_nothing_happened = graph.worlds.iter().any(|w| w.nothing_happened.is_some());
     Ok(ModelView {
         perspective: chain,
         designated: state.designated().to_vec(),
@@ -188,6 +192,7 @@ pub fn model_view(
         picture_dot,
         picture_dot_unfolded,
         no_picture,
+        nothing_happened_legend: graph_has_nothing_happened.then_some(NOTHING_HAPPENED_LEGEND),
     })
 }
 

@@ -127,6 +127,9 @@ test("after the robot's unseen fetch, the human's 'nothing happened' world is da
     if (w.line) assert.match(dashed[w.index].text, /as if ‘pick up the glass’ had not/);
   }
   assert.equal(await page.locator(".legend-nothing-happened").count(), 1, "the legend explains dashed boxes when one is drawn");
+  const said = await page.evaluate(() => window.epikePage.modelView.view.nothing_happened_legend);
+  assert.ok(said, "the core's legend line");
+  assert.equal((await page.textContent(".legend-nothing-happened")).trim(), said, "the page says the core's line");
   await screenshot(page, "unseen-nothing-happened");
   assert.deepEqual(problems.splice(0), []);
 });

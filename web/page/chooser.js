@@ -113,8 +113,9 @@ export function renderChooser() {
 }
 
 /**
- * A family's cases by the registry's groups (`group`), in the order of each
- * group's first case; cases without a group form a group without a name.
+ * A family's cases by the registry's groups (`group`; the core checks that
+ * a group's cases are listed together, so the registry's order is kept);
+ * cases without a group form a group without a name.
  */
 export function groupsOf(cases) {
   const out = [];

@@ -255,7 +255,8 @@ export class ModelView {
   #renderLegend() {
     // The same agents and the same kind of view: the legend drawn is still right.
     const trueWorld = this.view.true_world !== null && this.view.true_world !== undefined;
-    const nothing = this.view.graph.worlds.some((w) => w.nothing_happened);
+    // The core's line, present when a "nothing happened" world is shown.
+    const nothing = this.view.nothing_happened_legend || null;
     const key = JSON.stringify([this.agents, trueWorld, nothing]);
     if (key === this.legendKey && this.part("legend").childElementCount) return;
     this.legendKey = key;
@@ -281,7 +282,7 @@ export class ModelView {
         h("li", {}, h("span", { class: "box bold" }), h("span", {}, "a designated world of this view"), h("span", { class: "box differs" }), h("span", {}, "* a constraint that is not in every world")),
         trueWorld ? h("li", {}, "The true world (what is really the case) is named in its box.") : null,
         nothing
-          ? h("li", { class: "legend-nothing-happened" }, h("span", { class: "box nothing-happened" }), h("span", {}, "a world where a step some agent did not see did not happen: what that agent believes"))
+          ? h("li", { class: "legend-nothing-happened" }, h("span", { class: "box nothing-happened" }), h("span", {}, nothing))
           : null,
         h("li", {}, h("span", { class: "box match" }), " the formula holds there ", h("span", { class: "box no-match" }), " it does not ", h("span", { class: "box ruled-out" }), " ruled out in this view"),
       ),

@@ -68,7 +68,7 @@ impl CaseIndex {
             }
             // A family's cases of one group are listed together: the chooser shows them in the registry's order.
             let earlier = index.cases[..i].iter().filter(|d| d.family == c.family);
-            if let Some(last) = earlier.clone().last() {
+            if let Some(last) = earlier.clone().next_back() {
                 if last.group != c.group && earlier.clone().any(|d| d.group == c.group) {
                     return Err(at_file(
                         Error::invalid(

@@ -28,7 +28,15 @@ pub struct CaseEntry {
     pub family: String,
     /// The file, relative to the registry.
     pub file: String,
+    /// The subheading the chooser lists it under within its family ("The
+    /// paper's cases"); a family's cases of one group are listed one after
+    /// the other. Absent: listed without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group: Option<String>,
 }
+
+/// Longest group name of a case entry, in characters (a subheading, not a description).
+pub const MAX_GROUP_CHARS: usize = 60;
 
 /// `domains/index.json`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -57,6 +65,35 @@ impl CaseIndex {
                     Error::invalid(format!("{at}.id"), format!("case {} is listed twice", c.id)),
                     file,
                 ));
+            }
+            // A family's cases of one group are listed together: the chooser shows them in the registry's order.
+            let earlier = index.cases[..i].iter().filter(|d| d.family == c.family);
+            if let Some(last) = earlier.clone().next_back() {
+                if last.group != c.group && earlier.clone().any(|d| d.group == c.group) {
+                    return Err(at_file(
+                        Error::invalid(
+                            format!("{at}.group"),
+                            format!(
+                                "the cases of group {:?} in family {} are not listed together (list a group's cases one after the other)",
+                                c.group.as_deref().unwrap_or("(none)"),
+                                c.family
+                            ),
+                        ),
+                        file,
+                    ));
+                }
+            }
+            if let Some(g) = &c.group {
+                let n = g.trim().chars().count();
+                if n == 0 || n > MAX_GROUP_CHARS || g.trim() != g {
+                    return Err(at_file(
+                        Error::invalid(
+                            format!("{at}.group"),
+                            format!("a group is a subheading of 1 to {MAX_GROUP_CHARS} characters, without spaces around it"),
+                        ),
+                        file,
+                    ));
+                }
             }
             if c.file.contains("..") || c.file.starts_with('/') {
                 return Err(at_file(

@@ -17,6 +17,8 @@ use super::model_graph::{EdgeKind, ModelGraph};
 use std::collections::HashSet;
 use std::fmt::Write;
 
+/// The colour of a "nothing happened" world's line (its box is dashed).
+const NOTHING_HAPPENED_COLOUR: &str = "#6a4c93";
 /// Most constraints listed in one world's box; the rest are counted.
 const MAX_BOX_LINES: usize = 12;
 /// Longest line (a constraint, a world name, a tooltip entry) in characters; longer ones are cut with `…`.
@@ -153,6 +155,13 @@ impl ModelGraph {
         if Some(w.index) == true_world {
             head.push_str("<BR/><FONT POINT-SIZE=\"10\" COLOR=\"#1e7b34\">the true world</FONT>");
         }
+        if let Some(line) = &w.nothing_happened {
+            write!(
+                head,
+                "<BR/><FONT POINT-SIZE=\"10\" COLOR=\"{NOTHING_HAPPENED_COLOUR}\"><I>{}</I></FONT>",
+                wrap(&cut(line), WORDS_WIDTH).iter().map(|l| html_text(l)).collect::<Vec<_>>().join("<BR/>")
+            )?;
+        }
         write!(rows, "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">{head}</TD></TR>")?;
         let (mut hidden, mut shown, mut shared) = (0, 0, 0);
         for (i, c) in w.constraints.iter().enumerate() {
@@ -196,9 +205,10 @@ impl ModelGraph {
             rows.push_str("<TR><TD ALIGN=\"LEFT\"><FONT COLOR=\"#a12a2a\">inconsistent: the plan has failed here</FONT></TD></TR>");
         }
         let border = if w.designated { 3 } else { 1 };
+        let style = if w.nothing_happened.is_some() { " STYLE=\"dashed\"" } else { "" };
         writeln!(
             out,
-            "  w{} [tooltip=\"{}\", label=<<TABLE BORDER=\"{border}\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
+            "  w{} [tooltip=\"{}\", label=<<TABLE BORDER=\"{border}\"{style} CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" BGCOLOR=\"white\">{rows}</TABLE>>];",
             w.index,
             escape(&cut(&w.name))
         )
@@ -231,18 +241,53 @@ impl ModelGraph {
         } else {
             writeln!(out, "  node [shape=box, fontname=\"Helvetica\"];")?;
             writeln!(out, "  edge [fontname=\"Helvetica\"];")?;
-            self.write_formula_worlds(out)?;
+            let fold = options.common.is_some_and(|c| !c.is_empty());
+            self.write_formula_worlds(fold, out)?;
+            if fold {
+                self.write_formula_common(out)?;
+            }
         }
         self.write_arrows(options, out)
     }
 
-    /// Every world's box listing its constraints as formulas.
-    fn write_formula_worlds(&self, out: &mut String) -> std::fmt::Result {
+    /// A constraint as a line of a formula picture: `* C1 = p=yes`.
+    fn formula_line(c: &super::model_graph::KbConstraint) -> String {
+        let mark = if c.differs { "* " } else { "" };
+        match &c.name {
+            Some(n) => format!("{mark}{n} = {}", c.text),
+            None => format!("{mark}{}", c.text),
+        }
+    }
+
+    /// The box "In every world" of a formula picture: the constraints every
+    /// world shares (plan-library ones aside, as in the boxes), as formulas.
+    fn write_formula_common(&self, out: &mut String) -> std::fmt::Result {
+        let Some(first) = self.worlds.first() else { return Ok(()) };
+        let shared: Vec<String> =
+            first.constraints.iter().filter(|c| !c.differs && c.kind != "encoding").map(Self::formula_line).collect();
+        let mut label = String::from("In every world\\n");
+        for line in shared.iter().take(MAX_BOX_LINES) {
+            label.push_str(&escape(&cut(line)));
+            label.push_str("\\l");
+        }
+        if shared.len() > MAX_BOX_LINES {
+            label.push_str(&format!("+ {} more\\l", shared.len() - MAX_BOX_LINES));
+        }
+        writeln!(out, "  common [label=\"{label}\", style=filled, fillcolor=\"#f6f6f6\"];")
+    }
+
+    /// Every world's box listing its constraints as formulas; `fold`: the
+    /// ones every world shares are counted, not listed (they are in "In every world").
+    fn write_formula_worlds(&self, fold: bool, out: &mut String) -> std::fmt::Result {
         for w in &self.worlds {
             let mut label = escape(&cut(&w.name));
             label.push_str("\\n");
+            if let Some(line) = &w.nothing_happened {
+                label.push_str(&escape(&cut(&format!("({line})"))));
+                label.push_str("\\l");
+            }
             let mut tooltip = Vec::new();
-            let (mut hidden, mut listed, mut unlisted) = (0, 0, 0);
+            let (mut hidden, mut listed, mut unlisted, mut shared) = (0, 0, 0, 0);
             if w.constraints.is_empty() {
                 label.push_str("{}\\l");
             }
@@ -251,17 +296,16 @@ impl ModelGraph {
                     hidden += 1;
                     continue;
                 }
+                if fold && !c.differs {
+                    shared += 1;
+                    continue;
+                }
                 if listed == MAX_BOX_LINES {
                     unlisted += 1;
                     continue;
                 }
                 listed += 1;
-                let mark = if c.differs { "* " } else { "" };
-                let line = match &c.name {
-                    Some(n) => format!("{mark}{n} = {}", c.text),
-                    None => format!("{mark}{}", c.text),
-                };
-                label.push_str(&escape(&cut(&line)));
+                label.push_str(&escape(&cut(&Self::formula_line(c))));
                 label.push_str("\\l");
                 if let (Some(n), Some(l)) = (&c.name, &c.label) {
                     tooltip.push(cut(&format!("{n}: {l}")));
@@ -269,6 +313,12 @@ impl ModelGraph {
             }
             if unlisted > 0 {
                 label.push_str(&format!("+ {unlisted} more constraint{}\\l", if unlisted == 1 { "" } else { "s" }));
+            }
+            if shared > 0 {
+                label.push_str(&format!(
+                    "+ {shared} constraint{} of every world\\l",
+                    if shared == 1 { "" } else { "s" }
+                ));
             }
             if hidden > 0 {
                 label.push_str(&format!("+ {hidden} encoding constraint{}\\l", if hidden == 1 { "" } else { "s" }));
@@ -280,8 +330,11 @@ impl ModelGraph {
             if !tooltip.is_empty() {
                 attrs.push_str(&format!(", tooltip=\"{}\"", escape(&tooltip.join("\n"))));
             }
-            if w.designated {
-                attrs.push_str(", style=bold, penwidth=2");
+            match (w.designated, w.nothing_happened.is_some()) {
+                (true, true) => attrs.push_str(", style=\"bold,dashed\", penwidth=2"),
+                (true, false) => attrs.push_str(", style=bold, penwidth=2"),
+                (false, true) => attrs.push_str(", style=dashed"),
+                (false, false) => {}
             }
             writeln!(out, "  w{} [{attrs}];", w.index)?;
         }

@@ -6,7 +6,7 @@
 //! bindings only pass these values on.
 
 use super::dot::{agent_colour, DotOptions};
-use super::model_graph::ModelGraph;
+use super::model_graph::{ModelGraph, NOTHING_HAPPENED_LEGEND};
 use super::perspective::Perspective;
 use super::MAX_DRAWN_WORLDS;
 use crate::agents::{world_words, StateWords};
@@ -51,6 +51,9 @@ pub struct ModelView {
     pub picture_dot_unfolded: String,
     /// Why there is no picture, when there is none.
     pub no_picture: Option<String>,
+    /// The legend's line for the dashed "nothing happened" worlds
+    /// ([`NOTHING_HAPPENED_LEGEND`]), when the view has one; else `None`.
+    pub nothing_happened_legend: Option<&'static str>,
 }
 
 /// An agent of a model, for the page.
@@ -169,12 +172,14 @@ pub fn model_view(
         let options = DotOptions { words: words.map(|_| said.as_slice()), true_world, legend: true, common: None };
         let page = DotOptions { legend: false, ..options };
         let unfolded = graph.to_dot_with(&page);
-        let folded = match words.is_some() && !common.is_empty() {
+        // Folded in both kinds of picture: a run's state's (in words) and a model file's (formulas).
+        let folded = match !common.is_empty() {
             true => graph.to_dot_with(&DotOptions { common: Some(&common), ..page }),
             false => unfolded.clone(),
         };
         (graph.to_dot_with(&options), folded, unfolded)
     };
+    let graph_has_nothing_happened = graph.worlds.iter().any(|w| w.nothing_happened.is_some());
     Ok(ModelView {
         perspective: chain,
         designated: state.designated().to_vec(),
@@ -187,11 +192,13 @@ pub fn model_view(
         picture_dot,
         picture_dot_unfolded,
         no_picture,
+        nothing_happened_legend: graph_has_nothing_happened.then_some(NOTHING_HAPPENED_LEGEND),
     })
 }
 
-/// Give each world its name for people ([`StateWords::world_label`]); when
-/// two worlds would read alike, both keep their own names.
+/// Give each world its name for people ([`StateWords::world_label`]; when
+/// two worlds would read alike, both keep their own names) and a "nothing
+/// happened" world its line in people's words.
 fn name_worlds(graph: &mut ModelGraph, language: &Language, words: Option<&StateWords>) {
     let plain;
     let words = match words {
@@ -201,7 +208,10 @@ fn name_worlds(graph: &mut ModelGraph, language: &Language, words: Option<&State
             &plain
         }
     };
-    let labels: Vec<String> = graph.worlds.iter().map(|w| words.world_label(language, &w.name)).collect();
+    let labels: Vec<String> = graph.worlds.iter().map(|w| words.world_label(language, &w.name, &w.executed)).collect();
+    for w in graph.worlds.iter_mut().filter(|w| w.nothing_happened.is_some()) {
+        w.nothing_happened = Some(words.nothing_happened(language, &w.not_happened));
+    }
     let mut seen = std::collections::HashMap::new();
     for l in &labels {
         *seen.entry(l.as_str()).or_insert(0) += 1;

@@ -72,6 +72,10 @@ async function leaks(who) {
     const target = app.target;
     if (target.of !== "agent" || target.agent !== name) found.push(`the model shows ${JSON.stringify(target)}`);
     if (window.epikePage.modelView.view && window.epikePage.modelView.view.true_world !== null) found.push("the model view knows the true world");
+    // The core's reply itself (asked for without the truth), not only what the page drew.
+    const reply = window.epikePage.modelView.current && window.epikePage.modelView.current.data.view;
+    if (reply && reply.true_world !== null) found.push("the core's reply names the true world");
+    if (reply && [reply.dot, reply.picture_dot, reply.picture_dot_unfolded].some((d) => typeof d === "string" && /the true world/.test(d))) found.push("the core's pictures name the true world");
     return found;
   }, who);
 }

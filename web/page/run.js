@@ -195,7 +195,11 @@ export async function showTarget({ perspective = null, beforeDraw = null }) {
     if (app.target.of !== "agent" || app.target.agent !== who.name) store.update({ target: { of: "agent", agent: who.name } });
   }
   const target = app.target;
-  const spec = target.of === "node" ? { of: "node", decision: target.decision, node: target.node } : { of: target.of, agent: target.agent, step: app.position };
+  // Hidden: the core leaves the true world out of the reply and of every later view of it.
+  const spec =
+    target.of === "node"
+      ? { of: "node", decision: target.decision, node: target.node }
+      : { of: target.of, agent: target.agent, step: app.position, ...(hidden ? { without_truth: true } : {}) };
   // Stale also when another state was asked for meanwhile; a late model is dropped.
   const t = session.ticket(() => app.target === target);
   let data;
@@ -239,7 +243,7 @@ export async function showTarget({ perspective = null, beforeDraw = null }) {
     };
   }
   const chain = hidden ? data.suggested_perspective : perspective || (target.of === "agent" ? data.suggested_perspective : []);
-  await views.model.show(data, source, { perspective: chain, beforeDraw, hideTruth: hidden });
+  await views.model.show(data, source, { perspective: chain, beforeDraw });
   store.update({ perspective: views.model.perspective });
   document.body.dataset.target = target.of === "node" ? `node:${target.decision}:${target.node}` : target.of === "agent" ? `agent:${target.agent}` : "truth";
 }

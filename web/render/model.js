@@ -103,19 +103,6 @@ export function fitLabels(svg) {
   return squeeze.length;
 }
 
-/** How the core's DOT names the true world in its box (src/view/dot.rs, a words picture). */
-export const TRUE_WORLD_MARK = '<BR/><FONT POINT-SIZE="10" COLOR="#1e7b34">the true world</FONT>';
-
-/**
- * A model view (the core's `model_view` reply) that does not tell which
- * world is the true one: no `true_world`, and its pictures' DOT without the
- * mark (for a person playing without seeing the truth).
- */
-export function withoutTruth(view) {
-  const strip = (dot) => (typeof dot === "string" ? dot.split(TRUE_WORLD_MARK).join("") : dot);
-  return { ...view, true_world: null, dot: strip(view.dot), picture_dot: strip(view.picture_dot), picture_dot_unfolded: strip(view.picture_dot_unfolded) };
-}
-
 /** A small inline SVG arrow for the legend: `double` for a double-headed one. */
 export function legendArrow(colour, double) {
   const svg = document.createElementNS(SVG_NS, "svg");

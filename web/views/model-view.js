@@ -10,7 +10,7 @@
 
 import { Session } from "../lib/session.js";
 import { parts, h, fill, download, safeName, thinks } from "../lib/dom.js";
-import { svgFromText, decorate, fitLabels, legendArrow, withoutTruth } from "../render/model.js";
+import { svgFromText, decorate, fitLabels, legendArrow } from "../render/model.js";
 import { timing } from "../lib/step-timing.js";
 
 /** Longest perspective chain offered ("R thinks H thinks R thinks …"). */
@@ -92,10 +92,11 @@ export class ModelView {
    * Show an opened model (the reply of load_model or run_state; this view
    * now owns its handle). `source`: {title, description, baseLabels (the
    * chain the state is already in, for people), name (for files)};
-   * `beforeDraw()` runs just before the view is drawn (in the same task);
-   * `hideTruth`: the true world is not marked (render/model.js withoutTruth).
+   * `beforeDraw()` runs just before the view is drawn (in the same task).
+   * A state asked for without the truth (the core's `without_truth`) names
+   * no true world, here and in every view of it the core gives later.
    */
-  async show(data, source, { perspective = [], keepFormula = true, beforeDraw = null, hideTruth = false } = {}) {
+  async show(data, source, { perspective = [], keepFormula = true, beforeDraw = null } = {}) {
     const t = this.session.begin();
     const previous = this.current;
     this.current = { handle: data.handle, data, source };
@@ -112,9 +113,6 @@ export class ModelView {
       }
     }
     if (!t.live()) return false;
-    // A state asked for without the truth (the core's StateSpec.without_truth) names no true world;
-    // one asked for with it is stripped here (web/page/run.js does not ask so yet).
-    if (hideTruth && view.true_world !== null && view.true_world !== undefined) view = withoutTruth(view);
     // The picture is laid out first; then the page is drawn in one go (one
     // style, layout and paint for the whole step, not one per reply).
     const picture = await this.#layOut(view, t);
@@ -462,9 +460,18 @@ export class ModelView {
     return { width: Number(svg.dataset.naturalWidth), height: Number(svg.dataset.naturalHeight) };
   }
 
-  /** The room the picture may fill: as wide as the frame, as tall as 70% of the window at most. */
+  /**
+   * The room the picture may fill: as wide as the frame, as tall as 70% of
+   * the window at most; and whether the frame is scrolled (read here, with
+   * the other measures, so that sizing the picture needs no second layout).
+   */
   #fitRoom() {
-    return { width: this.part("picture").clientWidth - 16, height: Math.max(120, Math.round(window.innerHeight * 0.7) - 16) };
+    const frame = this.part("picture");
+    return {
+      width: frame.clientWidth - 16,
+      height: Math.max(120, Math.round(window.innerHeight * 0.7) - 16),
+      scrolled: frame.scrollLeft !== 0 || frame.scrollTop !== 0,
+    };
   }
 
   /** Size the picture: the zoom chosen, or (none) the whole picture in `room` (#fitRoom, measured now if not given). */
@@ -479,7 +486,9 @@ export class ModelView {
     }
     svg.style.width = `${(width * scale).toFixed(1)}px`;
     svg.style.height = `${(height * scale).toFixed(1)}px`;
-    this.part("picture").scrollTo(0, 0);
+    // Back to the top left; a frame measured as not scrolled is left alone
+    // (scrolling it would lay the page out a second time in this step).
+    if (!room || room.scrolled) this.part("picture").scrollTo(0, 0);
     this.part("zoom-level").textContent = `${Math.round(scale * 100)}%${this.zoom === null ? " (fit)" : ""}`;
     this.scale = scale;
   }

@@ -3,36 +3,23 @@
 // by the core's case index), in the registry's order of each group's first
 // case; and a first visit's pointer to the lessons, at the top.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { ROOT, screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip, problems } = t;
 let page;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
-});
-
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
+  page = await t.ready;
 });
 
 test("the chooser lists each family's cases under the registry's subheadings, and points a newcomer to the lessons", { skip, timeout: 120000 }, async () => {
   const index = JSON.parse(await readFile(join(ROOT, "domains/index.json"), "utf8"));
-  await page.goto(server.url);
+  await page.goto(t.server.url);
   await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
   await page.waitForSelector("#families .case-choice");
   for (const f of index.families) {

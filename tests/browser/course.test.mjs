@@ -6,45 +6,28 @@
 // lesson's own check — a lesson's link and its embed, and the glossary's
 // tooltips and panel. Screenshots: target/screenshots/course-*.png.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { ROOT, missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { ROOT, screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 import { readLessons } from "../../web/lib/lessons.js";
 import { TERMS } from "../../web/lib/glossary.js";
 import { TOUR } from "../../web/lib/tour-steps.js";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip } = t;
 let page;
-let newPage;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
+  page = await t.ready;
 });
 
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-const takeProblems = () => problems.splice(0);
+const { takeProblems, idle: settled } = t;
 
 async function openPage(query = "") {
-  await page.goto(server.url + query);
+  await page.goto(t.server.url + query);
   await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-}
-
-async function settled() {
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
 }
 
 /** Wait until the lesson's step `k` is shown and checked; returns its check ("ok" or "stale"). */

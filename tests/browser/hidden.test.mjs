@@ -8,36 +8,20 @@
 // Screenshots: target/screenshots/hidden-mode-turn.png (the person's first
 // turn) and hidden-mode.png (the end).
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
-import { missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip, problems } = t;
 let page;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
+  page = await t.ready;
 });
 
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-async function settled() {
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
-  await page.waitForSelector("#picture svg", { timeout: 30000 });
-}
+const { settled } = t;
 
 /** What of the truth the page shows now (each entry a leak), given the character's name and label. */
 async function leaks(who) {
@@ -81,7 +65,7 @@ async function leaks(who) {
 }
 
 test("a person plays Case 1 without seeing the truth, and downloads the session", { skip, timeout: 300000 }, async () => {
-  await page.goto(`${server.url}?case=breakfast/case1&team=epike,me&it=1000&seed=0&step=0&hidden=1`);
+  await page.goto(`${t.server.url}?case=breakfast/case1&team=epike,me&it=1000&seed=0&step=0&hidden=1`);
   await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
   await settled();
   assert.equal(await page.getAttribute("body", "data-hidden"), "true", "the link turns the mode on");

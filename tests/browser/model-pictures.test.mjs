@@ -3,39 +3,26 @@
 // box, as a run's pictures do (src/view/dot.rs): a world's box does not
 // repeat them; the toggle lists them in every box again.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip, problems } = t;
 let page;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
+  page = await t.ready;
 });
 
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-const idle = () => page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
+const { idle } = t;
 
 /** The picture's boxes: {id (the Graphviz node's title), text}. */
 const boxes = () =>
   page.$$eval("#picture svg g.node", (gs) => gs.map((g) => ({ id: g.querySelector("title")?.textContent.trim() ?? "", text: g.textContent })));
 
 test("a model file's picture lists the shared constraints once, in an 'In every world' box", { skip, timeout: 120000 }, async () => {
-  await page.goto(server.url + "?model=breakfast_case2.json");
+  await page.goto(t.server.url + "?model=breakfast_case2.json");
   await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
   await page.waitForSelector("#picture svg", { timeout: 60000 });
   await idle();

@@ -7,42 +7,20 @@
 // success; and EPike vs Pike names a seed where the two teams differ.
 // Screenshots: target/screenshots/phone-*.png.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip } = t;
 let page;
-let newPage;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
+  page = await t.ready;
 });
 
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-const takeProblems = () => problems.splice(0);
-
-async function openPage(query = "") {
-  await page.goto(server.url + query);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  await settled();
-}
-
-async function settled() {
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
-}
+const { takeProblems, idle: settled } = t;
+const openPage = (query = "") => t.open(query);
 
 const CASE1 = "?case=breakfast/case1&team=epike,epike&it=1000&seed=0&step=0";
 

@@ -5,36 +5,19 @@
 // the one who did not see it believes: nothing happened) are drawn dashed in
 // the picture and marked on the cards.
 
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { missingBuild, screenshot } from "./harness.mjs";
-import { openTestPage } from "./hooks.mjs";
+import { screenshot } from "./harness.mjs";
+import { testPage } from "./hooks.mjs";
 
-const missing = missingBuild();
-const skip = missing.length ? `not built (${missing.join(", ")}): run ./build.sh web` : false;
-
-let server;
-let browser;
+const t = testPage();
+const { skip, problems } = t;
 let page;
-const problems = [];
-
 before(async () => {
-  if (skip) return;
-  let newPage;
-  ({ server, browser, newPage } = await openTestPage(problems));
-  page = await newPage();
+  page = await t.ready;
 });
 
-after(async () => {
-  if (browser) await browser.stop();
-  if (server) await server.stop();
-});
-
-async function open(query) {
-  await page.goto(server.url + query);
-  await page.waitForSelector("body[data-ready='true']", { timeout: 60000 });
-  await page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
-}
+const { open, idle } = t;
 
 /** The transcript's step lines: {unseen, words, seenBy}. */
 const lines = () =>
@@ -85,8 +68,6 @@ test("in hidden mode the human is not shown the robot's unseen fetch, only what 
   await screenshot(page, "unseen-hidden-turn");
   assert.deepEqual(problems.splice(0), []);
 });
-
-const idle = () => page.waitForFunction(() => window.epikePage && !window.epikePage.core.busy && !window.epikePage.layout.busy, null, { timeout: 60000 });
 
 test("after the robot's unseen fetch, the human's 'nothing happened' world is dashed in the picture and marked on its card", { skip, timeout: 180000 }, async () => {
   await open("?case=breakfast/unseen_mug&team=epike,epike&seed=0");

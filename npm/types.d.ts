@@ -204,6 +204,8 @@ export interface RunData {
   from?: string;
   to?: string;
   question?: string;
+  /** The task has succeeded and every agent believes so, at the true world now: a person's turn needs no choice. */
+  success_known: boolean;
   change: RunChange;
   positions: number[][];
   people: Person[];

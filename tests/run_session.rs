@@ -184,3 +184,45 @@ fn a_reader_kept_up_by_changes_has_the_whole_record_even_after_going_back() {
     copy.take(&back);
     copy.is(&s);
 }
+
+/// "The task has succeeded and everybody believes it", the formula asked of
+/// a copy of the truth in a reasoner of its own (as the page used to ask).
+fn everybody_believes_success(s: &RunSession) -> bool {
+    let v = s.state_view(&epike::agents::StateRequest::Truth { step: None }).unwrap();
+    let mut m = v.to_model(s);
+    let agents: Vec<String> = m.language.agents().to_vec();
+    let formula = std::iter::once("suc".to_string())
+        .chain(agents.iter().map(|a| format!("B[{a}] suc")))
+        .collect::<Vec<_>>()
+        .join(" & ");
+    epike::view::evaluate(&mut m, &formula, vec![]).unwrap().holds
+}
+
+#[test]
+fn success_known_is_the_truth_of_suc_and_everybody_believing_it_at_every_turn() {
+    let mut seen = [false, false];
+    for id in CASES {
+        for seed in 0..2 {
+            let team = [AgentKind::Epike, AgentKind::Human];
+            let mut s = RunSession::new(case(id), &team, options(seed)).unwrap();
+            for _ in 0..100 {
+                let known = s.sim_mut().success_known();
+                assert_eq!(known, everybody_believes_success(&s), "{id} seed {seed} after {} steps", s.steps());
+                seen[usize::from(known)] = true;
+                match s.status().clone() {
+                    Status::Done => break,
+                    Status::HumanTurn => {
+                        let p = &s.people()[0];
+                        let (agent, action) = (p.agent.clone(), p.options.first().map(|o| o.action.clone()));
+                        s.act(&agent, action).unwrap();
+                    }
+                    Status::NeedsAnswer { .. } => s.answer(0).unwrap(),
+                    Status::Ready | Status::Acted => s.advance(&mut never).unwrap(),
+                }
+            }
+            // Asking does not change the run.
+            assert_eq!(s.sim().record(), played(id, seed).sim().record(), "{id} seed {seed}");
+        }
+    }
+    assert_eq!(seen, [true, true], "both answers occur");
+}

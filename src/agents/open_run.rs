@@ -47,6 +47,10 @@ pub struct RunData<'a> {
     /// Where the run stands (`status`, and `from`, `to`, `question` for `needs_answer`).
     #[serde(flatten)]
     pub status: &'a Status,
+    /// Has the task succeeded with every agent believing so, at the true
+    /// world now ([`Simulation::success_known`](super::Simulation::success_known))?
+    /// A person's turn then needs no choice: the page waits for them.
+    pub success_known: bool,
     /// What changed since the previous reply.
     pub change: RunChange<'a>,
     /// Per position p (0 = the start, p = after step p): the decisions asked for there.
@@ -110,6 +114,7 @@ impl OpenRun {
 
     /// The run's data; its `change` is what changed since the previous call.
     pub fn data(&mut self) -> RunData<'_> {
+        let success_known = self.session.sim_mut().success_known();
         let (session, o) = (&self.session, self.session.sim().record().options);
         RunData {
             case: &self.case,
@@ -121,6 +126,7 @@ impl OpenRun {
             steps: session.steps(),
             done: session.sim().is_done(),
             status: session.status(),
+            success_known,
             change: session.change_since(&mut self.sent),
             positions: session.positions(),
             people: session.people(),

@@ -489,6 +489,18 @@ impl Simulation {
         None
     }
 
+    /// Has the task succeeded with every agent believing so, at the true
+    /// world now (`suc ∧ B_a suc` for every agent `a`)? Then an EPike agent
+    /// waits (Algorithm 1 of the paper), and so may a person's turn.
+    pub fn success_known(&mut self) -> bool {
+        let truth = self.truth;
+        if !self.ws.holds(truth, &Formula::Suc) {
+            return false;
+        }
+        let ids: Vec<AgentId> = self.ws.language.agent_ids().collect();
+        ids.into_iter().all(|a| self.ws.holds(truth, &Formula::Suc.believed_by(a)))
+    }
+
     /// The task and intent constraints of the truth's worlds, as `in(c)` topics.
     fn topics(&mut self) -> Vec<Formula> {
         let mut topics: Vec<Formula> = Vec::new();

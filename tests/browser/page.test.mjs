@@ -403,6 +403,10 @@ test("me as the human: the page offers my actions; the robot answers them", { sk
   await page.click("#turn .option[data-action='execute e_juice']");
   await page.waitForSelector("#outcome.success, #outcome.failure, #outcome.hang, body[data-status='human_turn']");
   await settled();
+  // After success, with everybody believing it (the core's success_known), the page waits for me: the run ends.
+  await page.waitForSelector("#outcome.success", { timeout: 60000 });
+  assert.equal(await page.getAttribute("body", "data-status"), "done");
+  assert.equal(await page.evaluate(() => window.epikePage.app.run.success_known), true);
   const lines = await transcript();
   assert.ok(lines.includes("Human: Take the orange juice from the fridge."), lines.join(" | "));
   assert.ok(lines.includes("Robot: Pick up the glass."), lines.join(" | "));

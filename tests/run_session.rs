@@ -19,9 +19,15 @@ fn never(_: epike::agents::Progress) -> bool {
 /// The robot is EPike and the human a person who always takes their first
 /// option and answers "yes": the session to the end, with its events.
 fn played(id: &str, seed: u64) -> RunSession {
+    played_looking(id, seed, |_| {})
+}
+
+/// [`played`], with `look` called at every turn before the move.
+fn played_looking(id: &str, seed: u64, mut look: impl FnMut(&mut RunSession)) -> RunSession {
     let team = [AgentKind::Epike, AgentKind::Human];
     let mut s = RunSession::new(case(id), &team, options(seed)).unwrap();
     for _ in 0..100 {
+        look(&mut s);
         match s.status().clone() {
             Status::Done => break,
             Status::HumanTurn => {
@@ -203,23 +209,11 @@ fn success_known_is_the_truth_of_suc_and_everybody_believing_it_at_every_turn() 
     let mut seen = [false, false];
     for id in CASES {
         for seed in 0..2 {
-            let team = [AgentKind::Epike, AgentKind::Human];
-            let mut s = RunSession::new(case(id), &team, options(seed)).unwrap();
-            for _ in 0..100 {
+            let s = played_looking(id, seed, |s| {
                 let known = s.sim_mut().success_known();
-                assert_eq!(known, everybody_believes_success(&s), "{id} seed {seed} after {} steps", s.steps());
+                assert_eq!(known, everybody_believes_success(s), "{id} seed {seed} after {} steps", s.steps());
                 seen[usize::from(known)] = true;
-                match s.status().clone() {
-                    Status::Done => break,
-                    Status::HumanTurn => {
-                        let p = &s.people()[0];
-                        let (agent, action) = (p.agent.clone(), p.options.first().map(|o| o.action.clone()));
-                        s.act(&agent, action).unwrap();
-                    }
-                    Status::NeedsAnswer { .. } => s.answer(0).unwrap(),
-                    Status::Ready | Status::Acted => s.advance(&mut never).unwrap(),
-                }
-            }
+            });
             // Asking does not change the run.
             assert_eq!(s.sim().record(), played(id, seed).sim().record(), "{id} seed {seed}");
         }

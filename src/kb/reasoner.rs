@@ -189,6 +189,8 @@ pub struct Reasoner {
     model_times: Vec<bool>,
     clock: Option<Clock>,
     kbs: Vec<Box<[ConstraintId]>>,
+    /// The [`super::cores::signature`] of each KB's constraints, by KB id.
+    kb_sigs: Vec<u64>,
     /// The KBs by a hash of their constraints: the first KB of each hash
     /// (the constraints are kept once, in `kbs`, and growing the index moves
     /// no more than two words per KB).
@@ -229,6 +231,7 @@ impl Reasoner {
             model_times: Vec::new(),
             clock: None,
             kbs: Vec::new(),
+            kb_sigs: Vec::new(),
             kb_index: FastMap::default(),
             kb_collisions: FastMap::default(),
             facts: Vec::new(),
@@ -310,6 +313,7 @@ impl Reasoner {
             }
         }
         self.stored += KB_BYTES + 4 * v.len();
+        self.kb_sigs.push(super::cores::signature(v.iter().map(|c| c.index())));
         self.kbs.push(v.into_boxed_slice());
         id
     }
@@ -782,7 +786,8 @@ impl Reasoner {
     /// query's extra literals): a core that passes is marked, one that fails
     /// is dropped (its model kept as a witness) and the next is tried.
     fn core_settles(&mut self, language: &Language, query: Query, kb: KbId, unexecuted: &[TimePointId]) -> bool {
-        while let Some(i) = self.cores.find(query, &self.kbs[kb.0 as usize], unexecuted) {
+        let sigs = [self.kb_sigs[kb.0 as usize], super::cores::signature(unexecuted.iter().map(|e| e.index()))];
+        while let Some(i) = self.cores.find(query, &self.kbs[kb.0 as usize], unexecuted, sigs) {
             if self.cores.get(query, i).verified {
                 return true;
             }
@@ -922,7 +927,7 @@ impl Reasoner {
         cs.dedup();
         ts.sort_unstable();
         ts.dedup();
-        let core = Core { members: cs.into(), unexecuted: ts.into(), verified };
+        let core = Core::new(cs.into(), ts.into(), verified);
         self.cores.keep(if used_extra { query } else { Query::Consistent }, core);
     }
 

@@ -3,7 +3,8 @@
 //! §2, "Candidate communication" and the further rules).
 
 use super::act::{Act, ActKind};
-use super::workspace::{ExecutablePath, StateId, Workspace};
+use super::workspace::{ExecutablePath, IntentPath, StateId, Workspace};
+use crate::kb::Query;
 use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, FormulaTable, TimePointId, VarId};
 use crate::model::{uncut, Poll};
 use std::rc::Rc;
@@ -215,12 +216,56 @@ impl Workspace {
     /// forced by `a`'s private knowledge stays a candidate: announcing it is
     /// what a partner who does not see it needs.
     /// `None` if `poll` said stop.
+    ///
+    /// `B_a ⋀_j B_j entailed(c)` needs, through its conjunct `j = a`, that
+    /// `entailed(c)` hold at every one of `a`'s most plausible worlds of
+    /// the classes meeting the designated worlds; so a value whose
+    /// `entailed(c)` fails at one of them — the KB of the first is asked,
+    /// one KB question — is not settled, and its belief is not evaluated
+    /// (`docs/algorithm.md`, "Performance Optimization — the workspace").
+    /// The values are the same as from evaluating every belief
+    /// ([`IntentPath`], compared in `tests/perf_intents.rs`).
     fn intent_constraints(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<ConstraintId>> {
+        self.intent_constraints_by(s, a, IntentPath::Probed, poll)
+    }
+
+    /// The intent constraints agent `a` may announce at `s`, found the way
+    /// `path` says (the same constraints either way, in the same order).
+    pub fn announceable_intents(&mut self, s: StateId, a: AgentId, path: IntentPath) -> Vec<ConstraintId> {
+        uncut(self.intent_constraints_by(s, a, path, &mut Poll::never()))
+    }
+
+    /// [`Workspace::intent_constraints`] found the way `path` says.
+    fn intent_constraints_by(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        path: IntentPath,
+        poll: &mut Poll<'_>,
+    ) -> Option<Vec<ConstraintId>> {
         let table = self.intent_table();
+        // One of a's most plausible worlds from the first designated world:
+        // rank 0 of its class (ranks are dense from 0 in every class).
+        let probe = (path == IntentPath::Probed).then(|| {
+            let st = self.state(s);
+            let order = st.model().order();
+            let (class, rank) = (order.classes_of(a.index()), order.ranks_of(a.index()));
+            let k = class[st.designated()[0]];
+            let x = (0..class.len()).find(|&v| class[v] == k && rank[v] == 0).expect("ranks are dense from 0");
+            st.model().kb(x)
+        });
         let mut out = Vec::new();
         for values in table.iter() {
             let mut settled = false;
             for &c in values.iter().flatten() {
+                if let Some(kb) = probe {
+                    if poll.spend(1) {
+                        return None;
+                    }
+                    if !self.reasoner.ask(&self.language, kb, Query::Entails(c)) {
+                        continue;
+                    }
+                }
                 let f = self.about(c).believes_settled[a.index()];
                 if self.holds_within(s, f, poll)? {
                     settled = true;

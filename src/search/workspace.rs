@@ -110,6 +110,19 @@ pub enum ExecutablePath {
     PerTimePoint,
 }
 
+/// How the candidates find the intent constraints an agent may announce
+/// (`docs/algorithm.md`, "Performance Optimization — the workspace"); both
+/// give the same constraints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum IntentPath {
+    /// A value is settled only if the KB of one of the agent's most
+    /// plausible worlds entails it (one KB question); only then is the
+    /// belief `B_a ⋀_j B_j entailed(v = d)` evaluated.
+    Probed,
+    /// The belief evaluated for every value (the first release's path).
+    Evaluated,
+}
+
 /// An action model with the ids of its events' preconditions.
 type InternedActionModel = (Rc<ActionModel>, Rc<[FormulaId]>);
 

@@ -461,6 +461,9 @@ impl Eval<'_> {
         }
         let order = self.model.order();
         let (class, rank) = (order.classes_of(a), order.ranks_of(a));
+        if let (None, Some(at_bits)) = (condition, at.small()) {
+            return self.believes_small(reasoner, memo, (class, rank), body, at_bits, poll);
+        }
         // Classes are numbered densely from 0 by first world
         // (`Plausibility`), so there are at most as many as worlds: sets and
         // tables of classes are sized by the worlds, which spares counting
@@ -528,6 +531,46 @@ impl Eval<'_> {
             }
         }
         Some(s)
+    }
+}
+
+impl Eval<'_> {
+    /// [`Eval::believes_on`] without a condition on a model of at most 128
+    /// worlds (`at` as bits): the same worlds, the sets of worlds and of
+    /// classes held in one number each (classes are numbered densely from
+    /// 0, so there are at most as many as worlds), the most plausible
+    /// worlds of a class its rank-0 worlds.
+    fn believes_small(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        (class, rank): (&[u32], &[u32]),
+        body: FormulaId,
+        at: u128,
+        poll: &mut Poll<'_>,
+    ) -> Option<WorldSet> {
+        let n = self.model.len();
+        let members = |mut m: u128| {
+            std::iter::from_fn(move || {
+                (m != 0).then(|| {
+                    let w = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    w
+                })
+            })
+        };
+        let asked = members(at).fold(0u128, |k, w| k | 1 << class[w]);
+        let mut most = 0u128;
+        for w in 0..n {
+            if rank[w] == 0 && asked >> class[w] & 1 == 1 {
+                most |= 1 << w;
+            }
+        }
+        let holds = self.on(reasoner, memo, body, &WorldSet::from_small(n, most), poll)?;
+        let holds = holds.small().expect("a set over the model's worlds is small");
+        let bad = members(most & !holds).fold(0u128, |k, w| k | 1 << class[w]);
+        let s = members(at).filter(|&w| bad >> class[w] & 1 == 0).fold(0u128, |k, w| k | 1 << w);
+        Some(WorldSet::from_small(n, s))
     }
 }
 

@@ -202,6 +202,24 @@ impl WorldSet {
         self.raw().iter().map(|b| b.count_ones() as usize).sum()
     }
 
+    /// The members as the bits of one number (world `i` is bit `i`), for a
+    /// set over at most 128 worlds.
+    #[inline]
+    pub(crate) fn small(&self) -> Option<u128> {
+        match &self.bits {
+            Bits::Inline(a) => Some(u128::from(a[0]) | u128::from(a[1]) << 64),
+            Bits::Heap(_) => None,
+        }
+    }
+
+    /// The set over `len` worlds (at most 128) whose members are the bits of
+    /// `bits` ([`WorldSet::small`]); bits at or past `len` must be clear.
+    #[inline]
+    pub(crate) fn from_small(len: usize, bits: u128) -> Self {
+        debug_assert!(len <= 64 * INLINE_WORDS && (len == 128 || bits >> len == 0), "bits past the set's worlds");
+        WorldSet { bits: Bits::Inline([bits as u64, (bits >> 64) as u64]), len }
+    }
+
     /// Every word, for an inline set the words past its length included
     /// (which are always zero: no operation sets a bit at or past `len`).
     #[inline]

@@ -128,6 +128,10 @@ impl KbFacts {
     fn set_answer(&mut self, c: ConstraintId, sat: bool, answer: bool) {
         let k = Self::key(c, sat);
         if let Err(i) = self.answers.binary_search_by_key(&k, |p| p.0) {
+            if self.answers.capacity() == 0 {
+                // A KB asked one question is asked several: spare the first doublings.
+                self.answers.reserve(FIRST_ANSWERS);
+            }
             self.answers.insert(i, (k, answer));
         }
     }
@@ -146,6 +150,9 @@ impl KbFacts {
         self.executed[i / 64] |= (1 | (u64::from(answer) << 1)) << (i % 64);
     }
 }
+
+/// Room for answers a KB's facts first get.
+const FIRST_ANSWERS: usize = 8;
 
 /// Literals whose truth makes `expr` take the value `positive` (`v = d`,
 /// `v ≠ d`, `e`, `¬e`, through `¬`, and through `∧` when true, `∨` and `→`
@@ -580,7 +587,14 @@ impl Reasoner {
     /// The time points `e` of the KB's consistent successors not executed: `X` of `suc`.
     fn unexecuted(&mut self, language: &Language, kb: KbId) -> Vec<TimePointId> {
         let n = language.vocabulary().time_points().len();
-        (0..n).map(|i| TimePointId::new(i as u32)).filter(|&e| !self.executed(language, kb, e)).collect()
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let e = TimePointId::new(i as u32);
+            if !self.executed(language, kb, e) {
+                out.push(e);
+            }
+        }
+        out
     }
 
     /// One solver call per query (the first release's engine).

@@ -122,9 +122,10 @@ impl Plausibility {
 
     /// Renumber classes by first element and make ranks dense within each class.
     fn normalize(&mut self) {
-        let mut pairs: Vec<(u32, u32)> = Vec::new();
-        let mut class_start: Vec<usize> = Vec::new();
         let n = self.elements;
+        // Sized once for the largest use: no growth inside the loop.
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(n);
+        let mut class_start: Vec<usize> = Vec::with_capacity(n);
         for a in 0..self.agents {
             let (class, rank) = (&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
             renumber_by_first(class);

@@ -50,6 +50,8 @@ pub(crate) struct Witnesses {
     supports: Vec<Option<Box<[u64]>>>,
     /// Scratch of [`Witnesses::repair`], kept so that a repair allocates nothing.
     scratch: Scratch,
+    /// `guarded[v]`: the time points whose guard mentions variable `v`.
+    guarded: Vec<Vec<TimePointId>>,
 }
 
 /// What a repair works on: the copy of a witness, the positions the forced
@@ -111,6 +113,18 @@ impl Witnesses {
             time_points: vocabulary.time_points().len(),
             supports: Vec::new(),
             scratch: Scratch::default(),
+            guarded: {
+                let mut g = vec![Vec::new(); vocabulary.variables().len()];
+                for (i, t) in vocabulary.time_points().iter().enumerate() {
+                    for &(v, _) in &t.guard {
+                        let list: &mut Vec<TimePointId> = &mut g[v.index()];
+                        if !list.contains(&TimePointId::new(i as u32)) {
+                            list.push(TimePointId::new(i as u32));
+                        }
+                    }
+                }
+                g
+            },
         }
     }
 
@@ -260,17 +274,26 @@ impl Witnesses {
         scratch.changed.resize((nv + self.time_points).div_ceil(64).max(1), 0);
         {
             let changed = &mut scratch.changed;
-            let mut set = |i: usize| changed[i / 64] |= 1 << (i % 64);
+            let guarded = &self.guarded;
+            // A variable moved, and the time points it guards (a repair
+            // may clear one whose guard the move falsifies).
+            let set = |changed: &mut [u64], i: usize| changed[i / 64] |= 1 << (i % 64);
+            let set_var = |changed: &mut [u64], v: VarId| {
+                set(changed, v.index());
+                for &t in &guarded[v.index()] {
+                    set(changed, nv + t.index());
+                }
+            };
             for f in force {
                 match *f {
-                    Force::Value(v, _) | Force::NotValue(v, _) => set(v.index()),
+                    Force::Value(v, _) | Force::NotValue(v, _) => set_var(changed, v),
                     Force::Time(e, t) => {
-                        set(nv + e.index());
                         if t {
                             for &(v, _) in &voc.time_point(e).guard {
-                                set(v.index());
+                                set_var(changed, v);
                             }
                         }
+                        set(changed, nv + e.index());
                     }
                 }
             }
@@ -349,6 +372,9 @@ impl Witnesses {
                     }
                     None => false,
                 };
+                if !skip {
+                    self.clear_unguarded(voc, force, values, times);
+                }
                 if !skip
                     && goal.eval(values, times) != negated
                     && scratch.touched.iter().all(|&c| language.constraint(c).expr.eval(values, times))
@@ -366,6 +392,35 @@ impl Witnesses {
             }
         }
         false
+    }
+
+    /// After the forced literals moved some variables: set false each time
+    /// point they guard that holds in the copy but whose guard no longer
+    /// does, unless a forced literal sets that time point itself. (A
+    /// witness keeps the time points the solver happened to make true; an
+    /// executed time point its move contradicts would otherwise fail the
+    /// member `e → guard(e)`.) Every such time point counts among the
+    /// positions the repair may change, so the members mentioning it are
+    /// checked again.
+    fn clear_unguarded(&self, voc: &Vocabulary, force: &[Force], values: &[u32], times: &mut [bool]) {
+        let forced_time = |t: TimePointId| force.iter().any(|f| matches!(*f, Force::Time(e, _) if e == t));
+        let mut clear = |v: VarId| {
+            for &t in &self.guarded[v.index()] {
+                if times[t.index()]
+                    && !forced_time(t)
+                    && !voc.time_point(t).guard.iter().all(|&(w, d)| values[w.index()] == d)
+                {
+                    times[t.index()] = false;
+                }
+            }
+        };
+        for f in force {
+            match *f {
+                Force::Value(v, _) | Force::NotValue(v, _) => clear(v),
+                Force::Time(e, true) => voc.time_point(e).guard.iter().for_each(|&(v, _)| clear(v)),
+                Force::Time(_, false) => {}
+            }
+        }
     }
 
     /// The slots where `v = d`.
@@ -443,5 +498,50 @@ impl Witnesses {
             "a current KB mask (kept current by insert_model_of) is its value"
         );
         self.kbs[i].mask
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::ConstraintKind;
+
+    #[test]
+    fn a_repair_clears_the_time_points_whose_guard_it_falsifies_and_no_others() {
+        let mut voc = Vocabulary::new();
+        let x = voc.add_variable("x", &["a", "b"]).unwrap();
+        let y = voc.add_variable("y", &["a", "b"]).unwrap();
+        let xa = voc.add_time_point("x_a", vec![(x, 0)]).unwrap();
+        let xb = voc.add_time_point("x_b", vec![(x, 1)]).unwrap();
+        let yb = voc.add_time_point("y_b", vec![(y, 1)]).unwrap();
+        let mut lang = Language::new(voc, &["A"]).unwrap();
+        let guard =
+            |e: TimePointId, v: VarId, d: u32| Expr::Implies(Box::new(Expr::Time(e)), Box::new(Expr::Assign(v, d)));
+        let members: Vec<ConstraintId> = [guard(xa, x, 0), guard(xb, x, 1), guard(yb, y, 1)]
+            .iter()
+            .map(|g| lang.intern(g, ConstraintKind::Task).unwrap())
+            .collect();
+        let executed = lang.intern(&Expr::Time(xb), ConstraintKind::Execution).unwrap();
+        let mut w = Witnesses::new(lang.vocabulary());
+        // The one witness: x = b, y = b, with x_b and y_b true (as a solver may leave them).
+        w.insert(&[1, 1], &[false, true, true]);
+        let kb = KbId::new(1);
+        let mask = w.kb(&lang, kb, &members);
+        assert_eq!(mask, 1);
+        // sat(x_a): forcing x_a and x = a falsifies the guard of x_b, which is
+        // cleared; y_b, guarded by another variable, stays as it was.
+        let force = [Force::Time(xa, true)];
+        assert!(w.repair(&lang, kb, mask, &members, &force, &Expr::Time(xa), false));
+        let slot = (w.next + SLOTS - 1) % SLOTS;
+        assert_eq!(w.values_of(slot), [0, 1]);
+        assert_eq!(w.times_of(slot), [true, false, true]);
+        // With x_b executed (a member asserting it), clearing x_b breaks that
+        // member: no repair, whatever it clears.
+        let mut with_execution = members.clone();
+        with_execution.push(executed);
+        let kb2 = KbId::new(2);
+        let mask2 = w.kb(&lang, kb2, &with_execution);
+        assert_ne!(mask2, 0);
+        assert!(!w.repair(&lang, kb2, mask2, &with_execution, &force, &Expr::Time(xa), false));
     }
 }

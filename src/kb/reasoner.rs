@@ -128,6 +128,10 @@ impl KbFacts {
     fn set_answer(&mut self, c: ConstraintId, sat: bool, answer: bool) {
         let k = Self::key(c, sat);
         if let Err(i) = self.answers.binary_search_by_key(&k, |p| p.0) {
+            if self.answers.capacity() == 0 {
+                // A KB asked one question is asked several: spare the first doublings.
+                self.answers.reserve(FIRST_ANSWERS);
+            }
             self.answers.insert(i, (k, answer));
         }
     }
@@ -146,6 +150,9 @@ impl KbFacts {
         self.executed[i / 64] |= (1 | (u64::from(answer) << 1)) << (i % 64);
     }
 }
+
+/// Room for answers a KB's facts first get.
+const FIRST_ANSWERS: usize = 8;
 
 /// Literals whose truth makes `expr` take the value `positive` (`v = d`,
 /// `v ≠ d`, `e`, `¬e`, through `¬`, and through `∧` when true, `∨` and `→`
@@ -189,6 +196,8 @@ pub struct Reasoner {
     model_times: Vec<bool>,
     clock: Option<Clock>,
     kbs: Vec<Box<[ConstraintId]>>,
+    /// The [`super::cores::signature`] of each KB's constraints, by KB id.
+    kb_sigs: Vec<u64>,
     /// The KBs by a hash of their constraints: the first KB of each hash
     /// (the constraints are kept once, in `kbs`, and growing the index moves
     /// no more than two words per KB).
@@ -229,6 +238,7 @@ impl Reasoner {
             model_times: Vec::new(),
             clock: None,
             kbs: Vec::new(),
+            kb_sigs: Vec::new(),
             kb_index: FastMap::default(),
             kb_collisions: FastMap::default(),
             facts: Vec::new(),
@@ -310,6 +320,7 @@ impl Reasoner {
             }
         }
         self.stored += KB_BYTES + 4 * v.len();
+        self.kb_sigs.push(super::cores::signature(v.iter().map(|c| c.index())));
         self.kbs.push(v.into_boxed_slice());
         id
     }
@@ -576,7 +587,14 @@ impl Reasoner {
     /// The time points `e` of the KB's consistent successors not executed: `X` of `suc`.
     fn unexecuted(&mut self, language: &Language, kb: KbId) -> Vec<TimePointId> {
         let n = language.vocabulary().time_points().len();
-        (0..n).map(|i| TimePointId::new(i as u32)).filter(|&e| !self.executed(language, kb, e)).collect()
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let e = TimePointId::new(i as u32);
+            if !self.executed(language, kb, e) {
+                out.push(e);
+            }
+        }
+        out
     }
 
     /// One solver call per query (the first release's engine).
@@ -782,7 +800,8 @@ impl Reasoner {
     /// query's extra literals): a core that passes is marked, one that fails
     /// is dropped (its model kept as a witness) and the next is tried.
     fn core_settles(&mut self, language: &Language, query: Query, kb: KbId, unexecuted: &[TimePointId]) -> bool {
-        while let Some(i) = self.cores.find(query, &self.kbs[kb.0 as usize], unexecuted) {
+        let sigs = [self.kb_sigs[kb.0 as usize], super::cores::signature(unexecuted.iter().map(|e| e.index()))];
+        while let Some(i) = self.cores.find(query, &self.kbs[kb.0 as usize], unexecuted, sigs) {
             if self.cores.get(query, i).verified {
                 return true;
             }
@@ -922,7 +941,7 @@ impl Reasoner {
         cs.dedup();
         ts.sort_unstable();
         ts.dedup();
-        let core = Core { members: cs.into(), unexecuted: ts.into(), verified };
+        let core = Core::new(cs.into(), ts.into(), verified);
         self.cores.keep(if used_extra { query } else { Query::Consistent }, core);
     }
 

@@ -156,10 +156,9 @@ const FIRST_ANSWERS: usize = 8;
 
 /// Literals whose truth makes `expr` take the value `positive` (`v = d`,
 /// `v ≠ d`, `e`, `¬e`, through `¬`, and through `∧` when true, `∨` and `→`
-/// when false), to force into a witness; `None` when the constraint is not of
-/// that shape.
-fn forcing(expr: &Expr, positive: bool) -> Option<Vec<Force>> {
-    let mut out = Vec::new();
+/// when false), to force into a witness, written into `out` (cleared first);
+/// false when the constraint is not of that shape.
+fn forcing(expr: &Expr, positive: bool, out: &mut Vec<Force>) -> bool {
     fn go(e: &Expr, positive: bool, out: &mut Vec<Force>) -> bool {
         match (e, positive) {
             (Expr::Assign(v, d), true) => out.push(Force::Value(*v, *d)),
@@ -172,7 +171,8 @@ fn forcing(expr: &Expr, positive: bool) -> Option<Vec<Force>> {
         }
         true
     }
-    go(expr, positive, &mut out).then_some(out)
+    out.clear();
+    go(expr, positive, out)
 }
 
 /// A clock in nanoseconds, given by the caller to measure time inside the solver.
@@ -208,6 +208,8 @@ pub struct Reasoner {
     facts: Vec<KbFacts>,
     edits: FastMap<(KbId, ConstraintId, bool), KbId>,
     assumptions: Vec<Lit>,
+    /// The literals a repair forces, kept so that a repair allocates nothing.
+    force: Vec<Force>,
     stats: ReasonerStats,
     trace: Option<Vec<TraceEntry>>,
     /// An estimate of the bytes of the KBs, edits and answers kept ([`Reasoner::stored`]).
@@ -244,6 +246,7 @@ impl Reasoner {
             facts: Vec::new(),
             edits: FastMap::default(),
             assumptions: Vec::new(),
+            force: Vec::new(),
             stats: ReasonerStats::default(),
             trace: None,
             stored: 0,
@@ -707,11 +710,13 @@ impl Reasoner {
             return false;
         }
         let expr = &language.constraint(c).expr;
-        if let Some(force) = forcing(expr, value) {
-            if self.witnesses.repair(language, kb, kb_mask, &self.kbs[kb.0 as usize], &force, expr, !value) {
-                self.stats.witness_answers += 1;
-                return true;
-            }
+        let mut force = std::mem::take(&mut self.force);
+        let repaired = forcing(expr, value, &mut force)
+            && self.witnesses.repair(language, kb, kb_mask, &self.kbs[kb.0 as usize], &force, expr, !value);
+        self.force = force;
+        if repaired {
+            self.stats.witness_answers += 1;
+            return true;
         }
         let l = self.lit(language, c);
         self.solve(language, kb, &[if value { l } else { !l }], Some(query))

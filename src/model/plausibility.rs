@@ -122,13 +122,23 @@ impl Plausibility {
 
     /// Renumber classes by first element and make ranks dense within each class.
     fn normalize(&mut self) {
+        // The work buffers of the last normalisation on this thread: a
+        // product or contraction normalises thousands of orders, and three
+        // allocations each were a tenth of the malloc calls of a decision.
+        let mut buffers = NORMALIZE_BUFFERS.with(|b| b.take());
+        self.normalize_with(&mut buffers);
+        NORMALIZE_BUFFERS.with(|b| b.replace(buffers));
+    }
+
+    /// [`Plausibility::normalize`] on the given work buffers.
+    fn normalize_with(&mut self, buffers: &mut NormalizeBuffers) {
         let n = self.elements;
-        // Sized once for the largest use: no growth inside the loop.
-        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(n);
-        let mut class_start: Vec<usize> = Vec::with_capacity(n);
+        let NormalizeBuffers { pairs, class_start, map } = buffers;
+        pairs.reserve(n);
+        class_start.reserve(n);
         for a in 0..self.agents {
             let (class, rank) = (&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
-            renumber_by_first(class);
+            renumber_by_first(class, map);
             // The distinct (class, rank) pairs, sorted: a rank's dense value is
             // its position among the pairs of its class.
             pairs.clear();
@@ -232,12 +242,26 @@ impl Plausibility {
     }
 }
 
-/// Relabel `labels` densely from 0 in order of first occurrence.
-fn renumber_by_first(labels: &mut [u32]) {
+/// The work buffers of [`Plausibility::normalize`], kept per thread.
+#[derive(Default)]
+struct NormalizeBuffers {
+    pairs: Vec<(u32, u32)>,
+    class_start: Vec<usize>,
+    map: Vec<u32>,
+}
+
+thread_local! {
+    static NORMALIZE_BUFFERS: std::cell::Cell<NormalizeBuffers> = std::cell::Cell::new(NormalizeBuffers::default());
+}
+
+/// Relabel `labels` densely from 0 in order of first occurrence (`map`: a
+/// work buffer, any content).
+fn renumber_by_first(labels: &mut [u32], map: &mut Vec<u32>) {
     let n = labels.len();
     let max = labels.iter().copied().max().unwrap_or(0) as usize;
     if max < 4 * n.max(1) {
-        let mut map = vec![u32::MAX; max + 1];
+        map.clear();
+        map.resize(max + 1, u32::MAX);
         let mut next = 0;
         for l in labels.iter_mut() {
             let k = &mut map[*l as usize];

@@ -148,8 +148,10 @@ impl Workspace {
     }
 
     fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<TimePointId>> {
-        let mut points = Vec::new();
-        for i in 0..self.language.vocabulary().time_points().len() {
+        let n = self.language.vocabulary().time_points().len();
+        // Sized once: a state's candidates are computed thousands of times a decision.
+        let mut points = Vec::with_capacity(n);
+        for i in 0..n {
             let e = TimePointId::new(i as u32);
             if self.library.owner(e) != a {
                 continue;
@@ -330,7 +332,7 @@ impl Workspace {
         others: &[AgentId],
         poll: &mut Poll<'_>,
     ) -> Option<Vec<Act>> {
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(16);
         if types.execution {
             out.extend(self.executable_within(s, a, poll)?.iter().copied().map(Act::Execute));
         }

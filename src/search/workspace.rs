@@ -474,7 +474,7 @@ impl Workspace {
         points: &[(TimePointId, ConstraintId)],
         poll: &mut Poll<'_>,
     ) -> Option<Vec<TimePointId>> {
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(points.len());
         if points.is_empty() {
             return Some(out);
         }
@@ -501,7 +501,7 @@ impl Workspace {
         for &w in designated {
             asked.insert(class[w] as usize);
         }
-        let mut believed: Vec<KbId> = Vec::new();
+        let mut believed: Vec<KbId> = Vec::with_capacity(n.min(8));
         for w in 0..n {
             if rank[w] == 0 && asked.contains(class[w] as usize) {
                 push_new(&mut believed, model.kb(w));

@@ -148,8 +148,17 @@ impl Workspace {
     }
 
     fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<TimePointId>> {
+        let points = self.owned_points(a);
+        self.executable_among_within(s, a, &points, ExecutablePath::Batched, poll)
+    }
+
+    /// The time points `a` owns that have a constraint `e`, with it, in
+    /// order (computed once per agent: the same at every state).
+    fn owned_points(&mut self, a: AgentId) -> super::workspace::OwnedPoints {
+        if let Some(Some(known)) = self.owned_points.get(a.index()) {
+            return known.clone();
+        }
         let n = self.language.vocabulary().time_points().len();
-        // Sized once: a state's candidates are computed thousands of times a decision.
         let mut points = Vec::with_capacity(n);
         for i in 0..n {
             let e = TimePointId::new(i as u32);
@@ -160,7 +169,12 @@ impl Workspace {
                 points.push((e, c));
             }
         }
-        self.executable_among_within(s, a, &points, ExecutablePath::Batched, poll)
+        let points: super::workspace::OwnedPoints = points.into();
+        if self.owned_points.len() <= a.index() {
+            self.owned_points.resize(a.index() + 1, None);
+        }
+        self.owned_points[a.index()] = Some(points.clone());
+        points
     }
 
     /// Task and intent constraints that occur in some world's KB of `s`'s

@@ -78,6 +78,9 @@ impl Renumbering {
     }
 }
 
+/// The time points an agent owns that have a constraint `e`, with it, in order.
+pub(super) type OwnedPoints = Rc<[(crate::logic::TimePointId, ConstraintId)]>;
+
 /// Counters of the workspace's caches.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct WorkspaceStats {
@@ -163,6 +166,10 @@ pub struct Workspace {
     failure_id: FormulaId,
     /// The query constraint `e` of each time point, once interned (candidates).
     pub(super) time_constraints: Vec<Option<Option<ConstraintId>>>,
+    /// Per agent (computed on first use): the time points it owns that have
+    /// a constraint `e`, with that constraint, in order — what its
+    /// executable time points are chosen among at every state.
+    pub(super) owned_points: Vec<Option<OwnedPoints>>,
     /// The intent constraints `v = d` of every variable and value, once interned (candidates).
     pub(super) intent_constraints: Option<Rc<[Vec<Option<ConstraintId>>]>>,
     /// The candidates' formulas about each constraint, once interned.
@@ -213,6 +220,7 @@ impl Workspace {
             failure,
             failure_id,
             time_constraints: Vec::new(),
+            owned_points: Vec::new(),
             intent_constraints: None,
             constraint_formulas: Vec::new(),
             executable_memo: FastMap::default(),

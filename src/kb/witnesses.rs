@@ -47,7 +47,14 @@ pub(crate) struct Witnesses {
     /// Per constraint (computed on first use): the variables and time points
     /// it mentions, as bits (variable `v` is bit `v`, time point `e` bit
     /// `variables + e`).
-    supports: Vec<Option<Box<[u64]>>>,
+    /// `support_words` words per constraint, one constraint after another
+    /// (one table, so that a repair's scan of the members reads no
+    /// allocation of their own).
+    supports: Vec<u64>,
+    /// Which constraints' supports are computed.
+    support_known: Vec<bool>,
+    /// Words of one support.
+    support_words: usize,
     /// Scratch of [`Witnesses::repair`], kept so that a repair allocates nothing.
     scratch: Scratch,
     /// `guarded[v]`: the time points whose guard mentions variable `v`.
@@ -112,6 +119,8 @@ impl Witnesses {
             variables: vocabulary.variables().len(),
             time_points: vocabulary.time_points().len(),
             supports: Vec::new(),
+            support_known: Vec::new(),
+            support_words: (vocabulary.variables().len() + vocabulary.time_points().len()).div_ceil(64).max(1),
             scratch: Scratch::default(),
             guarded: {
                 let mut g = vec![Vec::new(); vocabulary.variables().len()];
@@ -131,16 +140,17 @@ impl Witnesses {
     /// The bits of the variables and time points constraint `c` mentions (computed once).
     fn support(&mut self, language: &Language, c: ConstraintId) -> &[u64] {
         let i = c.index();
-        if i >= self.supports.len() {
-            self.supports.resize(i + 1, None);
+        let words = self.support_words;
+        if i >= self.support_known.len() {
+            self.support_known.resize(i + 1, false);
+            self.supports.resize((i + 1) * words, 0);
         }
-        let words = (self.variables + self.time_points).div_ceil(64).max(1);
-        let variables = self.variables;
-        self.supports[i].get_or_insert_with(|| {
-            let mut bits = vec![0; words];
-            mention(&language.constraint(c).expr, variables, &mut bits);
-            bits.into_boxed_slice()
-        })
+        let bits = &mut self.supports[i * words..(i + 1) * words];
+        if !self.support_known[i] {
+            mention(&language.constraint(c).expr, self.variables, bits);
+            self.support_known[i] = true;
+        }
+        bits
     }
 
     /// The values of the witness in `slot`.
@@ -160,30 +170,27 @@ impl Witnesses {
         for (v, &d) in values.iter().enumerate() {
             same &= self.values[v][d as usize];
         }
-        for (e, &t) in times.iter().enumerate() {
-            same &= if t { self.times[e] } else { !self.times[e] };
-        }
         if same != 0 {
-            return;
+            for (e, &t) in times.iter().enumerate() {
+                same &= if t { self.times[e] } else { !self.times[e] };
+            }
+            if same != 0 {
+                return;
+            }
         }
         let slot = self.next;
         self.next = (self.next + 1) % SLOTS;
         let bit: Slots = 1 << slot;
+        // The slot leaves every value's mask, then joins its own (no branch per value).
         for (v, &d) in values.iter().enumerate() {
-            for (i, m) in self.values[v].iter_mut().enumerate() {
-                if i == d as usize {
-                    *m |= bit;
-                } else {
-                    *m &= !bit;
-                }
+            let masks = &mut self.values[v];
+            for m in masks.iter_mut() {
+                *m &= !bit;
             }
+            masks[d as usize] |= bit;
         }
-        for (e, &t) in times.iter().enumerate() {
-            if t {
-                self.times[e] |= bit;
-            } else {
-                self.times[e] &= !bit;
-            }
+        for (m, &t) in self.times.iter_mut().zip(times) {
+            *m = (*m & !bit) | if t { bit } else { 0 };
         }
         self.filled |= bit;
         self.epoch += 1;

@@ -181,17 +181,15 @@ impl ModelGraph {
                     })
                     .collect();
                 let skipped = WorldName::parse(model.name(w)).nothing_happened();
-                let not_happened: Vec<String> = match skipped {
-                    true => {
-                        let here = &unseen_in[w];
-                        let voc = language.vocabulary();
-                        unseen_anywhere
-                            .iter()
-                            .filter(|t| !here.contains(t))
-                            .map(|&t| voc.time_point(t).name.clone())
-                            .collect()
-                    }
-                    false => vec![],
+                let not_happened: Vec<String> = if skipped {
+                    let voc = language.vocabulary();
+                    unseen_anywhere
+                        .iter()
+                        .filter(|t| !unseen_in[w].contains(t))
+                        .map(|&t| voc.time_point(t).name.clone())
+                        .collect()
+                } else {
+                    vec![]
                 };
                 WorldNode {
                     nothing_happened: skipped.then(|| nothing_happened_line(&not_happened)),

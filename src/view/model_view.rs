@@ -173,9 +173,10 @@ pub fn model_view(
         let page = DotOptions { legend: false, ..options };
         let unfolded = graph.to_dot_with(&page);
         // Folded in both kinds of picture: a run's state's (in words) and a model file's (formulas).
-        let folded = match !common.is_empty() {
-            true => graph.to_dot_with(&DotOptions { common: Some(&common), ..page }),
-            false => unfolded.clone(),
+        let folded = if common.is_empty() {
+            unfolded.clone()
+        } else {
+            graph.to_dot_with(&DotOptions { common: Some(&common), ..page })
         };
         (graph.to_dot_with(&options), folded, unfolded)
     };

@@ -5,7 +5,11 @@ Runs `epike bench --only decisions --cases CASE --iterations N --seeds S --json`
 with each binary in turn, alternating, R times per case, and reports per case
 the median CPU time per decision of each binary (the children's user + system
 time from getrusage, so that a shared, noisy machine disturbs it less than wall
-time), their ratio, and the SAT calls per decision. Random task ids are
+time), their ratio, and the SAT calls per decision. On a shared machine whose
+speed changes from second to second, two more ratios of decision times are
+less disturbed: the median of the paired ratios (each run of the baseline
+against the run of the new binary right after it) and best against best (the
+fastest run of each). Random task ids are
 generated into case files first with the new binary (`epike generate`), so that
 a baseline built before random ids existed reads the same cases.
 
@@ -63,7 +67,8 @@ def main():
         path = case
         if case.startswith("random/"):
             path = os.path.join(work, case.replace("/", "_") + ".json")
-            subprocess.run([a.binary, "generate", case, "-o", path], check=True)
+            # The message of `generate` goes to stderr: stdout is the report (`--json`).
+            subprocess.run([a.binary, "generate", case, "-o", path], check=True, stdout=sys.stderr)
         old, new = [], []
         for _ in range(a.repeats):
             old.append(run(a.baseline, path, a.iterations, a.seeds))
@@ -72,6 +77,8 @@ def main():
         n = statistics.median(x[0] for x in new)
         ow = statistics.median(x[2] for x in old)
         nw = statistics.median(x[2] for x in new)
+        paired = statistics.median(o_[2] / n_[2] for o_, n_ in zip(old, new) if n_[2] > 0)
+        best = min(x[2] for x in old) / min(x[2] for x in new) if min(x[2] for x in new) > 0 else float("inf")
         rows.append({
             "case": case,
             "baseline_cpu_ms": 1000 * o,
@@ -80,6 +87,8 @@ def main():
             "baseline_decision_ms": ow,
             "new_decision_ms": nw,
             "decision_speedup": ow / nw if nw > 0 else float("inf"),
+            "paired_decision_speedup": paired,
+            "best_decision_speedup": best,
             "baseline_sat_calls": old[0][1],
             "new_sat_calls": new[0][1],
             "fewer_sat_calls": old[0][1] / new[0][1] if new[0][1] else float("inf"),
@@ -91,13 +100,15 @@ def main():
         return
     print(f"Per decision ({a.iterations} iterations; {a.repeats} alternating runs × {a.seeds} seeds): "
           "the bench's median decision (wall) and the process's CPU time per decision (load included); SAT calls")
-    print(f"{'case':40} {'old ms':>9} {'new ms':>8} {'×':>6}  {'old cpu':>8} {'new cpu':>8} {'×':>6}  "
-          f"{'SAT old':>8} {'SAT new':>8} {'fewer':>7}")
+    print(f"{'case':40} {'old ms':>9} {'new ms':>8} {'×':>6} {'paired':>7} {'best':>6}  {'old cpu':>8} {'new cpu':>8} "
+          f"{'×':>6}  {'SAT old':>8} {'SAT new':>8} {'fewer':>7}")
     for r in rows:
-        print(f"{r['case']:40} {r['baseline_decision_ms']:9.1f} {r['new_decision_ms']:8.1f} {r['decision_speedup']:5.1f}×  "
+        print(f"{r['case']:40} {r['baseline_decision_ms']:9.1f} {r['new_decision_ms']:8.1f} {r['decision_speedup']:5.1f}× "
+              f"{r['paired_decision_speedup']:6.1f}× {r['best_decision_speedup']:5.1f}×  "
               f"{r['baseline_cpu_ms']:8.1f} {r['new_cpu_ms']:8.1f} {r['speedup']:5.1f}×  "
               f"{r['baseline_sat_calls']:8.0f} {r['new_sat_calls']:8.0f} {r['fewer_sat_calls']:6.1f}×")
-    for key, what in (("decision_speedup", "decision"), ("speedup", "CPU")):
+    for key, what in (("decision_speedup", "decision"), ("paired_decision_speedup", "decision, paired"),
+                      ("best_decision_speedup", "decision, best against best"), ("speedup", "CPU")):
         sp = [r[key] for r in rows]
         print(f"{what} speed-up: median {statistics.median(sp):.1f}×, min {min(sp):.1f}×, "
               f"geometric mean {statistics.geometric_mean(sp):.1f}×")

@@ -204,8 +204,8 @@ export interface RunData {
   from?: string;
   to?: string;
   question?: string;
-  /** The task has succeeded and every agent believes so, at the true world now: a person's turn needs no choice. */
-  success_known: boolean;
+  /** The task has succeeded and every agent believes so, at the true world now: a person's turn needs no choice. Given at `human_turn` and `done` only. */
+  success_known?: boolean;
   change: RunChange;
   positions: number[][];
   people: Person[];

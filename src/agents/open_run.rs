@@ -49,8 +49,11 @@ pub struct RunData<'a> {
     pub status: &'a Status,
     /// Has the task succeeded with every agent believing so, at the true
     /// world now ([`Simulation::success_known`](super::Simulation::success_known))?
-    /// A person's turn then needs no choice: the page waits for them.
-    pub success_known: bool,
+    /// A person's turn then needs no choice: the page waits for them. Given
+    /// at a person's turn and at the end of the run, where it is read;
+    /// absent at the other statuses.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub success_known: Option<bool>,
     /// What changed since the previous reply.
     pub change: RunChange<'a>,
     /// Per position p (0 = the start, p = after step p): the decisions asked for there.
@@ -114,7 +117,8 @@ impl OpenRun {
 
     /// The run's data; its `change` is what changed since the previous call.
     pub fn data(&mut self) -> RunData<'_> {
-        let success_known = self.session.sim_mut().success_known();
+        let read = matches!(self.session.status(), Status::HumanTurn | Status::Done);
+        let success_known = read.then(|| self.session.sim_mut().success_known());
         let (session, o) = (&self.session, self.session.sim().record().options);
         RunData {
             case: &self.case,

@@ -3,8 +3,8 @@
 // (`suc` and `B[a] suc` for every agent a at the true world: what makes an
 // EPike agent wait, Algorithm 1 of the paper, arXiv 2307.03362, "Online
 // Execution Problem"), the page waits for the person, so the run ends as it
-// would with automated agents. The core says so in every run reply
-// (`success_known`). Not while the person plays without seeing the truth
+// would with automated agents. The core says so in the run reply of a
+// person's turn (`success_known`). Not while the person plays without seeing the truth
 // (page/hidden.js): they are not told it succeeded.
 
 import { store } from "./app.js";

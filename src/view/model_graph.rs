@@ -55,7 +55,9 @@ pub struct WorldNode {
     /// execution did not take place here, as far as the model tells (an
     /// unseen execution's record is in another world and not in this one).
     pub not_happened: Vec<String>,
-    /// The time points executed here, from its execution records (for its label).
+    /// The time points executed here, from its execution records, for its
+    /// label: read only when its name has an execution with ordering
+    /// conditions ([`WorldName::has_ordered_execution`]), empty otherwise.
     #[serde(skip)]
     pub executed: Vec<Executed>,
 }
@@ -151,18 +153,16 @@ impl ModelGraph {
             .collect();
         // The time points of unseen executions recorded in some world: a
         // `skip` world without one's record is one where it did not happen.
-        let unseen_in: Vec<Vec<TimePointId>> = (0..n)
-            .map(|w| {
-                let mut v: Vec<TimePointId> =
-                    reasoner.constraints(model.kb(w)).iter().filter_map(|&c| language.unobserved_record(c)).collect();
-                v.sort_unstable_by_key(|t| t.index());
-                v.dedup();
-                v
-            })
-            .collect();
-        let mut unseen_anywhere: Vec<TimePointId> = unseen_in.iter().flatten().copied().collect();
-        unseen_anywhere.sort_unstable_by_key(|t| t.index());
-        unseen_anywhere.dedup();
+        // One flag per time point and world, and their union.
+        let points = language.vocabulary().time_points().len();
+        let mut unseen_in = vec![vec![false; points]; n];
+        let mut unseen_anywhere = vec![false; points];
+        for (w, flags) in unseen_in.iter_mut().enumerate() {
+            for t in reasoner.constraints(model.kb(w)).iter().filter_map(|&c| language.unobserved_record(c)) {
+                flags[t.index()] = true;
+                unseen_anywhere[t.index()] = true;
+            }
+        }
         let worlds = (0..n)
             .map(|w| {
                 let kb = model.kb(w);
@@ -180,13 +180,13 @@ impl ModelGraph {
                         }
                     })
                     .collect();
-                let skipped = WorldName::parse(model.name(w)).nothing_happened();
+                let parsed = WorldName::parse(model.name(w));
+                let skipped = parsed.nothing_happened();
                 let not_happened: Vec<String> = if skipped {
                     let voc = language.vocabulary();
-                    unseen_anywhere
-                        .iter()
-                        .filter(|t| !unseen_in[w].contains(t))
-                        .map(|&t| voc.time_point(t).name.clone())
+                    (0..points)
+                        .filter(|&t| unseen_anywhere[t] && !unseen_in[w][t])
+                        .map(|t| voc.time_point(TimePointId::new(t as u32)).name.clone())
                         .collect()
                 } else {
                     vec![]
@@ -194,7 +194,7 @@ impl ModelGraph {
                 WorldNode {
                     nothing_happened: skipped.then(|| nothing_happened_line(&not_happened)),
                     not_happened,
-                    executed: executed_in(language, reasoner, kb),
+                    executed: if parsed.has_ordered_execution() { executed_in(language, reasoner, kb) } else { vec![] },
                     index: w,
                     name: model.name(w).to_string(),
                     label: model.name(w).to_string(),

@@ -79,6 +79,12 @@ impl<'a> WorldName<'a> {
     pub fn nothing_happened(&self) -> bool {
         self.events.contains(&NamedEvent::Skip)
     }
+
+    /// Has the name an execution with ordering conditions (`before_…`)? Its
+    /// label then names the executed step from the world's records ([`executed_before`]).
+    pub fn has_ordered_execution(&self) -> bool {
+        self.events.iter().any(|e| matches!(e, NamedEvent::Execution { before } if !before.is_empty()))
+    }
 }
 
 /// A time point executed in a world, as its execution record says.
@@ -149,5 +155,14 @@ mod tests {
         assert!(!WorldName::parse("w1.exec").nothing_happened());
         assert_eq!(WorldName::parse("w2").events, []);
         assert_eq!(WorldName::parse("a.b").events, [NamedEvent::Other("b")]);
+    }
+
+    #[test]
+    fn only_an_execution_with_ordering_conditions_is_ordered() {
+        assert!(WorldName::parse("w1.exec.before_e_mug").has_ordered_execution());
+        assert!(WorldName::parse("w1.skip.before_e_glass.noop").has_ordered_execution());
+        for plain in ["w1", "w1.exec", "w1.exec.skip.yes", "w1.intent.explain"] {
+            assert!(!WorldName::parse(plain).has_ordered_execution(), "{plain}");
+        }
     }
 }

@@ -216,10 +216,8 @@ fn serde_error(e: serde_path_to_error::Error<serde_json::Error>, file: &str) -> 
     Error::invalid(location, message)
 }
 
-/// Check that `text` is one well-formed JSON value within the size and
-/// nesting limits, before reading it as anything: a syntax error is reported
-/// as one (with the JSON path, line and column), whatever the file holds.
-pub(crate) fn check_json(text: &str, file: &str) -> Result<()> {
+/// The size and nesting limits of a JSON file (one pass over the bytes).
+fn check_limits(text: &str, file: &str) -> Result<()> {
     if text.len() > MAX_FILE_BYTES {
         return Err(Error::limit(file, format!("the file has {} bytes (at most {MAX_FILE_BYTES})", text.len())));
     }
@@ -229,19 +227,38 @@ pub(crate) fn check_json(text: &str, file: &str) -> Result<()> {
             format!("arrays and objects nested deeper than {MAX_JSON_DEPTH} levels at line {line} column {column}"),
         ));
     }
+    Ok(())
+}
+
+/// The text read as one JSON value of any shape: a syntax error is
+/// reported as one (with the JSON path, line and column), whatever the
+/// document was to hold.
+fn check_syntax(text: &str, file: &str) -> Result<()> {
     let mut de = serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize::<_, Skim>(&mut de).map_err(|e| serde_error(e, file))?;
     de.end().map_err(|e| Error::invalid(file, format!("{e} (the file is not valid JSON)")))
 }
 
 /// Deserialize a document, with the JSON path of any error (and line/column
-/// from serde_json); the syntax and the limits of [`check_json`] come first.
+/// from serde_json). The limits come first ([`check_limits`]), then the
+/// syntax ([`check_syntax`]), then the fields.
+/// The text is parsed once when it is a valid document: the syntax is read
+/// on its own only when the document fails, so that a syntax error is
+/// reported as one even where a field's error comes before it (the same
+/// error as checking the syntax first).
 pub(crate) fn from_json<T: DeserializeOwned>(text: &str, file: &str) -> Result<T> {
-    check_json(text, file)?;
+    check_limits(text, file)?;
     let mut de = serde_json::Deserializer::from_str(text);
-    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| serde_error(e, file))?;
-    de.end().map_err(|e| Error::invalid(file, e.to_string()))?;
-    Ok(value)
+    let read = serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| serde_error(e, file))
+        .and_then(|value| de.end().map(|()| value).map_err(|e| Error::invalid(file, e.to_string())));
+    match read {
+        Ok(value) => Ok(value),
+        Err(e) => {
+            check_syntax(text, file)?;
+            Err(e)
+        }
+    }
 }
 
 /// Read a whole file as UTF-8 text, refusing files larger than [`MAX_FILE_BYTES`].
@@ -373,11 +390,24 @@ mod tests {
         assert_eq!(too_deep(&ok), None, "{ok}");
         let deep = format!("[\n{}", "[".repeat(MAX_JSON_DEPTH));
         assert_eq!(too_deep(&deep), Some((2, MAX_JSON_DEPTH)));
-        let e = check_json(&deep, "d.json").unwrap_err();
+        let e = from_json::<Named<u32>>(&deep, "d.json").unwrap_err();
         assert!(matches!(e.kind, ErrorKind::Limit(_)), "{e}");
-        let e = check_json("{\"a\": [1,]}", "t.json").unwrap_err();
+        let e = from_json::<Named<Vec<u32>>>("{\"a\": [1,]}", "t.json").unwrap_err();
         assert_eq!(e.location, "t.json: a");
         assert!(e.to_string().contains("at line 1 column 10 (the file is not valid JSON)"), "{e}");
+    }
+
+    #[test]
+    fn a_syntax_error_is_reported_before_a_field_error_that_comes_first() {
+        // The field error (`x[0]` is no number) comes first in the text, but
+        // the file is not JSON at all: the syntax error is the one reported.
+        let text = "{\"x\": [\"two\"], \"y\": [1,]}";
+        let e = from_json::<Named<Vec<u32>>>(text, "t.json").unwrap_err();
+        assert_eq!(e.location, "t.json: y");
+        assert!(e.to_string().contains("(the file is not valid JSON)"), "{e}");
+        // Without the syntax error, the field error.
+        let e = from_json::<Named<Vec<u32>>>("{\"x\": [\"two\"], \"y\": [1]}", "t.json").unwrap_err();
+        assert_eq!(e.location, "t.json: x[0]");
     }
 
     #[test]

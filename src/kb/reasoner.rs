@@ -591,6 +591,27 @@ impl Reasoner {
     fn unexecuted(&mut self, language: &Language, kb: KbId) -> Vec<TimePointId> {
         let n = language.vocabulary().time_points().len();
         let mut out = Vec::with_capacity(n);
+        // Every answer cached (the usual case: the KB's row is answered at
+        // once): read them off the row, counted as the cache hits they are.
+        if let Some(f) = self.facts.get(kb.index()) {
+            let all = (0..n).all(|i| {
+                let e = TimePointId::new(i as u32);
+                match f.executed(e) {
+                    Some(false) => {
+                        out.push(e);
+                        true
+                    }
+                    Some(true) => true,
+                    None => false,
+                }
+            });
+            if all {
+                self.stats.queries += n as u64;
+                self.stats.cache_hits += n as u64;
+                return out;
+            }
+            out.clear();
+        }
         for i in 0..n {
             let e = TimePointId::new(i as u32);
             if !self.executed(language, kb, e) {

@@ -59,6 +59,25 @@ pub(crate) struct Witnesses {
     scratch: Scratch,
     /// `guarded[v]`: the time points whose guard mentions variable `v`.
     guarded: Vec<Vec<TimePointId>>,
+    /// How a repair picks the kept models it tries.
+    path: RepairPath,
+}
+
+/// How [`Witnesses::repair`] picks the kept models it tries. Both find only
+/// true models of the KB and the goal; they differ in how many kept models
+/// they consider and what that costs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub(crate) enum RepairPath {
+    /// Every kept model of the KB at once: the goal and the touched members
+    /// are evaluated on the slot masks with the forced literals substituted
+    /// (one bit operation per connective for all 128 slots), and only a slot
+    /// where all of them hold is built and checked.
+    #[default]
+    Masks,
+    /// One kept model after another, up to [`REPAIR_TRIES`] of them, each
+    /// built and checked (the first repair; kept for comparison).
+    #[cfg_attr(not(test), allow(dead_code))]
+    PerSlot,
 }
 
 /// What a repair works on: the copy of a witness, the positions the forced
@@ -69,7 +88,16 @@ struct Scratch {
     times: Vec<bool>,
     changed: Vec<u64>,
     touched: Vec<ConstraintId>,
+    /// Per variable: the value the forced literals give it, or [`UNFORCED`].
+    forced_values: Vec<u32>,
+    /// Per time point: 0 not forced, 1 forced false, 2 forced true; 3 when
+    /// not forced but guarded by a moved variable (cleared where its guard
+    /// no longer holds).
+    forced_times: Vec<u8>,
 }
+
+/// A variable the forced literals leave as it is.
+const UNFORCED: u32 = u32::MAX;
 
 /// Set the bits of the variables and time points `expr` mentions.
 fn mention(expr: &Expr, variables: usize, bits: &mut [u64]) {
@@ -134,7 +162,14 @@ impl Witnesses {
                 }
                 g
             },
+            path: RepairPath::default(),
         }
+    }
+
+    /// Choose how a repair picks the kept models it tries.
+    #[cfg(test)]
+    pub(crate) fn set_repair_path(&mut self, path: RepairPath) {
+        self.path = path;
     }
 
     /// The bits of the variables and time points constraint `c` mentions (computed once).
@@ -260,7 +295,6 @@ impl Witnesses {
         goal: &Expr,
         negated: bool,
     ) -> bool {
-        let voc = language.vocabulary();
         // The variable to move off a value, with the value to avoid (one at most, to stay cheap).
         let mut avoid = None;
         for f in force {
@@ -275,6 +309,30 @@ impl Witnesses {
             return false;
         }
         let mut scratch = std::mem::take(&mut self.scratch);
+        self.touch(language, members, force, &mut scratch);
+        let (candidates, tries) = match self.path {
+            RepairPath::Masks => {
+                (self.repair_candidates(language, kb_mask, force, avoid, goal, negated, &mut scratch), SLOTS)
+            }
+            RepairPath::PerSlot => (kb_mask, REPAIR_TRIES),
+        };
+        let found = candidates != 0
+            && self.repair_from(language, candidates, tries, members, force, avoid, goal, negated, &mut scratch);
+        debug_assert!(self.path != RepairPath::Masks || candidates == 0 || found, "a slot the masks pass is repaired");
+        if found {
+            let Scratch { values, times, .. } = &scratch;
+            self.insert_model_of(language, values, times, kb, members);
+        }
+        self.scratch = scratch;
+        found
+    }
+
+    /// The members a repair forcing `force` checks again, into
+    /// `scratch.touched`: those that mention a variable or time point the
+    /// forced literals may change (a moved variable, the time points it
+    /// guards, a forced time point).
+    fn touch(&mut self, language: &Language, members: &[ConstraintId], force: &[Force], scratch: &mut Scratch) {
+        let voc = language.vocabulary();
         // The positions the forced literals may change, and the members that mention one.
         let nv = self.variables;
         scratch.changed.clear();
@@ -306,28 +364,121 @@ impl Witnesses {
             }
         }
         scratch.touched.clear();
+        if self.support_words == 1 {
+            // One word a support (most tasks): a test per member, no slice.
+            let changed = scratch.changed[0];
+            for &c in members {
+                let i = c.index();
+                if !self.support_known.get(i).copied().unwrap_or(false) {
+                    self.support(language, c);
+                }
+                if self.supports[i] & changed != 0 {
+                    scratch.touched.push(c);
+                }
+            }
+            return;
+        }
         for &c in members {
             let support = self.support(language, c);
             if support.iter().zip(&scratch.changed).any(|(a, b)| a & b != 0) {
                 scratch.touched.push(c);
             }
         }
-        let found = self.repair_from(language, kb_mask, members, force, avoid, goal, negated, &mut scratch);
-        if found {
-            let Scratch { values, times, .. } = &scratch;
-            self.insert_model_of(language, values, times, kb, members);
+    }
+
+    /// The slots of `kb_mask` that [`Witnesses::repair_from`] repairs: those
+    /// where, with the forced literals substituted (and the avoided variable
+    /// given each other value in turn), the goal and every touched member
+    /// (`scratch.touched`) hold.
+    #[allow(clippy::too_many_arguments)]
+    fn repair_candidates(
+        &self,
+        language: &Language,
+        kb_mask: Slots,
+        force: &[Force],
+        avoid: Option<(VarId, u32)>,
+        goal: &Expr,
+        negated: bool,
+        scratch: &mut Scratch,
+    ) -> Slots {
+        let voc = language.vocabulary();
+        // The forced values and time points, applied in order as repair_from does.
+        scratch.forced_values.clear();
+        scratch.forced_values.resize(self.variables, UNFORCED);
+        scratch.forced_times.clear();
+        scratch.forced_times.resize(self.time_points, 0);
+        let (fv, ft) = (&mut scratch.forced_values, &mut scratch.forced_times);
+        for f in force {
+            match *f {
+                Force::Value(v, d) => fv[v.index()] = d,
+                Force::Time(e, t) => {
+                    ft[e.index()] = 1 + u8::from(t);
+                    if t {
+                        for &(v, d) in &voc.time_point(e).guard {
+                            fv[v.index()] = d;
+                        }
+                    }
+                }
+                Force::NotValue(..) => {}
+            }
         }
-        self.scratch = scratch;
+        // The time points a moved variable guards, unless forced themselves.
+        let mut clearable = |v: VarId| {
+            for &t in &self.guarded[v.index()] {
+                if ft[t.index()] == 0 {
+                    ft[t.index()] = 3;
+                }
+            }
+        };
+        for f in force {
+            match *f {
+                Force::Value(v, _) | Force::NotValue(v, _) => clearable(v),
+                Force::Time(e, true) => voc.time_point(e).guard.iter().for_each(|&(v, _)| clearable(v)),
+                Force::Time(_, false) => {}
+            }
+        }
+        let mut found: Slots = 0;
+        let mut alt = match avoid {
+            None => UNFORCED,
+            Some(_) => 0,
+        };
+        loop {
+            if let Some((v, d)) = avoid {
+                if alt as usize >= voc.variable(v).values.len() {
+                    break;
+                }
+                if alt == d {
+                    alt += 1;
+                    continue;
+                }
+                scratch.forced_values[v.index()] = alt;
+            }
+            let g = self.eval_forced(voc, goal, scratch);
+            let mut m = kb_mask & if negated { !g } else { g };
+            for &c in &scratch.touched {
+                if m == 0 {
+                    break;
+                }
+                m &= self.eval_forced(voc, &language.constraint(c).expr, scratch);
+            }
+            found |= m;
+            if avoid.is_none() {
+                break;
+            }
+            alt += 1;
+        }
         found
     }
 
-    /// The search of [`Witnesses::repair`] over up to [`REPAIR_TRIES`] kept
-    /// models: true with the model found in `scratch.values` and `scratch.times`.
+    /// The search of [`Witnesses::repair`] over up to `tries` of the kept
+    /// models in `mask`, lowest slot first: true with the model found in
+    /// `scratch.values` and `scratch.times`.
     #[allow(clippy::too_many_arguments)]
     fn repair_from(
         &self,
         language: &Language,
         kb_mask: Slots,
+        tries: usize,
         members: &[ConstraintId],
         force: &[Force],
         avoid: Option<(VarId, u32)>,
@@ -338,7 +489,7 @@ impl Witnesses {
         let voc = language.vocabulary();
         let mut mask = kb_mask;
         let mut tried = 0;
-        while mask != 0 && tried < REPAIR_TRIES {
+        while mask != 0 && tried < tries {
             let slot = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             tried += 1;
@@ -380,6 +531,15 @@ impl Witnesses {
                     None => false,
                 };
                 if !skip {
+                    if alt != first {
+                        // An earlier value may have cleared time points this one keeps.
+                        times.copy_from_slice(self.times_of(slot));
+                        for f in force {
+                            if let Force::Time(e, t) = *f {
+                                times[e.index()] = t;
+                            }
+                        }
+                    }
                     self.clear_unguarded(voc, force, values, times);
                 }
                 if !skip
@@ -427,6 +587,43 @@ impl Witnesses {
                 Force::Time(e, true) => voc.time_point(e).guard.iter().for_each(|&(v, _)| clear(v)),
                 Force::Time(_, false) => {}
             }
+        }
+    }
+
+    /// The slots where `v = d` once the forced values of `scratch` are substituted.
+    fn value_forced(&self, v: VarId, d: u32, scratch: &Scratch) -> Slots {
+        match scratch.forced_values[v.index()] {
+            UNFORCED => self.value(v, d),
+            x if x == d => self.filled,
+            _ => 0,
+        }
+    }
+
+    /// The slots that satisfy `expr` once the forced literals of `scratch`
+    /// are substituted, and each clearable time point holds only where its
+    /// guard still does ([`Witnesses::clear_unguarded`]).
+    fn eval_forced(&self, voc: &Vocabulary, expr: &Expr, scratch: &Scratch) -> Slots {
+        match expr {
+            Expr::True => self.filled,
+            Expr::False => 0,
+            Expr::Assign(v, d) => self.value_forced(*v, *d, scratch),
+            Expr::Time(e) => match scratch.forced_times[e.index()] {
+                0 => self.time(*e),
+                1 => 0,
+                2 => self.filled,
+                _ => voc
+                    .time_point(*e)
+                    .guard
+                    .iter()
+                    .fold(self.time(*e), |m, &(v, d)| m & self.value_forced(v, d, scratch)),
+            },
+            Expr::Not(c) => !self.eval_forced(voc, c, scratch) & self.filled,
+            Expr::And(cs) => cs.iter().fold(self.filled, |m, c| m & self.eval_forced(voc, c, scratch)),
+            Expr::Or(cs) => cs.iter().fold(0, |m, c| m | self.eval_forced(voc, c, scratch)),
+            Expr::Implies(a, b) => {
+                (!self.eval_forced(voc, a, scratch) | self.eval_forced(voc, b, scratch)) & self.filled
+            }
+            Expr::Iff(a, b) => !(self.eval_forced(voc, a, scratch) ^ self.eval_forced(voc, b, scratch)) & self.filled,
         }
     }
 
@@ -550,5 +747,169 @@ mod tests {
         let mask2 = w.kb(&lang, kb2, &with_execution);
         assert_ne!(mask2, 0);
         assert!(!w.repair(&lang, kb2, mask2, &with_execution, &force, &Expr::Time(xa), false));
+    }
+}
+
+#[cfg(test)]
+mod repair_paths {
+    use super::*;
+    use crate::logic::ConstraintKind;
+
+    /// A small deterministic generator.
+    struct Rng(u64);
+
+    impl Rng {
+        fn below(&mut self, n: usize) -> usize {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((self.0 >> 33) % n as u64) as usize
+        }
+    }
+
+    /// A random formula over the variables (their domain sizes) and time points.
+    fn formula(rng: &mut Rng, domains: &[usize], times: usize, depth: usize) -> Expr {
+        let atom = |rng: &mut Rng| {
+            if rng.below(3) == 0 {
+                Expr::Time(TimePointId::new(rng.below(times) as u32))
+            } else {
+                let v = rng.below(domains.len());
+                Expr::Assign(VarId::new(v as u32), rng.below(domains[v]) as u32)
+            }
+        };
+        if depth == 0 {
+            return atom(rng);
+        }
+        let sub = |rng: &mut Rng| Box::new(formula(rng, domains, times, depth - 1));
+        match rng.below(6) {
+            0 => Expr::Not(sub(rng)),
+            1 => Expr::And(vec![*sub(rng), *sub(rng)]),
+            2 => Expr::Or(vec![*sub(rng), *sub(rng)]),
+            3 => Expr::Implies(sub(rng), sub(rng)),
+            4 => Expr::Iff(sub(rng), sub(rng)),
+            _ => atom(rng),
+        }
+    }
+
+    #[test]
+    fn the_masks_pass_exactly_the_slots_a_per_slot_repair_repairs() {
+        let mut rng = Rng(11);
+        let mut checked = (0, 0);
+        for round in 0..40 {
+            let domains: Vec<usize> = (0..4).map(|_| 2 + rng.below(2)).collect();
+            let mut voc = Vocabulary::new();
+            let names = ["a", "b", "c"];
+            let vars: Vec<VarId> = domains
+                .iter()
+                .enumerate()
+                .map(|(i, &n)| voc.add_variable(&format!("x{i}"), &names[..n]).unwrap())
+                .collect();
+            let times = 5;
+            for t in 0..times {
+                let mut guard = vec![];
+                for _ in 0..1 + rng.below(2) {
+                    let v = rng.below(vars.len());
+                    if !guard.iter().any(|&(w, _): &(VarId, u32)| w == vars[v]) {
+                        guard.push((vars[v], rng.below(domains[v]) as u32));
+                    }
+                }
+                voc.add_time_point(&format!("t{t}"), guard).unwrap();
+            }
+            let mut lang = Language::new(voc, &["A"]).unwrap();
+            let mut members = Vec::new();
+            for _ in 0..4 {
+                let e = formula(&mut rng, &domains, times, 2);
+                if let Ok(c) = lang.intern(&e, ConstraintKind::Task) {
+                    if !members.contains(&c) {
+                        members.push(c);
+                    }
+                }
+            }
+            members.sort_unstable();
+            let mut w = Witnesses::new(lang.vocabulary());
+            for _ in 0..(60 + rng.below(100)) {
+                let values: Vec<u32> = domains.iter().map(|&n| rng.below(n) as u32).collect();
+                let ts: Vec<bool> = (0..times).map(|_| rng.below(2) == 0).collect();
+                w.insert(&values, &ts);
+            }
+            let kb = KbId::new(round + 1);
+            let kb_mask = w.kb(&lang, kb, &members);
+            for _ in 0..20 {
+                let mut force = Vec::new();
+                let mut avoid = None;
+                for _ in 0..1 + rng.below(3) {
+                    let v = rng.below(vars.len());
+                    let d = rng.below(domains[v]) as u32;
+                    force.push(match rng.below(4) {
+                        0 => Force::Value(vars[v], d),
+                        1 if avoid.is_none() => {
+                            avoid = Some((vars[v], d));
+                            Force::NotValue(vars[v], d)
+                        }
+                        _ => Force::Time(TimePointId::new(rng.below(times) as u32), rng.below(2) == 0),
+                    });
+                }
+                let goal = formula(&mut rng, &domains, times, 2);
+                let negated = rng.below(2) == 0;
+                let mut scratch = std::mem::take(&mut w.scratch);
+                w.touch(&lang, &members, &force, &mut scratch);
+                let masks = w.repair_candidates(&lang, kb_mask, &force, avoid, &goal, negated, &mut scratch);
+                let mut per_slot: Slots = 0;
+                for slot in 0..SLOTS {
+                    let bit: Slots = 1 << slot;
+                    if kb_mask & bit != 0
+                        && w.repair_from(&lang, bit, 1, &members, &force, avoid, &goal, negated, &mut scratch)
+                    {
+                        per_slot |= bit;
+                    }
+                }
+                w.scratch = scratch;
+                assert_eq!(masks, per_slot, "force {force:?}, goal {goal:?}, negated {negated}");
+                checked.0 += 1;
+                checked.1 += usize::from(per_slot != 0);
+            }
+            // Both paths find a model, or neither, when the per-slot one may try every slot.
+            let force = [Force::Time(TimePointId::new(0), true)];
+            let goal = Expr::Time(TimePointId::new(0));
+            let mut a = std::mem::take(&mut w.scratch);
+            w.touch(&lang, &members, &force, &mut a);
+            let masks = w.repair_candidates(&lang, kb_mask, &force, None, &goal, false, &mut a);
+            let all =
+                kb_mask != 0 && w.repair_from(&lang, kb_mask, SLOTS, &members, &force, None, &goal, false, &mut a);
+            w.scratch = a;
+            assert_eq!(masks != 0, all);
+        }
+        // The cases are neither all repairable nor none.
+        assert!(checked.1 > checked.0 / 10 && checked.1 < checked.0, "{checked:?}");
+    }
+
+    #[test]
+    fn both_repair_paths_answer_alike_through_repair() {
+        let mut voc = Vocabulary::new();
+        let x = voc.add_variable("x", &["a", "b", "c"]).unwrap();
+        let y = voc.add_variable("y", &["a", "b"]).unwrap();
+        let t = voc.add_time_point("x_b", vec![(x, 1)]).unwrap();
+        let mut lang = Language::new(voc, &["A"]).unwrap();
+        // y = a → x ≠ b
+        let rule = Expr::Implies(Box::new(Expr::Assign(y, 0)), Box::new(Expr::Not(Box::new(Expr::Assign(x, 1)))));
+        let members = vec![lang.intern(&rule, ConstraintKind::Task).unwrap()];
+        for path in [RepairPath::Masks, RepairPath::PerSlot] {
+            let mut w = Witnesses::new(lang.vocabulary());
+            w.set_repair_path(path);
+            // Only the second witness (y = b) allows x = b.
+            w.insert(&[0, 0], &[false]);
+            w.insert(&[2, 1], &[false]);
+            let kb = KbId::new(1);
+            let mask = w.kb(&lang, kb, &members);
+            assert_eq!(mask, 0b11);
+            assert!(w.repair(&lang, kb, mask, &members, &[Force::Time(t, true)], &Expr::Time(t), false), "{path:?}");
+            let slot = (w.next + SLOTS - 1) % SLOTS;
+            assert_eq!((w.values_of(slot), w.times_of(slot)), (&[1, 1][..], &[true][..]), "{path:?}");
+            // x ≠ c with y = a: x = a (already kept) or x = b (breaks the rule); with y forced to a.
+            let mask = w.kb(&lang, kb, &members);
+            let not_c = Expr::Not(Box::new(Expr::Assign(x, 2)));
+            let force = [Force::Value(y, 0), Force::NotValue(x, 0), Force::NotValue(x, 2)];
+            assert!(!w.repair(&lang, kb, mask, &members, &force, &not_c, false), "two avoided values: {path:?}");
+            let force = [Force::Value(y, 0), Force::NotValue(x, 0)];
+            assert!(!w.repair(&lang, kb, mask, &members, &force, &not_c, false), "{path:?}");
+        }
     }
 }

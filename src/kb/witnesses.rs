@@ -216,12 +216,16 @@ impl Witnesses {
         let slot = self.next;
         self.next = (self.next + 1) % SLOTS;
         let bit: Slots = 1 << slot;
-        // The slot leaves every value's mask, then joins its own (no branch per value).
-        for (v, &d) in values.iter().enumerate() {
-            let masks = &mut self.values[v];
-            for m in masks.iter_mut() {
-                *m &= !bit;
-            }
+        if self.row_values.is_empty() {
+            self.row_values = vec![0; SLOTS * self.variables];
+            self.row_times = vec![false; SLOTS * self.time_points];
+        }
+        let (nv, nt) = (self.variables, self.time_points);
+        // The slot leaves the mask of the value its old row had (a slot never
+        // filled is in no mask: clearing its bit changes nothing), then joins its own.
+        let old = &self.row_values[slot * nv..(slot + 1) * nv];
+        for ((masks, &was), &d) in self.values.iter_mut().zip(old).zip(values) {
+            masks[was as usize] &= !bit;
             masks[d as usize] |= bit;
         }
         for (m, &t) in self.times.iter_mut().zip(times) {
@@ -229,11 +233,13 @@ impl Witnesses {
         }
         self.filled |= bit;
         self.epoch += 1;
-        if self.row_values.is_empty() {
-            self.row_values = vec![0; SLOTS * self.variables];
-            self.row_times = vec![false; SLOTS * self.time_points];
-        }
-        let (nv, nt) = (self.variables, self.time_points);
+        debug_assert!(
+            self.values
+                .iter()
+                .enumerate()
+                .all(|(v, masks)| masks.iter().enumerate().all(|(d, &m)| (m & bit != 0) == (d as u32 == values[v]))),
+            "the slot is in exactly the mask of its value"
+        );
         self.row_values[slot * nv..(slot + 1) * nv].copy_from_slice(values);
         self.row_times[slot * nt..(slot + 1) * nt].copy_from_slice(times);
     }

@@ -34,7 +34,7 @@ pub struct Partial {
 impl Partial {
     /// Is the extension known at every world?
     pub fn complete(&self) -> bool {
-        self.known.count() == self.known.universe()
+        self.known.is_full()
     }
 
     /// The worlds where the formula is known to hold.
@@ -182,13 +182,33 @@ impl ExtensionMemo {
     /// What is known of `(slot, formula)`.
     #[inline]
     pub fn get(&self, key: &(u32, FormulaId)) -> Option<&Partial> {
-        let m = self.per_model.get(key.0 as usize)?;
-        m.position(key.1).map(|k| &m.entries[k])
+        self.position(key).map(|k| &self.per_model[key.0 as usize].entries[k])
+    }
+
+    /// Where `(slot, formula)`'s entry is in its model's table, if it has one
+    /// (positions never move: entries are only added).
+    #[inline]
+    fn position(&self, key: &(u32, FormulaId)) -> Option<usize> {
+        self.per_model.get(key.0 as usize)?.position(key.1)
     }
 
     /// The complete extension of `(slot, formula)`, if known at every world.
     pub fn complete(&self, key: &(u32, FormulaId)) -> Option<&WorldSet> {
         self.get(key).filter(|p| p.complete()).map(|p| &p.value)
+    }
+
+    /// Where the complete extension of `(slot, formula)` is, if known at
+    /// every world: read it with [`ExtensionMemo::value_at`].
+    #[inline]
+    pub(crate) fn complete_position(&self, key: &(u32, FormulaId)) -> Option<usize> {
+        self.position(key).filter(|&k| self.per_model[key.0 as usize].entries[k].complete())
+    }
+
+    /// The worlds where the formula at position `k` of `slot`'s table
+    /// (from [`ExtensionMemo::complete_position`]) is known to hold.
+    #[inline]
+    pub(crate) fn value_at(&self, slot: u32, k: usize) -> &WorldSet {
+        &self.per_model[slot as usize].entries[k].value
     }
 
     /// An estimate of the bytes the entries take: per entry, its two sets of
@@ -199,13 +219,29 @@ impl ExtensionMemo {
 
     /// Record the value of `(slot, formula)` on the worlds `at` (`holds ⊆ at`);
     /// returns what is now known of it.
+    #[cfg(test)]
     fn record(&mut self, key: (u32, FormulaId), n: usize, at: &WorldSet, holds: &WorldSet) -> &Partial {
+        let found = self.position(&key);
+        self.record_at(key, found, n, at, holds)
+    }
+
+    /// [`ExtensionMemo::record`] given where the entry is (`found`, from
+    /// [`ExtensionMemo::position`]; `None` if it has none yet), so that
+    /// [`Eval::on`] looks a formula up once.
+    fn record_at(
+        &mut self,
+        key: (u32, FormulaId),
+        found: Option<usize>,
+        n: usize,
+        at: &WorldSet,
+        holds: &WorldSet,
+    ) -> &Partial {
         let i = key.0 as usize;
         if i >= self.per_model.len() {
             self.per_model.resize_with(i + 1, ModelMemo::default);
         }
         let m = &mut self.per_model[i];
-        let k = match m.position(key.1) {
+        let k = match found {
             Some(k) => k,
             None => {
                 self.stored += 96 + n.div_ceil(4);
@@ -326,7 +362,9 @@ impl Eval<'_> {
     ) -> Option<WorldSet> {
         let key = (self.slot, id);
         let mut missing = need.clone();
-        if let Some(p) = memo.get(&key) {
+        let found = memo.position(&key);
+        if let Some(k) = found {
+            let p = &memo.per_model[self.slot as usize].entries[k];
             if need.is_subset(&p.known) {
                 missing.and_with(&p.value);
                 return Some(missing);
@@ -338,7 +376,7 @@ impl Eval<'_> {
             return Some(WorldSet::empty(self.model.len()));
         }
         let holds = self.compute_on(reasoner, memo, id, &missing, poll)?;
-        let mut out = memo.record(key, self.model.len(), &missing, &holds).value.clone();
+        let mut out = memo.record_at(key, found, self.model.len(), &missing, &holds).value.clone();
         out.and_with(need);
         Some(out)
     }

@@ -197,6 +197,26 @@ impl WorldSet {
         self.words().iter().zip(other.words()).all(|(a, b)| a & !b == 0)
     }
 
+    /// Is every world in the set? (No count of the members: a comparison
+    /// of each word with a full one.)
+    #[inline]
+    pub fn is_full(&self) -> bool {
+        let len = self.len;
+        if let Bits::Inline(a) = &self.bits {
+            // The words past the length are zero.
+            return match len {
+                0 => true,
+                1..=64 => a[0] == last_mask(len),
+                _ => a[0] == u64::MAX && a[1] == last_mask(len),
+            };
+        }
+        let words = self.words();
+        match words.split_last() {
+            None => true,
+            Some((&last, rest)) => last == last_mask(len) && rest.iter().all(|&w| w == u64::MAX),
+        }
+    }
+
     /// Number of members.
     pub fn count(&self) -> usize {
         self.raw().iter().map(|b| b.count_ones() as usize).sum()
@@ -298,6 +318,9 @@ mod tests {
             assert!(s.is_subset(&WorldSet::full(len)));
             assert_eq!(WorldSet::full(len).count(), len);
             assert!(!s.contains(len));
+            assert!(WorldSet::full(len).is_full(), "len {len}");
+            assert_eq!(WorldSet::empty(len).is_full(), len == 0, "len {len}");
+            assert_eq!(s.is_full(), want.len() == len, "len {len}");
         }
     }
 
@@ -331,6 +354,8 @@ mod tests {
                 assert_eq!(x.is_empty(), (0..len).all(|k| !va[k] || vb[k]), "empty, len {len}");
                 assert_eq!(a.is_subset(&b), (0..len).all(|k| !va[k] || vb[k]), "subset, len {len}");
                 assert_eq!(a == b, va == vb, "equal, len {len}");
+                assert_eq!(a.is_full(), va.iter().all(|&m| m), "full, len {len}");
+                assert_eq!(a.complement().is_full(), va.iter().all(|&m| !m), "full complement, len {len}");
                 assert_eq!(a.count(), va.iter().filter(|&&m| m).count(), "count, len {len}");
                 let members: Vec<usize> = (0..len + 2).filter(|&k| a.contains(k)).collect();
                 assert_eq!(members, of(va.clone()), "contains, len {len}");

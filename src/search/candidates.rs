@@ -356,7 +356,6 @@ impl Workspace {
         let constraints =
             if types.explanation || types.question { self.explainable_constraints(s, poll)? } else { vec![] };
         if types.explanation {
-            let n = self.state(s).model().len();
             for &c in &constraints {
                 let f = self.about(c);
                 let (believed, all_know) = (f.believes_in[a.index()], f.believes_all_others_know[a.index()]);
@@ -369,7 +368,7 @@ impl Workspace {
                         continue;
                     }
                     // Only an explanation that removes a world can change anything.
-                    if self.extension_within(s, believed, poll)?.count() == n {
+                    if self.extension_within(s, believed, poll)?.is_full() {
                         continue;
                     }
                     out.push(Act::Explain(if negated { Formula::In(c).not() } else { Formula::In(c) }));

@@ -366,9 +366,9 @@ impl Workspace {
     pub(super) fn extension_within(&mut self, id: StateId, f: FormulaId, poll: &mut Poll<'_>) -> Option<&WorldSet> {
         let m = self.model_of[id.0 as usize];
         let key = (m as u32, f);
-        if self.extensions.complete(&key).is_some() {
+        if let Some(k) = self.extensions.complete_position(&key) {
             self.stats.extension_hits += 1;
-            return self.extensions.complete(&key);
+            return Some(self.extensions.value_at(key.0, k));
         }
         self.stats.extensions += 1;
         let all = WorldSet::full(self.models[m].len());

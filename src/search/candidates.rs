@@ -3,7 +3,7 @@
 //! §2, "Candidate communication" and the further rules).
 
 use super::act::{Act, ActKind};
-use super::workspace::{ExecutablePath, IntentPath, StateId, Workspace};
+use super::workspace::{IntentPath, StateId, Workspace};
 use crate::kb::Query;
 use crate::logic::{AgentId, ConstraintId, ConstraintKind, Expr, Formula, FormulaId, FormulaTable, TimePointId, VarId};
 use crate::model::{uncut, Poll};
@@ -141,15 +141,22 @@ impl Workspace {
         if let Some(known) = self.executable_memo.get(&(s, a)) {
             return Some(known.clone());
         }
-        let out: Rc<[TimePointId]> = self.compute_executable(s, a, poll)?.into();
+        let out = self.compute_executable(s, a, poll)?;
         self.stored += 48 + 4 * out.len();
         self.executable_memo.insert((s, a), out.clone());
         Some(out)
     }
 
-    fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Vec<TimePointId>> {
+    /// The time points `a` may execute at `s` ([`super::workspace::ExecutablePath::Batched`],
+    /// found in the workspace's work buffer and copied once into the list
+    /// remembered); `None` if `poll` said stop.
+    fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Rc<[TimePointId]>> {
         let points = self.owned_points(a);
-        self.executable_among_within(s, a, &points, ExecutablePath::Batched, poll)
+        let mut found = std::mem::take(&mut self.executable_scratch.2);
+        let done = self.executable_batched_into(s, a, &points, poll, &mut found);
+        let out = done.map(|()| Rc::from(&found[..]));
+        self.executable_scratch.2 = found;
+        out
     }
 
     /// The time points `a` owns that have a constraint `e`, with it, in

@@ -178,6 +178,11 @@ pub struct Workspace {
     pub(super) executable_memo: FastMap<(StateId, AgentId), Rc<[crate::logic::TimePointId]>>,
     /// `candidates` answers per (state, agent, action types, agents asked as a bit set).
     pub(super) candidate_memo: FastMap<(StateId, AgentId, super::ActionTypes, u16), Rc<[Act]>>,
+    /// Work buffers of [`Workspace::executable_batched_into`] kept between
+    /// calls (the designated worlds' KBs, the believer's most plausible
+    /// worlds' KBs, the time points found), so that finding a state's
+    /// executable time points allocates only the list it remembers.
+    pub(super) executable_scratch: (Vec<KbId>, Vec<KbId>, Vec<crate::logic::TimePointId>),
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the
     /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
@@ -225,6 +230,7 @@ impl Workspace {
             constraint_formulas: Vec::new(),
             executable_memo: FastMap::default(),
             candidate_memo: FastMap::default(),
+            executable_scratch: (Vec::new(), Vec::new(), Vec::new()),
             stats: WorkspaceStats::default(),
             stored: 0,
         })
@@ -483,9 +489,46 @@ impl Workspace {
         poll: &mut Poll<'_>,
     ) -> Option<Vec<TimePointId>> {
         let mut out = Vec::with_capacity(points.len());
+        self.executable_batched_into(s, a, points, poll, &mut out)?;
+        Some(out)
+    }
+
+    /// [`Workspace::executable_batched`] appending to `out` (cleared first),
+    /// its KB lists in the workspace's work buffers; `None` if `poll` said stop.
+    pub(super) fn executable_batched_into(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        points: &[(TimePointId, ConstraintId)],
+        poll: &mut Poll<'_>,
+        out: &mut Vec<TimePointId>,
+    ) -> Option<()> {
+        out.clear();
         if points.is_empty() {
-            return Some(out);
+            return Some(());
         }
+        let (mut here, mut believed) =
+            (std::mem::take(&mut self.executable_scratch.0), std::mem::take(&mut self.executable_scratch.1));
+        here.clear();
+        believed.clear();
+        let found = self.executable_batched_with(s, a, points, poll, out, &mut here, &mut believed);
+        self.executable_scratch.0 = here;
+        self.executable_scratch.1 = believed;
+        found
+    }
+
+    /// [`Workspace::executable_batched_into`] given its (empty) KB lists.
+    #[allow(clippy::too_many_arguments)]
+    fn executable_batched_with(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        points: &[(TimePointId, ConstraintId)],
+        poll: &mut Poll<'_>,
+        out: &mut Vec<TimePointId>,
+        here: &mut Vec<KbId>,
+        believed: &mut Vec<KbId>,
+    ) -> Option<()> {
         let model = &self.models[self.model_of[s.0 as usize]];
         let designated = self.states[s.0 as usize].designated();
         let n = model.len();
@@ -498,9 +541,8 @@ impl Workspace {
                 kbs.push(kb);
             }
         };
-        let mut here: Vec<KbId> = Vec::with_capacity(designated.len());
         for &w in designated {
-            push_new(&mut here, model.kb(w));
+            push_new(here, model.kb(w));
         }
         let order = model.order();
         let (class, rank) = (order.classes_of(a.index()), order.ranks_of(a.index()));
@@ -509,15 +551,14 @@ impl Workspace {
         for &w in designated {
             asked.insert(class[w] as usize);
         }
-        let mut believed: Vec<KbId> = Vec::with_capacity(n.min(8));
         for w in 0..n {
             if rank[w] == 0 && asked.contains(class[w] as usize) {
-                push_new(&mut believed, model.kb(w));
+                push_new(believed, model.kb(w));
             }
         }
         'points: for &(e, c) in points {
             let mut executed = true;
-            for &kb in &here {
+            for &kb in here.iter() {
                 if poll.spend(1) {
                     return None;
                 }
@@ -532,7 +573,7 @@ impl Workspace {
             if believed.iter().any(|&kb| reasoner.known(kb, Query::Satisfiable(c)) == Some(false)) {
                 continue;
             }
-            for &kb in &believed {
+            for &kb in believed.iter() {
                 if poll.spend(1) {
                     return None;
                 }
@@ -542,7 +583,7 @@ impl Workspace {
             }
             out.push(e);
         }
-        Some(out)
+        Some(())
     }
 
     /// `(M, w) ⊨ φ`.

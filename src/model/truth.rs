@@ -588,28 +588,85 @@ impl Eval<'_> {
         poll: &mut Poll<'_>,
     ) -> Option<WorldSet> {
         let n = self.model.len();
-        let members = |mut m: u128| {
-            std::iter::from_fn(move || {
-                (m != 0).then(|| {
-                    let w = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    w
-                })
-            })
+        let s = if n <= 64 {
+            // One machine word a set: the same computation on `u64`.
+            let most = rank0_of_asked(class, rank, n, at as u64);
+            let holds = self.on(reasoner, memo, body, &WorldSet::from_small(n, u128::from(most)), poll)?;
+            let holds = holds.small().expect("a set over the model's worlds is small") as u64;
+            u128::from(keeping_belief(class, at as u64, most & !holds))
+        } else {
+            let most = rank0_of_asked(class, rank, n, at);
+            let holds = self.on(reasoner, memo, body, &WorldSet::from_small(n, most), poll)?;
+            let holds = holds.small().expect("a set over the model's worlds is small");
+            keeping_belief(class, at, most & !holds)
         };
-        let asked = members(at).fold(0u128, |k, w| k | 1 << class[w]);
-        let mut most = 0u128;
-        for w in 0..n {
-            if rank[w] == 0 && asked >> class[w] & 1 == 1 {
-                most |= 1 << w;
-            }
-        }
-        let holds = self.on(reasoner, memo, body, &WorldSet::from_small(n, most), poll)?;
-        let holds = holds.small().expect("a set over the model's worlds is small");
-        let bad = members(most & !holds).fold(0u128, |k, w| k | 1 << class[w]);
-        let s = members(at).filter(|&w| bad >> class[w] & 1 == 0).fold(0u128, |k, w| k | 1 << w);
         Some(WorldSet::from_small(n, s))
     }
+}
+
+/// A set of at most 128 worlds (or classes) as the bits of one number.
+trait SmallSet:
+    Copy
+    + PartialEq
+    + std::ops::BitOr<Output = Self>
+    + std::ops::BitAnd<Output = Self>
+    + std::ops::Shl<u32, Output = Self>
+    + std::ops::Shr<u32, Output = Self>
+    + From<bool>
+{
+    /// The lowest member, `None` for the empty set.
+    fn lowest(self) -> Option<u32>;
+    /// The set without its lowest member.
+    fn without_lowest(self) -> Self;
+}
+
+macro_rules! small_set {
+    ($t:ty) => {
+        impl SmallSet for $t {
+            #[inline]
+            fn lowest(self) -> Option<u32> {
+                (self != 0).then(|| self.trailing_zeros())
+            }
+            #[inline]
+            fn without_lowest(self) -> Self {
+                self & self.wrapping_sub(1)
+            }
+        }
+    };
+}
+small_set!(u64);
+small_set!(u128);
+
+/// The members of `m` in increasing order.
+#[inline]
+fn small_members<M: SmallSet>(mut m: M) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        let w = m.lowest()?;
+        m = m.without_lowest();
+        Some(w as usize)
+    })
+}
+
+/// The rank-0 worlds (of `n`) of the classes that meet `at`.
+#[inline]
+fn rank0_of_asked<M: SmallSet>(class: &[u32], rank: &[u32], n: usize, at: M) -> M {
+    let one = M::from(true);
+    let asked = small_members(at).fold(M::from(false), |k, w| k | one << class[w]);
+    let mut most = M::from(false);
+    for w in 0..n {
+        if rank[w] == 0 && asked >> class[w] & one == one {
+            most = most | one << w as u32;
+        }
+    }
+    most
+}
+
+/// The worlds of `at` whose class has none of the worlds `bad`.
+#[inline]
+fn keeping_belief<M: SmallSet>(class: &[u32], at: M, bad: M) -> M {
+    let one = M::from(true);
+    let bad = small_members(bad).fold(M::from(false), |k, w| k | one << class[w]);
+    small_members(at).filter(|&w| bad >> class[w] & one != one).fold(M::from(false), |k, w| k | one << w as u32)
 }
 
 impl State {
@@ -625,6 +682,58 @@ impl State {
 mod tests {
     use super::*;
     use std::collections::HashMap;
+
+    /// The small-set steps of a belief without a condition, on `u64` and
+    /// on `u128`, against plain loops over the worlds, on pseudo-random
+    /// orders (classes numbered by first world, ranks dense from 0 in every class).
+    #[test]
+    fn small_set_belief_steps_agree_with_plain_loops_on_both_widths() {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = |m: u64| {
+            x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33) % m
+        };
+        for trial in 0..300 {
+            let n = [1, 2, 3, 7, 31, 63, 64, 65, 100, 127, 128][trial % 11];
+            // Classes by first world, ranks dense from 0 in every class.
+            let mut class = Vec::with_capacity(n);
+            let mut classes = 0u32;
+            for _ in 0..n {
+                let k = if classes == 0 || next(3) == 0 { classes } else { next(classes as u64) as u32 };
+                classes = classes.max(k + 1);
+                class.push(k);
+            }
+            let mut rank = vec![0u32; n];
+            for k in 0..classes {
+                let members: Vec<usize> = (0..n).filter(|&w| class[w] == k).collect();
+                let levels = 1 + next(3) as u32;
+                for (i, &w) in members.iter().enumerate() {
+                    rank[w] = if i == 0 { 0 } else { next(u64::from(levels)) as u32 };
+                }
+                let mut used: Vec<u32> = members.iter().map(|&w| rank[w]).collect();
+                used.sort_unstable();
+                used.dedup();
+                for &w in &members {
+                    rank[w] = used.iter().position(|&r| r == rank[w]).unwrap() as u32;
+                }
+            }
+            let random_set =
+                |next: &mut dyn FnMut(u64) -> u64| (0..n).fold(0u128, |s, w| s | u128::from(next(2) == 1) << w);
+            let (at, bad) = (random_set(&mut next), random_set(&mut next));
+            let asked: Vec<bool> = (0..classes).map(|k| (0..n).any(|w| at >> w & 1 == 1 && class[w] == k)).collect();
+            let want_most = (0..n).filter(|&w| rank[w] == 0 && asked[class[w] as usize]).fold(0u128, |s, w| s | 1 << w);
+            let bad_classes: Vec<bool> =
+                (0..classes).map(|k| (0..n).any(|w| bad >> w & 1 == 1 && class[w] == k)).collect();
+            let want_kept =
+                (0..n).filter(|&w| at >> w & 1 == 1 && !bad_classes[class[w] as usize]).fold(0u128, |s, w| s | 1 << w);
+            assert_eq!(rank0_of_asked(&class, &rank, n, at), want_most, "n {n}");
+            assert_eq!(keeping_belief(&class, at, bad), want_kept, "n {n}");
+            if n <= 64 {
+                assert_eq!(u128::from(rank0_of_asked(&class, &rank, n, at as u64)), want_most, "n {n}");
+                assert_eq!(u128::from(keeping_belief(&class, at as u64, bad as u64)), want_kept, "n {n}");
+            }
+        }
+    }
 
     #[test]
     fn the_memo_keeps_what_a_map_of_every_recording_keeps_for_small_and_large_ids() {

@@ -165,39 +165,46 @@ impl<'de> Deserialize<'de> for Skim {
 }
 
 /// The first place where arrays and objects nest deeper than [`MAX_JSON_DEPTH`],
-/// as (line, column), both from 1; one pass over the bytes.
+/// as (line, column), both from 1; one pass over the bytes that skips the
+/// inside of strings, and the line and column counted only for the place found.
 fn too_deep(text: &str) -> Option<(usize, usize)> {
-    let (mut depth, mut line, mut column) = (0usize, 1, 0);
-    let (mut in_string, mut escaped) = (false, false);
-    for &b in text.as_bytes() {
-        if b == b'\n' {
-            line += 1;
-            column = 0;
-        } else if b & 0xC0 != 0x80 {
-            column += 1; // a character starts here (UTF-8 continuation bytes do not count)
-        }
-        if in_string {
-            match b {
-                _ if escaped => escaped = false,
-                b'\\' => escaped = true,
-                b'"' => in_string = false,
-                _ => {}
+    let bytes = text.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                // To the closing quote; an escaped character is skipped whole.
+                i += 1;
+                while i < bytes.len() {
+                    match bytes[i] {
+                        b'\\' => i += 2,
+                        b'"' => break,
+                        _ => i += 1,
+                    }
+                }
             }
-            continue;
-        }
-        match b {
-            b'"' => in_string = true,
             b'[' | b'{' => {
                 depth += 1;
                 if depth > MAX_JSON_DEPTH {
-                    return Some((line, column));
+                    return Some(line_and_column(&bytes[..=i]));
                 }
             }
             b']' | b'}' => depth = depth.saturating_sub(1),
             _ => {}
         }
+        i += 1;
     }
     None
+}
+
+/// The line and column (both from 1) of the last byte of `prefix`: lines
+/// end at `\n`, and a column counts characters (UTF-8 continuation bytes do not count).
+fn line_and_column(prefix: &[u8]) -> (usize, usize) {
+    let line = 1 + prefix.iter().filter(|&&b| b == b'\n').count();
+    let start = prefix.iter().rposition(|&b| b == b'\n').map_or(0, |k| k + 1);
+    let column = prefix[start..].iter().filter(|&&b| b & 0xC0 != 0x80).count();
+    (line, column)
 }
 
 /// `file: path` for a serde error at `path` (just `file` at the top).
@@ -395,6 +402,63 @@ mod tests {
         let e = from_json::<Named<Vec<u32>>>("{\"a\": [1,]}", "t.json").unwrap_err();
         assert_eq!(e.location, "t.json: a");
         assert!(e.to_string().contains("at line 1 column 10 (the file is not valid JSON)"), "{e}");
+    }
+
+    /// The first scan written (line and column tracked at every byte), as the reference.
+    fn too_deep_reference(text: &str) -> Option<(usize, usize)> {
+        let (mut depth, mut line, mut column) = (0usize, 1, 0);
+        let (mut in_string, mut escaped) = (false, false);
+        for &b in text.as_bytes() {
+            if b == b'\n' {
+                line += 1;
+                column = 0;
+            } else if b & 0xC0 != 0x80 {
+                column += 1;
+            }
+            if in_string {
+                match b {
+                    _ if escaped => escaped = false,
+                    b'\\' => escaped = true,
+                    b'"' => in_string = false,
+                    _ => {}
+                }
+                continue;
+            }
+            match b {
+                b'"' => in_string = true,
+                b'[' | b'{' => {
+                    depth += 1;
+                    if depth > MAX_JSON_DEPTH {
+                        return Some((line, column));
+                    }
+                }
+                b']' | b'}' => depth = depth.saturating_sub(1),
+                _ => {}
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn the_nesting_scan_finds_the_place_the_reference_scan_finds() {
+        // Random texts of brackets, quotes, escapes, newlines and multi-byte characters.
+        let pieces = ["[", "[", "[", "[", "[", "{", "{", "]", "}", "\"", "\\", "\\\"", "\n", "é", "→", "a"];
+        let mut seed = 11u64;
+        let mut deep = 0;
+        for _ in 0..3000 {
+            let mut text = String::new();
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let len = 1 + (seed >> 33) as usize % (10 * MAX_JSON_DEPTH);
+            for _ in 0..len {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                text.push_str(pieces[(seed >> 33) as usize % pieces.len()]);
+            }
+            let found = too_deep(&text);
+            assert_eq!(found, too_deep_reference(&text), "{text:?}");
+            deep += usize::from(found.is_some());
+        }
+        // Both outcomes are met often.
+        assert!((300..2700).contains(&deep), "{deep} of 3000 texts too deep");
     }
 
     #[test]

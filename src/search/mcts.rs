@@ -8,7 +8,7 @@
 
 use super::act::{Act, ActKind};
 use super::config::{Goal, LnTable, MctsConfig};
-use super::tree::{ActionEdge, Node, NodeId, NodeKind, Tree, View};
+use super::tree::{ActionEdge, Node, NodeId, NodeKind, Stats, Tree, View};
 use super::workspace::{StateId, Workspace};
 use crate::logic::{AgentId, Formula, FormulaId};
 use crate::model::Poll;
@@ -153,6 +153,10 @@ pub struct Mcts<'w> {
     config: MctsConfig,
     rng: StdRng,
     tree: Tree,
+    /// What the tree policy and the back-up read of each node, by node id:
+    /// the authoritative copy while the search runs, written back into
+    /// `tree` when it ends.
+    stats: Vec<Stats>,
     agents: Vec<AgentId>,
     /// The termination formula, interned once (SearchAction: failure, tested before `suc`).
     done_id: FormulaId,
@@ -196,11 +200,14 @@ impl<'w> Mcts<'w> {
         let (done_id, suc_id) = (ws.intern_formula(&done), ws.intern_formula(&Formula::Suc));
         let movers = agents.iter().copied().filter(|&a| config.actions_of(a).execution).collect();
         let nodes = Self::first_nodes(node, &config);
+        let mut stats = Vec::with_capacity(nodes.capacity());
+        stats.extend(nodes.iter().map(Stats::of));
         Mcts {
             ws,
             config,
             rng,
             tree: Tree { nodes },
+            stats,
             agents,
             done_id,
             suc_id,
@@ -263,6 +270,9 @@ impl<'w> Mcts<'w> {
             clock.done = i + 1;
         }
         let done = clock.done;
+        for (node, stats) in self.tree.nodes.iter_mut().zip(&self.stats) {
+            stats.store(node);
+        }
         let root = &self.tree.nodes[0];
         let root_actions: Vec<(Act, f64, u32)> = root
             .actions
@@ -322,7 +332,7 @@ impl<'w> Mcts<'w> {
     /// Interrupted by the clock, it backs up nothing and leaves the tree as
     /// it was, apart from candidate lists and decision nodes it created.
     fn iterate(&mut self, clock: &mut Clock<'_>) -> Step {
-        self.ln_table.cover(self.tree.nodes[0].visits + 1);
+        self.ln_table.cover(self.stats[0].visits + 1);
         let mut path = std::mem::take(&mut self.path);
         let descent = self.descend(&mut path, clock);
         let step = match descent {
@@ -332,7 +342,7 @@ impl<'w> Mcts<'w> {
                 let exhausted = if self.config.skip_settled {
                     // Settled, or nothing to expand and no live action: every later
                     // iteration would do the same nothing.
-                    self.tree.nodes[0].settled || (path.len() == 1 && !expanded)
+                    self.stats[0].settled || (path.len() == 1 && !expanded)
                 } else {
                     path.len() == 1 && self.tree.nodes[0].terminal
                 };
@@ -413,12 +423,12 @@ impl<'w> Mcts<'w> {
     fn back_up(&mut self, path: &[NodeId]) {
         let mut changed = true;
         for (i, &id) in path.iter().enumerate().rev() {
-            self.tree.nodes[id].visits += 1;
+            self.stats[id].visits += 1;
             if changed || self.config.skip_settled {
-                let before = (self.tree.nodes[id].score.to_bits(), self.tree.nodes[id].p_noop.to_bits());
+                let before = (self.stats[id].score.to_bits(), self.stats[id].p_noop.to_bits());
                 self.rescore(id);
                 self.settle(id);
-                let after = (self.tree.nodes[id].score.to_bits(), self.tree.nodes[id].p_noop.to_bits());
+                let after = (self.stats[id].score.to_bits(), self.stats[id].p_noop.to_bits());
                 changed = before != after || i + 2 >= path.len();
             }
         }
@@ -439,29 +449,28 @@ impl<'w> Mcts<'w> {
         if !self.config.skip_settled {
             return; // nothing reads `settled` then
         }
-        let nodes = &self.tree.nodes;
-        let n = &nodes[id];
+        let (n, stats) = (&self.tree.nodes[id], &self.stats);
         let settled = match n.kind {
             NodeKind::Split => {
                 n.terminal
-                    || n.children.iter().all(|&c| nodes[c].settled)
-                    || n.children.iter().any(|&c| nodes[c].settled && nodes[c].score <= 0.0)
+                    || n.children.iter().all(|&c| stats[c].settled)
+                    || n.children.iter().any(|&c| stats[c].settled && stats[c].score <= 0.0)
             }
             NodeKind::Predict => {
                 n.terminal
                     || n.depth >= self.config.max_depth
-                    || (!n.children.is_empty() && n.children.iter().all(|&c| nodes[c].settled))
+                    || (!n.children.is_empty() && n.children.iter().all(|&c| stats[c].settled))
             }
             NodeKind::RootDecision | NodeKind::Decision => {
                 n.ready
                     && n.pending.is_empty()
                     && ((n.kind == NodeKind::Decision && n.actions.iter().all(|e| matches!(e.act, Act::Noop)))
                         || n.actions.iter().all(|e| {
-                            nodes[e.subjective].settled && (!Self::view_matters(e, true) || nodes[e.objective].settled)
+                            stats[e.subjective].settled && (!Self::view_matters(e, true) || stats[e.objective].settled)
                         }))
             }
         };
-        self.tree.nodes[id].settled = settled;
+        self.stats[id].settled = settled;
     }
 
     /// Compute the candidate actions of a root or decision node once
@@ -510,13 +519,14 @@ impl<'w> Mcts<'w> {
         let best = self.tree.nodes[id]
             .actions
             .iter()
-            .map(|e| self.tree.nodes[e.subjective].score)
+            .map(|e| self.stats[e.subjective].score)
             .fold(f64::NEG_INFINITY, f64::max);
         let pending = &self.tree.nodes[id].pending;
         pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))
     }
 
     fn push(&mut self, node: Node) -> NodeId {
+        self.stats.push(Stats::of(&node));
         self.tree.nodes.push(node);
         self.tree.nodes.len() - 1
     }
@@ -551,6 +561,7 @@ impl<'w> Mcts<'w> {
         };
         let Some((subjective, objective)) = edge else {
             self.tree.nodes.truncate(before);
+            self.stats.truncate(before);
             return false;
         };
         let n = &mut self.tree.nodes[id];
@@ -560,6 +571,7 @@ impl<'w> Mcts<'w> {
             n.actions.reserve_exact(n.pending.len() + 1);
         }
         n.actions.push(ActionEdge { act, subjective, objective });
+        self.stats[id].acted = true;
         true
     }
 
@@ -672,13 +684,13 @@ impl<'w> Mcts<'w> {
     #[inline(never)]
     fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
-        let nodes = &self.tree.nodes;
+        let nodes = &self.stats;
         let skip = self.config.skip_settled;
         let live = |e: &ActionEdge, objective: bool| {
             let v = if objective { e.objective } else { e.subjective };
             !skip || (Self::view_matters(e, objective) && !nodes[v].settled)
         };
-        let l = self.ln_table.of(n.visits);
+        let l = self.ln_table.of(nodes[id].visits);
         let mut best: Option<(f64, usize)> = None;
         for (i, e) in n.actions.iter().enumerate() {
             if !live(e, false) && !live(e, true) {
@@ -705,10 +717,10 @@ impl<'w> Mcts<'w> {
     /// worst case first).
     fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
-        let l = self.ln_table.of(n.visits);
+        let l = self.ln_table.of(self.stats[id].visits);
         let mut best: Option<(f64, NodeId)> = None;
         for &c in &n.children {
-            let child = &self.tree.nodes[c];
+            let child = &self.stats[c];
             if child.settled && self.config.skip_settled {
                 continue;
             }
@@ -738,38 +750,37 @@ impl<'w> Mcts<'w> {
         }
         match n.kind {
             NodeKind::Split => {
-                let min = n.children.iter().map(|&c| self.tree.nodes[c].score).fold(f64::INFINITY, f64::min);
+                let min = n.children.iter().map(|&c| self.stats[c].score).fold(f64::INFINITY, f64::min);
                 let score = if min.is_finite() { min * n.penalty } else { 0.0 };
-                self.tree.nodes[id].score = score;
+                self.stats[id].score = score;
             }
             NodeKind::RootDecision => {
-                let max = n.actions.iter().map(|e| self.tree.nodes[e.subjective].score).fold(0.0, f64::max);
-                self.tree.nodes[id].score = max;
+                let max = n.actions.iter().map(|e| self.stats[e.subjective].score).fold(0.0, f64::max);
+                self.stats[id].score = max;
             }
             NodeKind::Decision => {
                 let (e, p_noop) = self.expectation(id);
-                let n = &mut self.tree.nodes[id];
-                n.score = e;
-                n.p_noop = p_noop;
+                let st = &mut self.stats[id];
+                st.score = e;
+                st.p_noop = p_noop;
             }
             NodeKind::Predict => {
-                let ready =
-                    !n.children.is_empty() && n.children.iter().all(|&c| !self.tree.nodes[c].actions.is_empty());
+                let ready = !n.children.is_empty() && n.children.iter().all(|&c| self.stats[c].acted);
                 if !ready {
-                    self.tree.nodes[id].score = n.rollout;
+                    self.stats[id].score = n.rollout;
                     return;
                 }
                 let mut all_wait = 1.0;
                 let mut act_sum = 0.0;
                 let mut e_sum = 0.0;
                 for &c in &n.children {
-                    let d = &self.tree.nodes[c];
+                    let d = &self.stats[c];
                     all_wait *= d.p_noop;
                     act_sum += 1.0 - d.p_noop;
                     e_sum += d.score;
                 }
                 let score = if act_sum <= EPS { 0.0 } else { (1.0 - all_wait) * e_sum / act_sum };
-                self.tree.nodes[id].score = score.clamp(0.0, 1.0);
+                self.stats[id].score = score.clamp(0.0, 1.0);
             }
         }
     }
@@ -777,7 +788,7 @@ impl<'w> Mcts<'w> {
     /// A decision node's expected utility `E_a` and `P_a(noop)` over its best actions.
     fn expectation(&self, id: NodeId) -> (f64, f64) {
         let n = &self.tree.nodes[id];
-        let nodes = &self.tree.nodes;
+        let nodes = &self.stats;
         // (subjective score, objective score with noop's counted 0, is noop),
         // in the actions' order; no allocation, the same sums in the same order.
         let score = |e: &ActionEdge| {

@@ -159,6 +159,46 @@ impl Node {
     }
 }
 
+/// The fields of a node the tree policy and the back-up read, kept in a
+/// dense array beside the nodes while a search runs (`docs/algorithm.md`,
+/// "Search Tree, Tree Policy, Back Up"): selection walks 24 bytes a child
+/// instead of a whole [`Node`]. The search writes them back into the nodes
+/// when it ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Stats {
+    /// [`Node::score`].
+    pub score: f64,
+    /// [`Node::p_noop`].
+    pub p_noop: f64,
+    /// [`Node::visits`].
+    pub visits: u32,
+    /// [`Node::settled`].
+    pub settled: bool,
+    /// Root/decision: has the node an expanded action (`!actions.is_empty()`)?
+    pub acted: bool,
+}
+
+impl Stats {
+    /// The stats of a node as it stands.
+    pub(crate) fn of(node: &Node) -> Self {
+        Stats {
+            score: node.score,
+            p_noop: node.p_noop,
+            visits: node.visits,
+            settled: node.settled,
+            acted: !node.actions.is_empty(),
+        }
+    }
+
+    /// Write the stats back into their node.
+    pub(crate) fn store(self, node: &mut Node) {
+        node.score = self.score;
+        node.p_noop = self.p_noop;
+        node.visits = self.visits;
+        node.settled = self.settled;
+    }
+}
+
 /// A node as data for pictures (`epike tree`, the page).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct NodeView {

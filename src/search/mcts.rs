@@ -516,13 +516,9 @@ impl<'w> Mcts<'w> {
     /// [`Self::next_expandable`] for a node with candidates left.
     #[inline(never)]
     fn next_pending(&self, id: NodeId) -> Option<usize> {
-        let best = self.tree.nodes[id]
-            .actions
-            .iter()
-            .map(|e| self.stats[e.subjective].score)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let pending = &self.tree.nodes[id].pending;
-        pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))
+        let n = &self.tree.nodes[id];
+        let best = n.actions.iter().map(|e| self.stats[e.subjective].score).fold(f64::NEG_INFINITY, f64::max);
+        n.pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))
     }
 
     fn push(&mut self, node: Node) -> NodeId {
@@ -690,17 +686,25 @@ impl<'w> Mcts<'w> {
             let v = if objective { e.objective } else { e.subjective };
             !skip || (Self::view_matters(e, objective) && !nodes[v].settled)
         };
-        let l = self.ln_table.of(nodes[id].visits);
         let mut best: Option<(f64, usize)> = None;
-        for (i, e) in n.actions.iter().enumerate() {
-            if !live(e, false) && !live(e, true) {
-                continue;
+        if let [e] = &n.actions[..] {
+            // One action: UCB1 picks it (if live) whatever its value.
+            if live(e, false) || live(e, true) {
+                best = Some((0.0, 0));
             }
-            let (s, o) = (&nodes[e.subjective], &nodes[e.objective]);
-            let visits = if e.subjective == e.objective { s.visits } else { s.visits + o.visits };
-            let u = self.ucb(s.score, visits, l);
-            if best.is_none_or(|(b, _)| u > b) {
-                best = Some((u, i));
+        } else {
+            let l = self.ln_table.of(nodes[id].visits);
+            for (i, e) in n.actions.iter().enumerate() {
+                if !live(e, false) && !live(e, true) {
+                    continue;
+                }
+                // The objective view is read only when it is a node of its own.
+                let s = &nodes[e.subjective];
+                let visits = if e.subjective == e.objective { s.visits } else { s.visits + nodes[e.objective].visits };
+                let u = self.ucb(s.score, visits, l);
+                if best.is_none_or(|(b, _)| u > b) {
+                    best = Some((u, i));
+                }
             }
         }
         let e = &n.actions[best?.1];
@@ -717,6 +721,10 @@ impl<'w> Mcts<'w> {
     /// worst case first).
     fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
         let n = &self.tree.nodes[id];
+        if let [c] = n.children[..] {
+            // One candidate: UCB1 picks it whatever its value.
+            return (!(self.config.skip_settled && self.stats[c].settled)).then_some(c);
+        }
         let l = self.ln_table.of(self.stats[id].visits);
         let mut best: Option<(f64, NodeId)> = None;
         for &c in &n.children {

@@ -804,6 +804,18 @@ impl<'w> Mcts<'w> {
             let oc = if noop { 0.0 } else { nodes[e.objective].score };
             (nodes[e.subjective].score, oc, noop)
         };
+        if let [e] = &n.actions[..] {
+            // One action (often a decision node's noop): the operations below
+            // on one term. It is then among the best (a perfect action is an
+            // execution, no noop).
+            let v = score(e);
+            if 0.0f64.max(v.0) <= EPS {
+                return (0.0, 1.0);
+            }
+            let total = -0.0 + v.0;
+            let p_noop = if v.2 { -0.0 + v.0 / total } else { -0.0 };
+            return (-0.0 + v.0 / total * v.1, p_noop);
+        }
         let mut max = 0.0f64;
         let mut perfect = false;
         for e in &n.actions {

@@ -521,6 +521,8 @@ impl<'w> Mcts<'w> {
         n.pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))
     }
 
+    /// Add a node (and its stats); its id.
+    #[inline(always)]
     fn push(&mut self, node: Node) -> NodeId {
         self.stats.push(Stats::of(&node));
         self.tree.nodes.push(node);

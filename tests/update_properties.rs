@@ -530,6 +530,38 @@ fn unconditional_belief_equals_belief_conditioned_on_true() {
     }
 }
 
+/// Truth with one machine word a set of worlds (`TruthPath::Words`, on
+/// models of at most 64 worlds) and with `WorldSet`s (`TruthPath::Sets`)
+/// agree, on random states and models of 63 to 200 worlds; each evaluator
+/// answers a run of formulas, so that later ones meet subformulas known at
+/// some worlds only.
+#[test]
+fn truth_on_words_equals_truth_on_world_sets() {
+    use epike::model::{Truth, TruthPath};
+    let mut rng = StdRng::seed_from_u64(0xa1_0012);
+    let s = setup();
+    let lang = &s.b.lang;
+    let mut r = Reasoner::new(lang);
+    let mut states: Vec<State> = (0..80).map(|_| random_world_state(&mut rng, &s, &mut r)).collect();
+    for n in [3, 17, 63, 64, 65, 129, 200] {
+        states.push(random_state(&mut rng, &mut r, &s.pool, AGENTS, n));
+    }
+    let mut small = 0;
+    for state in &states {
+        small += usize::from(state.model().len() <= 64);
+        let mut words = Truth::on_path(state.model(), TruthPath::Words);
+        let mut sets = Truth::on_path(state.model(), TruthPath::Sets);
+        for _ in 0..10 {
+            let depth = rng.random_range(1..=5);
+            let f = random_formula(&mut rng, &s.atoms, AGENTS, depth);
+            let a = words.extension(lang, &mut r, &f);
+            let b = sets.extension(lang, &mut r, &f);
+            assert_eq!(a, b, "{} on {} worlds", f.display(lang), state.model().len());
+        }
+    }
+    assert!(small >= 80, "the word path is exercised");
+}
+
 /// Truth at each world of `state` equals truth at its image in the contraction.
 fn check_contraction_preserves_truth(
     rng: &mut StdRng,

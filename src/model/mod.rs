@@ -12,6 +12,6 @@ mod world_set;
 pub use plausibility::Plausibility;
 pub use plausibility_model::{PlausibilityModel, WorldId, MAX_WORLDS};
 pub use state::State;
-pub use truth::{extension_by_id, holds_on_by_id, ExtensionMemo, Partial, Truth};
+pub use truth::{extension_by_id, holds_on_by_id, ExtensionMemo, Partial, Truth, TruthPath};
 pub(crate) use truth::{holds_on_within, uncut, Poll};
 pub use world_set::{Members, WorldSet};

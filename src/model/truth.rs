@@ -228,13 +228,13 @@ impl ExtensionMemo {
     /// [`ExtensionMemo::record`] given where the entry is (`found`, from
     /// [`ExtensionMemo::position`]; `None` if it has none yet), so that
     /// [`Eval::on`] looks a formula up once.
-    fn record_at(
+    fn record_at<S: Worlds>(
         &mut self,
         key: (u32, FormulaId),
         found: Option<usize>,
         n: usize,
-        at: &WorldSet,
-        holds: &WorldSet,
+        at: &S,
+        holds: &S,
     ) -> &Partial {
         let i = key.0 as usize;
         if i >= self.per_model.len() {
@@ -249,9 +249,211 @@ impl ExtensionMemo {
             }
         };
         let p = &mut m.entries[k];
+        S::record(p, at, holds);
+        p
+    }
+}
+
+/// How an evaluation holds its sets of worlds (`docs/algorithm.md`,
+/// "Performance Optimization — the workspace"): the same computation on
+/// either, which a test compares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TruthPath {
+    /// [`WorldSet`]s on every model.
+    Sets,
+    /// One machine word a set on a model of at most 64 worlds ([`WorldSet`]s
+    /// on larger ones): no copies of 32-byte sets, no tests of their
+    /// representation in every step.
+    Words,
+}
+
+/// The sets of worlds (or classes) an evaluation works on: [`WorldSet`]s,
+/// or the bits of one `u64` on a model of at most 64 worlds
+/// ([`TruthPath`]). The memo keeps [`WorldSet`]s either way.
+trait Worlds: Clone {
+    /// The members in increasing order.
+    type Members<'s>: Iterator<Item = usize>
+    where
+        Self: 's;
+    /// The empty set over `n` worlds.
+    fn none(n: usize) -> Self;
+    /// Add world `w`.
+    fn insert(&mut self, w: usize);
+    /// Is world `w` a member?
+    fn contains(&self, w: usize) -> bool;
+    /// Is the set empty?
+    fn is_empty(&self) -> bool;
+    /// Intersect with `other`.
+    fn and_with(&mut self, other: &Self);
+    /// Remove the members of `other`.
+    fn minus_with(&mut self, other: &Self);
+    /// Unite with `other`.
+    fn or_with(&mut self, other: &Self);
+    /// The members in increasing order.
+    fn members(&self) -> Self::Members<'_>;
+    /// The members as bits, for a set over at most 128 worlds.
+    fn small(&self) -> Option<u128>;
+    /// The set over `n` worlds (at most 128) of the bits `bits`.
+    fn from_small(n: usize, bits: u128) -> Self;
+    /// Is every member among the worlds where `p` is known?
+    fn within_known(&self, p: &Partial) -> bool;
+    /// Keep the members where `p` is known to hold.
+    fn and_value(&mut self, p: &Partial);
+    /// Remove the members where `p` is known.
+    fn minus_known(&mut self, p: &Partial);
+    /// `p` is now known at `at`, and holds at `holds` (`holds ⊆ at`).
+    fn record(p: &mut Partial, at: &Self, holds: &Self);
+    /// The worlds where `p` is known to hold.
+    fn value_of(p: &Partial) -> Self;
+}
+
+impl Worlds for WorldSet {
+    type Members<'s> = super::world_set::Members<'s>;
+    #[inline]
+    fn none(n: usize) -> Self {
+        WorldSet::empty(n)
+    }
+    #[inline]
+    fn insert(&mut self, w: usize) {
+        WorldSet::insert(self, w)
+    }
+    #[inline]
+    fn contains(&self, w: usize) -> bool {
+        WorldSet::contains(self, w)
+    }
+    #[inline]
+    fn is_empty(&self) -> bool {
+        WorldSet::is_empty(self)
+    }
+    #[inline]
+    fn and_with(&mut self, other: &Self) {
+        WorldSet::and_with(self, other)
+    }
+    #[inline]
+    fn minus_with(&mut self, other: &Self) {
+        WorldSet::minus_with(self, other)
+    }
+    #[inline]
+    fn or_with(&mut self, other: &Self) {
+        WorldSet::or_with(self, other)
+    }
+    #[inline]
+    fn members(&self) -> Self::Members<'_> {
+        self.iter()
+    }
+    #[inline]
+    fn small(&self) -> Option<u128> {
+        WorldSet::small(self)
+    }
+    #[inline]
+    fn from_small(n: usize, bits: u128) -> Self {
+        WorldSet::from_small(n, bits)
+    }
+    #[inline]
+    fn within_known(&self, p: &Partial) -> bool {
+        self.is_subset(&p.known)
+    }
+    #[inline]
+    fn and_value(&mut self, p: &Partial) {
+        WorldSet::and_with(self, &p.value)
+    }
+    #[inline]
+    fn minus_known(&mut self, p: &Partial) {
+        WorldSet::minus_with(self, &p.known)
+    }
+    #[inline]
+    fn record(p: &mut Partial, at: &Self, holds: &Self) {
         p.known.or_with(at);
         p.value.or_with(holds);
-        p
+    }
+    #[inline]
+    fn value_of(p: &Partial) -> Self {
+        p.value.clone()
+    }
+}
+
+/// The members of one word of bits in increasing order.
+struct WordMembers(u64);
+
+impl Iterator for WordMembers {
+    type Item = usize;
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        if self.0 == 0 {
+            return None;
+        }
+        let w = self.0.trailing_zeros() as usize;
+        self.0 &= self.0 - 1;
+        Some(w)
+    }
+}
+
+/// A set over at most 64 worlds (world `i` is bit `i`); the memo's sets of
+/// such a model are inline, their first word all of their bits.
+impl Worlds for u64 {
+    type Members<'s> = WordMembers;
+    #[inline]
+    fn none(n: usize) -> Self {
+        debug_assert!(n <= 64, "{n} worlds in one word");
+        0
+    }
+    #[inline]
+    fn insert(&mut self, w: usize) {
+        *self |= 1 << w;
+    }
+    #[inline]
+    fn contains(&self, w: usize) -> bool {
+        w < 64 && *self >> w & 1 == 1
+    }
+    #[inline]
+    fn is_empty(&self) -> bool {
+        *self == 0
+    }
+    #[inline]
+    fn and_with(&mut self, other: &Self) {
+        *self &= other;
+    }
+    #[inline]
+    fn minus_with(&mut self, other: &Self) {
+        *self &= !other;
+    }
+    #[inline]
+    fn or_with(&mut self, other: &Self) {
+        *self |= other;
+    }
+    #[inline]
+    fn members(&self) -> WordMembers {
+        WordMembers(*self)
+    }
+    #[inline]
+    fn small(&self) -> Option<u128> {
+        Some(u128::from(*self))
+    }
+    #[inline]
+    fn from_small(n: usize, bits: u128) -> Self {
+        debug_assert!(n <= 64 && bits >> 64 == 0, "{n} worlds in one word");
+        bits as u64
+    }
+    #[inline]
+    fn within_known(&self, p: &Partial) -> bool {
+        self & !p.known.first_word() == 0
+    }
+    #[inline]
+    fn and_value(&mut self, p: &Partial) {
+        *self &= p.value.first_word();
+    }
+    #[inline]
+    fn minus_known(&mut self, p: &Partial) {
+        *self &= !p.known.first_word();
+    }
+    #[inline]
+    fn record(p: &mut Partial, at: &Self, holds: &Self) {
+        p.known.or_first_word(*at);
+        p.value.or_first_word(*holds);
+    }
+    #[inline]
+    fn value_of(p: &Partial) -> Self {
+        p.value.first_word()
     }
 }
 
@@ -260,12 +462,18 @@ pub struct Truth<'m> {
     model: &'m PlausibilityModel,
     table: FormulaTable,
     memo: ExtensionMemo,
+    path: TruthPath,
 }
 
 impl<'m> Truth<'m> {
     /// An evaluator for `model`.
     pub fn new(model: &'m PlausibilityModel) -> Self {
-        Truth { model, table: FormulaTable::new(), memo: ExtensionMemo::default() }
+        Self::on_path(model, TruthPath::Words)
+    }
+
+    /// An evaluator for `model` holding its sets of worlds as `path` says.
+    pub fn on_path(model: &'m PlausibilityModel, path: TruthPath) -> Self {
+        Truth { model, table: FormulaTable::new(), memo: ExtensionMemo::default(), path }
     }
 
     /// `[φ]_M`: the worlds where `φ` holds.
@@ -276,7 +484,8 @@ impl<'m> Truth<'m> {
     /// `[φ]_M`, borrowed from the evaluator's memo.
     pub fn extension_ref(&mut self, language: &Language, reasoner: &mut Reasoner, f: &Formula) -> &WorldSet {
         let id = self.table.intern(f);
-        extension_by_id(self.model, 0, &self.table, language, reasoner, &mut self.memo, id)
+        let eval = Eval { model: self.model, slot: 0, table: &self.table, language };
+        eval.extension(self.path, reasoner, &mut self.memo, id)
     }
 
     /// `(M, w) ⊨ φ`.
@@ -297,10 +506,7 @@ pub fn extension_by_id<'c>(
     memo: &'c mut ExtensionMemo,
     id: FormulaId,
 ) -> &'c WorldSet {
-    let eval = Eval { model, slot, table, language };
-    let all = WorldSet::full(model.len());
-    uncut(eval.on(reasoner, memo, id, &all, &mut Poll::never()));
-    memo.complete(&(slot, id)).expect("an extension evaluated at every world")
+    Eval { model, slot, table, language }.extension(TruthPath::Words, reasoner, memo, id)
 }
 
 /// The worlds of `need` where the interned formula `id` holds on `model`,
@@ -316,7 +522,7 @@ pub fn holds_on_by_id(
     id: FormulaId,
     need: &WorldSet,
 ) -> WorldSet {
-    uncut(Eval { model, slot, table, language }.on(reasoner, memo, id, need, &mut Poll::never()))
+    uncut(Eval { model, slot, table, language }.holds(TruthPath::Words, reasoner, memo, id, need, &mut Poll::never()))
 }
 
 /// [`holds_on_by_id`] asking `poll` as it goes (one step per world's KB
@@ -335,7 +541,7 @@ pub(crate) fn holds_on_within(
     need: &WorldSet,
     poll: &mut Poll<'_>,
 ) -> Option<WorldSet> {
-    Eval { model, slot, table, language }.on(reasoner, memo, id, need, poll)
+    Eval { model, slot, table, language }.holds(TruthPath::Words, reasoner, memo, id, need, poll)
 }
 
 /// What one evaluation needs besides the reasoner and the memo.
@@ -350,47 +556,88 @@ struct Eval<'a> {
 const STACK_CLASSES: usize = 128;
 
 impl Eval<'_> {
-    /// The worlds of `need` where `id` holds (evaluated where not yet known);
-    /// `None` if `poll` stopped it, with nothing of `id` recorded.
-    fn on(
+    /// `[id]_M`, borrowed from `memo`, its sets of worlds held as `path` says.
+    fn extension<'c>(
         &self,
+        path: TruthPath,
+        reasoner: &mut Reasoner,
+        memo: &'c mut ExtensionMemo,
+        id: FormulaId,
+    ) -> &'c WorldSet {
+        let n = self.model.len();
+        let key = (self.slot, id);
+        if path == TruthPath::Words && n <= 64 {
+            let all = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+            uncut(self.on::<u64>(reasoner, memo, id, &all, &mut Poll::never()));
+        } else {
+            uncut(self.on(reasoner, memo, id, &WorldSet::full(n), &mut Poll::never()));
+        }
+        memo.complete(&key).expect("an extension evaluated at every world")
+    }
+
+    /// The worlds of `need` (a set over the model's worlds) where `id`
+    /// holds, its sets of worlds held as `path` says; `None` if `poll` stopped it.
+    #[inline]
+    fn holds(
+        &self,
+        path: TruthPath,
         reasoner: &mut Reasoner,
         memo: &mut ExtensionMemo,
         id: FormulaId,
         need: &WorldSet,
         poll: &mut Poll<'_>,
     ) -> Option<WorldSet> {
+        let n = self.model.len();
+        debug_assert_eq!(need.universe(), n, "a set over another model's worlds");
+        if path == TruthPath::Words && n <= 64 {
+            let holds = self.on::<u64>(reasoner, memo, id, &need.first_word(), poll)?;
+            Some(WorldSet::from_small(n, u128::from(holds)))
+        } else {
+            self.on(reasoner, memo, id, need, poll)
+        }
+    }
+
+    /// The worlds of `need` where `id` holds (evaluated where not yet known);
+    /// `None` if `poll` stopped it, with nothing of `id` recorded.
+    fn on<S: Worlds>(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        id: FormulaId,
+        need: &S,
+        poll: &mut Poll<'_>,
+    ) -> Option<S> {
         let key = (self.slot, id);
         let mut missing = need.clone();
         let found = memo.position(&key);
         if let Some(k) = found {
             let p = &memo.per_model[self.slot as usize].entries[k];
-            if need.is_subset(&p.known) {
-                missing.and_with(&p.value);
+            if need.within_known(p) {
+                missing.and_value(p);
                 return Some(missing);
             }
-            missing.minus_with(&p.known);
+            missing.minus_known(p);
         }
         if missing.is_empty() {
             // Nothing asked (and nothing known): the empty set.
-            return Some(WorldSet::empty(self.model.len()));
+            return Some(S::none(self.model.len()));
         }
         let holds = self.compute_on(reasoner, memo, id, &missing, poll)?;
-        let mut out = memo.record_at(key, found, self.model.len(), &missing, &holds).value.clone();
+        let mut out = S::value_of(memo.record_at(key, found, self.model.len(), &missing, &holds));
         out.and_with(need);
         Some(out)
     }
 
     /// The worlds of `at` whose KB passes `test`, one poll step per world.
-    fn kb_atom(
+    fn kb_atom<S: Worlds>(
         &self,
         reasoner: &mut Reasoner,
-        at: &WorldSet,
+        at: &S,
         poll: &mut Poll<'_>,
         test: impl Fn(&mut Reasoner, crate::kb::KbId) -> bool,
-    ) -> Option<WorldSet> {
-        let mut s = WorldSet::empty(self.model.len());
-        for w in at.iter() {
+    ) -> Option<S> {
+        let mut s = S::none(self.model.len());
+        for w in at.members() {
             if poll.spend(1) {
                 return None;
             }
@@ -404,19 +651,19 @@ impl Eval<'_> {
     /// The worlds of `at` (none of them known yet) where `id` holds; `None`
     /// if `poll` stopped it.
     #[inline(never)]
-    fn compute_on(
+    fn compute_on<S: Worlds>(
         &self,
         reasoner: &mut Reasoner,
         memo: &mut ExtensionMemo,
         id: FormulaId,
-        at: &WorldSet,
+        at: &S,
         poll: &mut Poll<'_>,
-    ) -> Option<WorldSet> {
+    ) -> Option<S> {
         let n = self.model.len();
         let language = self.language;
         Some(match self.table.node(id) {
             FormulaNode::True => at.clone(),
-            FormulaNode::False => WorldSet::empty(n),
+            FormulaNode::False => S::none(n),
             FormulaNode::In(c) => self.kb_atom(reasoner, at, poll, |r, kb| r.contains(kb, c))?,
             FormulaNode::Entailed(c) => {
                 self.kb_atom(reasoner, at, poll, |r, kb| r.ask(language, kb, Query::Entails(c)))?
@@ -444,7 +691,7 @@ impl Eval<'_> {
             FormulaNode::Or(ops) => {
                 // A disjunct is evaluated only where the ones before it fail.
                 let mut rest = at.clone();
-                let mut s = WorldSet::empty(n);
+                let mut s = S::none(n);
                 for &g in self.table.operands(ops) {
                     if rest.is_empty() {
                         break;
@@ -468,7 +715,8 @@ impl Eval<'_> {
                 let mut neither = at.clone();
                 neither.minus_with(&a);
                 neither.minus_with(&b);
-                let mut s = a.and(&b);
+                let mut s = a;
+                s.and_with(&b);
                 s.or_with(&neither);
                 s
             }
@@ -482,16 +730,16 @@ impl Eval<'_> {
     /// `at`, `ψ` on the class, then `φ` on its least-ranked `ψ`-worlds.
     #[allow(clippy::too_many_arguments)]
     #[inline(never)]
-    fn believes_on(
+    fn believes_on<S: Worlds>(
         &self,
         reasoner: &mut Reasoner,
         memo: &mut ExtensionMemo,
         a: usize,
         condition: Option<FormulaId>,
         body: FormulaId,
-        at: &WorldSet,
+        at: &S,
         poll: &mut Poll<'_>,
-    ) -> Option<WorldSet> {
+    ) -> Option<S> {
         let n = self.model.len();
         // A few passes over the worlds: one poll step per world.
         if poll.spend(n) {
@@ -507,8 +755,8 @@ impl Eval<'_> {
         // tables of classes are sized by the worlds, which spares counting
         // the classes (a pass over the worlds) at every belief.
         let classes = n;
-        let mut asked = WorldSet::empty(classes);
-        for w in at.iter() {
+        let mut asked = S::none(classes);
+        for w in at.members() {
             asked.insert(class[w] as usize);
         }
         let most = match condition {
@@ -518,7 +766,7 @@ impl Eval<'_> {
             // The same worlds as the general case below with `ψ = ⊤`
             // (`B[a | true] φ`), which the tests compare.
             None => {
-                let mut most = WorldSet::empty(n);
+                let mut most = S::none(n);
                 for w in 0..n {
                     if rank[w] == 0 && asked.contains(class[w] as usize) {
                         most.insert(w);
@@ -527,7 +775,7 @@ impl Eval<'_> {
                 most
             }
             Some(c) => {
-                let mut scope = WorldSet::empty(n);
+                let mut scope = S::none(n);
                 for (w, &k) in class.iter().enumerate() {
                     if asked.contains(k as usize) {
                         scope.insert(w);
@@ -542,12 +790,12 @@ impl Eval<'_> {
                     heap.resize(classes, u32::MAX);
                     &mut heap
                 };
-                for w in cond.iter() {
+                for w in cond.members() {
                     let k = class[w] as usize;
                     best[k] = best[k].min(rank[w]);
                 }
-                let mut most = WorldSet::empty(n);
-                for w in cond.iter() {
+                let mut most = S::none(n);
+                for w in cond.members() {
                     if rank[w] == best[class[w] as usize] {
                         most.insert(w);
                     }
@@ -556,14 +804,14 @@ impl Eval<'_> {
             }
         };
         let holds = self.on(reasoner, memo, body, &most, poll)?;
-        let mut bad = WorldSet::empty(classes);
-        for w in most.iter() {
+        let mut bad = S::none(classes);
+        for w in most.members() {
             if !holds.contains(w) {
                 bad.insert(class[w] as usize);
             }
         }
-        let mut s = WorldSet::empty(n);
-        for w in at.iter() {
+        let mut s = S::none(n);
+        for w in at.members() {
             if !bad.contains(class[w] as usize) {
                 s.insert(w);
             }
@@ -578,7 +826,7 @@ impl Eval<'_> {
     /// classes held in one number each (classes are numbered densely from
     /// 0, so there are at most as many as worlds), the most plausible
     /// worlds of a class its rank-0 worlds.
-    fn believes_small(
+    fn believes_small<S: Worlds>(
         &self,
         reasoner: &mut Reasoner,
         memo: &mut ExtensionMemo,
@@ -586,21 +834,21 @@ impl Eval<'_> {
         body: FormulaId,
         at: u128,
         poll: &mut Poll<'_>,
-    ) -> Option<WorldSet> {
+    ) -> Option<S> {
         let n = self.model.len();
         let s = if n <= 64 {
             // One machine word a set: the same computation on `u64`.
             let most = rank0_of_asked(class, rank, n, at as u64);
-            let holds = self.on(reasoner, memo, body, &WorldSet::from_small(n, u128::from(most)), poll)?;
+            let holds = self.on(reasoner, memo, body, &S::from_small(n, u128::from(most)), poll)?;
             let holds = holds.small().expect("a set over the model's worlds is small") as u64;
             u128::from(keeping_belief(class, at as u64, most & !holds))
         } else {
             let most = rank0_of_asked(class, rank, n, at);
-            let holds = self.on(reasoner, memo, body, &WorldSet::from_small(n, most), poll)?;
+            let holds = self.on(reasoner, memo, body, &S::from_small(n, most), poll)?;
             let holds = holds.small().expect("a set over the model's worlds is small");
             keeping_belief(class, at, most & !holds)
         };
-        Some(WorldSet::from_small(n, s))
+        Some(S::from_small(n, s))
     }
 }
 

@@ -240,6 +240,27 @@ impl WorldSet {
         WorldSet { bits: Bits::Inline([bits as u64, (bits >> 64) as u64]), len }
     }
 
+    /// The first word of the set's bits (world `i < 64` is bit `i`; zero
+    /// for a set over no worlds), for a caller that works on one word for
+    /// sets over at most 64 worlds.
+    #[inline]
+    pub(crate) fn first_word(&self) -> u64 {
+        match &self.bits {
+            Bits::Inline(a) => a[0],
+            Bits::Heap(v) => v.first().copied().unwrap_or(0),
+        }
+    }
+
+    /// Add the worlds of `bits` (world `i` is bit `i`) to a set over at most
+    /// 64 worlds; bits at or past the set's length must be clear.
+    #[inline]
+    pub(crate) fn or_first_word(&mut self, bits: u64) {
+        debug_assert!(self.len <= 64 && (self.len == 64 || bits >> self.len == 0), "bits past the set's worlds");
+        if let Bits::Inline(a) = &mut self.bits {
+            a[0] |= bits;
+        }
+    }
+
     /// Every word, for an inline set the words past its length included
     /// (which are always zero: no operation sets a bit at or past `len`).
     #[inline]

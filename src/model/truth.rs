@@ -46,6 +46,13 @@ impl Partial {
     pub fn covers_world(&self, w: usize) -> bool {
         self.known.contains(w)
     }
+
+    /// The worlds where the formula is known (first word) and those where
+    /// it holds (first word), for a model of at most 64 worlds.
+    #[inline]
+    pub(crate) fn words(&self) -> (u64, u64) {
+        (self.known.first_word(), self.value.first_word())
+    }
 }
 
 /// Cheap steps (one world's KB question, one world of a product, …) between
@@ -542,6 +549,26 @@ pub(crate) fn holds_on_within(
     poll: &mut Poll<'_>,
 ) -> Option<WorldSet> {
     Eval { model, slot, table, language }.holds(TruthPath::Words, reasoner, memo, id, need, poll)
+}
+
+/// [`holds_on_within`] on a model of at most 64 worlds with the worlds of
+/// `need` as the bits of one word ([`TruthPath::Words`]): the bits of the
+/// worlds of `need` where `id` holds.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn holds_on_word_within(
+    model: &PlausibilityModel,
+    slot: u32,
+    table: &FormulaTable,
+    language: &Language,
+    reasoner: &mut Reasoner,
+    memo: &mut ExtensionMemo,
+    id: FormulaId,
+    need: u64,
+    poll: &mut Poll<'_>,
+) -> Option<u64> {
+    debug_assert!(model.len() <= 64 && (model.len() == 64 || need >> model.len() == 0), "a word over the worlds");
+    Eval { model, slot, table, language }.on::<u64>(reasoner, memo, id, &need, poll)
 }
 
 /// What one evaluation needs besides the reasoner and the memo.

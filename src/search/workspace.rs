@@ -22,7 +22,9 @@ use crate::error::Result;
 use crate::kb::hash::FastMap;
 use crate::kb::{KbId, Query, Reasoner};
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language, TimePointId};
-use crate::model::{holds_on_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet};
+use crate::model::{
+    holds_on_within, holds_on_word_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet,
+};
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
 use std::rc::Rc;
@@ -377,8 +379,24 @@ impl Workspace {
             return Some(self.extensions.value_at(key.0, k));
         }
         self.stats.extensions += 1;
-        let all = WorldSet::full(self.models[m].len());
-        self.holds_on(m, f, &all, poll)?;
+        let n = self.models[m].len();
+        if n <= 64 {
+            // One word a set of worlds (`TruthPath::Words`).
+            let all = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+            holds_on_word_within(
+                &self.models[m],
+                m as u32,
+                &self.formulas,
+                &self.language,
+                &mut self.reasoner,
+                &mut self.extensions,
+                f,
+                all,
+                poll,
+            )?;
+        } else {
+            self.holds_on(m, f, &WorldSet::full(n), poll)?;
+        }
         Some(self.extensions.complete(&key).expect("an extension evaluated at every world"))
     }
 
@@ -415,6 +433,31 @@ impl Workspace {
         let m = self.model_of[id.0 as usize];
         let key = (m as u32, f);
         let state = &self.states[id.0 as usize];
+        let n = self.models[m].len();
+        if n <= 64 {
+            // One word a set of worlds (`TruthPath::Words`).
+            let need = state.designated().iter().fold(0u64, |s, &w| s | 1 << w);
+            if let Some(p) = self.extensions.get(&key) {
+                let (known, value) = p.words();
+                if need & !known == 0 {
+                    self.stats.extension_hits += 1;
+                    return Some(need & !value == 0);
+                }
+            }
+            self.stats.extensions += 1;
+            let holds = holds_on_word_within(
+                &self.models[m],
+                m as u32,
+                &self.formulas,
+                &self.language,
+                &mut self.reasoner,
+                &mut self.extensions,
+                f,
+                need,
+                poll,
+            )?;
+            return Some(holds == need);
+        }
         if let Some(p) = self.extensions.get(&key) {
             if state.designated().iter().all(|&w| p.covers_world(w)) {
                 self.stats.extension_hits += 1;

@@ -248,16 +248,18 @@ impl ExtensionMemo {
             self.per_model.resize_with(i + 1, ModelMemo::default);
         }
         let m = &mut self.per_model[i];
-        let k = match found {
-            Some(k) => k,
+        match found {
+            Some(k) => {
+                let p = &mut m.entries[k];
+                S::record(p, at, holds);
+                p
+            }
             None => {
                 self.stored += 96 + n.div_ceil(4);
-                m.push(key.1, Partial { known: WorldSet::empty(n), value: WorldSet::empty(n) })
+                let k = m.push(key.1, S::fresh(n, at, holds));
+                &m.entries[k]
             }
-        };
-        let p = &mut m.entries[k];
-        S::record(p, at, holds);
-        p
+        }
     }
 }
 
@@ -312,6 +314,8 @@ trait Worlds: Clone {
     fn record(p: &mut Partial, at: &Self, holds: &Self);
     /// The worlds where `p` is known to hold.
     fn value_of(p: &Partial) -> Self;
+    /// A new entry over `n` worlds known at `at` and holding at `holds`.
+    fn fresh(n: usize, at: &Self, holds: &Self) -> Partial;
 }
 
 impl Worlds for WorldSet {
@@ -376,6 +380,11 @@ impl Worlds for WorldSet {
     #[inline]
     fn value_of(p: &Partial) -> Self {
         p.value.clone()
+    }
+    #[inline]
+    fn fresh(n: usize, at: &Self, holds: &Self) -> Partial {
+        debug_assert!(at.universe() == n && holds.universe() == n, "sets over the model's worlds");
+        Partial { known: at.clone(), value: holds.clone() }
     }
 }
 
@@ -461,6 +470,10 @@ impl Worlds for u64 {
     #[inline]
     fn value_of(p: &Partial) -> Self {
         p.value.first_word()
+    }
+    #[inline]
+    fn fresh(n: usize, at: &Self, holds: &Self) -> Partial {
+        Partial { known: WorldSet::from_small(n, u128::from(*at)), value: WorldSet::from_small(n, u128::from(*holds)) }
     }
 }
 

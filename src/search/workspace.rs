@@ -383,17 +383,7 @@ impl Workspace {
         if n <= 64 {
             // One word a set of worlds (`TruthPath::Words`).
             let all = if n == 64 { u64::MAX } else { (1 << n) - 1 };
-            holds_on_word_within(
-                &self.models[m],
-                m as u32,
-                &self.formulas,
-                &self.language,
-                &mut self.reasoner,
-                &mut self.extensions,
-                f,
-                all,
-                poll,
-            )?;
+            self.holds_on_word(m, f, all, poll)?;
         } else {
             self.holds_on(m, f, &WorldSet::full(n), poll)?;
         }
@@ -404,6 +394,22 @@ impl Workspace {
     /// remembered, where not yet known); `None` if `poll` said stop.
     fn holds_on(&mut self, m: usize, f: FormulaId, need: &WorldSet, poll: &mut Poll<'_>) -> Option<WorldSet> {
         holds_on_within(
+            &self.models[m],
+            m as u32,
+            &self.formulas,
+            &self.language,
+            &mut self.reasoner,
+            &mut self.extensions,
+            f,
+            need,
+            poll,
+        )
+    }
+
+    /// [`Workspace::holds_on`] on a model of at most 64 worlds, the worlds
+    /// of `need` (and of the answer) as the bits of one word.
+    fn holds_on_word(&mut self, m: usize, f: FormulaId, need: u64, poll: &mut Poll<'_>) -> Option<u64> {
+        holds_on_word_within(
             &self.models[m],
             m as u32,
             &self.formulas,
@@ -445,17 +451,7 @@ impl Workspace {
                 }
             }
             self.stats.extensions += 1;
-            let holds = holds_on_word_within(
-                &self.models[m],
-                m as u32,
-                &self.formulas,
-                &self.language,
-                &mut self.reasoner,
-                &mut self.extensions,
-                f,
-                need,
-                poll,
-            )?;
+            let holds = self.holds_on_word(m, f, need, poll)?;
             return Some(holds == need);
         }
         if let Some(p) = self.extensions.get(&key) {

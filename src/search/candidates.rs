@@ -152,11 +152,7 @@ impl Workspace {
     /// remembered); `None` if `poll` said stop.
     fn compute_executable(&mut self, s: StateId, a: AgentId, poll: &mut Poll<'_>) -> Option<Rc<[TimePointId]>> {
         let points = self.owned_points(a);
-        let mut found = std::mem::take(&mut self.executable_scratch.2);
-        let done = self.executable_batched_into(s, a, &points, poll, &mut found);
-        let out = done.map(|()| Rc::from(&found[..]));
-        self.executable_scratch.2 = found;
-        out
+        self.executable_found(s, a, &points, poll, |found| Rc::from(found))
     }
 
     /// The time points `a` owns that have a constraint `e`, with it, in

@@ -131,6 +131,17 @@ pub enum IntentPath {
 /// An action model with the ids of its events' preconditions.
 type InternedActionModel = (Rc<ActionModel>, Rc<[FormulaId]>);
 
+/// The work lists of [`Workspace::executable_found`], kept between calls so
+/// that finding a state's executable time points allocates only the list it
+/// remembers: the designated worlds' KBs, the believer's most plausible
+/// worlds' KBs, the time points found.
+#[derive(Default)]
+pub(super) struct ExecutableScratch {
+    here: Vec<KbId>,
+    believed: Vec<KbId>,
+    found: Vec<TimePointId>,
+}
+
 /// Language, reasoner, plan library and the caches of one run.
 pub struct Workspace {
     /// The task's language.
@@ -184,7 +195,7 @@ pub struct Workspace {
     /// calls (the designated worlds' KBs, the believer's most plausible
     /// worlds' KBs, the time points found), so that finding a state's
     /// executable time points allocates only the list it remembers.
-    pub(super) executable_scratch: (Vec<KbId>, Vec<KbId>, Vec<crate::logic::TimePointId>),
+    pub(super) executable_scratch: ExecutableScratch,
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the
     /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
@@ -232,7 +243,7 @@ impl Workspace {
             constraint_formulas: Vec::new(),
             executable_memo: FastMap::default(),
             candidate_memo: FastMap::default(),
-            executable_scratch: (Vec::new(), Vec::new(), Vec::new()),
+            executable_scratch: ExecutableScratch::default(),
             stats: WorkspaceStats::default(),
             stored: 0,
         })
@@ -382,7 +393,7 @@ impl Workspace {
         let n = self.models[m].len();
         if n <= 64 {
             // One word a set of worlds (`TruthPath::Words`).
-            let all = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+            let all = crate::model::full_word(n);
             self.holds_on_word(m, f, all, poll)?;
         } else {
             self.holds_on(m, f, &WorldSet::full(n), poll)?;
@@ -527,47 +538,43 @@ impl Workspace {
         points: &[(TimePointId, ConstraintId)],
         poll: &mut Poll<'_>,
     ) -> Option<Vec<TimePointId>> {
-        let mut out = Vec::with_capacity(points.len());
-        self.executable_batched_into(s, a, points, poll, &mut out)?;
-        Some(out)
+        self.executable_found(s, a, points, poll, <[TimePointId]>::to_vec)
     }
 
-    /// [`Workspace::executable_batched`] appending to `out` (cleared first),
-    /// its KB lists in the workspace's work buffers; `None` if `poll` said stop.
-    pub(super) fn executable_batched_into(
+    /// [`Workspace::executable_batched`] in the workspace's work buffers
+    /// ([`ExecutableScratch`]), the time points found handed to `take`;
+    /// `None` if `poll` said stop.
+    pub(super) fn executable_found<T>(
         &mut self,
         s: StateId,
         a: AgentId,
         points: &[(TimePointId, ConstraintId)],
         poll: &mut Poll<'_>,
-        out: &mut Vec<TimePointId>,
+        take: impl FnOnce(&[TimePointId]) -> T,
+    ) -> Option<T> {
+        let mut scratch = std::mem::take(&mut self.executable_scratch);
+        let out = self.executable_batched_in(s, a, points, poll, &mut scratch).map(|()| take(&scratch.found));
+        self.executable_scratch = scratch;
+        out
+    }
+
+    /// [`Workspace::executable_batched`] with its lists in `scratch` (cleared
+    /// first), the time points in `scratch.found`.
+    fn executable_batched_in(
+        &mut self,
+        s: StateId,
+        a: AgentId,
+        points: &[(TimePointId, ConstraintId)],
+        poll: &mut Poll<'_>,
+        scratch: &mut ExecutableScratch,
     ) -> Option<()> {
+        let ExecutableScratch { here, believed, found: out } = scratch;
+        here.clear();
+        believed.clear();
         out.clear();
         if points.is_empty() {
             return Some(());
         }
-        let (mut here, mut believed) =
-            (std::mem::take(&mut self.executable_scratch.0), std::mem::take(&mut self.executable_scratch.1));
-        here.clear();
-        believed.clear();
-        let found = self.executable_batched_with(s, a, points, poll, out, &mut here, &mut believed);
-        self.executable_scratch.0 = here;
-        self.executable_scratch.1 = believed;
-        found
-    }
-
-    /// [`Workspace::executable_batched_into`] given its (empty) KB lists.
-    #[allow(clippy::too_many_arguments)]
-    fn executable_batched_with(
-        &mut self,
-        s: StateId,
-        a: AgentId,
-        points: &[(TimePointId, ConstraintId)],
-        poll: &mut Poll<'_>,
-        out: &mut Vec<TimePointId>,
-        here: &mut Vec<KbId>,
-        believed: &mut Vec<KbId>,
-    ) -> Option<()> {
         let model = &self.models[self.model_of[s.0 as usize]];
         let designated = self.states[s.0 as usize].designated();
         let n = model.len();

@@ -607,7 +607,7 @@ impl Eval<'_> {
         let n = self.model.len();
         let key = (self.slot, id);
         if path == TruthPath::Words && n <= 64 {
-            let all = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+            let all = super::world_set::full_word(n);
             uncut(self.on::<u64>(reasoner, memo, id, &all, &mut Poll::never()));
         } else {
             uncut(self.on(reasoner, memo, id, &WorldSet::full(n), &mut Poll::never()));

@@ -39,6 +39,18 @@ impl std::hash::Hash for WorldSet {
     }
 }
 
+/// Every world of a model of at most 64 worlds as the bits of one word
+/// (the first word of [`WorldSet::full`]).
+#[inline]
+pub(crate) fn full_word(len: usize) -> u64 {
+    debug_assert!(len <= 64, "{len} worlds in one word");
+    if len == 0 {
+        0
+    } else {
+        last_mask(len)
+    }
+}
+
 /// Mask of the valid bits of the last word of a set over `len` worlds.
 fn last_mask(len: usize) -> u64 {
     match len % 64 {

@@ -191,10 +191,7 @@ pub struct Workspace {
     pub(super) executable_memo: FastMap<(StateId, AgentId), Rc<[crate::logic::TimePointId]>>,
     /// `candidates` answers per (state, agent, action types, agents asked as a bit set).
     pub(super) candidate_memo: FastMap<(StateId, AgentId, super::ActionTypes, u16), Rc<[Act]>>,
-    /// Work buffers of [`Workspace::executable_batched_into`] kept between
-    /// calls (the designated worlds' KBs, the believer's most plausible
-    /// worlds' KBs, the time points found), so that finding a state's
-    /// executable time points allocates only the list it remembers.
+    /// The work lists of [`Workspace::executable_found`].
     pub(super) executable_scratch: ExecutableScratch,
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the

@@ -158,7 +158,7 @@ impl StateWords {
         world_label(language, &self.text(language), name, executed)
     }
 
-    /// The line of a "nothing happened" world in these words ([`nothing_happened_words`]).
+    /// The line of a "nothing happened" world in these words, the time points in the case's words.
     pub fn nothing_happened(&self, language: &Language, time_points: &[String]) -> String {
         nothing_happened_words(language, &self.text(language), time_points)
     }

@@ -10,7 +10,7 @@
 //! test recomputes it from scratch, with its own code, on every node.
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use epike::search::{Act, ActKind, Goal, Mcts, MctsConfig, Node, NodeKind, Tree};
+use epike::search::{Act, ActKind, Goal, Mcts, MctsConfig, NodeKind, Tree};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 mod runs;
@@ -19,9 +19,9 @@ use runs::search_root;
 const EPS: f64 = 1e-9;
 
 /// `E_a` and `P_a(noop)` of a decision node, from its children's scores.
-fn expectation(tree: &Tree, n: &Node) -> (f64, f64) {
-    let views: Vec<(f64, f64, bool, bool)> = n
-        .actions
+fn expectation(tree: &Tree, i: usize) -> (f64, f64) {
+    let views: Vec<(f64, f64, bool, bool)> = tree
+        .actions(i)
         .iter()
         .map(|e| {
             let noop = e.act == Act::Noop;
@@ -49,21 +49,23 @@ fn defined(tree: &Tree, i: usize) -> (f64, Option<f64>) {
     }
     match n.kind {
         NodeKind::Split => {
-            let min = n.children.iter().map(|&c| tree.nodes[c].score).fold(f64::INFINITY, f64::min);
+            let min = n.children.iter().map(|c| tree.nodes[c].score).fold(f64::INFINITY, f64::min);
             (if min.is_finite() { min * n.penalty } else { 0.0 }, None)
         }
-        NodeKind::RootDecision => (n.actions.iter().map(|e| tree.nodes[e.subjective].score).fold(0.0, f64::max), None),
+        NodeKind::RootDecision => {
+            (tree.actions(i).iter().map(|e| tree.nodes[e.subjective].score).fold(0.0, f64::max), None)
+        }
         NodeKind::Decision => {
-            let (e, p) = expectation(tree, n);
+            let (e, p) = expectation(tree, i);
             (e, Some(p))
         }
         NodeKind::Predict => {
-            let ready = !n.children.is_empty() && n.children.iter().all(|&c| !tree.nodes[c].actions.is_empty());
+            let ready = !n.children.is_empty() && n.children.iter().all(|c| tree.nodes[c].actions > 0);
             if !ready {
                 return (n.rollout, None);
             }
             let (mut all_wait, mut act_sum, mut e_sum) = (1.0, 0.0, 0.0);
-            for &c in &n.children {
+            for c in n.children.iter() {
                 let d = &tree.nodes[c];
                 all_wait *= d.p_noop;
                 act_sum += 1.0 - d.p_noop;

@@ -29,13 +29,13 @@ fn subjective_state(ws: &mut Workspace, state: StateId, agent: usize) -> StateId
 /// Every edge of every decision node: (edge shared?, views coincide?).
 fn edges(ws: &mut Workspace, tree: &Tree) -> Vec<(bool, bool)> {
     let mut out = Vec::new();
-    for n in &tree.nodes {
+    for (i, n) in tree.nodes.iter().enumerate() {
         if n.kind != NodeKind::Decision {
             continue;
         }
         let agent = n.agent.unwrap().index();
         let same = subjective_state(ws, n.state, agent) == n.state;
-        for e in &n.actions {
+        for e in &tree.actions(i) {
             let shared = e.subjective == e.objective;
             let (s, o) = (&tree.nodes[e.subjective], &tree.nodes[e.objective]);
             if shared {
@@ -69,7 +69,8 @@ fn one_split_node_when_the_views_are_the_same_state_and_two_otherwise() {
             let children = result.tree.children_of(i);
             let distinct: std::collections::BTreeSet<_> = children.iter().collect();
             assert_eq!(distinct.len(), children.len(), "{id}: node {i} lists a child twice");
-            let splits = n.actions.iter().map(|e| if e.subjective == e.objective { 1 } else { 2 }).sum::<usize>();
+            let splits =
+                result.tree.actions(i).iter().map(|e| if e.subjective == e.objective { 1 } else { 2 }).sum::<usize>();
             assert_eq!(children.len(), n.children.len() + splits);
         }
     }
@@ -98,7 +99,8 @@ fn assert_whole(r: &SearchResult) {
         for c in t.children_of(i) {
             assert!(c < t.nodes.len() && t.nodes[c].parent == Some(i), "child {c} of {i}");
         }
-        for e in &n.actions {
+        assert_eq!(t.actions(i).len() + t.pending(i).len(), t.action_slots(i).len() + t.pending_slots(i).len());
+        for e in &t.actions(i) {
             for s in [e.subjective, e.objective] {
                 assert_eq!((t.nodes[s].kind, t.nodes[s].act.as_ref()), (NodeKind::Split, Some(&e.act)));
             }
@@ -169,10 +171,10 @@ fn with_skip_settled_no_visit_goes_into_a_node_that_can_change_nothing() {
     c.skip_settled = true;
     let r = Mcts::new(&mut ws, c, root, StdRng::seed_from_u64(3)).run(&mut |_| false);
     assert_eq!(visited_terminals(&r.tree), 0);
-    for n in &r.tree.nodes {
-        if n.kind == NodeKind::Decision && n.ready && n.pending.is_empty() && n.actions.len() == 1 {
+    for (i, n) in r.tree.nodes.iter().enumerate() {
+        if n.kind == NodeKind::Decision && n.ready && n.pending == 0 && n.actions == 1 {
             // A decision node that can only wait is visited once, to expand its noop.
-            assert!(n.visits <= 1 || n.actions[0].act != epike::search::Act::Noop, "{n:?}");
+            assert!(n.visits <= 1 || r.tree.actions(i)[0].act != epike::search::Act::Noop, "{n:?}");
         }
     }
     assert!(r.choice.is_some());

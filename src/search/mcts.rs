@@ -8,7 +8,7 @@
 
 use super::act::{Act, ActKind};
 use super::config::{Goal, LnTable, MctsConfig};
-use super::tree::{ActionEdge, Node, NodeId, NodeKind, Stats, Tree, View};
+use super::tree::{Children, Edge, Node, NodeId, NodeKind, Stats, Tree, View};
 use super::workspace::{StateId, Workspace};
 use crate::logic::{AgentId, Formula, FormulaId};
 use crate::model::Poll;
@@ -158,6 +158,8 @@ pub struct Mcts<'w> {
     /// `tree` when it ends.
     stats: Vec<Stats>,
     agents: Vec<AgentId>,
+    /// By agent: the other agents, whom it may ask.
+    others: Vec<Vec<AgentId>>,
     /// The termination formula, interned once (SearchAction: failure, tested before `suc`).
     done_id: FormulaId,
     /// `suc`, interned.
@@ -200,15 +202,18 @@ impl<'w> Mcts<'w> {
         let (done_id, suc_id) = (ws.intern_formula(&done), ws.intern_formula(&Formula::Suc));
         let movers = agents.iter().copied().filter(|&a| config.actions_of(a).execution).collect();
         let nodes = Self::first_nodes(node, &config);
+        let room = nodes.capacity();
+        let others = agents.iter().map(|&a| agents.iter().copied().filter(|&b| b != a).collect()).collect();
         let mut stats = Vec::with_capacity(nodes.capacity());
         stats.extend(nodes.iter().map(Stats::of));
         Mcts {
             ws,
             config,
             rng,
-            tree: Tree { nodes },
+            tree: Tree { nodes, edges: Vec::with_capacity(room) },
             stats,
             agents,
+            others,
             done_id,
             suc_id,
             movers,
@@ -273,11 +278,14 @@ impl<'w> Mcts<'w> {
         for (node, stats) in self.tree.nodes.iter_mut().zip(&self.stats) {
             stats.store(node);
         }
-        let root = &self.tree.nodes[0];
-        let root_actions: Vec<(Act, f64, u32)> = root
-            .actions
+        let tree = &self.tree;
+        let root_actions: Vec<(Act, f64, u32)> = tree
+            .action_slots(0)
             .iter()
-            .map(|e| (e.act.clone(), self.tree.nodes[e.subjective].score, self.tree.nodes[e.subjective].visits))
+            .map(|e| {
+                let s = &tree.nodes[e.subjective()];
+                (tree.candidate(0, e).clone(), s.score, s.visits)
+            })
             .collect();
         let choice = choose(&root_actions, &mut self.rng);
         SearchResult { choice, root_actions, iterations: done, stop: reason, tree: self.tree }
@@ -437,8 +445,8 @@ impl<'w> Mcts<'w> {
     /// Does a view of an action matter to its root or decision node? The
     /// subjective score always does; the objective one is the expectation's
     /// `oc`, which is 0 for noop whatever its split holds.
-    fn view_matters(e: &ActionEdge, objective: bool) -> bool {
-        !objective || !matches!(e.act, Act::Noop)
+    fn view_matters(e: &Edge, objective: bool) -> bool {
+        !objective || e.kind != ActKind::Noop
     }
 
     /// Mark a node settled when nothing below it can change what is read of
@@ -453,20 +461,22 @@ impl<'w> Mcts<'w> {
         let settled = match n.kind {
             NodeKind::Split => {
                 n.terminal
-                    || n.children.iter().all(|&c| stats[c].settled)
-                    || n.children.iter().any(|&c| stats[c].settled && stats[c].score <= 0.0)
+                    || stats[n.children.range()].iter().all(|c| c.settled)
+                    || stats[n.children.range()].iter().any(|c| c.settled && c.score <= 0.0)
             }
             NodeKind::Predict => {
                 n.terminal
                     || n.depth >= self.config.max_depth
-                    || (!n.children.is_empty() && n.children.iter().all(|&c| stats[c].settled))
+                    || (!n.children.is_empty() && stats[n.children.range()].iter().all(|c| c.settled))
             }
             NodeKind::RootDecision | NodeKind::Decision => {
+                let actions = self.tree.action_slots(id);
                 n.ready
-                    && n.pending.is_empty()
-                    && ((n.kind == NodeKind::Decision && n.actions.iter().all(|e| matches!(e.act, Act::Noop)))
-                        || n.actions.iter().all(|e| {
-                            stats[e.subjective].settled && (!Self::view_matters(e, true) || stats[e.objective].settled)
+                    && n.pending == 0
+                    && ((n.kind == NodeKind::Decision && actions.iter().all(|e| e.kind == ActKind::Noop))
+                        || actions.iter().all(|e| {
+                            stats[e.subjective()].settled
+                                && (!Self::view_matters(e, true) || stats[e.objective()].settled)
                         }))
             }
         };
@@ -488,18 +498,13 @@ impl<'w> Mcts<'w> {
         let n = &self.tree.nodes[id];
         let (state, agent) = (n.state, n.agent.unwrap_or(self.config.ego));
         let types = self.config.actions_of(agent);
-        let others: Vec<AgentId> = self.agents.iter().copied().filter(|&b| b != agent).collect();
-        let mut pending =
-            within(self.ws, clock, |ws, p| ws.candidates_polled(state, agent, types, &others, p))?.to_vec();
-        if self.tree.nodes[id].depth >= self.config.max_depth {
-            pending.retain(|a| *a == Act::Noop);
-        }
-        if !self.config.root_noop && self.tree.nodes[id].kind == NodeKind::RootDecision {
-            pending.retain(|a| *a != Act::Noop);
-        }
-        let n = &mut self.tree.nodes[id];
-        n.pending = pending;
-        n.ready = true;
+        let others = &self.others[agent.index()];
+        let candidates = within(self.ws, clock, |ws, p| ws.candidates_polled(state, agent, types, others, p))?;
+        // The workspace's list is shared; the node's slots hold positions in it.
+        let only_noop = self.tree.nodes[id].depth >= self.config.max_depth;
+        let no_noop = !self.config.root_noop && self.tree.nodes[id].kind == NodeKind::RootDecision;
+        self.tree.set_candidates(id, candidates, |a| (!only_noop || *a == Act::Noop) && !(no_noop && *a == Act::Noop));
+        self.tree.nodes[id].ready = true;
         Ok(())
     }
 
@@ -507,7 +512,7 @@ impl<'w> Mcts<'w> {
     /// communications are skipped while an expanded action scores strictly
     /// above their penalty.
     fn next_expandable(&self, id: NodeId) -> Option<usize> {
-        if self.tree.nodes[id].pending.is_empty() {
+        if self.tree.nodes[id].pending == 0 {
             return None;
         }
         self.next_pending(id)
@@ -516,17 +521,27 @@ impl<'w> Mcts<'w> {
     /// [`Self::next_expandable`] for a node with candidates left.
     #[inline(never)]
     fn next_pending(&self, id: NodeId) -> Option<usize> {
-        let n = &self.tree.nodes[id];
-        let best = n.actions.iter().map(|e| self.stats[e.subjective].score).fold(f64::NEG_INFINITY, f64::max);
-        n.pending.iter().position(|a| !a.is_communication() || best <= self.config.penalties.of(a.kind()))
+        let best = self
+            .tree
+            .action_slots(id)
+            .iter()
+            .map(|e| self.stats[e.subjective()].score)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let communication = |k: ActKind| matches!(k, ActKind::Explanation | ActKind::Question | ActKind::Intent);
+        self.tree
+            .pending_slots(id)
+            .iter()
+            .position(|e| !communication(e.kind) || best <= self.config.penalties.of(e.kind))
     }
 
     /// Add a node (and its stats); its id.
     #[inline(always)]
     fn push(&mut self, node: Node) -> NodeId {
+        let id = self.tree.nodes.len();
+        assert!(id < u32::MAX as usize, "fewer than 2^32 nodes");
         self.stats.push(Stats::of(&node));
         self.tree.nodes.push(node);
-        self.tree.nodes.len() - 1
+        id
     }
 
     /// Expand the candidate at `pos` of a root or decision node: its split
@@ -538,22 +553,24 @@ impl<'w> Mcts<'w> {
             return false;
         }
         let before = self.tree.nodes.len();
-        let act = self.tree.nodes[id].pending[pos].clone();
         let n = &self.tree.nodes[id];
+        // The candidate list is shared: a handle to it, no copy of the action.
+        let candidates = n.candidates.clone().expect("a prepared node has candidates");
+        let act = &candidates[self.tree.pending_slots(id)[pos].candidate as usize];
         let agent = n.agent.unwrap_or(self.config.ego);
         let edge = if n.kind == NodeKind::RootDecision {
             let state = n.state;
-            self.split(id, state, agent, &act, View::Root, clock).map(|s| (s, s))
+            self.split(id, state, agent, act, View::Root, clock).map(|s| (s, s))
         } else {
             let objective_state = n.state;
             let subjective_state = self.ws.subjective(objective_state, agent);
             if subjective_state == objective_state {
                 // The agent's most plausible worlds are the parent's state: one
                 // split serves both views (`docs/algorithm.md`, "Search Tree").
-                self.split(id, objective_state, agent, &act, View::Both, clock).map(|s| (s, s))
+                self.split(id, objective_state, agent, act, View::Both, clock).map(|s| (s, s))
             } else {
-                self.split(id, subjective_state, agent, &act, View::Subjective, clock).and_then(|sub| {
-                    self.split(id, objective_state, agent, &act, View::Objective, clock).map(|obj| (sub, obj))
+                self.split(id, subjective_state, agent, act, View::Subjective, clock).and_then(|sub| {
+                    self.split(id, objective_state, agent, act, View::Objective, clock).map(|obj| (sub, obj))
                 })
             }
         };
@@ -562,13 +579,7 @@ impl<'w> Mcts<'w> {
             self.stats.truncate(before);
             return false;
         };
-        let n = &mut self.tree.nodes[id];
-        n.pending.remove(pos);
-        if n.actions.capacity() == 0 {
-            // Room for every candidate at once: they are expanded one by one.
-            n.actions.reserve_exact(n.pending.len() + 1);
-        }
-        n.actions.push(ActionEdge { act, subjective, objective });
+        self.tree.expand(id, pos, subjective, objective);
         self.stats[id].acted = true;
         true
     }
@@ -613,7 +624,8 @@ impl<'w> Mcts<'w> {
                 }
                 let id = self.push(node);
                 let designated = self.ws.state(t.state).designated().len();
-                self.tree.nodes[id].children.reserve_exact(designated);
+                // The predict children are pushed one after another: ids id + 1, id + 2, …
+                self.tree.nodes[id].children.start = (id + 1) as u32;
                 for i in 0..designated {
                     let w = self.ws.state(t.state).designated()[i];
                     if self.cut(clock) {
@@ -636,8 +648,9 @@ impl<'w> Mcts<'w> {
                         }
                     }
                     let c = self.push(pn);
+                    debug_assert_eq!(c, self.tree.nodes[id].children.range().end);
                     self.settle(c);
-                    self.tree.nodes[id].children.push(c);
+                    self.tree.nodes[id].children.len += 1;
                 }
                 self.rescore(id);
                 self.settle(id);
@@ -651,7 +664,8 @@ impl<'w> Mcts<'w> {
     fn expand_predict(&mut self, id: NodeId) {
         let n = &self.tree.nodes[id];
         let (state, waiter, horizon, depth) = (n.state, n.waiter, n.horizon, n.depth);
-        self.tree.nodes[id].children.reserve_exact(self.agents.len());
+        // The decision children are pushed one after another, from the end of the list.
+        self.tree.nodes[id].children = Children { start: self.tree.nodes.len() as u32, len: 0 };
         for i in 0..self.agents.len() {
             let a = self.agents[i];
             if Some(a) == waiter || !self.config.actions_of(a).any_action() {
@@ -662,59 +676,77 @@ impl<'w> Mcts<'w> {
             d.horizon = horizon;
             d.depth = depth;
             let c = self.push(d);
-            self.tree.nodes[id].children.push(c);
+            debug_assert_eq!(c, self.tree.nodes[id].children.range().end);
+            self.tree.nodes[id].children.len += 1;
         }
     }
 
     /// UCB1 of a child with `visits` visits, given `ln_parent = ln(max(1, parent visits))`
-    /// computed once per selection.
-    fn ucb(&self, exploit: f64, visits: u32, ln_parent: f64) -> f64 {
+    /// computed once per selection and the exploration constant `c`.
+    #[inline(always)]
+    fn ucb(c: f64, exploit: f64, visits: u32, ln_parent: f64) -> f64 {
         if visits == 0 {
             return f64::INFINITY;
         }
-        exploit + self.config.exploration * (ln_parent / visits as f64).sqrt()
+        exploit + c * (ln_parent / visits as f64).sqrt()
     }
 
     /// Tree policy at a root or decision node: UCB1 on the subjective score,
     /// then the less visited of the two views; with `skip_settled`, actions
     /// and views that are settled (or do not matter, like noop's objective
     /// view) are passed over.
+    ///
+    /// The actions are read as the node's dense run of 16-byte slots and the
+    /// children's statistics from the dense array (no [`Node`] is touched);
+    /// without `skip_settled` every view is live and nothing is tested per
+    /// action, with it each view's liveness is found once.
     #[inline(never)]
     fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
-        let n = &self.tree.nodes[id];
-        let nodes = &self.stats;
+        let actions = self.tree.action_slots(id);
+        let stats = &self.stats;
         let skip = self.config.skip_settled;
-        let live = |e: &ActionEdge, objective: bool| {
-            let v = if objective { e.objective } else { e.subjective };
-            !skip || (Self::view_matters(e, objective) && !nodes[v].settled)
-        };
-        let mut best: Option<(f64, usize)> = None;
-        if let [e] = &n.actions[..] {
-            // One action: UCB1 picks it (if live) whatever its value.
-            if live(e, false) || live(e, true) {
-                best = Some((0.0, 0));
+        // Is a view live (with `skip_settled`: it matters and is not settled)?
+        let live = |e: &Edge| {
+            if !skip {
+                return (true, true);
             }
+            let sub = !stats[e.subjective()].settled;
+            let obj = Self::view_matters(e, true) && !stats[e.objective()].settled;
+            (sub, obj)
+        };
+        let (i, views) = if let [e] = actions {
+            // One action: UCB1 picks it (if live) whatever its value.
+            let views = live(e);
+            if !(views.0 || views.1) {
+                return None;
+            }
+            (0, views)
         } else {
-            let l = self.ln_table.of(nodes[id].visits);
-            for (i, e) in n.actions.iter().enumerate() {
-                if !live(e, false) && !live(e, true) {
+            let l = self.ln_table.of(stats[id].visits);
+            let c = self.config.exploration;
+            let mut best: Option<(f64, usize, (bool, bool))> = None;
+            for (i, e) in actions.iter().enumerate() {
+                let views = live(e);
+                if !(views.0 || views.1) {
                     continue;
                 }
                 // The objective view is read only when it is a node of its own.
-                let s = &nodes[e.subjective];
-                let visits = if e.subjective == e.objective { s.visits } else { s.visits + nodes[e.objective].visits };
-                let u = self.ucb(s.score, visits, l);
-                if best.is_none_or(|(b, _)| u > b) {
-                    best = Some((u, i));
+                let s = &stats[e.subjective()];
+                let visits =
+                    if e.subjective == e.objective { s.visits } else { s.visits + stats[e.objective()].visits };
+                let u = Self::ucb(c, s.score, visits, l);
+                if best.is_none_or(|(b, _, _)| u > b) {
+                    best = Some((u, i, views));
                 }
             }
-        }
-        let e = &n.actions[best?.1];
-        let (s, o) = (&nodes[e.subjective], &nodes[e.objective]);
-        Some(match (live(e, false), live(e, true)) {
-            (true, true) if o.visits < s.visits => e.objective,
-            (true, _) => e.subjective,
-            _ => e.objective,
+            let (_, i, views) = best?;
+            (i, views)
+        };
+        let e = &actions[i];
+        Some(match views {
+            (true, true) if stats[e.objective()].visits < stats[e.subjective()].visits => e.objective(),
+            (true, _) => e.subjective(),
+            _ => e.objective(),
         })
     }
 
@@ -722,21 +754,24 @@ impl<'w> Mcts<'w> {
     /// `skip_settled`, those not settled), on their score (`sign` -1: the
     /// worst case first).
     fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
-        let n = &self.tree.nodes[id];
-        if let [c] = n.children[..] {
+        let children = self.tree.nodes[id].children;
+        let skip = self.config.skip_settled;
+        if children.len() == 1 {
             // One candidate: UCB1 picks it whatever its value.
-            return (!(self.config.skip_settled && self.stats[c].settled)).then_some(c);
+            let c = children.start as NodeId;
+            return (!(skip && self.stats[c].settled)).then_some(c);
         }
         let l = self.ln_table.of(self.stats[id].visits);
+        let c = self.config.exploration;
         let mut best: Option<(f64, NodeId)> = None;
-        for &c in &n.children {
-            let child = &self.stats[c];
-            if child.settled && self.config.skip_settled {
+        // The children are consecutive nodes: one run of the dense array.
+        for (child, id) in self.stats[children.range()].iter().zip(children.range()) {
+            if child.settled && skip {
                 continue;
             }
-            let u = self.ucb(sign * child.score, child.visits, l);
+            let u = Self::ucb(c, sign * child.score, child.visits, l);
             if best.is_none_or(|(b, _)| u > b) {
-                best = Some((u, c));
+                best = Some((u, id));
             }
         }
         best.map(|b| b.1)
@@ -760,12 +795,13 @@ impl<'w> Mcts<'w> {
         }
         match n.kind {
             NodeKind::Split => {
-                let min = n.children.iter().map(|&c| self.stats[c].score).fold(f64::INFINITY, f64::min);
+                let min = self.stats[n.children.range()].iter().map(|c| c.score).fold(f64::INFINITY, f64::min);
                 let score = if min.is_finite() { min * n.penalty } else { 0.0 };
                 self.stats[id].score = score;
             }
             NodeKind::RootDecision => {
-                let max = n.actions.iter().map(|e| self.stats[e.subjective].score).fold(0.0, f64::max);
+                let max =
+                    self.tree.action_slots(id).iter().map(|e| self.stats[e.subjective()].score).fold(0.0, f64::max);
                 self.stats[id].score = max;
             }
             NodeKind::Decision => {
@@ -775,7 +811,8 @@ impl<'w> Mcts<'w> {
                 st.p_noop = p_noop;
             }
             NodeKind::Predict => {
-                let ready = !n.children.is_empty() && n.children.iter().all(|&c| self.stats[c].acted);
+                let children = &self.stats[n.children.range()];
+                let ready = !children.is_empty() && children.iter().all(|c| c.acted);
                 if !ready {
                     self.stats[id].score = n.rollout;
                     return;
@@ -783,8 +820,7 @@ impl<'w> Mcts<'w> {
                 let mut all_wait = 1.0;
                 let mut act_sum = 0.0;
                 let mut e_sum = 0.0;
-                for &c in &n.children {
-                    let d = &self.stats[c];
+                for d in children {
                     all_wait *= d.p_noop;
                     act_sum += 1.0 - d.p_noop;
                     e_sum += d.score;
@@ -797,16 +833,16 @@ impl<'w> Mcts<'w> {
 
     /// A decision node's expected utility `E_a` and `P_a(noop)` over its best actions.
     fn expectation(&self, id: NodeId) -> (f64, f64) {
-        let n = &self.tree.nodes[id];
+        let actions = self.tree.action_slots(id);
         let nodes = &self.stats;
         // (subjective score, objective score with noop's counted 0, is noop),
         // in the actions' order; no allocation, the same sums in the same order.
-        let score = |e: &ActionEdge| {
-            let noop = matches!(e.act, Act::Noop);
-            let oc = if noop { 0.0 } else { nodes[e.objective].score };
-            (nodes[e.subjective].score, oc, noop)
+        let score = |e: &Edge| {
+            let noop = e.kind == ActKind::Noop;
+            let oc = if noop { 0.0 } else { nodes[e.objective()].score };
+            (nodes[e.subjective()].score, oc, noop)
         };
-        if let [e] = &n.actions[..] {
+        if let [e] = actions {
             // One action (often a decision node's noop): the operations below
             // on one term. It is then among the best (a perfect action is an
             // execution, no noop).
@@ -820,10 +856,10 @@ impl<'w> Mcts<'w> {
         }
         let mut max = 0.0f64;
         let mut perfect = false;
-        for e in &n.actions {
+        for e in actions {
             let (s, _, _) = score(e);
             max = max.max(s);
-            perfect |= matches!(e.act, Act::Execute(_)) && s >= 1.0 - EPS;
+            perfect |= e.kind == ActKind::Execution && s >= 1.0 - EPS;
         }
         if max <= EPS {
             return (0.0, 1.0);
@@ -831,14 +867,14 @@ impl<'w> Mcts<'w> {
         let best = |(s, _, noop): (f64, f64, bool)| s >= max - EPS && !(perfect && noop);
         // Sums start from -0.0, as `Iterator::sum` does (an empty one is -0.0).
         let mut total = -0.0;
-        for e in &n.actions {
+        for e in actions {
             let v = score(e);
             if best(v) {
                 total += v.0;
             }
         }
         let (mut e_sum, mut p_noop) = (-0.0, -0.0);
-        for e in &n.actions {
+        for e in actions {
             let v = score(e);
             if best(v) {
                 e_sum += v.0 / total * v.1;

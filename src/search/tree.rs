@@ -2,9 +2,10 @@
 //! decision nodes, subjective and objective edges, and its introspection as
 //! serialisable data with a DOT export.
 
-use super::act::Act;
+use super::act::{Act, ActKind};
 use super::workspace::StateId;
 use crate::logic::{AgentId, Language};
+use std::rc::Rc;
 
 /// Index of a node in the tree.
 pub type NodeId = usize;
@@ -70,7 +71,8 @@ impl View {
     }
 }
 
-/// One action of a root or decision node with its split children.
+/// One action of a root or decision node with its split children (as the
+/// views and the tests read it: [`Tree::actions`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ActionEdge {
     /// The action.
@@ -80,6 +82,83 @@ pub struct ActionEdge {
     /// The split node from the parent's view (equal to `subjective` at the
     /// root, and below it when both views are the same state).
     pub objective: NodeId,
+}
+
+/// One slot of a root or decision node in [`Tree::edges`]: an expanded
+/// action with its split children, or a candidate not yet expanded (its
+/// split ids then 0). 16 bytes: the tree policy reads a node's actions as
+/// one dense run of slots (`docs/algorithm.md`, "Search Tree, Tree Policy,
+/// Back Up": the tree's lists in arenas).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    /// The action's position in the node's candidate list ([`Node::candidates`]).
+    pub candidate: u32,
+    /// The split node from the agent's view.
+    pub subjective: u32,
+    /// The split node from the parent's view.
+    pub objective: u32,
+    /// The action's kind.
+    pub kind: ActKind,
+}
+
+impl Edge {
+    /// A candidate not yet expanded.
+    pub(crate) fn pending(candidate: usize, kind: ActKind) -> Self {
+        Edge { candidate: candidate as u32, subjective: 0, objective: 0, kind }
+    }
+
+    /// The split node from the agent's view, as a node id.
+    #[inline]
+    pub fn subjective(&self) -> NodeId {
+        self.subjective as NodeId
+    }
+
+    /// The split node from the parent's view, as a node id.
+    #[inline]
+    pub fn objective(&self) -> NodeId {
+        self.objective as NodeId
+    }
+}
+
+/// The children of a split or predict node: a run of consecutive node ids
+/// (a split's predict children and a predict node's decision children are
+/// each pushed together), so a node lists them without a list of its own.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Children {
+    /// The first child's id.
+    pub start: u32,
+    /// How many children.
+    pub len: u32,
+}
+
+impl Children {
+    /// The children's ids, in order.
+    #[inline]
+    pub fn range(&self) -> std::ops::Range<NodeId> {
+        self.start as NodeId..(self.start + self.len) as NodeId
+    }
+
+    /// The children's ids, in order.
+    pub fn iter(&self) -> std::ops::Range<NodeId> {
+        self.range()
+    }
+
+    /// How many children.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    /// No children?
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Is `id` one of the children?
+    pub fn contains(&self, id: &NodeId) -> bool {
+        self.range().contains(id)
+    }
 }
 
 /// A node of the search tree.
@@ -98,11 +177,17 @@ pub struct Node {
     /// Parent node.
     pub parent: Option<NodeId>,
     /// Split: predict children; predict: decision children.
-    pub children: Vec<NodeId>,
-    /// Root/decision: expanded actions.
-    pub actions: Vec<ActionEdge>,
-    /// Root/decision: candidate actions not yet expanded (front first).
-    pub pending: Vec<Act>,
+    pub children: Children,
+    /// Root/decision: the candidate actions (the workspace's list, shared).
+    pub candidates: Option<Rc<[Act]>>,
+    /// Root/decision: where the node's slots start in [`Tree::edges`]: its
+    /// `actions` expanded actions in expansion order, then its `pending`
+    /// candidates not yet expanded (front first).
+    pub edges: u32,
+    /// Root/decision: how many actions are expanded.
+    pub actions: u32,
+    /// Root/decision: how many candidates are not yet expanded.
+    pub pending: u32,
     /// Root/decision: were the candidates computed?
     pub ready: bool,
     /// Utility score in [0, 1].
@@ -140,9 +225,11 @@ impl Node {
             view: None,
             state,
             parent,
-            children: Vec::new(),
-            actions: Vec::new(),
-            pending: Vec::new(),
+            children: Children::default(),
+            candidates: None,
+            edges: 0,
+            actions: 0,
+            pending: 0,
             ready: false,
             score: 0.0,
             rollout: 0.0,
@@ -174,7 +261,7 @@ pub(crate) struct Stats {
     pub visits: u32,
     /// [`Node::settled`].
     pub settled: bool,
-    /// Root/decision: has the node an expanded action (`!actions.is_empty()`)?
+    /// Root/decision: has the node an expanded action ([`Node::actions`] > 0)?
     pub acted: bool,
 }
 
@@ -186,7 +273,7 @@ impl Stats {
             p_noop: node.p_noop,
             visits: node.visits,
             settled: node.settled,
-            acted: !node.actions.is_empty(),
+            acted: node.actions > 0,
         }
     }
 
@@ -235,17 +322,89 @@ pub struct NodeView {
 pub struct Tree {
     /// The nodes; 0 is the root.
     pub nodes: Vec<Node>,
+    /// The slots of every root and decision node, each node's a run of
+    /// consecutive slots ([`Node::edges`]) reserved when its candidates are
+    /// computed (one per candidate).
+    pub edges: Vec<Edge>,
 }
 
 impl Tree {
+    /// The expanded actions' slots of a root or decision node, in expansion order.
+    #[inline]
+    pub fn action_slots(&self, id: NodeId) -> &[Edge] {
+        let n = &self.nodes[id];
+        &self.edges[n.edges as usize..(n.edges + n.actions) as usize]
+    }
+
+    /// The slots of the candidates a root or decision node has not expanded, front first.
+    #[inline]
+    pub fn pending_slots(&self, id: NodeId) -> &[Edge] {
+        let n = &self.nodes[id];
+        let start = (n.edges + n.actions) as usize;
+        &self.edges[start..start + n.pending as usize]
+    }
+
+    /// The candidate of a slot of node `id`.
+    pub fn candidate(&self, id: NodeId, slot: &Edge) -> &Act {
+        &self.nodes[id].candidates.as_ref().expect("a node with slots has candidates")[slot.candidate as usize]
+    }
+
+    /// The expanded actions of a root or decision node with their split children.
+    pub fn actions(&self, id: NodeId) -> Vec<ActionEdge> {
+        self.action_slots(id)
+            .iter()
+            .map(|e| ActionEdge {
+                act: self.candidate(id, e).clone(),
+                subjective: e.subjective(),
+                objective: e.objective(),
+            })
+            .collect()
+    }
+
+    /// The candidates of a root or decision node not yet expanded, front first.
+    pub fn pending(&self, id: NodeId) -> Vec<Act> {
+        self.pending_slots(id).iter().map(|e| self.candidate(id, e).clone()).collect()
+    }
+
+    /// Give a root or decision node its candidates, those at `keep`
+    /// positions of `candidates` (in order) pending: one slot each at the
+    /// end of [`Tree::edges`].
+    pub(crate) fn set_candidates(&mut self, id: NodeId, candidates: Rc<[Act]>, keep: impl Fn(&Act) -> bool) {
+        let start = self.edges.len();
+        self.edges
+            .extend(candidates.iter().enumerate().filter(|(_, a)| keep(a)).map(|(i, a)| Edge::pending(i, a.kind())));
+        let n = &mut self.nodes[id];
+        n.edges = u32::try_from(start).expect("fewer than 2^32 slots");
+        n.actions = 0;
+        n.pending = (self.edges.len() - start) as u32;
+        n.candidates = Some(candidates);
+    }
+
+    /// Expand the pending candidate at `pos` (among the pending, front
+    /// first) of node `id` into the action with the split children
+    /// `subjective` and `objective`: it becomes the last expanded action,
+    /// the other pending candidates keeping their order.
+    pub(crate) fn expand(&mut self, id: NodeId, pos: usize, subjective: NodeId, objective: NodeId) {
+        let n = &mut self.nodes[id];
+        assert!(pos < n.pending as usize, "a pending candidate");
+        let first = (n.edges + n.actions) as usize;
+        n.actions += 1;
+        n.pending -= 1;
+        let mut slot = self.edges[first + pos];
+        self.edges.copy_within(first..first + pos, first + 1);
+        slot.subjective = u32::try_from(subjective).expect("fewer than 2^32 nodes");
+        slot.objective = u32::try_from(objective).expect("fewer than 2^32 nodes");
+        self.edges[first] = slot;
+    }
+
     /// All children of a node (split/predict children, or the split nodes of its actions).
     pub fn children_of(&self, id: NodeId) -> Vec<NodeId> {
         let n = &self.nodes[id];
-        let mut out = n.children.clone();
-        for a in &n.actions {
-            out.push(a.subjective);
+        let mut out: Vec<NodeId> = n.children.iter().collect();
+        for a in self.action_slots(id) {
+            out.push(a.subjective());
             if a.objective != a.subjective {
-                out.push(a.objective);
+                out.push(a.objective());
             }
         }
         out
@@ -363,4 +522,66 @@ pub fn tree_dot(nodes: &[NodeView]) -> String {
     }
     s.push_str("}\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::TimePointId;
+    use rand::rngs::StdRng;
+    use rand::{RngExt, SeedableRng};
+
+    /// The slots of several nodes, filled and expanded in a random
+    /// interleaving, read the same as plain per-node lists (the old layout:
+    /// a `Vec` of pending candidates, `remove(pos)` on expansion, and a
+    /// `Vec` of expanded actions).
+    #[test]
+    fn slots_behave_as_plain_lists() {
+        for seed in 0..200 {
+            let mut rng = StdRng::seed_from_u64(seed);
+            let mut tree = Tree::default();
+            let mut plain: Vec<(Vec<Act>, Vec<ActionEdge>)> = Vec::new();
+            for _ in 0..rng.random_range(1..6) {
+                let id = tree.nodes.len();
+                tree.nodes.push(Node::new(NodeKind::Decision, StateId::new(0), None));
+                let list: Rc<[Act]> = (0..rng.random_range(0..9))
+                    .map(|i| if rng.random_range(0..3) == 0 { Act::Noop } else { Act::Execute(TimePointId::new(i)) })
+                    .collect();
+                let noop = rng.random_range(0..2) == 0;
+                let keep = |a: &Act| noop || *a != Act::Noop;
+                plain.push((list.iter().filter(|a| keep(a)).cloned().collect(), Vec::new()));
+                tree.set_candidates(id, list, keep);
+                // Expand some candidates of any node made so far.
+                for _ in 0..rng.random_range(0..6) {
+                    let at = rng.random_range(0..tree.nodes.len());
+                    let (pending, actions) = &mut plain[at];
+                    if pending.is_empty() {
+                        continue;
+                    }
+                    let pos = rng.random_range(0..pending.len());
+                    let (sub, obj) = (rng.random_range(0..1000), rng.random_range(0..1000));
+                    let act = pending.remove(pos);
+                    actions.push(ActionEdge { act, subjective: sub, objective: obj });
+                    tree.expand(at, pos, sub, obj);
+                }
+                for (i, (pending, actions)) in plain.iter().enumerate() {
+                    assert_eq!(&tree.pending(i), pending, "seed {seed}, node {i}");
+                    assert_eq!(&tree.actions(i), actions, "seed {seed}, node {i}");
+                    let n = &tree.nodes[i];
+                    assert_eq!((n.pending as usize, n.actions as usize), (pending.len(), actions.len()));
+                    let kinds: Vec<ActKind> = tree.pending_slots(i).iter().map(|e| e.kind).collect();
+                    assert_eq!(kinds, pending.iter().map(Act::kind).collect::<Vec<_>>());
+                }
+            }
+        }
+    }
+
+    /// A run of consecutive children lists exactly its ids.
+    #[test]
+    fn children_are_a_run_of_ids() {
+        let c = Children { start: 5, len: 3 };
+        assert_eq!(c.iter().collect::<Vec<_>>(), vec![5, 6, 7]);
+        assert!(c.contains(&7) && !c.contains(&8) && !c.contains(&4));
+        assert_eq!((c.len(), c.is_empty(), Children::default().is_empty()), (3, false, true));
+    }
 }

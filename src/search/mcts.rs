@@ -202,6 +202,8 @@ impl<'w> Mcts<'w> {
         let (done_id, suc_id) = (ws.intern_formula(&done), ws.intern_formula(&Formula::Suc));
         let movers = agents.iter().copied().filter(|&a| config.actions_of(a).execution).collect();
         let nodes = Self::first_nodes(node, &config);
+        // As many slots as nodes: a Breakfast search holds about half a slot
+        // per node, a random V=8 task about three (the list then grows).
         let room = nodes.capacity();
         let others = agents.iter().map(|&a| agents.iter().copied().filter(|&b| b != a).collect()).collect();
         let mut stats = Vec::with_capacity(nodes.capacity());
@@ -224,10 +226,13 @@ impl<'w> Mcts<'w> {
         }
     }
 
-    /// The node list holding the root, with room for a typical search (about
-    /// one node per iteration, at most [`RESERVED_NODES`]).
+    /// The node list holding the root, with room for a typical search (two
+    /// nodes per iteration, at most [`RESERVED_NODES`]: Breakfast searches
+    /// build 0.85–1.8 nodes an iteration, random V=8 tasks about 3.5; each
+    /// growth copies every node).
     fn first_nodes(root: Node, config: &MctsConfig) -> Vec<Node> {
-        let room = (config.iterations as usize).saturating_add(16).min(config.max_nodes).min(RESERVED_NODES);
+        let room =
+            (config.iterations as usize).saturating_mul(2).saturating_add(16).min(config.max_nodes).min(RESERVED_NODES);
         let mut nodes = Vec::with_capacity(room);
         nodes.push(root);
         nodes
@@ -697,19 +702,53 @@ impl<'w> Mcts<'w> {
     /// view) are passed over.
     ///
     /// The actions are read as the node's dense run of 16-byte slots and the
-    /// children's statistics from the dense array (no [`Node`] is touched);
-    /// without `skip_settled` every view is live and nothing is tested per
-    /// action, with it each view's liveness is found once.
+    /// children's statistics from the dense array (no [`Node`] is touched).
+    /// Without `skip_settled` (the default) every view is live: nothing is
+    /// tested per action and no `Option` is carried through the argmax.
     #[inline(never)]
     fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
+        if self.config.skip_settled {
+            return self.select_live_action(id);
+        }
         let actions = self.tree.action_slots(id);
         let stats = &self.stats;
-        let skip = self.config.skip_settled;
-        // Is a view live (with `skip_settled`: it matters and is not settled)?
-        let live = |e: &Edge| {
-            if !skip {
-                return (true, true);
+        let e = match actions {
+            [] => return None,
+            // One action: UCB1 picks it whatever its value.
+            [e] => e,
+            _ => {
+                let l = self.ln_table.of(stats[id].visits);
+                let c = self.config.exploration;
+                let value = |e: &Edge| {
+                    // The objective view is read only when it is a node of its own.
+                    let s = &stats[e.subjective()];
+                    let visits =
+                        if e.subjective == e.objective { s.visits } else { s.visits + stats[e.objective()].visits };
+                    Self::ucb(c, s.score, visits, l)
+                };
+                // The first action is the best so far; a later one replaces
+                // it only when strictly above, as UCB1's argmax does.
+                let (mut best, mut at) = (value(&actions[0]), 0);
+                for (i, e) in actions.iter().enumerate().skip(1) {
+                    let u = value(e);
+                    if u > best {
+                        (best, at) = (u, i);
+                    }
+                }
+                &actions[at]
             }
+        };
+        let (s, o) = (e.subjective(), e.objective());
+        Some(if s != o && stats[o].visits < stats[s].visits { o } else { s })
+    }
+
+    /// [`Self::select_action`] with `skip_settled`: only live views count,
+    /// each view's liveness found once.
+    fn select_live_action(&self, id: NodeId) -> Option<NodeId> {
+        let actions = self.tree.action_slots(id);
+        let stats = &self.stats;
+        // Is a view live (it matters and is not settled)?
+        let live = |e: &Edge| {
             let sub = !stats[e.subjective()].settled;
             let obj = Self::view_matters(e, true) && !stats[e.objective()].settled;
             (sub, obj)
@@ -730,7 +769,6 @@ impl<'w> Mcts<'w> {
                 if !(views.0 || views.1) {
                     continue;
                 }
-                // The objective view is read only when it is a node of its own.
                 let s = &stats[e.subjective()];
                 let visits =
                     if e.subjective == e.objective { s.visits } else { s.visits + stats[e.objective()].visits };
@@ -763,18 +801,19 @@ impl<'w> Mcts<'w> {
         }
         let l = self.ln_table.of(self.stats[id].visits);
         let c = self.config.exploration;
-        let mut best: Option<(f64, NodeId)> = None;
         // The children are consecutive nodes: one run of the dense array.
-        for (child, id) in self.stats[children.range()].iter().zip(children.range()) {
-            if child.settled && skip {
+        let run = &self.stats[children.range()];
+        let mut best: Option<(f64, usize)> = None;
+        for (i, child) in run.iter().enumerate() {
+            if skip && child.settled {
                 continue;
             }
             let u = Self::ucb(c, sign * child.score, child.visits, l);
             if best.is_none_or(|(b, _)| u > b) {
-                best = Some((u, id));
+                best = Some((u, i));
             }
         }
-        best.map(|b| b.1)
+        best.map(|b| children.start as NodeId + b.1)
     }
 
     /// Tree policy at a split node: UCB1 on the negated score (the worst case first).

@@ -162,24 +162,27 @@ impl Children {
 }
 
 /// A node of the search tree.
+///
+/// The fields are laid out in the order written (`repr(C)`): first the 32
+/// bytes the tree policy reads of a node on its way down (kind, flags,
+/// depth, children, slots, state), then what the back-up reads of it
+/// (penalty, rollout score), then the rest; a descent touches one cache
+/// line of most nodes instead of two or three.
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub struct Node {
     /// Node type.
     pub kind: NodeKind,
-    /// Root/decision: the deciding agent; split: the actor.
-    pub agent: Option<AgentId>,
-    /// Split: the action that led here.
-    pub act: Option<Act>,
+    /// Terminal (score fixed).
+    pub terminal: bool,
+    /// Root/decision: were the candidates computed?
+    pub ready: bool,
     /// Split: root, subjective, objective or both.
     pub view: Option<View>,
-    /// The node's state.
-    pub state: StateId,
-    /// Parent node.
-    pub parent: Option<NodeId>,
+    /// Actions from the root.
+    pub depth: u32,
     /// Split: predict children; predict: decision children.
     pub children: Children,
-    /// Root/decision: the candidate actions (the workspace's list, shared).
-    pub candidates: Option<Rc<[Act]>>,
     /// Root/decision: where the node's slots start in [`Tree::edges`]: its
     /// `actions` expanded actions in expansion order, then its `pending`
     /// candidates not yet expanded (front first).
@@ -188,31 +191,35 @@ pub struct Node {
     pub actions: u32,
     /// Root/decision: how many candidates are not yet expanded.
     pub pending: u32,
-    /// Root/decision: were the candidates computed?
-    pub ready: bool,
-    /// Utility score in [0, 1].
-    pub score: f64,
+    /// The node's state.
+    pub state: StateId,
+    /// Split: the action's penalty.
+    pub penalty: f64,
     /// Predict: the rollout score kept until every decision child has an action.
     pub rollout: f64,
+    /// Utility score in [0, 1].
+    pub score: f64,
     /// Decision: probability of noop.
     pub p_noop: f64,
     /// Visits.
     pub visits: u32,
     /// Execution actions from the root.
     pub horizon: u32,
-    /// Actions from the root.
-    pub depth: u32,
-    /// Terminal (score fixed).
-    pub terminal: bool,
+    /// Root/decision: the deciding agent; split: the actor.
+    pub agent: Option<AgentId>,
     /// Predict: the agent who just waited (it does not decide here).
     pub waiter: Option<AgentId>,
-    /// Split: the action's penalty.
-    pub penalty: f64,
     /// Split: the action caused implicit belief revision (score 0).
     pub revision: bool,
     /// Nothing below the node can change its score or what its parent reads
     /// of it any more: the tree policy no longer descends into it.
     pub settled: bool,
+    /// Parent node.
+    pub parent: Option<NodeId>,
+    /// Root/decision: the candidate actions (the workspace's list, shared).
+    pub candidates: Option<Rc<[Act]>>,
+    /// Split: the action that led here.
+    pub act: Option<Act>,
 }
 
 impl Node {
@@ -251,6 +258,15 @@ impl Node {
 /// "Search Tree, Tree Policy, Back Up"): selection walks 24 bytes a child
 /// instead of a whole [`Node`]. The search writes them back into the nodes
 /// when it ends.
+///
+/// Why a copy and not one source of truth: the tree a search returns is
+/// read as [`Tree::nodes`] with their public `score` and `visits` (the
+/// views, the run session, the tests, which print whole nodes to compare
+/// two searches), and the write-back is one pass over the nodes at the end
+/// (measured: about 8 instructions a node, 0.2 % of the instructions of a
+/// Breakfast decision).
+/// `acted` mirrors `Node::actions > 0`, so that a predict node's back-up
+/// reads its decision children in the dense array alone.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Stats {
     /// [`Node::score`].

@@ -358,6 +358,9 @@ impl Workspace {
         }
         let constraints =
             if types.explanation || types.question { self.explainable_constraints(s, poll)? } else { vec![] };
+        // The intents `a` may announce are the topics of its questions too:
+        // found once for both.
+        let intents = if types.question || types.intent { self.intent_constraints(s, a, poll)? } else { vec![] };
         if types.explanation {
             for &c in &constraints {
                 let f = self.about(c);
@@ -380,7 +383,7 @@ impl Workspace {
         }
         if types.question {
             let mut topics: Vec<ConstraintId> = constraints.clone();
-            for c in self.intent_constraints(s, a, poll)? {
+            for &c in &intents {
                 if !topics.contains(&c) {
                     topics.push(c);
                 }
@@ -418,7 +421,7 @@ impl Workspace {
             }
         }
         if types.intent {
-            for c in self.intent_constraints(s, a, poll)? {
+            for c in intents {
                 let f = self.about(c).believes_sat[a.index()];
                 if self.holds_within(s, f, poll)? {
                     out.push(Act::Intent(c));

@@ -99,7 +99,13 @@ fn assert_whole(r: &SearchResult) {
         for c in t.children_of(i) {
             assert!(c < t.nodes.len() && t.nodes[c].parent == Some(i), "child {c} of {i}");
         }
-        assert_eq!(t.actions(i).len() + t.pending(i).len(), t.action_slots(i).len() + t.pending_slots(i).len());
+        // Each candidate of a node is in one slot: expanded or pending, not both.
+        let mut slots: Vec<u32> = t.action_slots(i).iter().chain(t.pending_slots(i)).map(|e| e.candidate).collect();
+        let listed = slots.len();
+        slots.sort_unstable();
+        slots.dedup();
+        assert_eq!(slots.len(), listed, "node {i} lists a candidate in two slots");
+        assert_eq!((t.actions(i).len(), t.pending(i).len()), (n.actions as usize, n.pending as usize));
         for e in &t.actions(i) {
             for s in [e.subjective, e.objective] {
                 assert_eq!((t.nodes[s].kind, t.nodes[s].act.as_ref()), (NodeKind::Split, Some(&e.act)));

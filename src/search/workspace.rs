@@ -23,7 +23,8 @@ use crate::kb::hash::FastMap;
 use crate::kb::{KbId, Query, Reasoner};
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language, TimePointId};
 use crate::model::{
-    holds_on_within, holds_on_word_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet,
+    holds_on_within, holds_on_word_within, uncut, ExtensionMemo, Plausibility, PlausibilityModel, Poll, State,
+    WorldSet,
 };
 use crate::plan::PlanLibrary;
 use crate::update::ActionModel;
@@ -157,9 +158,17 @@ pub struct Workspace {
     /// when the workspace holds this much (default [`DEFAULT_MAX_STORED`]).
     pub max_stored: usize,
     states: Vec<State>,
-    state_index: FastMap<u64, Vec<StateId>>,
+    /// Per canonical hash, the last state interned with it; the others
+    /// with the same hash follow through `state_next`.
+    state_index: FastMap<u64, StateId>,
+    /// Per state, the state interned before it with the same canonical hash.
+    state_next: Vec<Option<StateId>>,
     models: Vec<Rc<PlausibilityModel>>,
-    model_index: FastMap<u64, Vec<usize>>,
+    /// Per model hash, the last model interned with it; the others follow
+    /// through `model_next`.
+    model_index: FastMap<u64, usize>,
+    /// Per model, the model interned before it with the same hash.
+    model_next: Vec<Option<usize>>,
     model_of: Vec<usize>,
     /// Interned actions: index in `acts` by value.
     act_index: FastMap<Act, u32>,
@@ -193,6 +202,9 @@ pub struct Workspace {
     pub(super) candidate_memo: FastMap<(StateId, AgentId, super::ActionTypes, u16), Rc<[Act]>>,
     /// The work lists of [`Workspace::executable_found`].
     pub(super) executable_scratch: ExecutableScratch,
+    /// The extensions of an action's preconditions, kept between updates
+    /// (`Workspace::compute`) so that an update does not allocate the list.
+    pre_sets: Vec<WorldSet>,
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the
     /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
@@ -221,8 +233,10 @@ impl Workspace {
             max_stored: DEFAULT_MAX_STORED,
             states: Vec::new(),
             state_index: FastMap::default(),
+            state_next: Vec::new(),
             models: Vec::new(),
             model_index: FastMap::default(),
+            model_next: Vec::new(),
             model_of: Vec::new(),
             act_index: FastMap::default(),
             acts: Vec::new(),
@@ -241,6 +255,7 @@ impl Workspace {
             executable_memo: FastMap::default(),
             candidate_memo: FastMap::default(),
             executable_scratch: ExecutableScratch::default(),
+            pre_sets: Vec::new(),
             stats: WorkspaceStats::default(),
             stored: 0,
         })
@@ -275,41 +290,63 @@ impl Workspace {
     /// Intern a state that is already contracted (its model is canonical).
     fn intern_canonical(&mut self, state: State) -> StateId {
         let h = state.canonical_hash();
-        if let Some(ids) = self.state_index.get(&h) {
-            for &id in ids {
-                if self.states[id.0 as usize].same_as(&state) {
-                    return id;
-                }
-            }
+        if let Some(id) = self.find_state(h, state.designated(), state.model().kbs(), state.model().order()) {
+            return id;
         }
         // Share the model with an equal one already interned.
         let mh = model_hash(state.model());
-        let mut model = None;
-        if let Some(ms) = self.model_index.get(&mh) {
-            for &m in ms {
-                let known = &self.models[m];
-                if known.kbs() == state.model().kbs() && known.order() == state.model().order() {
-                    model = Some(m);
-                }
-            }
-        }
-        let m = match model {
+        let m = match self.find_model(mh, state.model().kbs(), state.model().order()) {
             Some(m) => m,
-            None => {
-                // A world: its KB and name handles, and a class and a rank per agent.
-                let per_world = 24 + 8 * state.model().agents();
-                self.stored += 128 + per_world * state.model().len();
-                self.models.push(state.model_rc().clone());
-                self.model_index.entry(mh).or_default().push(self.models.len() - 1);
-                self.models.len() - 1
-            }
+            None => self.push_model(mh, state.model_rc().clone()),
         };
         let shared = State::new(self.models[m].clone(), state.designated().to_vec()).unwrap_or(state);
+        self.push_state(h, m, shared)
+    }
+
+    /// The interned state with canonical hash `h` and this structure, if any.
+    fn find_state(&self, h: u64, designated: &[usize], kbs: &[KbId], order: &Plausibility) -> Option<StateId> {
+        let mut at = self.state_index.get(&h).copied();
+        while let Some(id) = at {
+            let s = &self.states[id.index()];
+            if s.designated() == designated && s.model().kbs() == kbs && s.model().order() == order {
+                return Some(id);
+            }
+            at = self.state_next[id.index()];
+        }
+        None
+    }
+
+    /// The interned model with hash `mh` and these KBs and order, if any.
+    fn find_model(&self, mh: u64, kbs: &[KbId], order: &Plausibility) -> Option<usize> {
+        let mut at = self.model_index.get(&mh).copied();
+        while let Some(m) = at {
+            let known = &self.models[m];
+            if known.kbs() == kbs && known.order() == order {
+                return Some(m);
+            }
+            at = self.model_next[m];
+        }
+        None
+    }
+
+    /// Intern a model that is not interned yet (hash `mh`); its index.
+    fn push_model(&mut self, mh: u64, model: Rc<PlausibilityModel>) -> usize {
+        // A world: its KB and name handles, and a class and a rank per agent.
+        let per_world = 24 + 8 * model.agents();
+        self.stored += 128 + per_world * model.len();
+        let m = self.models.len();
+        self.models.push(model);
+        self.model_next.push(self.model_index.insert(mh, m));
+        m
+    }
+
+    /// Intern a state that is not interned yet (canonical hash `h`, on model `m`).
+    fn push_state(&mut self, h: u64, m: usize, state: State) -> StateId {
         let id = StateId(self.states.len() as u32);
-        self.stored += 64 + 8 * shared.designated().len();
-        self.states.push(shared);
+        self.stored += 64 + 8 * state.designated().len();
+        self.states.push(state);
         self.model_of.push(m);
-        self.state_index.entry(h).or_default().push(id);
+        self.state_next.push(self.state_index.insert(h, id));
         id
     }
 
@@ -757,13 +794,19 @@ impl Workspace {
             let before = &self.states[id.0 as usize];
             before.product_traced(&self.language, &mut self.reasoner, &model)?;
         }
-        let mut sets: Vec<WorldSet> = Vec::with_capacity(pres.len());
+        let mut sets = std::mem::take(&mut self.pre_sets);
+        sets.clear();
         for &p in pres.iter() {
-            let Some(set) = self.extension_within(id, p, poll) else { return Ok(None) };
+            let Some(set) = self.extension_within(id, p, poll) else {
+                self.pre_sets = sets;
+                return Ok(None);
+            };
             sets.push(set.clone());
         }
         let before = &self.states[id.0 as usize];
-        let Some((product, pairs)) = before.product_within(&mut self.reasoner, &model, &sets, poll)? else {
+        let product = before.product_within(&mut self.reasoner, &model, &sets, poll);
+        self.pre_sets = sets;
+        let Some((product, pairs)) = product? else {
             return Ok(None);
         };
         let Some(implicit_revision) = revises(before, &product, &pairs, actor, poll) else { return Ok(None) };
@@ -799,8 +842,10 @@ impl Workspace {
         let kept: Vec<State> = ids.iter().map(|&id| self.state(id).clone()).collect();
         self.states.clear();
         self.state_index.clear();
+        self.state_next.clear();
         self.models.clear();
         self.model_index.clear();
+        self.model_next.clear();
         self.model_of.clear();
         self.transitions.clear();
         self.extensions = ExtensionMemo::default();

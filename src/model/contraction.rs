@@ -138,7 +138,6 @@ struct Buffers {
     colour: Vec<u32>,
     world_sigs: Vec<u32>,
     keys: Vec<u32>,
-    first: Vec<usize>,
     reps: Vec<u32>,
     label: Vec<u32>,
     sigs: ClassSignatures,
@@ -154,7 +153,6 @@ impl Default for Buffers {
             colour: Vec::new(),
             world_sigs: Vec::new(),
             keys: Vec::new(),
-            first: Vec::new(),
             reps: Vec::new(),
             label: Vec::new(),
             sigs: ClassSignatures::empty(),
@@ -187,56 +185,138 @@ impl State {
     /// [`State::contracted_within`] on the given work buffers.
     fn contract_with(&self, buffers: &mut Buffers, poll: &mut Poll<'_>) -> Option<State> {
         let model = self.model();
-        let order = model.order();
-        let (n, agents) = (model.len(), order.agents());
-        let Buffers { scratch, ranks, sorter, ids, colour, world_sigs, keys, first, reps, label, sigs } = buffers;
-        // The first colouring: the KBs, numbered by sorted order.
-        keys.clear();
-        keys.extend(model.kbs().iter().map(|k| k.index() as u32));
-        let mut count = rank_slices_into(n, |w| std::slice::from_ref(&keys[w]), sorter, colour);
-        // A world's signature in a round: its colour, then for each agent the
-        // id of its class's signature (ids by sorted order, so comparing ids
-        // compares the signatures).
-        let width = agents + 1;
-        world_sigs.clear();
-        world_sigs.resize(n * width, 0);
-        loop {
-            if poll.spend(n * width) {
-                return None;
-            }
-            for w in 0..n {
-                world_sigs[w * width] = colour[w];
-            }
-            for a in 0..agents {
-                sigs.fill(order, a, colour, scratch, ranks);
-                let classes = sigs.start.len() - 1;
-                rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
-                for w in 0..n {
-                    world_sigs[w * width + 1 + a] = ids[order.class(a, w) as usize];
-                }
-            }
-            let next_count = rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], sorter, ids);
-            std::mem::swap(colour, ids);
-            if next_count == count {
-                break;
-            }
-            count = next_count;
-        }
-        if poll.spend(n * width) {
+        let mut out = Canonical::default();
+        if !contract_parts_with(model.kbs(), model.order(), self.designated(), buffers, &mut out, poll) {
             return None;
         }
-        // One world per colour, in colour order: the first member gives KB and name.
-        first.clear();
-        first.resize(count, usize::MAX);
+        let names: Vec<Rc<str>> = out.first.iter().map(|&w| model.names()[w].clone()).collect();
+        let model =
+            PlausibilityModel::with_shared_names(out.kbs, names, out.order).expect("contraction keeps a valid model");
+        Some(State::new(Rc::new(model), out.designated).expect("contraction keeps designated worlds"))
+    }
+
+    /// Do two contracted states have the same structure (names aside)?
+    pub fn same_as(&self, other: &State) -> bool {
+        self.designated() == other.designated()
+            && self.model().kbs() == other.model().kbs()
+            && self.model().order() == other.model().order()
+    }
+
+    /// A hash of the structure (names aside); canonical for contracted states.
+    pub fn canonical_hash(&self) -> u64 {
+        canonical_hash_of(self.designated(), self.model().kbs(), self.model().order())
+    }
+}
+
+/// [`State::canonical_hash`] of the state with these designated worlds,
+/// KBs and order.
+pub(crate) fn canonical_hash_of(designated: &[usize], kbs: &[KbId], order: &Plausibility) -> u64 {
+    let mut h = crate::kb::hash::FastHasher::default();
+    designated.hash(&mut h);
+    kbs.hash(&mut h);
+    order.hash(&mut h);
+    h.finish()
+}
+
+/// A contracted state in canonical form as plain parts, in buffers kept for
+/// reuse (`Workspace`'s updates; `docs/algorithm.md`, "Performance
+/// Optimization — the workspace"): the worlds' KBs, the normalised order,
+/// the designated worlds (increasing) and, per world, the world of the
+/// contracted model it stands for (the first of its colour), whose name it
+/// takes.
+pub(crate) struct Canonical {
+    /// The KB of each world.
+    pub(crate) kbs: Vec<KbId>,
+    /// The plausibility order, normalised.
+    pub(crate) order: Plausibility,
+    /// The designated worlds, increasing.
+    pub(crate) designated: Vec<usize>,
+    /// Per world, the first world of the contracted model with its colour.
+    pub(crate) first: Vec<usize>,
+}
+
+impl Default for Canonical {
+    fn default() -> Self {
+        Canonical { kbs: Vec::new(), order: Plausibility::empty(), designated: Vec::new(), first: Vec::new() }
+    }
+}
+
+/// The bisimulation contraction of the state with these KBs, order and
+/// designated worlds, in canonical form, into `out` (its buffers reused),
+/// asking `poll` as [`State::contracted_within`] does; false if it said stop.
+pub(crate) fn contract_parts(
+    kbs: &[KbId],
+    order: &Plausibility,
+    designated: &[usize],
+    out: &mut Canonical,
+    poll: &mut Poll<'_>,
+) -> bool {
+    let mut buffers = BUFFERS.with(|b| b.take());
+    let done = contract_parts_with(kbs, order, designated, &mut buffers, out, poll);
+    BUFFERS.with(|b| b.replace(buffers));
+    done
+}
+
+/// [`contract_parts`] on the given work buffers.
+fn contract_parts_with(
+    kbs: &[KbId],
+    order: &Plausibility,
+    designated: &[usize],
+    buffers: &mut Buffers,
+    out: &mut Canonical,
+    poll: &mut Poll<'_>,
+) -> bool {
+    let (n, agents) = (kbs.len(), order.agents());
+    let Buffers { scratch, ranks, sorter, ids, colour, world_sigs, keys, reps, label, sigs } = buffers;
+    // The first colouring: the KBs, numbered by sorted order.
+    keys.clear();
+    keys.extend(kbs.iter().map(|k| k.index() as u32));
+    let mut count = rank_slices_into(n, |w| std::slice::from_ref(&keys[w]), sorter, colour);
+    // A world's signature in a round: its colour, then for each agent the
+    // id of its class's signature (ids by sorted order, so comparing ids
+    // compares the signatures).
+    let width = agents + 1;
+    world_sigs.clear();
+    world_sigs.resize(n * width, 0);
+    loop {
+        if poll.spend(n * width) {
+            return false;
+        }
         for w in 0..n {
-            if first[colour[w] as usize] == usize::MAX {
-                first[colour[w] as usize] = w;
+            world_sigs[w * width] = colour[w];
+        }
+        for a in 0..agents {
+            sigs.fill(order, a, colour, scratch, ranks);
+            let classes = sigs.start.len() - 1;
+            rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
+            for w in 0..n {
+                world_sigs[w * width + 1 + a] = ids[order.class(a, w) as usize];
             }
         }
-        let kbs: Vec<KbId> = first.iter().map(|&w| model.kb(w)).collect();
-        let names: Vec<Rc<str>> = first.iter().map(|&w| model.names()[w].clone()).collect();
-        let mut class = Vec::with_capacity(agents * count);
-        let mut rank = Vec::with_capacity(agents * count);
+        let next_count = rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], sorter, ids);
+        std::mem::swap(colour, ids);
+        if next_count == count {
+            break;
+        }
+        count = next_count;
+    }
+    if poll.spend(n * width) {
+        return false;
+    }
+    // One world per colour, in colour order: the first member gives KB and name.
+    let Canonical { kbs: new_kbs, order: new_order, designated: new_designated, first } = out;
+    first.clear();
+    first.resize(count, usize::MAX);
+    for w in 0..n {
+        if first[colour[w] as usize] == usize::MAX {
+            first[colour[w] as usize] = w;
+        }
+    }
+    new_kbs.clear();
+    new_kbs.extend(first.iter().map(|&w| kbs[w]));
+    new_order.refill_normalized(agents, count, |class, rank| {
+        class.reserve(agents * count);
+        rank.reserve(agents * count);
         for a in 0..agents {
             sigs.fill(order, a, colour, scratch, ranks);
             reps.clear();
@@ -263,25 +343,10 @@ impl State {
             }));
             rank.extend((0..count).map(|b| sigs.rank_of(reps[b], b as u32).unwrap_or(0)));
         }
-        let order = Plausibility::from_normalized(agents, count, class, rank);
-        let model = PlausibilityModel::with_shared_names(kbs, names, order).expect("contraction keeps a valid model");
-        let designated = self.designated().iter().map(|&w| colour[w] as usize).collect();
-        Some(State::new(Rc::new(model), designated).expect("contraction keeps designated worlds"))
-    }
-
-    /// Do two contracted states have the same structure (names aside)?
-    pub fn same_as(&self, other: &State) -> bool {
-        self.designated() == other.designated()
-            && self.model().kbs() == other.model().kbs()
-            && self.model().order() == other.model().order()
-    }
-
-    /// A hash of the structure (names aside); canonical for contracted states.
-    pub fn canonical_hash(&self) -> u64 {
-        let mut h = crate::kb::hash::FastHasher::default();
-        self.designated().hash(&mut h);
-        self.model().kbs().hash(&mut h);
-        self.model().order().hash(&mut h);
-        h.finish()
-    }
+    });
+    new_designated.clear();
+    new_designated.extend(designated.iter().map(|&w| colour[w] as usize));
+    new_designated.sort_unstable();
+    new_designated.dedup();
+    true
 }

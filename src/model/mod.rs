@@ -9,6 +9,7 @@ mod state;
 mod truth;
 mod world_set;
 
+pub(crate) use contraction::{canonical_hash_of, contract_parts, Canonical};
 pub use plausibility::Plausibility;
 pub use plausibility_model::{PlausibilityModel, WorldId, MAX_WORLDS};
 pub use state::State;

@@ -49,22 +49,54 @@ impl Plausibility {
         p
     }
 
+    /// The order of no agent over no element: a buffer for
+    /// [`Plausibility::refill_flat`] and [`Plausibility::refill_normalized`].
+    pub(crate) fn empty() -> Self {
+        Plausibility { agents: 0, elements: 0, class: Vec::new(), rank: Vec::new() }
+    }
+
+    /// [`Plausibility::from_flat`] in place: the classes and ranks `fill`
+    /// writes into the emptied tables (keeping their allocations), then
+    /// renumbered and densified.
+    pub(crate) fn refill_flat(
+        &mut self,
+        agents: usize,
+        elements: usize,
+        fill: impl FnOnce(&mut Vec<u32>, &mut Vec<u32>),
+    ) {
+        self.refill(agents, elements, fill);
+        self.normalize();
+    }
+
     /// From classes already numbered by first element and ranks already
     /// dense from 0 in every class (what [`Plausibility::new`] would make of
-    /// them), flat as for [`Plausibility::from_flat`], taken as they are;
-    /// checked in debug builds.
-    pub(crate) fn from_normalized(agents: usize, elements: usize, class: Vec<u32>, rank: Vec<u32>) -> Self {
-        let elements = if agents == 0 { 0 } else { elements };
-        let p = Plausibility { agents, elements, class, rank };
+    /// them), written flat by `fill` into the emptied tables and taken as
+    /// they are; checked in debug builds.
+    pub(crate) fn refill_normalized(
+        &mut self,
+        agents: usize,
+        elements: usize,
+        fill: impl FnOnce(&mut Vec<u32>, &mut Vec<u32>),
+    ) {
+        self.refill(agents, elements, fill);
         debug_assert!(
             {
-                let mut q = p.clone();
+                let mut q = self.clone();
                 q.normalize();
-                q == p && p.class.len() == agents * elements && p.rank.len() == agents * elements
+                q == *self
             },
             "an order given as normalised is normalised"
         );
-        p
+    }
+
+    /// The tables emptied, written by `fill`, and the shape set.
+    fn refill(&mut self, agents: usize, elements: usize, fill: impl FnOnce(&mut Vec<u32>, &mut Vec<u32>)) {
+        self.class.clear();
+        self.rank.clear();
+        fill(&mut self.class, &mut self.rank);
+        self.agents = agents;
+        self.elements = if agents == 0 { 0 } else { elements };
+        debug_assert!(self.class.len() == agents * self.elements && self.rank.len() == agents * self.elements);
     }
 
     /// Every element its own class for every agent (everything told apart).

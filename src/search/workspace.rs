@@ -23,11 +23,11 @@ use crate::kb::hash::FastMap;
 use crate::kb::{KbId, Query, Reasoner};
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language, TimePointId};
 use crate::model::{
-    holds_on_within, holds_on_word_within, uncut, ExtensionMemo, Plausibility, PlausibilityModel, Poll, State,
-    WorldSet,
+    canonical_hash_of, contract_parts, holds_on_within, holds_on_word_within, uncut, Canonical, ExtensionMemo,
+    Plausibility, PlausibilityModel, Poll, State, WorldSet,
 };
 use crate::plan::PlanLibrary;
-use crate::update::ActionModel;
+use crate::update::{product_world_name, ActionModel, ProductParts};
 use std::rc::Rc;
 
 /// The bit of an action's cache key that marks an execution taken as seen
@@ -129,6 +129,28 @@ pub enum IntentPath {
     Evaluated,
 }
 
+/// How [`Workspace::apply`] computes an update that is not cached yet
+/// (`docs/algorithm.md`, "Performance Optimization — the workspace"); both
+/// give the same states, with the same world names, and the same transitions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ApplyPath {
+    /// The product and its contraction written into buffers the workspace
+    /// keeps, the contracted state looked up by its parts, and a state (and
+    /// a model, and world names) built only when it is new.
+    #[default]
+    InPlace,
+    /// The product built as a [`State`], contracted into another, then
+    /// interned (the first release's path).
+    Built,
+}
+
+/// The buffers of [`ApplyPath::InPlace`]: the product and its contraction.
+#[derive(Default)]
+struct ApplyBuffers {
+    product: ProductParts,
+    canonical: Canonical,
+}
+
 /// An action model with the ids of its events' preconditions.
 type InternedActionModel = (Rc<ActionModel>, Rc<[FormulaId]>);
 
@@ -205,6 +227,10 @@ pub struct Workspace {
     /// The extensions of an action's preconditions, kept between updates
     /// (`Workspace::compute`) so that an update does not allocate the list.
     pre_sets: Vec<WorldSet>,
+    /// How updates are computed.
+    apply_path: ApplyPath,
+    /// The buffers of [`ApplyPath::InPlace`].
+    apply_buffers: ApplyBuffers,
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the
     /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
@@ -212,10 +238,15 @@ pub struct Workspace {
 }
 
 fn model_hash(m: &PlausibilityModel) -> u64 {
+    model_hash_of(m.kbs(), m.order())
+}
+
+/// The hash of a model with these KBs and order.
+fn model_hash_of(kbs: &[KbId], order: &Plausibility) -> u64 {
     use std::hash::{Hash, Hasher};
     let mut h = crate::kb::hash::FastHasher::default();
-    m.kbs().hash(&mut h);
-    m.order().hash(&mut h);
+    kbs.hash(&mut h);
+    order.hash(&mut h);
     h.finish()
 }
 
@@ -256,6 +287,8 @@ impl Workspace {
             candidate_memo: FastMap::default(),
             executable_scratch: ExecutableScratch::default(),
             pre_sets: Vec::new(),
+            apply_path: ApplyPath::default(),
+            apply_buffers: ApplyBuffers::default(),
             stats: WorkspaceStats::default(),
             stored: 0,
         })
@@ -719,6 +752,12 @@ impl Workspace {
         Ok((m, pres))
     }
 
+    /// Compute the updates not cached yet on `path` from now on (both paths
+    /// give the same states and transitions; the default is [`ApplyPath::InPlace`]).
+    pub fn set_apply_path(&mut self, path: ApplyPath) {
+        self.apply_path = path;
+    }
+
     /// `s ⊗ act` by `actor` (cached), with the implicit-belief-revision test.
     pub fn apply(&mut self, id: StateId, actor: AgentId, act: &Act) -> std::result::Result<Transition, String> {
         uncut(self.apply_polled(id, actor, act, false, &mut Poll::never()))
@@ -803,15 +842,88 @@ impl Workspace {
             };
             sets.push(set.clone());
         }
-        let before = &self.states[id.0 as usize];
-        let product = before.product_within(&mut self.reasoner, &model, &sets, poll);
+        let out = match self.apply_path {
+            ApplyPath::InPlace => {
+                let mut buffers = std::mem::take(&mut self.apply_buffers);
+                let out = self.compute_in_place(id, actor, &model, &sets, &mut buffers, poll);
+                self.apply_buffers = buffers;
+                out
+            }
+            ApplyPath::Built => self.compute_built(id, actor, &model, &sets, poll),
+        };
         self.pre_sets = sets;
-        let Some((product, pairs)) = product? else {
+        out
+    }
+
+    /// [`Workspace::compute`] on [`ApplyPath::Built`], the preconditions'
+    /// extensions being `sets`.
+    fn compute_built(
+        &mut self,
+        id: StateId,
+        actor: AgentId,
+        model: &ActionModel,
+        sets: &[WorldSet],
+        poll: &mut Poll<'_>,
+    ) -> Result<Option<Transition>> {
+        let before = &self.states[id.0 as usize];
+        let Some((product, pairs)) = before.product_within(&mut self.reasoner, model, sets, poll)? else {
             return Ok(None);
         };
-        let Some(implicit_revision) = revises(before, &product, &pairs, actor, poll) else { return Ok(None) };
+        let (old, new) = (before.model().order(), product.model().order());
+        let Some(implicit_revision) = revises(old, new, product.designated(), &pairs, actor, poll) else {
+            return Ok(None);
+        };
         let Some(state) = self.intern_within(&product, poll) else { return Ok(None) };
         Ok(Some(Transition { state, implicit_revision }))
+    }
+
+    /// [`Workspace::compute`] on [`ApplyPath::InPlace`], the preconditions'
+    /// extensions being `sets`: the same work in the same order, asking
+    /// `poll` at the same points, but into `buffers`, so that an update
+    /// whose contracted state is interned already allocates nothing.
+    fn compute_in_place(
+        &mut self,
+        id: StateId,
+        actor: AgentId,
+        model: &ActionModel,
+        sets: &[WorldSet],
+        buffers: &mut ApplyBuffers,
+        poll: &mut Poll<'_>,
+    ) -> Result<Option<Transition>> {
+        let ApplyBuffers { product, canonical } = buffers;
+        let before = &self.states[id.0 as usize];
+        if !before.product_parts(&mut self.reasoner, model, sets, poll, product)? {
+            return Ok(None);
+        }
+        let old = before.model().order();
+        let Some(implicit_revision) = revises(old, &product.order, &product.designated, &product.pairs, actor, poll)
+        else {
+            return Ok(None);
+        };
+        if !contract_parts(&product.kbs, &product.order, &product.designated, canonical, poll) {
+            return Ok(None);
+        }
+        let Canonical { kbs, order, designated, first } = &*canonical;
+        let h = canonical_hash_of(designated, kbs, order);
+        if let Some(state) = self.find_state(h, designated, kbs, order) {
+            return Ok(Some(Transition { state, implicit_revision }));
+        }
+        let mh = model_hash_of(kbs, order);
+        let m = match self.find_model(mh, kbs, order) {
+            Some(m) => m,
+            None => {
+                // A new model: only now are its worlds' names made, each
+                // from the product world it takes its name from.
+                let before = self.states[id.0 as usize].model();
+                let names = first.iter().map(|&p| product_world_name(before, model, product.pairs[p])).collect();
+                let built = PlausibilityModel::with_shared_names(kbs.clone(), names, order.clone())
+                    .expect("contraction keeps a valid model");
+                self.push_model(mh, Rc::new(built))
+            }
+        };
+        let state =
+            State::new(self.models[m].clone(), designated.clone()).expect("contraction keeps designated worlds");
+        Ok(Some(Transition { state: self.push_state(h, m, state), implicit_revision }))
     }
 
     /// An estimate of the bytes the run keeps: the interned states and their
@@ -878,20 +990,22 @@ impl Workspace {
     }
 }
 
-/// At a designated world of `before`, does some agent other than `actor`
-/// find most plausible, after the update, a world that comes from a world it
-/// did not find most plausible before? Ranks are dense from 0 in every class,
+/// At a designated world (`designated`) of an update whose order is `new`,
+/// its worlds coming from the worlds `pairs` of a model whose order is
+/// `old`, does some agent other than `actor` find most plausible, after the
+/// update, a world that comes from a world it did not find most plausible
+/// before? Ranks are dense from 0 in every class,
 /// so the most plausible worlds of a class are those of rank 0. `None` if
 /// `poll` (asked once per designated world and agent) said stop.
 fn revises(
-    before: &State,
-    after: &State,
+    old: &Plausibility,
+    new: &Plausibility,
+    designated: &[usize],
     pairs: &[(usize, usize)],
     actor: AgentId,
     poll: &mut Poll<'_>,
 ) -> Option<bool> {
-    let (old, new) = (before.model().order(), after.model().order());
-    for &p in after.designated() {
+    for &p in designated {
         let w = pairs[p].0;
         for a in 0..old.agents() {
             if a == actor.index() {
@@ -913,4 +1027,130 @@ fn revises(
         }
     }
     Some(false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases::{load_case_file, Case, CaseIndex, RandomTask};
+    use crate::search::ActionTypes;
+    use std::path::Path;
+
+    fn registered(id: &str) -> Case {
+        let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
+        let index = CaseIndex::read(&index_path).unwrap();
+        let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
+        load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
+    }
+
+    fn random(id: &str) -> Case {
+        RandomTask::from_id(id).and_then(|t| t.load()).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
+    }
+
+    /// The case's workspace on `path` and its search root.
+    fn root(case: Case, path: ApplyPath) -> (Workspace, StateId) {
+        let (ego, initial) = (case.ego, case.initial.clone());
+        let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
+        ws.set_apply_path(path);
+        let own = ws.intern(&initial.local(ego));
+        let believed = ws.state(own).believed_by(ego);
+        let root = ws.intern(&believed);
+        (ws, root)
+    }
+
+    fn assert_same_state(what: &str, a: &State, b: &State) {
+        assert!(a.same_as(b), "{what}: the paths built different states");
+        assert_eq!(a.model().names(), b.model().names(), "{what}: the paths named the worlds differently");
+    }
+
+    /// Walks up to `limit` states breadth-first from the case's search root
+    /// with every candidate of every agent (executions also seen by all) on
+    /// both paths, side by side, and compares every transition, state and
+    /// world name, and the counters; every `stop_every`-th update is first
+    /// tried with a stop after a few polls, which both paths must obey alike.
+    /// Returns the updates computed and the worlds named `w.σ` seen.
+    fn paths_agree(what: &str, load: impl Fn() -> Case, limit: usize) -> (u64, usize) {
+        let (mut new, root_new) = root(load(), ApplyPath::InPlace);
+        let (mut old, root_old) = root(load(), ApplyPath::Built);
+        assert_eq!(root_new, root_old);
+        let agents: Vec<AgentId> = new.language.agent_ids().collect();
+        let mut queue = vec![root_new];
+        let mut seen = std::collections::HashSet::from([root_new]);
+        let (mut k, mut tries, mut dotted) = (0, 0usize, 0);
+        while k < queue.len() && k < limit {
+            let s = queue[k];
+            k += 1;
+            for &a in &agents {
+                let others: Vec<AgentId> = agents.iter().copied().filter(|&b| b != a).collect();
+                let acts = new.candidates(s, a, ActionTypes::ALL, &others);
+                assert_eq!(acts, old.candidates(s, a, ActionTypes::ALL, &others), "{what}: candidates differ");
+                for act in acts.iter() {
+                    for public in [false, true] {
+                        tries += 1;
+                        if tries % 7 == 0 {
+                            // A stop after a few polls: both stop, or both finish alike.
+                            let fire = tries % 5;
+                            let (mut m, mut n) = (0, 0);
+                            let x = new.apply_polled(
+                                s,
+                                a,
+                                act,
+                                public,
+                                &mut Poll::new(&mut || {
+                                    m += 1;
+                                    m > fire
+                                }),
+                            );
+                            let y = old.apply_polled(
+                                s,
+                                a,
+                                act,
+                                public,
+                                &mut Poll::new(&mut || {
+                                    n += 1;
+                                    n > fire
+                                }),
+                            );
+                            assert_eq!(x, y, "{what}: a stopped update differs");
+                            assert_eq!(m, n, "{what}: the paths polled differently");
+                        }
+                        let x = new.apply_polled(s, a, act, public, &mut Poll::never()).unwrap();
+                        let y = old.apply_polled(s, a, act, public, &mut Poll::never()).unwrap();
+                        assert_eq!(x, y, "{what}: state {s:?}, agent {a:?}, {act:?}: the transitions differ");
+                        if let Ok(t) = x {
+                            assert_same_state(what, new.state(t.state), old.state(t.state));
+                            if seen.insert(t.state) {
+                                queue.push(t.state);
+                                dotted += new.state(t.state).model().names().iter().filter(|n| n.contains('.')).count();
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(new.stats(), old.stats(), "{what}: the counters differ");
+        assert_eq!(new.stored(), old.stored(), "{what}: the stored estimates differ");
+        for i in 0..new.states.len() {
+            assert_same_state(what, &new.states[i], &old.states[i]);
+            assert_eq!(new.model_of[i], old.model_of[i]);
+        }
+        (new.stats().updates, dotted)
+    }
+
+    #[test]
+    fn both_apply_paths_build_the_same_states_and_names() {
+        let mut dotted = 0;
+        for id in ["breakfast/case1", "breakfast/unseen_mug", "sar/three_rooms", "word_puzzle/hat_or_cap"] {
+            let (updates, d) = paths_agree(id, || registered(id), 40);
+            assert!(updates > 20, "{id}: only {updates} updates");
+            dotted += d;
+        }
+        for id in ["random/v8-d3-o14-c8-diff1-s1", "random/v8-d2-o14-c8-diff2-s0"] {
+            let (updates, d) = paths_agree(id, || random(id), 60);
+            assert!(updates > 20, "{id}: only {updates} updates");
+            dotted += d;
+        }
+        // Some updates must have had several events, so names were built from pairs.
+        assert!(dotted > 0, "no world was named after a product pair");
+    }
 }

@@ -5,5 +5,7 @@ mod action_model;
 pub mod actions;
 mod product;
 
+pub(crate) use product::{product_world_name, ProductParts};
+
 pub use action_model::{ActionKind, ActionModel, Event, PostLiteral, MAX_EVENTS};
 pub use actions::{Predecessor, MAX_PREDECESSORS};

@@ -9,7 +9,7 @@
 
 use super::action_model::ActionModel;
 use crate::error::{Error, ErrorKind, Result};
-use crate::kb::Reasoner;
+use crate::kb::{KbId, Reasoner};
 use crate::logic::Language;
 use crate::model::{uncut, Plausibility, PlausibilityModel, Poll, State, Truth, WorldSet, MAX_WORLDS};
 use std::rc::Rc;
@@ -37,7 +37,7 @@ impl State {
         action: &ActionModel,
     ) -> Result<(State, Vec<(usize, usize)>)> {
         if action.order().agents() != self.model().agents() {
-            return Err(Error::invalid("", "the action and the model have different numbers of agents"));
+            return Err(agents_differ());
         }
         let mut truth = Truth::new(self.model());
         let pres: Vec<_> =
@@ -67,14 +67,35 @@ impl State {
         pres: &[WorldSet],
         poll: &mut Poll<'_>,
     ) -> Result<Option<Traced>> {
+        let mut parts = ProductParts::default();
+        if !self.product_parts(reasoner, action, pres, poll, &mut parts)? {
+            return Ok(None);
+        }
+        let names = parts.pairs.iter().map(|&p| product_world_name(self.model(), action, p)).collect();
+        let model = PlausibilityModel::with_shared_names(parts.kbs, names, parts.order)?;
+        Ok(Some((State::new(Rc::new(model), parts.designated)?, parts.pairs)))
+    }
+
+    /// The work of [`Self::product_within`] but the world names, written into
+    /// `out` (its buffers reused); `Ok(false)` if `poll` said stop.
+    pub(crate) fn product_parts(
+        &self,
+        reasoner: &mut Reasoner,
+        action: &ActionModel,
+        pres: &[WorldSet],
+        poll: &mut Poll<'_>,
+        out: &mut ProductParts,
+    ) -> Result<bool> {
         let model = self.model();
         if action.order().agents() != model.agents() {
-            return Err(Error::invalid("", "the action and the model have different numbers of agents"));
+            return Err(agents_differ());
         }
         if pres.len() != action.events().len() {
-            return Err(Error::invalid("", "one precondition extension is needed per event"));
+            return Err(one_extension_per_event());
         }
-        let mut pairs = Vec::with_capacity(model.len());
+        let ProductParts { pairs, designated, kbs, order } = out;
+        pairs.clear();
+        pairs.reserve(model.len());
         for w in 0..model.len() {
             for (s, pre) in pres.iter().enumerate() {
                 if pre.contains(w) {
@@ -82,28 +103,26 @@ impl State {
                 }
             }
             if pairs.len() > MAX_WORLDS {
-                return Err(Error::limit("", format!("the update would have more than {MAX_WORLDS} worlds")));
+                return Err(too_many_worlds());
             }
         }
-        let designated: Vec<usize> = pairs
-            .iter()
-            .enumerate()
-            .filter(|(_, (w, s))| self.designated().binary_search(w).is_ok() && action.designated().contains(s))
-            .map(|(i, _)| i)
-            .collect();
+        designated.clear();
+        designated.extend(
+            pairs
+                .iter()
+                .enumerate()
+                .filter(|(_, (w, s))| self.designated().binary_search(w).is_ok() && action.designated().contains(s))
+                .map(|(i, _)| i),
+        );
         if designated.is_empty() {
-            return Err(Error {
-                location: String::new(),
-                kind: ErrorKind::NotApplicable(
-                    "no designated event's precondition holds at a designated world".to_string(),
-                ),
-            });
+            return Err(not_applicable());
         }
-        let mut kbs = Vec::with_capacity(pairs.len());
-        for &(w, s) in &pairs {
+        kbs.clear();
+        kbs.reserve(pairs.len());
+        for &(w, s) in pairs.iter() {
             let post = &action.events()[s].postcondition;
             if poll.spend(1 + post.len()) {
-                return Ok(None);
+                return Ok(false);
             }
             let mut kb = model.kb(w);
             for lit in post {
@@ -111,33 +130,85 @@ impl State {
             }
             kbs.push(kb);
         }
-        let names = pairs
-            .iter()
-            .map(|&(w, s)| {
-                if action.events().len() == 1 {
-                    model.names()[w].clone()
-                } else {
-                    Rc::from(format!("{}.{}", model.name(w), action.events()[s].name))
-                }
-            })
-            .collect();
         let (wo, eo) = (model.order(), action.order());
         let agents = model.agents();
         let width = eo.len() as u32;
-        let mut class = Vec::with_capacity(agents * pairs.len());
-        let mut rank = Vec::with_capacity(agents * pairs.len());
-        for a in 0..agents {
+        // The poll is asked once per agent, as the first release did while
+        // building each agent's order (nothing between asks another poll).
+        for _ in 0..agents {
             if poll.spend(pairs.len()) {
-                return Ok(None);
+                return Ok(false);
             }
-            // Class labels and lexicographic ranks, agent after agent;
-            // Plausibility::from_flat renumbers and densifies.
-            let (wc, ec, wr, er) = (wo.classes_of(a), eo.classes_of(a), wo.ranks_of(a), eo.ranks_of(a));
-            class.extend(pairs.iter().map(|&(w, s)| wc[w] * width + ec[s]));
-            rank.extend(pairs.iter().map(|&(w, s)| er[s] * MAX_WORLDS as u32 + wr[w]));
         }
-        let order = Plausibility::from_flat(agents, pairs.len(), class, rank);
-        let model = PlausibilityModel::with_shared_names(kbs, names, order)?;
-        Ok(Some((State::new(Rc::new(model), designated)?, pairs)))
+        order.refill_flat(agents, pairs.len(), |class, rank| {
+            class.reserve(agents * pairs.len());
+            rank.reserve(agents * pairs.len());
+            for a in 0..agents {
+                // Class labels and lexicographic ranks, agent after agent;
+                // refill_flat renumbers and densifies.
+                let (wc, ec, wr, er) = (wo.classes_of(a), eo.classes_of(a), wo.ranks_of(a), eo.ranks_of(a));
+                class.extend(pairs.iter().map(|&(w, s)| wc[w] * width + ec[s]));
+                rank.extend(pairs.iter().map(|&(w, s)| er[s] * MAX_WORLDS as u32 + wr[w]));
+            }
+        });
+        Ok(true)
+    }
+}
+
+/// An update's product `s ⊗ A` without its world names, in buffers kept for
+/// reuse (`Workspace`'s updates; `docs/algorithm.md`, "Performance
+/// Optimization — the workspace"): the pair `(w, σ)` each world comes from,
+/// the designated worlds, the worlds' KBs and the normalised order.
+pub(crate) struct ProductParts {
+    /// The pair `(w, σ)` of each world of the product.
+    pub(crate) pairs: Vec<(usize, usize)>,
+    /// The designated worlds, increasing.
+    pub(crate) designated: Vec<usize>,
+    /// The KB of each world.
+    pub(crate) kbs: Vec<KbId>,
+    /// The plausibility order, normalised.
+    pub(crate) order: Plausibility,
+}
+
+impl Default for ProductParts {
+    fn default() -> Self {
+        ProductParts { pairs: Vec::new(), designated: Vec::new(), kbs: Vec::new(), order: Plausibility::empty() }
+    }
+}
+
+/// The name of the product world `(w, σ)` of `s ⊗ A` for people: `w`'s own
+/// name when the action has one event, `"w.σ"` otherwise.
+pub(crate) fn product_world_name(model: &PlausibilityModel, action: &ActionModel, (w, s): (usize, usize)) -> Rc<str> {
+    if action.events().len() == 1 {
+        model.names()[w].clone()
+    } else {
+        Rc::from(format!("{}.{}", model.name(w), action.events()[s].name))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn agents_differ() -> Error {
+    Error::invalid("", "the action and the model have different numbers of agents")
+}
+
+#[cold]
+#[inline(never)]
+fn one_extension_per_event() -> Error {
+    Error::invalid("", "one precondition extension is needed per event")
+}
+
+#[cold]
+#[inline(never)]
+fn too_many_worlds() -> Error {
+    Error::limit("", format!("the update would have more than {MAX_WORLDS} worlds"))
+}
+
+#[cold]
+#[inline(never)]
+fn not_applicable() -> Error {
+    Error {
+        location: String::new(),
+        kind: ErrorKind::NotApplicable("no designated event's precondition holds at a designated world".to_string()),
     }
 }

@@ -186,7 +186,8 @@ impl State {
     fn contract_with(&self, buffers: &mut Buffers, poll: &mut Poll<'_>) -> Option<State> {
         let model = self.model();
         let mut out = Canonical::default();
-        if !contract_parts_with(model.kbs(), model.order(), self.designated(), buffers, &mut out, poll) {
+        if !contract_parts_with(model.kbs(), model.order(), self.designated(), buffers, &mut out, poll, Shortcut::None)
+        {
             return None;
         }
         let names: Vec<Rc<str>> = out.first.iter().map(|&w| model.names()[w].clone()).collect();
@@ -212,10 +213,63 @@ impl State {
 /// KBs and order.
 pub(crate) fn canonical_hash_of(designated: &[usize], kbs: &[KbId], order: &Plausibility) -> u64 {
     let mut h = crate::kb::hash::FastHasher::default();
-    designated.hash(&mut h);
+    h.write_usize(designated.len());
+    for &w in designated {
+        h.write_usize(w);
+    }
     kbs.hash(&mut h);
-    order.hash(&mut h);
+    order.hash_into(&mut h);
     h.finish()
+}
+
+/// The contraction of a state whose worlds all have distinct KBs, so that
+/// the first colouring (`colour`, the KBs' sorted order) is already
+/// discrete and stable: no world merges with another, and world `w`
+/// becomes world `colour[w]`. Its class, for each agent, is the one of `w`
+/// numbered by first new world, and its rank that of `w` (ranks are dense
+/// in every class of a normalised order, and moving worlds keeps them so)
+/// — what refining and building from class signatures gives for a
+/// discrete colouring (a unit test compares the two on random states).
+fn contract_discrete(
+    kbs: &[KbId],
+    order: &Plausibility,
+    designated: &[usize],
+    colour: &[u32],
+    label: &mut Vec<u32>,
+    out: &mut Canonical,
+) {
+    let (n, agents) = (kbs.len(), order.agents());
+    let Canonical { kbs: new_kbs, order: new_order, designated: new_designated, first } = out;
+    first.clear();
+    first.resize(n, 0);
+    for w in 0..n {
+        first[colour[w] as usize] = w;
+    }
+    new_kbs.clear();
+    new_kbs.extend(first.iter().map(|&w| kbs[w]));
+    new_order.refill_normalized(agents, n, |class, rank| {
+        class.reserve(agents * n);
+        rank.reserve(agents * n);
+        for a in 0..agents {
+            let (old_class, old_rank) = (order.classes_of(a), order.ranks_of(a));
+            // Classes are dense from 0, so fewer than n.
+            label.clear();
+            label.resize(n, u32::MAX);
+            let mut next = 0;
+            class.extend(first.iter().map(|&w| {
+                let l = &mut label[old_class[w] as usize];
+                if *l == u32::MAX {
+                    *l = next;
+                    next += 1;
+                }
+                *l
+            }));
+            rank.extend(first.iter().map(|&w| old_rank[w]));
+        }
+    });
+    new_designated.clear();
+    new_designated.extend(designated.iter().map(|&w| colour[w] as usize));
+    new_designated.sort_unstable();
 }
 
 /// A contracted state in canonical form as plain parts, in buffers kept for
@@ -252,9 +306,19 @@ pub(crate) fn contract_parts(
     poll: &mut Poll<'_>,
 ) -> bool {
     let mut buffers = BUFFERS.with(|b| b.take());
-    let done = contract_parts_with(kbs, order, designated, &mut buffers, out, poll);
+    let done = contract_parts_with(kbs, order, designated, &mut buffers, out, poll, Shortcut::Discrete);
     BUFFERS.with(|b| b.replace(buffers));
     done
+}
+
+/// Whether a contraction may take the shortcut of [`contract_discrete`]
+/// when every world has its own KB (the same result either way).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Shortcut {
+    /// Take it.
+    Discrete,
+    /// Refine and build as for any state (the first release's path).
+    None,
 }
 
 /// [`contract_parts`] on the given work buffers.
@@ -265,6 +329,7 @@ fn contract_parts_with(
     buffers: &mut Buffers,
     out: &mut Canonical,
     poll: &mut Poll<'_>,
+    shortcut: Shortcut,
 ) -> bool {
     let (n, agents) = (kbs.len(), order.agents());
     let Buffers { scratch, ranks, sorter, ids, colour, world_sigs, keys, reps, label, sigs } = buffers;
@@ -272,6 +337,15 @@ fn contract_parts_with(
     keys.clear();
     keys.extend(kbs.iter().map(|k| k.index() as u32));
     let mut count = rank_slices_into(n, |w| std::slice::from_ref(&keys[w]), sorter, colour);
+    if count == n && shortcut == Shortcut::Discrete {
+        // One refinement round (which cannot split anything) and the final
+        // ask, as the general path polls.
+        if poll.spend(n * (agents + 1)) || poll.spend(n * (agents + 1)) {
+            return false;
+        }
+        contract_discrete(kbs, order, designated, colour, label, out);
+        return true;
+    }
     // A world's signature in a round: its colour, then for each agent the
     // id of its class's signature (ids by sorted order, so comparing ids
     // compares the signatures).
@@ -349,4 +423,57 @@ fn contract_parts_with(
     new_designated.sort_unstable();
     new_designated.dedup();
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::StdRng;
+    use rand::{RngExt, SeedableRng};
+
+    /// On random orders of 1 to 12 worlds, with KBs all distinct or not,
+    /// the shortcut for distinct KBs gives exactly the general path's
+    /// canonical parts.
+    #[test]
+    fn the_shortcut_for_distinct_kbs_gives_the_general_contraction() {
+        let mut rng = StdRng::seed_from_u64(7);
+        let (mut buffers, mut a, mut b) = (Buffers::default(), Canonical::default(), Canonical::default());
+        let mut shortcuts = 0;
+        for _ in 0..5_000 {
+            let n = rng.random_range(1..=12usize);
+            let agents = rng.random_range(1..=3usize);
+            let distinct = rng.random_bool(0.7);
+            let kbs: Vec<KbId> = if distinct {
+                let mut ids: Vec<u32> = (0..n as u32).map(|i| 3 * i).collect();
+                for i in (1..n).rev() {
+                    ids.swap(i, rng.random_range(0..=i));
+                }
+                ids.into_iter().map(KbId::new).collect()
+            } else {
+                (0..n).map(|_| KbId::new(rng.random_range(0..3))).collect()
+            };
+            let classes = rng.random_range(1..=n as u32);
+            let class = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..classes)).collect()).collect();
+            let rank = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..4)).collect()).collect();
+            let order = Plausibility::new(agents, n, class, rank).unwrap();
+            let mut designated: Vec<usize> = (0..n).filter(|_| rng.random_bool(0.4)).collect();
+            if designated.is_empty() {
+                designated.push(rng.random_range(0..n));
+            }
+            let mut poll = Poll::never();
+            assert!(contract_parts_with(
+                &kbs,
+                &order,
+                &designated,
+                &mut buffers,
+                &mut a,
+                &mut poll,
+                Shortcut::Discrete
+            ));
+            assert!(contract_parts_with(&kbs, &order, &designated, &mut buffers, &mut b, &mut poll, Shortcut::None));
+            assert_eq!((&a.kbs, &a.order, &a.designated, &a.first), (&b.kbs, &b.order, &b.designated, &b.first));
+            shortcuts += usize::from(distinct);
+        }
+        assert!(shortcuts > 1000);
+    }
 }

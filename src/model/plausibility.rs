@@ -154,6 +154,13 @@ impl Plausibility {
 
     /// Renumber classes by first element and make ranks dense within each class.
     fn normalize(&mut self) {
+        if self.elements <= SMALL_ORDER {
+            let n = self.elements;
+            for a in 0..self.agents {
+                normalize_small(&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
+            }
+            return;
+        }
         // The work buffers of the last normalisation on this thread: a
         // product or contraction normalises thousands of orders, and three
         // allocations each were a tenth of the malloc calls of a decision.
@@ -162,32 +169,13 @@ impl Plausibility {
         NORMALIZE_BUFFERS.with(|b| b.replace(buffers));
     }
 
-    /// [`Plausibility::normalize`] on the given work buffers.
+    /// [`Plausibility::normalize`] on the given work buffers, for any
+    /// number of elements.
     fn normalize_with(&mut self, buffers: &mut NormalizeBuffers) {
         let n = self.elements;
-        let NormalizeBuffers { pairs, class_start, map } = buffers;
-        pairs.reserve(n);
-        class_start.reserve(n);
         for a in 0..self.agents {
             let (class, rank) = (&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
-            renumber_by_first(class, map);
-            // The distinct (class, rank) pairs, sorted: a rank's dense value is
-            // its position among the pairs of its class.
-            pairs.clear();
-            pairs.extend((0..n).map(|w| (class[w], rank[w])));
-            pairs.sort_unstable();
-            pairs.dedup();
-            class_start.clear();
-            for (i, &(k, _)) in pairs.iter().enumerate() {
-                if class_start.len() <= k as usize {
-                    class_start.resize(k as usize + 1, i);
-                }
-            }
-            for w in 0..n {
-                let key = (class[w], rank[w]);
-                let at = pairs.partition_point(|&p| p < key);
-                rank[w] = (at - class_start[key.0 as usize]) as u32;
-            }
+            normalize_sorted(class, rank, buffers);
         }
     }
 
@@ -266,11 +254,91 @@ impl Plausibility {
         &self.rank[a * n..(a + 1) * n]
     }
 
+    /// Feed the order to `h` word by word (two classes or ranks a word):
+    /// what the canonical hashes of states and models use, as cheap as the
+    /// derived `Hash` is not (it hands the tables over as bytes, copied
+    /// eight at a time into a word). Equal orders feed equal words.
+    pub(crate) fn hash_into(&self, h: &mut impl std::hash::Hasher) {
+        h.write_usize(self.agents);
+        h.write_usize(self.elements);
+        for table in [&self.class, &self.rank] {
+            let pairs = table.chunks_exact(2);
+            if let [last] = pairs.remainder() {
+                h.write_u32(*last);
+            }
+            for p in pairs {
+                h.write_u64(u64::from(p[0]) | u64::from(p[1]) << 32);
+            }
+        }
+    }
+
     /// Keep only the elements in `keep` (in this order), with classes and ranks re-densified.
     pub fn restrict(&self, keep: &[usize]) -> Self {
         let class = (0..self.agents).flat_map(|a| keep.iter().map(move |&w| self.classes_of(a)[w])).collect();
         let rank = (0..self.agents).flat_map(|a| keep.iter().map(move |&w| self.ranks_of(a)[w])).collect();
         Plausibility::from_flat(self.agents, keep.len(), class, rank)
+    }
+}
+
+/// Orders of at most this many elements are normalised by
+/// [`normalize_small`] (no buffers, no sorting), larger ones by
+/// [`normalize_sorted`]; both give the same classes and ranks.
+const SMALL_ORDER: usize = 8;
+
+/// One agent's classes renumbered by first element and ranks made dense
+/// within each class, by sorting the distinct (class, rank) pairs: a rank's
+/// dense value is its position among the pairs of its class.
+fn normalize_sorted(class: &mut [u32], rank: &mut [u32], buffers: &mut NormalizeBuffers) {
+    let n = class.len();
+    let NormalizeBuffers { pairs, class_start, map } = buffers;
+    renumber_by_first(class, map);
+    pairs.clear();
+    pairs.reserve(n);
+    pairs.extend((0..n).map(|w| (class[w], rank[w])));
+    pairs.sort_unstable();
+    pairs.dedup();
+    class_start.clear();
+    class_start.reserve(n);
+    for (i, &(k, _)) in pairs.iter().enumerate() {
+        if class_start.len() <= k as usize {
+            class_start.resize(k as usize + 1, i);
+        }
+    }
+    for w in 0..n {
+        let key = (class[w], rank[w]);
+        let at = pairs.partition_point(|&p| p < key);
+        rank[w] = (at - class_start[key.0 as usize]) as u32;
+    }
+}
+
+/// [`normalize_sorted`] for at most [`SMALL_ORDER`] elements, by direct
+/// comparison: a class's new number is the number of distinct classes first
+/// met before it, a rank's dense value the number of distinct smaller ranks
+/// in its class.
+fn normalize_small(class: &mut [u32], rank: &mut [u32]) {
+    let n = class.len();
+    debug_assert!(n <= SMALL_ORDER && rank.len() == n);
+    let mut c = [0u32; SMALL_ORDER];
+    let mut r = [0u32; SMALL_ORDER];
+    c[..n].copy_from_slice(class);
+    r[..n].copy_from_slice(rank);
+    // Bit v: element v is the first of its (class, rank) pair.
+    let mut first_pair = 0u32;
+    for v in 0..n {
+        if !(0..v).any(|u| c[u] == c[v] && r[u] == r[v]) {
+            first_pair |= 1 << v;
+        }
+    }
+    let mut next = 0;
+    for w in 0..n {
+        class[w] = match (0..w).find(|&u| c[u] == c[w]) {
+            Some(u) => class[u],
+            None => {
+                next += 1;
+                next - 1
+            }
+        };
+        rank[w] = (0..n).filter(|&v| first_pair >> v & 1 == 1 && c[v] == c[w] && r[v] < r[w]).count() as u32;
     }
 }
 
@@ -340,5 +408,26 @@ mod tests {
         assert!(Plausibility::new(3, 4, class, rank).is_err());
         assert_eq!(Plausibility::discrete(0, 4).len(), 0);
         assert_eq!(Plausibility::uniform(2, 3).ranks_of(1), [0, 0, 0]);
+    }
+
+    #[test]
+    fn small_orders_normalise_as_the_sorting_path_does() {
+        use rand::rngs::StdRng;
+        use rand::{RngExt, SeedableRng};
+        let mut rng = StdRng::seed_from_u64(11);
+        let mut buffers = NormalizeBuffers::default();
+        for _ in 0..20_000 {
+            let n = rng.random_range(0..=SMALL_ORDER);
+            let (labels, ranks) = (rng.random_range(1..12u32), rng.random_range(1..6u32));
+            // Some labels far apart, as a product's class labels are.
+            let spread = if rng.random_bool(0.3) { 4096 } else { 1 };
+            let class: Vec<u32> = (0..n).map(|_| rng.random_range(0..labels) * spread).collect();
+            let rank: Vec<u32> = (0..n).map(|_| rng.random_range(0..ranks) * spread).collect();
+            let (mut c1, mut r1) = (class.clone(), rank.clone());
+            normalize_small(&mut c1, &mut r1);
+            let (mut c2, mut r2) = (class.clone(), rank.clone());
+            normalize_sorted(&mut c2, &mut r2, &mut buffers);
+            assert_eq!((&c1, &r1), (&c2, &r2), "classes {class:?} ranks {rank:?}");
+        }
     }
 }

@@ -229,8 +229,8 @@ pub struct Workspace {
     pre_sets: Vec<WorldSet>,
     /// How updates are computed.
     apply_path: ApplyPath,
-    /// The buffers of [`ApplyPath::InPlace`].
-    apply_buffers: ApplyBuffers,
+    /// The buffers of [`ApplyPath::InPlace`] (taken while an update uses them).
+    apply_buffers: Option<Box<ApplyBuffers>>,
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the
     /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
@@ -246,7 +246,7 @@ fn model_hash_of(kbs: &[KbId], order: &Plausibility) -> u64 {
     use std::hash::{Hash, Hasher};
     let mut h = crate::kb::hash::FastHasher::default();
     kbs.hash(&mut h);
-    order.hash(&mut h);
+    order.hash_into(&mut h);
     h.finish()
 }
 
@@ -288,7 +288,7 @@ impl Workspace {
             executable_scratch: ExecutableScratch::default(),
             pre_sets: Vec::new(),
             apply_path: ApplyPath::default(),
-            apply_buffers: ApplyBuffers::default(),
+            apply_buffers: None,
             stats: WorkspaceStats::default(),
             stored: 0,
         })
@@ -844,9 +844,10 @@ impl Workspace {
         }
         let out = match self.apply_path {
             ApplyPath::InPlace => {
-                let mut buffers = std::mem::take(&mut self.apply_buffers);
+                // Boxed, so that taking the buffers out moves one pointer.
+                let mut buffers = self.apply_buffers.take().unwrap_or_default();
                 let out = self.compute_in_place(id, actor, &model, &sets, &mut buffers, poll);
-                self.apply_buffers = buffers;
+                self.apply_buffers = Some(buffers);
                 out
             }
             ApplyPath::Built => self.compute_built(id, actor, &model, &sets, poll),

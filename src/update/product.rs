@@ -182,7 +182,13 @@ pub(crate) fn product_world_name(model: &PlausibilityModel, action: &ActionModel
     if action.events().len() == 1 {
         model.names()[w].clone()
     } else {
-        Rc::from(format!("{}.{}", model.name(w), action.events()[s].name))
+        // `format!("{w}.{σ}")` without the formatting machinery.
+        let (world, event) = (model.name(w), action.events()[s].name.as_str());
+        let mut name = String::with_capacity(world.len() + 1 + event.len());
+        name.push_str(world);
+        name.push('.');
+        name.push_str(event);
+        Rc::from(name)
     }
 }
 

@@ -248,23 +248,21 @@ fn contract_discrete(
     new_kbs.clear();
     new_kbs.extend(first.iter().map(|&w| kbs[w]));
     new_order.refill_normalized(agents, n, |class, rank| {
-        class.reserve(agents * n);
-        rank.reserve(agents * n);
-        for a in 0..agents {
+        for (a, (class, rank)) in class.chunks_exact_mut(n.max(1)).zip(rank.chunks_exact_mut(n.max(1))).enumerate() {
             let (old_class, old_rank) = (order.classes_of(a), order.ranks_of(a));
             // Classes are dense from 0, so fewer than n.
             label.clear();
             label.resize(n, u32::MAX);
             let mut next = 0;
-            class.extend(first.iter().map(|&w| {
+            for ((c, r), &w) in class.iter_mut().zip(rank.iter_mut()).zip(first.iter()) {
                 let l = &mut label[old_class[w] as usize];
                 if *l == u32::MAX {
                     *l = next;
                     next += 1;
                 }
-                *l
-            }));
-            rank.extend(first.iter().map(|&w| old_rank[w]));
+                *c = *l;
+                *r = old_rank[w];
+            }
         }
     });
     new_designated.clear();
@@ -389,9 +387,9 @@ fn contract_parts_with(
     new_kbs.clear();
     new_kbs.extend(first.iter().map(|&w| kbs[w]));
     new_order.refill_normalized(agents, count, |class, rank| {
-        class.reserve(agents * count);
-        rank.reserve(agents * count);
-        for a in 0..agents {
+        for (a, (class, rank)) in
+            class.chunks_exact_mut(count.max(1)).zip(rank.chunks_exact_mut(count.max(1))).enumerate()
+        {
             sigs.fill(order, a, colour, scratch, ranks);
             reps.clear();
             reps.extend(first.iter().map(|&w| order.class(a, w)));
@@ -407,15 +405,17 @@ fn contract_parts_with(
             label.clear();
             label.resize(classes, u32::MAX);
             let mut next = 0;
-            class.extend(reps.iter().map(|&k| {
+            for (c, &k) in class.iter_mut().zip(reps.iter()) {
                 let l = &mut label[ids[k as usize] as usize];
                 if *l == u32::MAX {
                     *l = next;
                     next += 1;
                 }
-                *l
-            }));
-            rank.extend((0..count).map(|b| sigs.rank_of(reps[b], b as u32).unwrap_or(0)));
+                *c = *l;
+            }
+            for (b, r) in rank.iter_mut().enumerate() {
+                *r = sigs.rank_of(reps[b], b as u32).unwrap_or(0);
+            }
         }
     });
     new_designated.clear();

@@ -7,18 +7,19 @@
 use crate::error::{Error, Result};
 
 /// Per agent, the class and rank of every element (world or event), kept
-/// flat: agent after agent, so that an order is two allocations however
-/// many agents there are.
+/// flat in one table: every agent's classes, agent after agent, then every
+/// agent's ranks, so that an order is one allocation however many agents
+/// there are.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Plausibility {
     /// Agents.
     agents: usize,
     /// Elements (0 when there are no agents).
     elements: usize,
-    /// `class[a * elements + w]`: index of the class of `w` for agent `a` (dense, numbered by first element).
-    class: Vec<u32>,
-    /// `rank[a * elements + w]`: rank of `w` inside its class (dense from 0 in every class).
-    rank: Vec<u32>,
+    /// `table[a * elements + w]`: index of the class of `w` for agent `a`
+    /// (dense, numbered by first element); `table[(agents + a) * elements +
+    /// w]`: the rank of `w` inside its class (dense from 0 in every class).
+    table: Vec<u32>,
 }
 
 impl Plausibility {
@@ -43,27 +44,25 @@ impl Plausibility {
     /// elements` each; any labels): renumbers classes and makes ranks dense.
     pub(crate) fn from_flat(agents: usize, elements: usize, class: Vec<u32>, rank: Vec<u32>) -> Self {
         debug_assert!(class.len() == agents * elements && rank.len() == agents * elements);
-        let elements = if agents == 0 { 0 } else { elements };
-        let mut p = Plausibility { agents, elements, class, rank };
-        p.normalize();
+        let mut p = Plausibility::empty();
+        p.refill_flat(agents, elements, |c, r| {
+            c.copy_from_slice(&class);
+            r.copy_from_slice(&rank);
+        });
         p
     }
 
     /// The order of no agent over no element: a buffer for
     /// [`Plausibility::refill_flat`] and [`Plausibility::refill_normalized`].
     pub(crate) fn empty() -> Self {
-        Plausibility { agents: 0, elements: 0, class: Vec::new(), rank: Vec::new() }
+        Plausibility { agents: 0, elements: 0, table: Vec::new() }
     }
 
     /// [`Plausibility::from_flat`] in place: the classes and ranks `fill`
-    /// writes into the emptied tables (keeping their allocations), then
-    /// renumbered and densified.
-    pub(crate) fn refill_flat(
-        &mut self,
-        agents: usize,
-        elements: usize,
-        fill: impl FnOnce(&mut Vec<u32>, &mut Vec<u32>),
-    ) {
+    /// writes into the (zeroed) class and rank tables, flat agent after agent
+    /// (`agents × elements` each; any labels), then renumbered and
+    /// densified. The table keeps its allocation.
+    pub(crate) fn refill_flat(&mut self, agents: usize, elements: usize, fill: impl FnOnce(&mut [u32], &mut [u32])) {
         self.refill(agents, elements, fill);
         self.normalize();
     }
@@ -76,7 +75,7 @@ impl Plausibility {
         &mut self,
         agents: usize,
         elements: usize,
-        fill: impl FnOnce(&mut Vec<u32>, &mut Vec<u32>),
+        fill: impl FnOnce(&mut [u32], &mut [u32]),
     ) {
         self.refill(agents, elements, fill);
         debug_assert!(
@@ -89,27 +88,36 @@ impl Plausibility {
         );
     }
 
-    /// The tables emptied, written by `fill`, and the shape set.
-    fn refill(&mut self, agents: usize, elements: usize, fill: impl FnOnce(&mut Vec<u32>, &mut Vec<u32>)) {
-        self.class.clear();
-        self.rank.clear();
-        fill(&mut self.class, &mut self.rank);
+    /// The shape set, the table zeroed at its size, and the classes and
+    /// ranks written by `fill`.
+    fn refill(&mut self, agents: usize, elements: usize, fill: impl FnOnce(&mut [u32], &mut [u32])) {
         self.agents = agents;
         self.elements = if agents == 0 { 0 } else { elements };
-        debug_assert!(self.class.len() == agents * self.elements && self.rank.len() == agents * self.elements);
+        let half = agents * self.elements;
+        self.table.clear();
+        self.table.resize(2 * half, 0);
+        let (class, rank) = self.table.split_at_mut(half);
+        fill(class, rank);
+    }
+
+    /// The class table and the rank table, to write.
+    fn tables_mut(&mut self) -> (&mut [u32], &mut [u32]) {
+        let half = self.agents * self.elements;
+        self.table.split_at_mut(half)
     }
 
     /// Every element its own class for every agent (everything told apart).
     pub fn discrete(agents: usize, elements: usize) -> Self {
-        let class: Vec<u32> = (0..agents).flat_map(|_| 0..elements as u32).collect();
         let elements = if agents == 0 { 0 } else { elements };
-        Plausibility { agents, elements, class, rank: vec![0; agents * elements] }
+        let mut table: Vec<u32> = (0..agents).flat_map(|_| 0..elements as u32).collect();
+        table.resize(2 * agents * elements, 0);
+        Plausibility { agents, elements, table }
     }
 
     /// One class, all equally plausible, for every agent.
     pub fn uniform(agents: usize, elements: usize) -> Self {
         let elements = if agents == 0 { 0 } else { elements };
-        Plausibility { agents, elements, class: vec![0; agents * elements], rank: vec![0; agents * elements] }
+        Plausibility { agents, elements, table: vec![0; 2 * agents * elements] }
     }
 
     /// From levels: `levels[a]` lists classes, each a list of rank levels, each
@@ -156,8 +164,9 @@ impl Plausibility {
     fn normalize(&mut self) {
         if self.elements <= SMALL_ORDER {
             let n = self.elements;
-            for a in 0..self.agents {
-                normalize_small(&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
+            let (class, rank) = self.tables_mut();
+            for a in 0..class.len() / n.max(1) {
+                normalize_small(&mut class[a * n..(a + 1) * n], &mut rank[a * n..(a + 1) * n]);
             }
             return;
         }
@@ -172,10 +181,10 @@ impl Plausibility {
     /// [`Plausibility::normalize`] on the given work buffers, for any
     /// number of elements.
     fn normalize_with(&mut self, buffers: &mut NormalizeBuffers) {
-        let n = self.elements;
-        for a in 0..self.agents {
-            let (class, rank) = (&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
-            normalize_sorted(class, rank, buffers);
+        let (n, agents) = (self.elements, self.agents);
+        let (class, rank) = self.tables_mut();
+        for a in 0..agents {
+            normalize_sorted(&mut class[a * n..(a + 1) * n], &mut rank[a * n..(a + 1) * n], buffers);
         }
     }
 
@@ -245,13 +254,14 @@ impl Plausibility {
     /// The raw class table of agent `a`.
     pub fn classes_of(&self, a: usize) -> &[u32] {
         let n = self.elements;
-        &self.class[a * n..(a + 1) * n]
+        &self.table[a * n..(a + 1) * n]
     }
 
     /// The raw rank table of agent `a`.
     pub fn ranks_of(&self, a: usize) -> &[u32] {
         let n = self.elements;
-        &self.rank[a * n..(a + 1) * n]
+        let at = (self.agents + a) * n;
+        &self.table[at..at + n]
     }
 
     /// Feed the order to `h` word by word (two classes or ranks a word):
@@ -261,7 +271,8 @@ impl Plausibility {
     pub(crate) fn hash_into(&self, h: &mut impl std::hash::Hasher) {
         h.write_usize(self.agents);
         h.write_usize(self.elements);
-        for table in [&self.class, &self.rank] {
+        let half = self.agents * self.elements;
+        for table in [&self.table[..half], &self.table[half..]] {
             let pairs = table.chunks_exact(2);
             if let [last] = pairs.remainder() {
                 h.write_u32(*last);

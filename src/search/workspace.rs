@@ -144,11 +144,13 @@ pub enum ApplyPath {
     Built,
 }
 
-/// The buffers of [`ApplyPath::InPlace`]: the product and its contraction.
+/// The buffers of [`ApplyPath::InPlace`]: the product, its contraction, a name.
 #[derive(Default)]
 struct ApplyBuffers {
     product: ProductParts,
     canonical: Canonical,
+    /// Where a world's name `w.σ` is written before it is kept.
+    name: String,
 }
 
 /// An action model with the ids of its events' preconditions.
@@ -227,6 +229,8 @@ pub struct Workspace {
     /// The extensions of an action's preconditions, kept between updates
     /// (`Workspace::compute`) so that an update does not allocate the list.
     pre_sets: Vec<WorldSet>,
+    /// Designated worlds being sorted for [`Workspace::repoint`].
+    designated_scratch: Vec<usize>,
     /// How updates are computed.
     apply_path: ApplyPath,
     /// The buffers of [`ApplyPath::InPlace`] (taken while an update uses them).
@@ -287,6 +291,7 @@ impl Workspace {
             candidate_memo: FastMap::default(),
             executable_scratch: ExecutableScratch::default(),
             pre_sets: Vec::new(),
+            designated_scratch: Vec::new(),
             apply_path: ApplyPath::default(),
             apply_buffers: None,
             stats: WorkspaceStats::default(),
@@ -396,12 +401,37 @@ impl Workspace {
         if let Some(&r) = self.repoints.get(&key) {
             return r;
         }
-        let r = match self.states[id.0 as usize].pointed_at(key.1.clone()) {
-            Ok(s) => self.intern_canonical(s),
-            Err(_) => id,
-        };
+        let r = self.repoint_new(id, &key.1);
         self.stored += 48 + 8 * key.1.len();
         self.repoints.insert(key, r);
+        r
+    }
+
+    /// [`Workspace::repoint`] when not remembered: the state with the same
+    /// model pointed at `designated` (sorted and deduplicated in a kept
+    /// buffer), looked up by its parts, so that nothing is allocated unless
+    /// it is new; `id` itself if `designated` is empty or names no world.
+    fn repoint_new(&mut self, id: StateId, designated: &[usize]) -> StateId {
+        let m = self.model_of[id.0 as usize];
+        let mut d = std::mem::take(&mut self.designated_scratch);
+        d.clear();
+        d.extend_from_slice(designated);
+        d.sort_unstable();
+        d.dedup();
+        let model = &self.models[m];
+        let r = if d.is_empty() || d.iter().any(|&w| w >= model.len()) {
+            id
+        } else {
+            let h = canonical_hash_of(&d, model.kbs(), model.order());
+            match self.find_state(h, &d, model.kbs(), model.order()) {
+                Some(r) => r,
+                None => {
+                    let state = State::new(model.clone(), d.clone()).expect("designated worlds of the model");
+                    self.push_state(h, m, state)
+                }
+            }
+        };
+        self.designated_scratch = d;
         r
     }
 
@@ -795,7 +825,7 @@ impl Workspace {
         let t = match self.compute(id, actor, a, poll) {
             Ok(None) => return None,
             Ok(Some(t)) => Ok(t),
-            Err(e) => Err(e.to_string()),
+            Err(e) => Err(error_text(e)),
         };
         self.stats.updates += 1;
         self.stored += 48;
@@ -829,9 +859,7 @@ impl Workspace {
     fn compute(&mut self, id: StateId, actor: AgentId, a: u32, poll: &mut Poll<'_>) -> Result<Option<Transition>> {
         let (model, pres) = self.action_model_by_index(actor, a)?;
         if model.order().agents() != self.states[id.0 as usize].model().agents() {
-            // Let the product report the mismatch.
-            let before = &self.states[id.0 as usize];
-            before.product_traced(&self.language, &mut self.reasoner, &model)?;
+            self.agents_differ(id, &model)?;
         }
         let mut sets = std::mem::take(&mut self.pre_sets);
         sets.clear();
@@ -856,8 +884,19 @@ impl Workspace {
         out
     }
 
+    /// The product's report that the action and the state's model have
+    /// different numbers of agents (out of line: it never happens in a search).
+    #[cold]
+    #[inline(never)]
+    fn agents_differ(&mut self, id: StateId, model: &ActionModel) -> Result<()> {
+        let before = &self.states[id.0 as usize];
+        before.product_traced(&self.language, &mut self.reasoner, model).map(|_| ())
+    }
+
     /// [`Workspace::compute`] on [`ApplyPath::Built`], the preconditions'
-    /// extensions being `sets`.
+    /// extensions being `sets` (out of line, so that the default path's code
+    /// stays together).
+    #[inline(never)]
     fn compute_built(
         &mut self,
         id: StateId,
@@ -891,7 +930,7 @@ impl Workspace {
         buffers: &mut ApplyBuffers,
         poll: &mut Poll<'_>,
     ) -> Result<Option<Transition>> {
-        let ApplyBuffers { product, canonical } = buffers;
+        let ApplyBuffers { product, canonical, name } = buffers;
         let before = &self.states[id.0 as usize];
         if !before.product_parts(&mut self.reasoner, model, sets, poll, product)? {
             return Ok(None);
@@ -904,7 +943,7 @@ impl Workspace {
         if !contract_parts(&product.kbs, &product.order, &product.designated, canonical, poll) {
             return Ok(None);
         }
-        let Canonical { kbs, order, designated, first } = &*canonical;
+        let Canonical { kbs, order, designated, .. } = &*canonical;
         let h = canonical_hash_of(designated, kbs, order);
         if let Some(state) = self.find_state(h, designated, kbs, order) {
             return Ok(Some(Transition { state, implicit_revision }));
@@ -912,19 +951,32 @@ impl Workspace {
         let mh = model_hash_of(kbs, order);
         let m = match self.find_model(mh, kbs, order) {
             Some(m) => m,
-            None => {
-                // A new model: only now are its worlds' names made, each
-                // from the product world it takes its name from.
-                let before = self.states[id.0 as usize].model();
-                let names = first.iter().map(|&p| product_world_name(before, model, product.pairs[p])).collect();
-                let built = PlausibilityModel::with_shared_names(kbs.clone(), names, order.clone())
-                    .expect("contraction keeps a valid model");
-                self.push_model(mh, Rc::new(built))
-            }
+            None => self.push_new_model(id, model, mh, product, canonical, name),
         };
         let state =
             State::new(self.models[m].clone(), designated.clone()).expect("contraction keeps designated worlds");
         Ok(Some(Transition { state: self.push_state(h, m, state), implicit_revision }))
+    }
+
+    /// Intern the model of a new contracted update of state `id` by
+    /// `model` (hash `mh`): only now are its worlds' names made, each from
+    /// the product world it takes its name from (in `name` first).
+    #[inline(never)]
+    fn push_new_model(
+        &mut self,
+        id: StateId,
+        model: &ActionModel,
+        mh: u64,
+        product: &ProductParts,
+        canonical: &Canonical,
+        name: &mut String,
+    ) -> usize {
+        let before = self.states[id.0 as usize].model();
+        let names =
+            canonical.first.iter().map(|&p| product_world_name(before, model, product.pairs[p], name)).collect();
+        let built = PlausibilityModel::with_shared_names(canonical.kbs.clone(), names, canonical.order.clone())
+            .expect("contraction keeps a valid model");
+        self.push_model(mh, Rc::new(built))
     }
 
     /// An estimate of the bytes the run keeps: the interned states and their
@@ -989,6 +1041,13 @@ impl Workspace {
     pub fn stats(&self) -> WorkspaceStats {
         WorkspaceStats { states: self.states.len(), models: self.models.len(), ..self.stats }
     }
+}
+
+/// An update's error as the transition cache keeps it (out of line).
+#[cold]
+#[inline(never)]
+fn error_text(e: crate::error::Error) -> String {
+    e.to_string()
 }
 
 /// At a designated world (`designated`) of an update whose order is `new`,
@@ -1127,6 +1186,20 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+        // Repointing, looked up by parts, finds what interning the repointed state finds.
+        for &s in queue.iter().take(limit) {
+            let n = new.state(s).model().len();
+            for pick in 0..(1usize << n.min(4)) {
+                let d: Vec<usize> = (0..n.min(4)).filter(|&w| pick >> w & 1 == 1).rev().chain([pick % 7]).collect();
+                let r = new.repoint(s, d.clone());
+                let reference = match new.state(s).pointed_at(d.clone()) {
+                    Ok(p) => new.intern(&p),
+                    Err(_) => s,
+                };
+                assert_eq!(r, reference, "{what}: repointing {s:?} at {d:?}");
+                assert_eq!(old.repoint(s, d.clone()), r, "{what}: repointing {s:?} at {d:?} on the other path");
             }
         }
         assert_eq!(new.stats(), old.stats(), "{what}: the counters differ");

@@ -71,7 +71,8 @@ impl State {
         if !self.product_parts(reasoner, action, pres, poll, &mut parts)? {
             return Ok(None);
         }
-        let names = parts.pairs.iter().map(|&p| product_world_name(self.model(), action, p)).collect();
+        let mut scratch = String::new();
+        let names = parts.pairs.iter().map(|&p| product_world_name(self.model(), action, p, &mut scratch)).collect();
         let model = PlausibilityModel::with_shared_names(parts.kbs, names, parts.order)?;
         Ok(Some((State::new(Rc::new(model), parts.designated)?, parts.pairs)))
     }
@@ -140,15 +141,17 @@ impl State {
                 return Ok(false);
             }
         }
-        order.refill_flat(agents, pairs.len(), |class, rank| {
-            class.reserve(agents * pairs.len());
-            rank.reserve(agents * pairs.len());
+        let n = pairs.len();
+        order.refill_flat(agents, n, |class, rank| {
             for a in 0..agents {
                 // Class labels and lexicographic ranks, agent after agent;
                 // refill_flat renumbers and densifies.
                 let (wc, ec, wr, er) = (wo.classes_of(a), eo.classes_of(a), wo.ranks_of(a), eo.ranks_of(a));
-                class.extend(pairs.iter().map(|&(w, s)| wc[w] * width + ec[s]));
-                rank.extend(pairs.iter().map(|&(w, s)| er[s] * MAX_WORLDS as u32 + wr[w]));
+                let (class, rank) = (&mut class[a * n..(a + 1) * n], &mut rank[a * n..(a + 1) * n]);
+                for ((c, r), &(w, s)) in class.iter_mut().zip(rank.iter_mut()).zip(pairs.iter()) {
+                    *c = wc[w] * width + ec[s];
+                    *r = er[s] * MAX_WORLDS as u32 + wr[w];
+                }
             }
         });
         Ok(true)
@@ -177,18 +180,23 @@ impl Default for ProductParts {
 }
 
 /// The name of the product world `(w, σ)` of `s ⊗ A` for people: `w`'s own
-/// name when the action has one event, `"w.σ"` otherwise.
-pub(crate) fn product_world_name(model: &PlausibilityModel, action: &ActionModel, (w, s): (usize, usize)) -> Rc<str> {
+/// name when the action has one event, `"w.σ"` otherwise (written in
+/// `scratch` first, so that the name is the one allocation).
+pub(crate) fn product_world_name(
+    model: &PlausibilityModel,
+    action: &ActionModel,
+    (w, s): (usize, usize),
+    scratch: &mut String,
+) -> Rc<str> {
     if action.events().len() == 1 {
         model.names()[w].clone()
     } else {
         // `format!("{w}.{σ}")` without the formatting machinery.
-        let (world, event) = (model.name(w), action.events()[s].name.as_str());
-        let mut name = String::with_capacity(world.len() + 1 + event.len());
-        name.push_str(world);
-        name.push('.');
-        name.push_str(event);
-        Rc::from(name)
+        scratch.clear();
+        scratch.push_str(model.name(w));
+        scratch.push('.');
+        scratch.push_str(&action.events()[s].name);
+        Rc::from(scratch.as_str())
     }
 }
 

@@ -7,18 +7,19 @@
 use crate::error::{Error, Result};
 
 /// Per agent, the class and rank of every element (world or event), kept
-/// flat: agent after agent, so that an order is two allocations however
-/// many agents there are.
+/// flat in one table: every agent's classes, agent after agent, then every
+/// agent's ranks, so that an order is one allocation however many agents
+/// there are.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Plausibility {
     /// Agents.
     agents: usize,
     /// Elements (0 when there are no agents).
     elements: usize,
-    /// `class[a * elements + w]`: index of the class of `w` for agent `a` (dense, numbered by first element).
-    class: Vec<u32>,
-    /// `rank[a * elements + w]`: rank of `w` inside its class (dense from 0 in every class).
-    rank: Vec<u32>,
+    /// `table[a * elements + w]`: index of the class of `w` for agent `a`
+    /// (dense, numbered by first element); `table[(agents + a) * elements +
+    /// w]`: the rank of `w` inside its class (dense from 0 in every class).
+    table: Vec<u32>,
 }
 
 impl Plausibility {
@@ -43,41 +44,80 @@ impl Plausibility {
     /// elements` each; any labels): renumbers classes and makes ranks dense.
     pub(crate) fn from_flat(agents: usize, elements: usize, class: Vec<u32>, rank: Vec<u32>) -> Self {
         debug_assert!(class.len() == agents * elements && rank.len() == agents * elements);
-        let elements = if agents == 0 { 0 } else { elements };
-        let mut p = Plausibility { agents, elements, class, rank };
-        p.normalize();
+        let mut p = Plausibility::empty();
+        p.refill_flat(agents, elements, |c, r| {
+            c.copy_from_slice(&class);
+            r.copy_from_slice(&rank);
+        });
         p
+    }
+
+    /// The order of no agent over no element: a buffer for
+    /// [`Plausibility::refill_flat`] and [`Plausibility::refill_normalized`].
+    pub(crate) fn empty() -> Self {
+        Plausibility { agents: 0, elements: 0, table: Vec::new() }
+    }
+
+    /// [`Plausibility::from_flat`] in place: the classes and ranks `fill`
+    /// writes into the (zeroed) class and rank tables, flat agent after agent
+    /// (`agents × elements` each; any labels), then renumbered and
+    /// densified. The table keeps its allocation.
+    pub(crate) fn refill_flat(&mut self, agents: usize, elements: usize, fill: impl FnOnce(&mut [u32], &mut [u32])) {
+        self.refill(agents, elements, fill);
+        self.normalize();
     }
 
     /// From classes already numbered by first element and ranks already
     /// dense from 0 in every class (what [`Plausibility::new`] would make of
-    /// them), flat as for [`Plausibility::from_flat`], taken as they are;
-    /// checked in debug builds.
-    pub(crate) fn from_normalized(agents: usize, elements: usize, class: Vec<u32>, rank: Vec<u32>) -> Self {
-        let elements = if agents == 0 { 0 } else { elements };
-        let p = Plausibility { agents, elements, class, rank };
+    /// them), written flat by `fill` into the emptied tables and taken as
+    /// they are; checked in debug builds.
+    pub(crate) fn refill_normalized(
+        &mut self,
+        agents: usize,
+        elements: usize,
+        fill: impl FnOnce(&mut [u32], &mut [u32]),
+    ) {
+        self.refill(agents, elements, fill);
         debug_assert!(
             {
-                let mut q = p.clone();
+                let mut q = self.clone();
                 q.normalize();
-                q == p && p.class.len() == agents * elements && p.rank.len() == agents * elements
+                q == *self
             },
             "an order given as normalised is normalised"
         );
-        p
+    }
+
+    /// The shape set, the table zeroed at its size, and the classes and
+    /// ranks written by `fill`.
+    fn refill(&mut self, agents: usize, elements: usize, fill: impl FnOnce(&mut [u32], &mut [u32])) {
+        self.agents = agents;
+        self.elements = if agents == 0 { 0 } else { elements };
+        let half = agents * self.elements;
+        self.table.clear();
+        self.table.resize(2 * half, 0);
+        let (class, rank) = self.table.split_at_mut(half);
+        fill(class, rank);
+    }
+
+    /// The class table and the rank table, to write.
+    fn tables_mut(&mut self) -> (&mut [u32], &mut [u32]) {
+        let half = self.agents * self.elements;
+        self.table.split_at_mut(half)
     }
 
     /// Every element its own class for every agent (everything told apart).
     pub fn discrete(agents: usize, elements: usize) -> Self {
-        let class: Vec<u32> = (0..agents).flat_map(|_| 0..elements as u32).collect();
         let elements = if agents == 0 { 0 } else { elements };
-        Plausibility { agents, elements, class, rank: vec![0; agents * elements] }
+        let mut table: Vec<u32> = (0..agents).flat_map(|_| 0..elements as u32).collect();
+        table.resize(2 * agents * elements, 0);
+        Plausibility { agents, elements, table }
     }
 
     /// One class, all equally plausible, for every agent.
     pub fn uniform(agents: usize, elements: usize) -> Self {
         let elements = if agents == 0 { 0 } else { elements };
-        Plausibility { agents, elements, class: vec![0; agents * elements], rank: vec![0; agents * elements] }
+        Plausibility { agents, elements, table: vec![0; 2 * agents * elements] }
     }
 
     /// From levels: `levels[a]` lists classes, each a list of rank levels, each
@@ -122,6 +162,14 @@ impl Plausibility {
 
     /// Renumber classes by first element and make ranks dense within each class.
     fn normalize(&mut self) {
+        if self.elements <= SMALL_ORDER {
+            let n = self.elements;
+            let (class, rank) = self.tables_mut();
+            for a in 0..class.len() / n.max(1) {
+                normalize_small(&mut class[a * n..(a + 1) * n], &mut rank[a * n..(a + 1) * n]);
+            }
+            return;
+        }
         // The work buffers of the last normalisation on this thread: a
         // product or contraction normalises thousands of orders, and three
         // allocations each were a tenth of the malloc calls of a decision.
@@ -130,32 +178,13 @@ impl Plausibility {
         NORMALIZE_BUFFERS.with(|b| b.replace(buffers));
     }
 
-    /// [`Plausibility::normalize`] on the given work buffers.
+    /// [`Plausibility::normalize`] on the given work buffers, for any
+    /// number of elements.
     fn normalize_with(&mut self, buffers: &mut NormalizeBuffers) {
-        let n = self.elements;
-        let NormalizeBuffers { pairs, class_start, map } = buffers;
-        pairs.reserve(n);
-        class_start.reserve(n);
-        for a in 0..self.agents {
-            let (class, rank) = (&mut self.class[a * n..(a + 1) * n], &mut self.rank[a * n..(a + 1) * n]);
-            renumber_by_first(class, map);
-            // The distinct (class, rank) pairs, sorted: a rank's dense value is
-            // its position among the pairs of its class.
-            pairs.clear();
-            pairs.extend((0..n).map(|w| (class[w], rank[w])));
-            pairs.sort_unstable();
-            pairs.dedup();
-            class_start.clear();
-            for (i, &(k, _)) in pairs.iter().enumerate() {
-                if class_start.len() <= k as usize {
-                    class_start.resize(k as usize + 1, i);
-                }
-            }
-            for w in 0..n {
-                let key = (class[w], rank[w]);
-                let at = pairs.partition_point(|&p| p < key);
-                rank[w] = (at - class_start[key.0 as usize]) as u32;
-            }
+        let (n, agents) = (self.elements, self.agents);
+        let (class, rank) = self.tables_mut();
+        for a in 0..agents {
+            normalize_sorted(&mut class[a * n..(a + 1) * n], &mut rank[a * n..(a + 1) * n], buffers);
         }
     }
 
@@ -225,13 +254,33 @@ impl Plausibility {
     /// The raw class table of agent `a`.
     pub fn classes_of(&self, a: usize) -> &[u32] {
         let n = self.elements;
-        &self.class[a * n..(a + 1) * n]
+        &self.table[a * n..(a + 1) * n]
     }
 
     /// The raw rank table of agent `a`.
     pub fn ranks_of(&self, a: usize) -> &[u32] {
         let n = self.elements;
-        &self.rank[a * n..(a + 1) * n]
+        let at = (self.agents + a) * n;
+        &self.table[at..at + n]
+    }
+
+    /// Feed the order to `h` word by word (two classes or ranks a word):
+    /// what the canonical hashes of states and models use, as cheap as the
+    /// derived `Hash` is not (it hands the tables over as bytes, copied
+    /// eight at a time into a word). Equal orders feed equal words.
+    pub(crate) fn hash_into(&self, h: &mut impl std::hash::Hasher) {
+        h.write_usize(self.agents);
+        h.write_usize(self.elements);
+        let half = self.agents * self.elements;
+        for table in [&self.table[..half], &self.table[half..]] {
+            let pairs = table.chunks_exact(2);
+            if let [last] = pairs.remainder() {
+                h.write_u32(*last);
+            }
+            for p in pairs {
+                h.write_u64(u64::from(p[0]) | u64::from(p[1]) << 32);
+            }
+        }
     }
 
     /// Keep only the elements in `keep` (in this order), with classes and ranks re-densified.
@@ -239,6 +288,68 @@ impl Plausibility {
         let class = (0..self.agents).flat_map(|a| keep.iter().map(move |&w| self.classes_of(a)[w])).collect();
         let rank = (0..self.agents).flat_map(|a| keep.iter().map(move |&w| self.ranks_of(a)[w])).collect();
         Plausibility::from_flat(self.agents, keep.len(), class, rank)
+    }
+}
+
+/// Orders of at most this many elements are normalised by
+/// [`normalize_small`] (no buffers, no sorting), larger ones by
+/// [`normalize_sorted`]; both give the same classes and ranks.
+const SMALL_ORDER: usize = 8;
+
+/// One agent's classes renumbered by first element and ranks made dense
+/// within each class, by sorting the distinct (class, rank) pairs: a rank's
+/// dense value is its position among the pairs of its class.
+fn normalize_sorted(class: &mut [u32], rank: &mut [u32], buffers: &mut NormalizeBuffers) {
+    let n = class.len();
+    let NormalizeBuffers { pairs, class_start, map } = buffers;
+    renumber_by_first(class, map);
+    pairs.clear();
+    pairs.reserve(n);
+    pairs.extend((0..n).map(|w| (class[w], rank[w])));
+    pairs.sort_unstable();
+    pairs.dedup();
+    class_start.clear();
+    class_start.reserve(n);
+    for (i, &(k, _)) in pairs.iter().enumerate() {
+        if class_start.len() <= k as usize {
+            class_start.resize(k as usize + 1, i);
+        }
+    }
+    for w in 0..n {
+        let key = (class[w], rank[w]);
+        let at = pairs.partition_point(|&p| p < key);
+        rank[w] = (at - class_start[key.0 as usize]) as u32;
+    }
+}
+
+/// [`normalize_sorted`] for at most [`SMALL_ORDER`] elements, by direct
+/// comparison: a class's new number is the number of distinct classes first
+/// met before it, a rank's dense value the number of distinct smaller ranks
+/// in its class.
+fn normalize_small(class: &mut [u32], rank: &mut [u32]) {
+    let n = class.len();
+    debug_assert!(n <= SMALL_ORDER && rank.len() == n);
+    let mut c = [0u32; SMALL_ORDER];
+    let mut r = [0u32; SMALL_ORDER];
+    c[..n].copy_from_slice(class);
+    r[..n].copy_from_slice(rank);
+    // Bit v: element v is the first of its (class, rank) pair.
+    let mut first_pair = 0u32;
+    for v in 0..n {
+        if !(0..v).any(|u| c[u] == c[v] && r[u] == r[v]) {
+            first_pair |= 1 << v;
+        }
+    }
+    let mut next = 0;
+    for w in 0..n {
+        class[w] = match (0..w).find(|&u| c[u] == c[w]) {
+            Some(u) => class[u],
+            None => {
+                next += 1;
+                next - 1
+            }
+        };
+        rank[w] = (0..n).filter(|&v| first_pair >> v & 1 == 1 && c[v] == c[w] && r[v] < r[w]).count() as u32;
     }
 }
 
@@ -308,5 +419,26 @@ mod tests {
         assert!(Plausibility::new(3, 4, class, rank).is_err());
         assert_eq!(Plausibility::discrete(0, 4).len(), 0);
         assert_eq!(Plausibility::uniform(2, 3).ranks_of(1), [0, 0, 0]);
+    }
+
+    #[test]
+    fn small_orders_normalise_as_the_sorting_path_does() {
+        use rand::rngs::StdRng;
+        use rand::{RngExt, SeedableRng};
+        let mut rng = StdRng::seed_from_u64(11);
+        let mut buffers = NormalizeBuffers::default();
+        for _ in 0..20_000 {
+            let n = rng.random_range(0..=SMALL_ORDER);
+            let (labels, ranks) = (rng.random_range(1..12u32), rng.random_range(1..6u32));
+            // Some labels far apart, as a product's class labels are.
+            let spread = if rng.random_bool(0.3) { 4096 } else { 1 };
+            let class: Vec<u32> = (0..n).map(|_| rng.random_range(0..labels) * spread).collect();
+            let rank: Vec<u32> = (0..n).map(|_| rng.random_range(0..ranks) * spread).collect();
+            let (mut c1, mut r1) = (class.clone(), rank.clone());
+            normalize_small(&mut c1, &mut r1);
+            let (mut c2, mut r2) = (class.clone(), rank.clone());
+            normalize_sorted(&mut c2, &mut r2, &mut buffers);
+            assert_eq!((&c1, &r1), (&c2, &r2), "classes {class:?} ranks {rank:?}");
+        }
     }
 }

@@ -23,10 +23,11 @@ use crate::kb::hash::FastMap;
 use crate::kb::{KbId, Query, Reasoner};
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language, TimePointId};
 use crate::model::{
-    holds_on_within, holds_on_word_within, uncut, ExtensionMemo, PlausibilityModel, Poll, State, WorldSet,
+    canonical_hash_of, contract_parts, holds_on_within, holds_on_word_within, uncut, Canonical, ExtensionMemo,
+    Plausibility, PlausibilityModel, Poll, State, WorldSet,
 };
 use crate::plan::PlanLibrary;
-use crate::update::ActionModel;
+use crate::update::{product_world_name, ActionModel, ProductParts};
 use std::rc::Rc;
 
 /// The bit of an action's cache key that marks an execution taken as seen
@@ -128,6 +129,30 @@ pub enum IntentPath {
     Evaluated,
 }
 
+/// How [`Workspace::apply`] computes an update that is not cached yet
+/// (`docs/algorithm.md`, "Performance Optimization — the workspace"); both
+/// give the same states, with the same world names, and the same transitions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ApplyPath {
+    /// The product and its contraction written into buffers the workspace
+    /// keeps, the contracted state looked up by its parts, and a state (and
+    /// a model, and world names) built only when it is new.
+    #[default]
+    InPlace,
+    /// The product built as a [`State`], contracted into another, then
+    /// interned (the first release's path).
+    Built,
+}
+
+/// The buffers of [`ApplyPath::InPlace`]: the product, its contraction, a name.
+#[derive(Default)]
+struct ApplyBuffers {
+    product: ProductParts,
+    canonical: Canonical,
+    /// Where a world's name `w.σ` is written before it is kept.
+    name: String,
+}
+
 /// An action model with the ids of its events' preconditions.
 type InternedActionModel = (Rc<ActionModel>, Rc<[FormulaId]>);
 
@@ -157,9 +182,17 @@ pub struct Workspace {
     /// when the workspace holds this much (default [`DEFAULT_MAX_STORED`]).
     pub max_stored: usize,
     states: Vec<State>,
-    state_index: FastMap<u64, Vec<StateId>>,
+    /// Per canonical hash, the last state interned with it; the others
+    /// with the same hash follow through `state_next`.
+    state_index: FastMap<u64, StateId>,
+    /// Per state, the state interned before it with the same canonical hash.
+    state_next: Vec<Option<StateId>>,
     models: Vec<Rc<PlausibilityModel>>,
-    model_index: FastMap<u64, Vec<usize>>,
+    /// Per model hash, the last model interned with it; the others follow
+    /// through `model_next`.
+    model_index: FastMap<u64, usize>,
+    /// Per model, the model interned before it with the same hash.
+    model_next: Vec<Option<usize>>,
     model_of: Vec<usize>,
     /// Interned actions: index in `acts` by value.
     act_index: FastMap<Act, u32>,
@@ -193,6 +226,15 @@ pub struct Workspace {
     pub(super) candidate_memo: FastMap<(StateId, AgentId, super::ActionTypes, u16), Rc<[Act]>>,
     /// The work lists of [`Workspace::executable_found`].
     pub(super) executable_scratch: ExecutableScratch,
+    /// The extensions of an action's preconditions, kept between updates
+    /// (`Workspace::compute`) so that an update does not allocate the list.
+    pre_sets: Vec<WorldSet>,
+    /// Designated worlds being sorted for [`Workspace::repoint`].
+    designated_scratch: Vec<usize>,
+    /// How updates are computed.
+    apply_path: ApplyPath,
+    /// The buffers of [`ApplyPath::InPlace`] (taken while an update uses them).
+    apply_buffers: Option<Box<ApplyBuffers>>,
     stats: WorkspaceStats,
     /// An estimate of the bytes of the interned states and models and of the
     /// cached transitions, repoints and candidates (see [`Workspace::stored`]).
@@ -200,10 +242,15 @@ pub struct Workspace {
 }
 
 fn model_hash(m: &PlausibilityModel) -> u64 {
+    model_hash_of(m.kbs(), m.order())
+}
+
+/// The hash of a model with these KBs and order.
+fn model_hash_of(kbs: &[KbId], order: &Plausibility) -> u64 {
     use std::hash::{Hash, Hasher};
     let mut h = crate::kb::hash::FastHasher::default();
-    m.kbs().hash(&mut h);
-    m.order().hash(&mut h);
+    kbs.hash(&mut h);
+    order.hash_into(&mut h);
     h.finish()
 }
 
@@ -221,8 +268,10 @@ impl Workspace {
             max_stored: DEFAULT_MAX_STORED,
             states: Vec::new(),
             state_index: FastMap::default(),
+            state_next: Vec::new(),
             models: Vec::new(),
             model_index: FastMap::default(),
+            model_next: Vec::new(),
             model_of: Vec::new(),
             act_index: FastMap::default(),
             acts: Vec::new(),
@@ -241,6 +290,10 @@ impl Workspace {
             executable_memo: FastMap::default(),
             candidate_memo: FastMap::default(),
             executable_scratch: ExecutableScratch::default(),
+            pre_sets: Vec::new(),
+            designated_scratch: Vec::new(),
+            apply_path: ApplyPath::default(),
+            apply_buffers: None,
             stats: WorkspaceStats::default(),
             stored: 0,
         })
@@ -275,41 +328,63 @@ impl Workspace {
     /// Intern a state that is already contracted (its model is canonical).
     fn intern_canonical(&mut self, state: State) -> StateId {
         let h = state.canonical_hash();
-        if let Some(ids) = self.state_index.get(&h) {
-            for &id in ids {
-                if self.states[id.0 as usize].same_as(&state) {
-                    return id;
-                }
-            }
+        if let Some(id) = self.find_state(h, state.designated(), state.model().kbs(), state.model().order()) {
+            return id;
         }
         // Share the model with an equal one already interned.
         let mh = model_hash(state.model());
-        let mut model = None;
-        if let Some(ms) = self.model_index.get(&mh) {
-            for &m in ms {
-                let known = &self.models[m];
-                if known.kbs() == state.model().kbs() && known.order() == state.model().order() {
-                    model = Some(m);
-                }
-            }
-        }
-        let m = match model {
+        let m = match self.find_model(mh, state.model().kbs(), state.model().order()) {
             Some(m) => m,
-            None => {
-                // A world: its KB and name handles, and a class and a rank per agent.
-                let per_world = 24 + 8 * state.model().agents();
-                self.stored += 128 + per_world * state.model().len();
-                self.models.push(state.model_rc().clone());
-                self.model_index.entry(mh).or_default().push(self.models.len() - 1);
-                self.models.len() - 1
-            }
+            None => self.push_model(mh, state.model_rc().clone()),
         };
         let shared = State::new(self.models[m].clone(), state.designated().to_vec()).unwrap_or(state);
+        self.push_state(h, m, shared)
+    }
+
+    /// The interned state with canonical hash `h` and this structure, if any.
+    fn find_state(&self, h: u64, designated: &[usize], kbs: &[KbId], order: &Plausibility) -> Option<StateId> {
+        let mut at = self.state_index.get(&h).copied();
+        while let Some(id) = at {
+            let s = &self.states[id.index()];
+            if s.designated() == designated && s.model().kbs() == kbs && s.model().order() == order {
+                return Some(id);
+            }
+            at = self.state_next[id.index()];
+        }
+        None
+    }
+
+    /// The interned model with hash `mh` and these KBs and order, if any.
+    fn find_model(&self, mh: u64, kbs: &[KbId], order: &Plausibility) -> Option<usize> {
+        let mut at = self.model_index.get(&mh).copied();
+        while let Some(m) = at {
+            let known = &self.models[m];
+            if known.kbs() == kbs && known.order() == order {
+                return Some(m);
+            }
+            at = self.model_next[m];
+        }
+        None
+    }
+
+    /// Intern a model that is not interned yet (hash `mh`); its index.
+    fn push_model(&mut self, mh: u64, model: Rc<PlausibilityModel>) -> usize {
+        // A world: its KB and name handles, and a class and a rank per agent.
+        let per_world = 24 + 8 * model.agents();
+        self.stored += 128 + per_world * model.len();
+        let m = self.models.len();
+        self.models.push(model);
+        self.model_next.push(self.model_index.insert(mh, m));
+        m
+    }
+
+    /// Intern a state that is not interned yet (canonical hash `h`, on model `m`).
+    fn push_state(&mut self, h: u64, m: usize, state: State) -> StateId {
         let id = StateId(self.states.len() as u32);
-        self.stored += 64 + 8 * shared.designated().len();
-        self.states.push(shared);
+        self.stored += 64 + 8 * state.designated().len();
+        self.states.push(state);
         self.model_of.push(m);
-        self.state_index.entry(h).or_default().push(id);
+        self.state_next.push(self.state_index.insert(h, id));
         id
     }
 
@@ -326,12 +401,37 @@ impl Workspace {
         if let Some(&r) = self.repoints.get(&key) {
             return r;
         }
-        let r = match self.states[id.0 as usize].pointed_at(key.1.clone()) {
-            Ok(s) => self.intern_canonical(s),
-            Err(_) => id,
-        };
+        let r = self.repoint_new(id, &key.1);
         self.stored += 48 + 8 * key.1.len();
         self.repoints.insert(key, r);
+        r
+    }
+
+    /// [`Workspace::repoint`] when not remembered: the state with the same
+    /// model pointed at `designated` (sorted and deduplicated in a kept
+    /// buffer), looked up by its parts, so that nothing is allocated unless
+    /// it is new; `id` itself if `designated` is empty or names no world.
+    fn repoint_new(&mut self, id: StateId, designated: &[usize]) -> StateId {
+        let m = self.model_of[id.0 as usize];
+        let mut d = std::mem::take(&mut self.designated_scratch);
+        d.clear();
+        d.extend_from_slice(designated);
+        d.sort_unstable();
+        d.dedup();
+        let model = &self.models[m];
+        let r = if d.is_empty() || d.iter().any(|&w| w >= model.len()) {
+            id
+        } else {
+            let h = canonical_hash_of(&d, model.kbs(), model.order());
+            match self.find_state(h, &d, model.kbs(), model.order()) {
+                Some(r) => r,
+                None => {
+                    let state = State::new(model.clone(), d.clone()).expect("designated worlds of the model");
+                    self.push_state(h, m, state)
+                }
+            }
+        };
+        self.designated_scratch = d;
         r
     }
 
@@ -682,6 +782,12 @@ impl Workspace {
         Ok((m, pres))
     }
 
+    /// Compute the updates not cached yet on `path` from now on (both paths
+    /// give the same states and transitions; the default is [`ApplyPath::InPlace`]).
+    pub fn set_apply_path(&mut self, path: ApplyPath) {
+        self.apply_path = path;
+    }
+
     /// `s ⊗ act` by `actor` (cached), with the implicit-belief-revision test.
     pub fn apply(&mut self, id: StateId, actor: AgentId, act: &Act) -> std::result::Result<Transition, String> {
         uncut(self.apply_polled(id, actor, act, false, &mut Poll::never()))
@@ -719,7 +825,7 @@ impl Workspace {
         let t = match self.compute(id, actor, a, poll) {
             Ok(None) => return None,
             Ok(Some(t)) => Ok(t),
-            Err(e) => Err(e.to_string()),
+            Err(e) => Err(error_text(e)),
         };
         self.stats.updates += 1;
         self.stored += 48;
@@ -753,22 +859,124 @@ impl Workspace {
     fn compute(&mut self, id: StateId, actor: AgentId, a: u32, poll: &mut Poll<'_>) -> Result<Option<Transition>> {
         let (model, pres) = self.action_model_by_index(actor, a)?;
         if model.order().agents() != self.states[id.0 as usize].model().agents() {
-            // Let the product report the mismatch.
-            let before = &self.states[id.0 as usize];
-            before.product_traced(&self.language, &mut self.reasoner, &model)?;
+            self.agents_differ(id, &model)?;
         }
-        let mut sets: Vec<WorldSet> = Vec::with_capacity(pres.len());
+        let mut sets = std::mem::take(&mut self.pre_sets);
+        sets.clear();
         for &p in pres.iter() {
-            let Some(set) = self.extension_within(id, p, poll) else { return Ok(None) };
+            let Some(set) = self.extension_within(id, p, poll) else {
+                self.pre_sets = sets;
+                return Ok(None);
+            };
             sets.push(set.clone());
         }
+        let out = match self.apply_path {
+            ApplyPath::InPlace => {
+                // Boxed, so that taking the buffers out moves one pointer.
+                let mut buffers = self.apply_buffers.take().unwrap_or_default();
+                let out = self.compute_in_place(id, actor, &model, &sets, &mut buffers, poll);
+                self.apply_buffers = Some(buffers);
+                out
+            }
+            ApplyPath::Built => self.compute_built(id, actor, &model, &sets, poll),
+        };
+        self.pre_sets = sets;
+        out
+    }
+
+    /// The product's report that the action and the state's model have
+    /// different numbers of agents (out of line: it never happens in a search).
+    #[cold]
+    #[inline(never)]
+    fn agents_differ(&mut self, id: StateId, model: &ActionModel) -> Result<()> {
         let before = &self.states[id.0 as usize];
-        let Some((product, pairs)) = before.product_within(&mut self.reasoner, &model, &sets, poll)? else {
+        before.product_traced(&self.language, &mut self.reasoner, model).map(|_| ())
+    }
+
+    /// [`Workspace::compute`] on [`ApplyPath::Built`], the preconditions'
+    /// extensions being `sets` (out of line, so that the default path's code
+    /// stays together).
+    #[inline(never)]
+    fn compute_built(
+        &mut self,
+        id: StateId,
+        actor: AgentId,
+        model: &ActionModel,
+        sets: &[WorldSet],
+        poll: &mut Poll<'_>,
+    ) -> Result<Option<Transition>> {
+        let before = &self.states[id.0 as usize];
+        let Some((product, pairs)) = before.product_within(&mut self.reasoner, model, sets, poll)? else {
             return Ok(None);
         };
-        let Some(implicit_revision) = revises(before, &product, &pairs, actor, poll) else { return Ok(None) };
+        let (old, new) = (before.model().order(), product.model().order());
+        let Some(implicit_revision) = revises(old, new, product.designated(), &pairs, actor, poll) else {
+            return Ok(None);
+        };
         let Some(state) = self.intern_within(&product, poll) else { return Ok(None) };
         Ok(Some(Transition { state, implicit_revision }))
+    }
+
+    /// [`Workspace::compute`] on [`ApplyPath::InPlace`], the preconditions'
+    /// extensions being `sets`: the same work in the same order, asking
+    /// `poll` at the same points, but into `buffers`, so that an update
+    /// whose contracted state is interned already allocates nothing.
+    fn compute_in_place(
+        &mut self,
+        id: StateId,
+        actor: AgentId,
+        model: &ActionModel,
+        sets: &[WorldSet],
+        buffers: &mut ApplyBuffers,
+        poll: &mut Poll<'_>,
+    ) -> Result<Option<Transition>> {
+        let ApplyBuffers { product, canonical, name } = buffers;
+        let before = &self.states[id.0 as usize];
+        if !before.product_parts(&mut self.reasoner, model, sets, poll, product)? {
+            return Ok(None);
+        }
+        let old = before.model().order();
+        let Some(implicit_revision) = revises(old, &product.order, &product.designated, &product.pairs, actor, poll)
+        else {
+            return Ok(None);
+        };
+        if !contract_parts(&product.kbs, &product.order, &product.designated, canonical, poll) {
+            return Ok(None);
+        }
+        let Canonical { kbs, order, designated, .. } = &*canonical;
+        let h = canonical_hash_of(designated, kbs, order);
+        if let Some(state) = self.find_state(h, designated, kbs, order) {
+            return Ok(Some(Transition { state, implicit_revision }));
+        }
+        let mh = model_hash_of(kbs, order);
+        let m = match self.find_model(mh, kbs, order) {
+            Some(m) => m,
+            None => self.push_new_model(id, model, mh, product, canonical, name),
+        };
+        let state =
+            State::new(self.models[m].clone(), designated.clone()).expect("contraction keeps designated worlds");
+        Ok(Some(Transition { state: self.push_state(h, m, state), implicit_revision }))
+    }
+
+    /// Intern the model of a new contracted update of state `id` by
+    /// `model` (hash `mh`): only now are its worlds' names made, each from
+    /// the product world it takes its name from (in `name` first).
+    #[inline(never)]
+    fn push_new_model(
+        &mut self,
+        id: StateId,
+        model: &ActionModel,
+        mh: u64,
+        product: &ProductParts,
+        canonical: &Canonical,
+        name: &mut String,
+    ) -> usize {
+        let before = self.states[id.0 as usize].model();
+        let names =
+            canonical.first.iter().map(|&p| product_world_name(before, model, product.pairs[p], name)).collect();
+        let built = PlausibilityModel::with_shared_names(canonical.kbs.clone(), names, canonical.order.clone())
+            .expect("contraction keeps a valid model");
+        self.push_model(mh, Rc::new(built))
     }
 
     /// An estimate of the bytes the run keeps: the interned states and their
@@ -799,8 +1007,10 @@ impl Workspace {
         let kept: Vec<State> = ids.iter().map(|&id| self.state(id).clone()).collect();
         self.states.clear();
         self.state_index.clear();
+        self.state_next.clear();
         self.models.clear();
         self.model_index.clear();
+        self.model_next.clear();
         self.model_of.clear();
         self.transitions.clear();
         self.extensions = ExtensionMemo::default();
@@ -833,20 +1043,29 @@ impl Workspace {
     }
 }
 
-/// At a designated world of `before`, does some agent other than `actor`
-/// find most plausible, after the update, a world that comes from a world it
-/// did not find most plausible before? Ranks are dense from 0 in every class,
+/// An update's error as the transition cache keeps it (out of line).
+#[cold]
+#[inline(never)]
+fn error_text(e: crate::error::Error) -> String {
+    e.to_string()
+}
+
+/// At a designated world (`designated`) of an update whose order is `new`,
+/// its worlds coming from the worlds `pairs` of a model whose order is
+/// `old`, does some agent other than `actor` find most plausible, after the
+/// update, a world that comes from a world it did not find most plausible
+/// before? Ranks are dense from 0 in every class,
 /// so the most plausible worlds of a class are those of rank 0. `None` if
 /// `poll` (asked once per designated world and agent) said stop.
 fn revises(
-    before: &State,
-    after: &State,
+    old: &Plausibility,
+    new: &Plausibility,
+    designated: &[usize],
     pairs: &[(usize, usize)],
     actor: AgentId,
     poll: &mut Poll<'_>,
 ) -> Option<bool> {
-    let (old, new) = (before.model().order(), after.model().order());
-    for &p in after.designated() {
+    for &p in designated {
         let w = pairs[p].0;
         for a in 0..old.agents() {
             if a == actor.index() {
@@ -868,4 +1087,144 @@ fn revises(
         }
     }
     Some(false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases::{load_case_file, Case, CaseIndex, RandomTask};
+    use crate::search::ActionTypes;
+    use std::path::Path;
+
+    fn registered(id: &str) -> Case {
+        let index_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/index.json");
+        let index = CaseIndex::read(&index_path).unwrap();
+        let entry = index.find(id).unwrap_or_else(|| panic!("{id} is not registered"));
+        load_case_file(&CaseIndex::path_of(&index_path, entry)).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
+    }
+
+    fn random(id: &str) -> Case {
+        RandomTask::from_id(id).and_then(|t| t.load()).unwrap_or_else(|e| panic!("{id}: {}", e.report()))
+    }
+
+    /// The case's workspace on `path` and its search root.
+    fn root(case: Case, path: ApplyPath) -> (Workspace, StateId) {
+        let (ego, initial) = (case.ego, case.initial.clone());
+        let mut ws = Workspace::new(case.language, case.reasoner, case.library).unwrap();
+        ws.set_apply_path(path);
+        let own = ws.intern(&initial.local(ego));
+        let believed = ws.state(own).believed_by(ego);
+        let root = ws.intern(&believed);
+        (ws, root)
+    }
+
+    fn assert_same_state(what: &str, a: &State, b: &State) {
+        assert!(a.same_as(b), "{what}: the paths built different states");
+        assert_eq!(a.model().names(), b.model().names(), "{what}: the paths named the worlds differently");
+    }
+
+    /// Walks up to `limit` states breadth-first from the case's search root
+    /// with every candidate of every agent (executions also seen by all) on
+    /// both paths, side by side, and compares every transition, state and
+    /// world name, and the counters; every `stop_every`-th update is first
+    /// tried with a stop after a few polls, which both paths must obey alike.
+    /// Returns the updates computed and the worlds named `w.σ` seen.
+    fn paths_agree(what: &str, load: impl Fn() -> Case, limit: usize) -> (u64, usize) {
+        let (mut new, root_new) = root(load(), ApplyPath::InPlace);
+        let (mut old, root_old) = root(load(), ApplyPath::Built);
+        assert_eq!(root_new, root_old);
+        let agents: Vec<AgentId> = new.language.agent_ids().collect();
+        let mut queue = vec![root_new];
+        let mut seen = std::collections::HashSet::from([root_new]);
+        let (mut k, mut tries, mut dotted) = (0, 0usize, 0);
+        while k < queue.len() && k < limit {
+            let s = queue[k];
+            k += 1;
+            for &a in &agents {
+                let others: Vec<AgentId> = agents.iter().copied().filter(|&b| b != a).collect();
+                let acts = new.candidates(s, a, ActionTypes::ALL, &others);
+                assert_eq!(acts, old.candidates(s, a, ActionTypes::ALL, &others), "{what}: candidates differ");
+                for act in acts.iter() {
+                    for public in [false, true] {
+                        tries += 1;
+                        if tries % 7 == 0 {
+                            // A stop after a few polls: both stop, or both finish alike.
+                            let fire = tries % 5;
+                            let (mut m, mut n) = (0, 0);
+                            let x = new.apply_polled(
+                                s,
+                                a,
+                                act,
+                                public,
+                                &mut Poll::new(&mut || {
+                                    m += 1;
+                                    m > fire
+                                }),
+                            );
+                            let y = old.apply_polled(
+                                s,
+                                a,
+                                act,
+                                public,
+                                &mut Poll::new(&mut || {
+                                    n += 1;
+                                    n > fire
+                                }),
+                            );
+                            assert_eq!(x, y, "{what}: a stopped update differs");
+                            assert_eq!(m, n, "{what}: the paths polled differently");
+                        }
+                        let x = new.apply_polled(s, a, act, public, &mut Poll::never()).unwrap();
+                        let y = old.apply_polled(s, a, act, public, &mut Poll::never()).unwrap();
+                        assert_eq!(x, y, "{what}: state {s:?}, agent {a:?}, {act:?}: the transitions differ");
+                        if let Ok(t) = x {
+                            assert_same_state(what, new.state(t.state), old.state(t.state));
+                            if seen.insert(t.state) {
+                                queue.push(t.state);
+                                dotted += new.state(t.state).model().names().iter().filter(|n| n.contains('.')).count();
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Repointing, looked up by parts, finds what interning the repointed state finds.
+        for &s in queue.iter().take(limit) {
+            let n = new.state(s).model().len();
+            for pick in 0..(1usize << n.min(4)) {
+                let d: Vec<usize> = (0..n.min(4)).filter(|&w| pick >> w & 1 == 1).rev().chain([pick % 7]).collect();
+                let r = new.repoint(s, d.clone());
+                let reference = match new.state(s).pointed_at(d.clone()) {
+                    Ok(p) => new.intern(&p),
+                    Err(_) => s,
+                };
+                assert_eq!(r, reference, "{what}: repointing {s:?} at {d:?}");
+                assert_eq!(old.repoint(s, d.clone()), r, "{what}: repointing {s:?} at {d:?} on the other path");
+            }
+        }
+        assert_eq!(new.stats(), old.stats(), "{what}: the counters differ");
+        assert_eq!(new.stored(), old.stored(), "{what}: the stored estimates differ");
+        for i in 0..new.states.len() {
+            assert_same_state(what, &new.states[i], &old.states[i]);
+            assert_eq!(new.model_of[i], old.model_of[i]);
+        }
+        (new.stats().updates, dotted)
+    }
+
+    #[test]
+    fn both_apply_paths_build_the_same_states_and_names() {
+        let mut dotted = 0;
+        for id in ["breakfast/case1", "breakfast/unseen_mug", "sar/three_rooms", "word_puzzle/hat_or_cap"] {
+            let (updates, d) = paths_agree(id, || registered(id), 40);
+            assert!(updates > 20, "{id}: only {updates} updates");
+            dotted += d;
+        }
+        for id in ["random/v8-d3-o14-c8-diff1-s1", "random/v8-d2-o14-c8-diff2-s0"] {
+            let (updates, d) = paths_agree(id, || random(id), 60);
+            assert!(updates > 20, "{id}: only {updates} updates");
+            dotted += d;
+        }
+        // Some updates must have had several events, so names were built from pairs.
+        assert!(dotted > 0, "no world was named after a product pair");
+    }
 }

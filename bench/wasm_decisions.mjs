@@ -155,9 +155,11 @@ function wasmFirstStep(e, c, team, iterations, seed) {
   const r = e.open_run(c.text, c.file, c.id, { team, iterations, seed: String(seed), max_steps: 1 }, undefined, undefined);
   if (!r.ok) throw new Error(`${c.label}: ${JSON.stringify(r.error)}`);
   const a = e.run_advance(r.handle, false, undefined);
+  // The record is read from the open run (the reply carries the run's data, not its record).
+  const record = a.ok ? e.run_record_json(r.handle) : "";
   e.close_run(r.handle);
   if (!a.ok) throw new Error(`${c.label}: ${JSON.stringify(a.error)}`);
-  return JSON.parse(a.record_json).decisions;
+  return JSON.parse(record).decisions;
 }
 
 /** A native command's JSON output (`epike run` exits 1 when the run does not succeed, e.g. at --max-steps). */

@@ -45,6 +45,60 @@ fn rank_slices_into<'a>(
     }
 }
 
+/// [`rank_slices_into`] for `count` rows of `width` values each, row `i`
+/// being `rows[i * width..(i + 1) * width]`, every value below `bound`: a
+/// least-significant-column-first radix sort of counting sorts (stable, so
+/// the rows end in lexicographic order), then ids by comparing neighbours.
+/// `order`, `spare` and `counts` are scratch space. The same ids as
+/// `rank_slices_into` (a unit test compares the contractions of both).
+#[allow(clippy::too_many_arguments)]
+fn rank_rows_counting(
+    count: usize,
+    width: usize,
+    rows: &[u32],
+    bound: usize,
+    order: &mut Vec<u32>,
+    spare: &mut Vec<u32>,
+    counts: &mut Vec<u32>,
+    ids: &mut Vec<u32>,
+) -> usize {
+    order.clear();
+    order.extend(0..count as u32);
+    spare.clear();
+    spare.resize(count, 0);
+    for j in (0..width).rev() {
+        counts.clear();
+        counts.resize(bound + 1, 0);
+        for &i in order.iter() {
+            counts[rows[i as usize * width + j] as usize + 1] += 1;
+        }
+        for v in 1..=bound {
+            counts[v] += counts[v - 1];
+        }
+        for &i in order.iter() {
+            let at = &mut counts[rows[i as usize * width + j] as usize];
+            spare[*at as usize] = i;
+            *at += 1;
+        }
+        std::mem::swap(order, spare);
+    }
+    let row = |i: u32| &rows[i as usize * width..(i as usize + 1) * width];
+    ids.clear();
+    ids.resize(count, 0);
+    let mut next = 0u32;
+    for i in 0..order.len() {
+        if i > 0 && row(order[i - 1]) != row(order[i]) {
+            next += 1;
+        }
+        ids[order[i] as usize] = next;
+    }
+    if count == 0 {
+        0
+    } else {
+        next as usize + 1
+    }
+}
+
 /// The class signatures of one agent under a colouring: for each class, the
 /// (colour, dense least rank) pairs of the colours in it, by colour, kept
 /// flat as `c0, r0, c1, r1, …` (comparing the flat slices compares the pair
@@ -106,6 +160,90 @@ impl ClassSignatures {
         start.push(flat.len());
     }
 
+    /// [`ClassSignatures::fill`] without sorting: `by_colour` lists the
+    /// worlds by colour (stably), and a counting sort by class (classes are
+    /// dense from 0) keeps that order within each class, so each class's
+    /// worlds come by colour and a colour's least rank is the least of its
+    /// run. A class's least ranks are made dense through a bit set when
+    /// they are all below 64 (the position of a rank among them is the
+    /// number of set bits below it), by sorting otherwise. The same
+    /// signatures as `fill` (a unit test compares the two paths).
+    fn fill_counting(
+        &mut self,
+        order: &Plausibility,
+        a: usize,
+        colour: &[u32],
+        by_colour: &[u32],
+        counts: &mut Vec<u32>,
+        placed: &mut Vec<u32>,
+        ranks: &mut Vec<u32>,
+    ) {
+        let (class_of, rank_of) = (order.classes_of(a), order.ranks_of(a));
+        let n = class_of.len();
+        let classes = order.class_count(a);
+        // counts[k]..counts[k + 1]: where class k's worlds go in `placed`.
+        counts.clear();
+        counts.resize(classes + 1, 0);
+        for &k in class_of {
+            counts[k as usize + 1] += 1;
+        }
+        for k in 1..=classes {
+            counts[k] += counts[k - 1];
+        }
+        placed.clear();
+        placed.resize(n, 0);
+        // Fill from the back of each class so that `counts` ends as the starts.
+        for &w in by_colour.iter().rev() {
+            let k = class_of[w as usize] as usize + 1;
+            counts[k] -= 1;
+            placed[counts[k] as usize] = w;
+        }
+        // Now counts[k + 1] is class k's start; class k ends where k + 1 starts.
+        let ClassSignatures { flat, start } = self;
+        flat.clear();
+        flat.reserve(2 * n);
+        start.clear();
+        start.reserve(classes + 1);
+        for k in 0..classes {
+            start.push(flat.len());
+            let from = flat.len();
+            let (lo, hi) = (counts[k + 1] as usize, if k + 2 <= classes { counts[k + 2] as usize } else { n });
+            for &w in &placed[lo..hi] {
+                let (c, r) = (colour[w as usize], rank_of[w as usize]);
+                if flat.len() == from || flat[flat.len() - 2] != c {
+                    flat.push(c);
+                    flat.push(r);
+                } else {
+                    let last = flat.len() - 1;
+                    flat[last] = flat[last].min(r);
+                }
+            }
+            let mut mask = 0u64;
+            let mut small = true;
+            for &r in flat[from..].iter().skip(1).step_by(2) {
+                if r < 64 {
+                    mask |= 1 << r;
+                } else {
+                    small = false;
+                }
+            }
+            if small {
+                for r in flat[from..].iter_mut().skip(1).step_by(2) {
+                    *r = (mask & ((1u64 << *r) - 1)).count_ones();
+                }
+            } else {
+                ranks.clear();
+                ranks.extend(flat[from..].iter().skip(1).step_by(2).copied());
+                ranks.sort_unstable();
+                ranks.dedup();
+                for r in flat[from..].iter_mut().skip(1).step_by(2) {
+                    *r = ranks.partition_point(|&x| x < *r) as u32;
+                }
+            }
+        }
+        start.push(flat.len());
+    }
+
     /// The signature of class `k`.
     fn of(&self, k: u32) -> &[u32] {
         &self.flat[self.start[k as usize]..self.start[k as usize + 1]]
@@ -141,6 +279,15 @@ struct Buffers {
     reps: Vec<u32>,
     label: Vec<u32>,
     sigs: ClassSignatures,
+    /// Per agent, the signatures of the last round ([`Refine::Counting`]).
+    agent_sigs: Vec<ClassSignatures>,
+    /// Per agent, the ids of those signatures by sorted order.
+    agent_ids: Vec<Vec<u32>>,
+    /// The worlds by colour, and scratch for the counting sorts.
+    by_colour: Vec<u32>,
+    counts: Vec<u32>,
+    placed: Vec<u32>,
+    spare: Vec<u32>,
 }
 
 impl Default for Buffers {
@@ -156,6 +303,12 @@ impl Default for Buffers {
             reps: Vec::new(),
             label: Vec::new(),
             sigs: ClassSignatures::empty(),
+            agent_sigs: Vec::new(),
+            agent_ids: Vec::new(),
+            by_colour: Vec::new(),
+            counts: Vec::new(),
+            placed: Vec::new(),
+            spare: Vec::new(),
         }
     }
 }
@@ -186,8 +339,16 @@ impl State {
     fn contract_with(&self, buffers: &mut Buffers, poll: &mut Poll<'_>) -> Option<State> {
         let model = self.model();
         let mut out = Canonical::default();
-        if !contract_parts_with(model.kbs(), model.order(), self.designated(), buffers, &mut out, poll, Shortcut::None)
-        {
+        if !contract_parts_with(
+            model.kbs(),
+            model.order(),
+            self.designated(),
+            buffers,
+            &mut out,
+            poll,
+            Shortcut::None,
+            Refine::Counting,
+        ) {
             return None;
         }
         let names: Vec<Rc<str>> = out.first.iter().map(|&w| model.names()[w].clone()).collect();
@@ -304,7 +465,8 @@ pub(crate) fn contract_parts(
     poll: &mut Poll<'_>,
 ) -> bool {
     let mut buffers = BUFFERS.with(|b| b.take());
-    let done = contract_parts_with(kbs, order, designated, &mut buffers, out, poll, Shortcut::Discrete);
+    let done =
+        contract_parts_with(kbs, order, designated, &mut buffers, out, poll, Shortcut::Discrete, Refine::Counting);
     BUFFERS.with(|b| b.replace(buffers));
     done
 }
@@ -319,7 +481,21 @@ enum Shortcut {
     None,
 }
 
+/// How a contraction builds its class signatures and numbers its colours
+/// (the same partition and numbering either way).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Refine {
+    /// Counting sorts over the dense class and colour numbers, each agent's
+    /// signatures of the last round kept for the final step (at the
+    /// fixpoint the colouring does not change).
+    Counting,
+    /// Sorting triples and rows, the signatures built again for the final
+    /// step (the first release's path).
+    Sorting,
+}
+
 /// [`contract_parts`] on the given work buffers.
+#[allow(clippy::too_many_arguments)]
 fn contract_parts_with(
     kbs: &[KbId],
     order: &Plausibility,
@@ -328,9 +504,33 @@ fn contract_parts_with(
     out: &mut Canonical,
     poll: &mut Poll<'_>,
     shortcut: Shortcut,
+    refine: Refine,
 ) -> bool {
     let (n, agents) = (kbs.len(), order.agents());
-    let Buffers { scratch, ranks, sorter, ids, colour, world_sigs, keys, reps, label, sigs } = buffers;
+    let Buffers {
+        scratch,
+        ranks,
+        sorter,
+        ids,
+        colour,
+        world_sigs,
+        keys,
+        reps,
+        label,
+        sigs,
+        agent_sigs,
+        agent_ids,
+        by_colour,
+        counts,
+        placed,
+        spare,
+    } = buffers;
+    if refine == Refine::Counting {
+        while agent_sigs.len() < agents {
+            agent_sigs.push(ClassSignatures::empty());
+            agent_ids.push(Vec::new());
+        }
+    }
     // The first colouring: the KBs, numbered by sorted order.
     keys.clear();
     keys.extend(kbs.iter().map(|k| k.index() as u32));
@@ -357,15 +557,44 @@ fn contract_parts_with(
         for w in 0..n {
             world_sigs[w * width] = colour[w];
         }
-        for a in 0..agents {
-            sigs.fill(order, a, colour, scratch, ranks);
-            let classes = sigs.start.len() - 1;
-            rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
-            for w in 0..n {
-                world_sigs[w * width + 1 + a] = ids[order.class(a, w) as usize];
+        let next_count = if refine == Refine::Counting {
+            // The worlds by colour (a counting sort; colours are dense below `count`).
+            counts.clear();
+            counts.resize(count + 1, 0);
+            for &c in colour.iter() {
+                counts[c as usize + 1] += 1;
             }
-        }
-        let next_count = rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], sorter, ids);
+            for c in 1..=count {
+                counts[c] += counts[c - 1];
+            }
+            by_colour.clear();
+            by_colour.resize(n, 0);
+            for (w, &c) in colour.iter().enumerate() {
+                let at = &mut counts[c as usize];
+                by_colour[*at as usize] = w as u32;
+                *at += 1;
+            }
+            for a in 0..agents {
+                let (sigs, ids) = (&mut agent_sigs[a], &mut agent_ids[a]);
+                sigs.fill_counting(order, a, colour, by_colour, counts, placed, ranks);
+                let classes = sigs.start.len() - 1;
+                rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
+                for (w, &k) in order.classes_of(a).iter().enumerate() {
+                    world_sigs[w * width + 1 + a] = ids[k as usize];
+                }
+            }
+            rank_rows_counting(n, width, world_sigs, n.max(1), by_colour, spare, counts, ids)
+        } else {
+            for a in 0..agents {
+                sigs.fill(order, a, colour, scratch, ranks);
+                let classes = sigs.start.len() - 1;
+                rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
+                for w in 0..n {
+                    world_sigs[w * width + 1 + a] = ids[order.class(a, w) as usize];
+                }
+            }
+            rank_slices_into(n, |w| &world_sigs[w * width..(w + 1) * width], sorter, ids)
+        };
         std::mem::swap(colour, ids);
         if next_count == count {
             break;
@@ -390,7 +619,17 @@ fn contract_parts_with(
         for (a, (class, rank)) in
             class.chunks_exact_mut(count.max(1)).zip(rank.chunks_exact_mut(count.max(1))).enumerate()
         {
-            sigs.fill(order, a, colour, scratch, ranks);
+            // At the fixpoint the last round's colouring is the final one
+            // (the same partition, numbered by the old colour first), so
+            // its signatures and ids are those of the final colouring.
+            let (sigs, ids) = if refine == Refine::Counting {
+                (&agent_sigs[a], &agent_ids[a])
+            } else {
+                sigs.fill(order, a, colour, scratch, ranks);
+                let classes = sigs.start.len() - 1;
+                rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
+                (&*sigs, &*ids)
+            };
             reps.clear();
             reps.extend(first.iter().map(|&w| order.class(a, w)));
             // The new world's class is the id of its representative's class
@@ -401,7 +640,6 @@ fn contract_parts_with(
             // its signature and its ranks are dense from 0: the order is
             // normalised as it is built.
             let classes = sigs.start.len() - 1;
-            rank_slices_into(classes, |k| sigs.of(k as u32), sorter, ids);
             label.clear();
             label.resize(classes, u32::MAX);
             let mut next = 0;
@@ -468,12 +706,78 @@ mod tests {
                 &mut buffers,
                 &mut a,
                 &mut poll,
-                Shortcut::Discrete
+                Shortcut::Discrete,
+                Refine::Sorting
             ));
-            assert!(contract_parts_with(&kbs, &order, &designated, &mut buffers, &mut b, &mut poll, Shortcut::None));
+            assert!(contract_parts_with(
+                &kbs,
+                &order,
+                &designated,
+                &mut buffers,
+                &mut b,
+                &mut poll,
+                Shortcut::None,
+                Refine::Sorting
+            ));
             assert_eq!((&a.kbs, &a.order, &a.designated, &a.first), (&b.kbs, &b.order, &b.designated, &b.first));
             shortcuts += usize::from(distinct);
         }
         assert!(shortcuts > 1000);
+    }
+
+    /// On random states of 1 to 64 worlds (and some of up to 80, whose
+    /// least ranks may reach 64), with few or many KBs and classes, the
+    /// counting path gives exactly the sorting path's canonical parts, and
+    /// asks the poll alike (a stop after k asks stops both).
+    #[test]
+    fn counting_refinement_gives_the_sorting_contraction() {
+        let mut rng = StdRng::seed_from_u64(13);
+        let (mut buffers, mut a, mut b) = (Buffers::default(), Canonical::default(), Canonical::default());
+        let mut merged = 0;
+        for round in 0..4_000 {
+            let n = if round % 20 == 0 { rng.random_range(65..=80usize) } else { rng.random_range(1..=64usize) };
+            let agents = rng.random_range(1..=4usize);
+            let kinds = rng.random_range(1..=n as u32);
+            let kbs: Vec<KbId> = (0..n).map(|_| KbId::new(rng.random_range(0..kinds))).collect();
+            let classes = rng.random_range(1..=n as u32);
+            let levels = rng.random_range(1..=n as u32);
+            let class = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..classes)).collect()).collect();
+            let rank = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..levels)).collect()).collect();
+            let order = Plausibility::new(agents, n, class, rank).unwrap();
+            let mut designated: Vec<usize> = (0..n).filter(|_| rng.random_bool(0.3)).collect();
+            if designated.is_empty() {
+                designated.push(rng.random_range(0..n));
+            }
+            for shortcut in [Shortcut::Discrete, Shortcut::None] {
+                let mut poll = Poll::never();
+                let run = |refine, buffers: &mut Buffers, out: &mut Canonical, poll: &mut Poll<'_>| {
+                    contract_parts_with(&kbs, &order, &designated, buffers, out, poll, shortcut, refine)
+                };
+                assert!(run(Refine::Counting, &mut buffers, &mut a, &mut poll));
+                assert!(run(Refine::Sorting, &mut buffers, &mut b, &mut poll));
+                assert_eq!(
+                    (&a.kbs, &a.order, &a.designated, &a.first),
+                    (&b.kbs, &b.order, &b.designated, &b.first),
+                    "{n} worlds, {agents} agents"
+                );
+                merged += usize::from(a.kbs.len() < n);
+                // A stop after k asks stops both paths.
+                let k = rng.random_range(0..4usize);
+                let asks = |refine, buffers: &mut Buffers, out: &mut Canonical| {
+                    let mut left = k;
+                    let mut stop = move || {
+                        if left == 0 {
+                            return true;
+                        }
+                        left -= 1;
+                        false
+                    };
+                    let mut poll = Poll::new(&mut stop);
+                    run(refine, buffers, out, &mut poll)
+                };
+                assert_eq!(asks(Refine::Counting, &mut buffers, &mut a), asks(Refine::Sorting, &mut buffers, &mut b));
+            }
+        }
+        assert!(merged > 1000);
     }
 }

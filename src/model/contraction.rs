@@ -45,58 +45,50 @@ fn rank_slices_into<'a>(
     }
 }
 
-/// [`rank_slices_into`] for `count` rows of `width` values each, row `i`
-/// being `rows[i * width..(i + 1) * width]`, every value below `bound`: a
-/// least-significant-column-first radix sort of counting sorts (stable, so
-/// the rows end in lexicographic order), then ids by comparing neighbours.
-/// `order`, `spare` and `counts` are scratch space. The same ids as
-/// `rank_slices_into` (a unit test compares the contractions of both).
-#[allow(clippy::too_many_arguments)]
-fn rank_rows_counting(
-    count: usize,
+/// [`rank_slices_into`] for the rows of a refinement round: row `w` is
+/// `rows[w * width..(w + 1) * width]`, its first value world `w`'s colour,
+/// and `by_colour` lists the worlds by colour. Rows sort by colour first,
+/// so only the worlds of one colour need sorting among themselves (by the
+/// rest of their rows), and a colour of one world needs none: ids are
+/// given colour by colour, increasing where neighbours differ. `group` is
+/// scratch space. The same ids as `rank_slices_into` (a unit test compares
+/// the contractions of both).
+fn rank_rows_by_colour(
     width: usize,
     rows: &[u32],
-    bound: usize,
-    order: &mut Vec<u32>,
-    spare: &mut Vec<u32>,
-    counts: &mut Vec<u32>,
+    by_colour: &[u32],
+    group: &mut Vec<u32>,
     ids: &mut Vec<u32>,
 ) -> usize {
-    order.clear();
-    order.extend(0..count as u32);
-    spare.clear();
-    spare.resize(count, 0);
-    for j in (0..width).rev() {
-        counts.clear();
-        counts.resize(bound + 1, 0);
-        for &i in order.iter() {
-            counts[rows[i as usize * width + j] as usize + 1] += 1;
-        }
-        for v in 1..=bound {
-            counts[v] += counts[v - 1];
-        }
-        for &i in order.iter() {
-            let at = &mut counts[rows[i as usize * width + j] as usize];
-            spare[*at as usize] = i;
-            *at += 1;
-        }
-        std::mem::swap(order, spare);
-    }
-    let row = |i: u32| &rows[i as usize * width..(i as usize + 1) * width];
+    let n = by_colour.len();
+    let row = |w: u32| &rows[w as usize * width + 1..(w as usize + 1) * width];
     ids.clear();
-    ids.resize(count, 0);
+    ids.resize(n, 0);
     let mut next = 0u32;
-    for i in 0..order.len() {
-        if i > 0 && row(order[i - 1]) != row(order[i]) {
-            next += 1;
+    let mut i = 0;
+    while i < n {
+        let c = rows[by_colour[i] as usize * width];
+        let mut j = i + 1;
+        while j < n && rows[by_colour[j] as usize * width] == c {
+            j += 1;
         }
-        ids[order[i] as usize] = next;
+        if j == i + 1 {
+            ids[by_colour[i] as usize] = next;
+        } else {
+            group.clear();
+            group.extend_from_slice(&by_colour[i..j]);
+            group.sort_unstable_by(|&x, &y| row(x).cmp(row(y)));
+            for (g, &w) in group.iter().enumerate() {
+                if g > 0 && row(group[g - 1]) != row(w) {
+                    next += 1;
+                }
+                ids[w as usize] = next;
+            }
+        }
+        next += 1;
+        i = j;
     }
-    if count == 0 {
-        0
-    } else {
-        next as usize + 1
-    }
+    next as usize
 }
 
 /// The class signatures of one agent under a colouring: for each class, the
@@ -168,6 +160,7 @@ impl ClassSignatures {
     /// they are all below 64 (the position of a rank among them is the
     /// number of set bits below it), by sorting otherwise. The same
     /// signatures as `fill` (a unit test compares the two paths).
+    #[allow(clippy::too_many_arguments)]
     fn fill_counting(
         &mut self,
         order: &Plausibility,
@@ -283,11 +276,12 @@ struct Buffers {
     agent_sigs: Vec<ClassSignatures>,
     /// Per agent, the ids of those signatures by sorted order.
     agent_ids: Vec<Vec<u32>>,
-    /// The worlds by colour, and scratch for the counting sorts.
+    /// The worlds by colour, and scratch for the counting sorts and for
+    /// sorting the worlds of one colour.
     by_colour: Vec<u32>,
     counts: Vec<u32>,
     placed: Vec<u32>,
-    spare: Vec<u32>,
+    group: Vec<u32>,
 }
 
 impl Default for Buffers {
@@ -308,13 +302,24 @@ impl Default for Buffers {
             by_colour: Vec::new(),
             counts: Vec::new(),
             placed: Vec::new(),
-            spare: Vec::new(),
+            group: Vec::new(),
         }
     }
 }
 
 thread_local! {
-    static BUFFERS: std::cell::Cell<Buffers> = std::cell::Cell::new(Buffers::default());
+    static BUFFERS: std::cell::RefCell<Buffers> = std::cell::RefCell::new(Buffers::default());
+}
+
+/// `f` on the work buffers of the last contraction on this thread, borrowed
+/// in place (moving them in and out of a `Cell` copied the whole set twice
+/// a contraction); on fresh ones when they are in use by a contraction
+/// still running, which cannot happen today.
+fn with_buffers<T>(f: impl FnOnce(&mut Buffers) -> T) -> T {
+    BUFFERS.with(|b| match b.try_borrow_mut() {
+        Ok(mut buffers) => f(&mut buffers),
+        Err(_) => f(&mut Buffers::default()),
+    })
 }
 
 impl State {
@@ -327,12 +332,7 @@ impl State {
     /// round's work counted as the worlds times the agents plus one);
     /// `None` if it said stop.
     pub(crate) fn contracted_within(&self, poll: &mut Poll<'_>) -> Option<State> {
-        // The work buffers of the last contraction on this thread (none when
-        // taken by another one still running, which cannot happen today).
-        let mut buffers = BUFFERS.with(|b| b.take());
-        let out = self.contract_with(&mut buffers, poll);
-        BUFFERS.with(|b| b.replace(buffers));
-        out
+        with_buffers(|buffers| self.contract_with(buffers, poll))
     }
 
     /// [`State::contracted_within`] on the given work buffers.
@@ -464,11 +464,9 @@ pub(crate) fn contract_parts(
     out: &mut Canonical,
     poll: &mut Poll<'_>,
 ) -> bool {
-    let mut buffers = BUFFERS.with(|b| b.take());
-    let done =
-        contract_parts_with(kbs, order, designated, &mut buffers, out, poll, Shortcut::Discrete, Refine::Counting);
-    BUFFERS.with(|b| b.replace(buffers));
-    done
+    with_buffers(|buffers| {
+        contract_parts_with(kbs, order, designated, buffers, out, poll, Shortcut::Discrete, Refine::Counting)
+    })
 }
 
 /// Whether a contraction may take the shortcut of [`contract_discrete`]
@@ -490,7 +488,9 @@ enum Refine {
     /// fixpoint the colouring does not change).
     Counting,
     /// Sorting triples and rows, the signatures built again for the final
-    /// step (the first release's path).
+    /// step (the first release's path; only the unit test that compares
+    /// the two paths takes it).
+    #[cfg_attr(not(test), allow(dead_code))]
     Sorting,
 }
 
@@ -523,7 +523,7 @@ fn contract_parts_with(
         by_colour,
         counts,
         placed,
-        spare,
+        group,
     } = buffers;
     if refine == Refine::Counting {
         while agent_sigs.len() < agents {
@@ -583,7 +583,7 @@ fn contract_parts_with(
                     world_sigs[w * width + 1 + a] = ids[k as usize];
                 }
             }
-            rank_rows_counting(n, width, world_sigs, n.max(1), by_colour, spare, counts, ids)
+            rank_rows_by_colour(width, world_sigs, by_colour, group, ids)
         } else {
             for a in 0..agents {
                 sigs.fill(order, a, colour, scratch, ranks);

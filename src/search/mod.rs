@@ -14,4 +14,6 @@ pub use candidates::ActionTypes;
 pub use config::{ln, Goal, MctsConfig, DEFAULT_ITERATIONS, DEFAULT_MAX_NODES, DEFAULT_MAX_STORED, MAX_ITERATIONS};
 pub use mcts::{Mcts, RootAction, SearchResult, StopReason};
 pub use tree::{tree_dot, ActionEdge, Children, Edge, Node, NodeId, NodeKind, NodeView, Tree, View};
-pub use workspace::{ApplyPath, ExecutablePath, IntentPath, Renumbering, StateId, Transition, Workspace, WorkspaceStats};
+pub use workspace::{
+    ApplyPath, ExecutablePath, IntentPath, Renumbering, StateId, Transition, Workspace, WorkspaceStats,
+};

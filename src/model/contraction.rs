@@ -91,6 +91,19 @@ fn rank_rows_by_colour(
     next as usize
 }
 
+/// Make the ranks of one class's (colour, least rank) pairs `pairs` dense:
+/// each rank becomes its position among the class's distinct ranks (sorted
+/// into `ranks`, a reused buffer).
+fn dense_ranks_by_sorting(pairs: &mut [u32], ranks: &mut Vec<u32>) {
+    ranks.clear();
+    ranks.extend(pairs.iter().skip(1).step_by(2).copied());
+    ranks.sort_unstable();
+    ranks.dedup();
+    for r in pairs.iter_mut().skip(1).step_by(2) {
+        *r = ranks.partition_point(|&x| x < *r) as u32;
+    }
+}
+
 /// The class signatures of one agent under a colouring: for each class, the
 /// (colour, dense least rank) pairs of the colours in it, by colour, kept
 /// flat as `c0, r0, c1, r1, …` (comparing the flat slices compares the pair
@@ -141,13 +154,7 @@ impl ClassSignatures {
                 i += 1;
             }
             // Dense ranks within the class: a rank's position among the class's distinct ranks.
-            ranks.clear();
-            ranks.extend(flat[from..].iter().skip(1).step_by(2).copied());
-            ranks.sort_unstable();
-            ranks.dedup();
-            for r in flat[from..].iter_mut().skip(1).step_by(2) {
-                *r = ranks.partition_point(|&x| x < *r) as u32;
-            }
+            dense_ranks_by_sorting(&mut flat[from..], ranks);
         }
         start.push(flat.len());
     }
@@ -225,13 +232,7 @@ impl ClassSignatures {
                     *r = (mask & ((1u64 << *r) - 1)).count_ones();
                 }
             } else {
-                ranks.clear();
-                ranks.extend(flat[from..].iter().skip(1).step_by(2).copied());
-                ranks.sort_unstable();
-                ranks.dedup();
-                for r in flat[from..].iter_mut().skip(1).step_by(2) {
-                    *r = ranks.partition_point(|&x| x < *r) as u32;
-                }
+                dense_ranks_by_sorting(&mut flat[from..], ranks);
             }
         }
         start.push(flat.len());

@@ -14,6 +14,6 @@ pub use plausibility::Plausibility;
 pub use plausibility_model::{PlausibilityModel, WorldId, MAX_WORLDS};
 pub use state::State;
 pub use truth::{extension_by_id, holds_on_by_id, ExtensionMemo, Partial, Truth, TruthPath};
-pub(crate) use truth::{holds_on_within, holds_on_word_within, uncut, Poll};
+pub(crate) use truth::{uncut, Eval, Poll};
 pub(crate) use world_set::full_word;
 pub use world_set::{Members, WorldSet};

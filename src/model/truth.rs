@@ -545,47 +545,9 @@ pub fn holds_on_by_id(
     uncut(Eval { model, slot, table, language }.holds(TruthPath::Words, reasoner, memo, id, need, &mut Poll::never()))
 }
 
-/// [`holds_on_by_id`] asking `poll` as it goes (one step per world's KB
-/// questions, one per world for each belief evaluated): `None`
-/// when it said stop, having remembered only the (sub)formulas it evaluated
-/// on every world it was asked about.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn holds_on_within(
-    model: &PlausibilityModel,
-    slot: u32,
-    table: &FormulaTable,
-    language: &Language,
-    reasoner: &mut Reasoner,
-    memo: &mut ExtensionMemo,
-    id: FormulaId,
-    need: &WorldSet,
-    poll: &mut Poll<'_>,
-) -> Option<WorldSet> {
-    Eval { model, slot, table, language }.holds(TruthPath::Words, reasoner, memo, id, need, poll)
-}
-
-/// [`holds_on_within`] on a model of at most 64 worlds with the worlds of
-/// `need` as the bits of one word ([`TruthPath::Words`]): the bits of the
-/// worlds of `need` where `id` holds.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub(crate) fn holds_on_word_within(
-    model: &PlausibilityModel,
-    slot: u32,
-    table: &FormulaTable,
-    language: &Language,
-    reasoner: &mut Reasoner,
-    memo: &mut ExtensionMemo,
-    id: FormulaId,
-    need: u64,
-    poll: &mut Poll<'_>,
-) -> Option<u64> {
-    debug_assert!(model.len() <= 64 && (model.len() == 64 || need >> model.len() == 0), "a word over the worlds");
-    Eval { model, slot, table, language }.on::<u64>(reasoner, memo, id, &need, poll)
-}
-
-/// What one evaluation needs besides the reasoner and the memo.
-struct Eval<'a> {
+/// What one evaluation needs besides the reasoner and the memo: the model,
+/// its slot in the memo, the formula table and the language.
+pub(crate) struct Eval<'a> {
     model: &'a PlausibilityModel,
     slot: u32,
     table: &'a FormulaTable,
@@ -595,7 +557,50 @@ struct Eval<'a> {
 /// Classes of an agent whose per-class scratch lives on the stack.
 const STACK_CLASSES: usize = 128;
 
-impl Eval<'_> {
+impl<'a> Eval<'a> {
+    /// An evaluation on `model`, remembered under `slot` in the memo it is given.
+    pub(crate) fn new(
+        model: &'a PlausibilityModel,
+        slot: u32,
+        table: &'a FormulaTable,
+        language: &'a Language,
+    ) -> Self {
+        Eval { model, slot, table, language }
+    }
+
+    /// The worlds of `need` where the interned formula `id` holds, asking
+    /// `poll` as it goes (one step per world's KB questions, one per world
+    /// for each belief evaluated): `None` when it said stop, having
+    /// remembered only the (sub)formulas it evaluated on every world it was
+    /// asked about.
+    pub(crate) fn holds_within(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        id: FormulaId,
+        need: &WorldSet,
+        poll: &mut Poll<'_>,
+    ) -> Option<WorldSet> {
+        self.holds(TruthPath::Words, reasoner, memo, id, need, poll)
+    }
+
+    /// [`Eval::holds_within`] on a model of at most 64 worlds with the
+    /// worlds of `need` as the bits of one word ([`TruthPath::Words`]): the
+    /// bits of the worlds of `need` where `id` holds.
+    #[inline]
+    pub(crate) fn holds_word_within(
+        &self,
+        reasoner: &mut Reasoner,
+        memo: &mut ExtensionMemo,
+        id: FormulaId,
+        need: u64,
+        poll: &mut Poll<'_>,
+    ) -> Option<u64> {
+        let n = self.model.len();
+        debug_assert!(n <= 64 && (n == 64 || need >> n == 0), "a word over the worlds");
+        self.on::<u64>(reasoner, memo, id, &need, poll)
+    }
+
     /// `[id]_M`, borrowed from `memo`, its sets of worlds held as `path` says.
     fn extension<'c>(
         &self,

@@ -23,8 +23,8 @@ use crate::kb::hash::FastMap;
 use crate::kb::{KbId, Query, Reasoner};
 use crate::logic::{AgentId, ConstraintId, Formula, FormulaId, FormulaTable, Language, TimePointId};
 use crate::model::{
-    canonical_hash_of, contract_parts, holds_on_within, holds_on_word_within, uncut, Canonical, ExtensionMemo,
-    Plausibility, PlausibilityModel, Poll, State, WorldSet,
+    canonical_hash_of, contract_parts, uncut, Canonical, Eval, ExtensionMemo, Plausibility, PlausibilityModel, Poll,
+    State, WorldSet,
 };
 use crate::plan::PlanLibrary;
 use crate::update::{product_world_name, ActionModel, ProductParts};
@@ -501,33 +501,15 @@ impl Workspace {
     /// The worlds of `need` where `f` holds on model `m` (evaluated, and
     /// remembered, where not yet known); `None` if `poll` said stop.
     fn holds_on(&mut self, m: usize, f: FormulaId, need: &WorldSet, poll: &mut Poll<'_>) -> Option<WorldSet> {
-        holds_on_within(
-            &self.models[m],
-            m as u32,
-            &self.formulas,
-            &self.language,
-            &mut self.reasoner,
-            &mut self.extensions,
-            f,
-            need,
-            poll,
-        )
+        let eval = Eval::new(&self.models[m], m as u32, &self.formulas, &self.language);
+        eval.holds_within(&mut self.reasoner, &mut self.extensions, f, need, poll)
     }
 
     /// [`Workspace::holds_on`] on a model of at most 64 worlds, the worlds
     /// of `need` (and of the answer) as the bits of one word.
     fn holds_on_word(&mut self, m: usize, f: FormulaId, need: u64, poll: &mut Poll<'_>) -> Option<u64> {
-        holds_on_word_within(
-            &self.models[m],
-            m as u32,
-            &self.formulas,
-            &self.language,
-            &mut self.reasoner,
-            &mut self.extensions,
-            f,
-            need,
-            poll,
-        )
+        let eval = Eval::new(&self.models[m], m as u32, &self.formulas, &self.language);
+        eval.holds_word_within(&mut self.reasoner, &mut self.extensions, f, need, poll)
     }
 
     /// `s ⊨ φ`: true at every designated world.

@@ -105,6 +105,15 @@ fn random_world_state(rng: &mut StdRng, s: &Setup, r: &mut Reasoner) -> State {
     random_state(rng, r, &s.pool, AGENTS, n)
 }
 
+/// `small` states of 2 to 5 worlds, then one state of each size in `sizes`.
+fn small_and_sized_states(rng: &mut StdRng, s: &Setup, r: &mut Reasoner, small: usize, sizes: &[usize]) -> Vec<State> {
+    let mut states: Vec<State> = (0..small).map(|_| random_world_state(rng, s, r)).collect();
+    for &n in sizes {
+        states.push(random_state(rng, r, &s.pool, AGENTS, n));
+    }
+    states
+}
+
 // ---------------------------------------------------------------------------
 // Plausibility axioms (paper, "Background").
 
@@ -512,10 +521,7 @@ fn unconditional_belief_equals_belief_conditioned_on_true() {
     let s = setup();
     let lang = &s.b.lang;
     let mut r = Reasoner::new(lang);
-    let mut states: Vec<State> = (0..60).map(|_| random_world_state(&mut rng, &s, &mut r)).collect();
-    for n in [65, 129, 200] {
-        states.push(random_state(&mut rng, &mut r, &s.pool, AGENTS, n));
-    }
+    let states = small_and_sized_states(&mut rng, &s, &mut r, 60, &[65, 129, 200]);
     for state in &states {
         for _ in 0..8 {
             let depth = rng.random_range(1..=4);
@@ -542,10 +548,7 @@ fn truth_on_words_equals_truth_on_world_sets() {
     let s = setup();
     let lang = &s.b.lang;
     let mut r = Reasoner::new(lang);
-    let mut states: Vec<State> = (0..80).map(|_| random_world_state(&mut rng, &s, &mut r)).collect();
-    for n in [3, 17, 63, 64, 65, 129, 200] {
-        states.push(random_state(&mut rng, &mut r, &s.pool, AGENTS, n));
-    }
+    let states = small_and_sized_states(&mut rng, &s, &mut r, 80, &[3, 17, 63, 64, 65, 129, 200]);
     let mut small = 0;
     for state in &states {
         small += usize::from(state.model().len() <= 64);

@@ -351,7 +351,7 @@ impl<'w> Mcts<'w> {
         let step = match descent {
             None => Step::Interrupted,
             Some(expanded) => {
-                self.back_up(&path);
+                self.back_up(&path, expanded);
                 let exhausted = if self.config.skip_settled {
                     // Settled, or nothing to expand and no live action: every later
                     // iteration would do the same nothing.
@@ -427,13 +427,22 @@ impl<'w> Mcts<'w> {
         Some(expanded)
     }
 
-    /// Back up. Only the last two nodes of the path can have new children
-    /// or actions; above them a node's score is a function of its
-    /// children's scores (and noop probabilities), so once a rescore
-    /// changes nothing, nothing above it can change either and only the
-    /// visits are counted (`skip_settled` needs every node re-settled).
+    /// Back up. A node's score is a function of its children's scores (and
+    /// noop probabilities), not of visits. Only the last two nodes of the
+    /// path can have new children or actions, and only if the iteration
+    /// `expanded` something: without an expansion nothing is rescored, and
+    /// once a rescore changes nothing, nothing above it can change either;
+    /// only the visits are counted (`skip_settled` needs every node
+    /// re-settled).
     #[inline(never)]
-    fn back_up(&mut self, path: &[NodeId]) {
+    fn back_up(&mut self, path: &[NodeId], expanded: bool) {
+        if !expanded && !self.config.skip_settled {
+            // Nothing below any node of the path changed but visits.
+            for &id in path {
+                self.stats[id].visits += 1;
+            }
+            return;
+        }
         let mut changed = true;
         for (i, &id) in path.iter().enumerate().rev() {
             self.stats[id].visits += 1;

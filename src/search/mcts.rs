@@ -157,6 +157,11 @@ pub struct Mcts<'w> {
     /// the authoritative copy while the search runs, written back into
     /// `tree` when it ends.
     stats: Vec<Stats>,
+    /// By node id, for a root or decision node: the highest penalty among
+    /// its pending candidates when all of them are communications, else ∞
+    /// (∞ for the other nodes). While its best expanded action scores
+    /// strictly above this bar, the node has nothing to expand.
+    bars: Vec<f64>,
     agents: Vec<AgentId>,
     /// By agent: the other agents, whom it may ask.
     others: Vec<Vec<AgentId>>,
@@ -214,6 +219,11 @@ impl<'w> Mcts<'w> {
             rng,
             tree: Tree { nodes, edges: Vec::with_capacity(room) },
             stats,
+            bars: {
+                let mut bars = Vec::with_capacity(room);
+                bars.push(f64::INFINITY);
+                bars
+            },
             agents,
             others,
             done_id,
@@ -519,6 +529,7 @@ impl<'w> Mcts<'w> {
         let no_noop = !self.config.root_noop && self.tree.nodes[id].kind == NodeKind::RootDecision;
         self.tree.set_candidates(id, candidates, |a| (!only_noop || *a == Act::Noop) && !(no_noop && *a == Act::Noop));
         self.tree.nodes[id].ready = true;
+        self.bars[id] = self.bar(id);
         Ok(())
     }
 
@@ -532,7 +543,9 @@ impl<'w> Mcts<'w> {
         self.next_pending(id)
     }
 
-    /// [`Self::next_expandable`] for a node with candidates left.
+    /// [`Self::next_expandable`] for a node with candidates left. The
+    /// pending candidates are looked at only when one of them may be
+    /// expanded (the best score is not above the node's bar).
     #[inline(never)]
     fn next_pending(&self, id: NodeId) -> Option<usize> {
         let best = self
@@ -541,11 +554,29 @@ impl<'w> Mcts<'w> {
             .iter()
             .map(|e| self.stats[e.subjective()].score)
             .fold(f64::NEG_INFINITY, f64::max);
-        let communication = |k: ActKind| matches!(k, ActKind::Explanation | ActKind::Question | ActKind::Intent);
+        if best > self.bars[id] {
+            return None;
+        }
         self.tree
             .pending_slots(id)
             .iter()
-            .position(|e| !communication(e.kind) || best <= self.config.penalties.of(e.kind))
+            .position(|e| !Self::communication(e.kind) || best <= self.config.penalties.of(e.kind))
+    }
+
+    /// Is an action of this kind a communication (skipped by
+    /// [`Self::next_pending`] while an expanded action scores above its penalty)?
+    fn communication(kind: ActKind) -> bool {
+        matches!(kind, ActKind::Explanation | ActKind::Question | ActKind::Intent)
+    }
+
+    /// The bar of a root or decision node ([`Mcts::bars`]) for its pending
+    /// candidates as they are now.
+    fn bar(&self, id: NodeId) -> f64 {
+        self.tree
+            .pending_slots(id)
+            .iter()
+            .map(|e| if Self::communication(e.kind) { self.config.penalties.of(e.kind) } else { f64::INFINITY })
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Add a node (and its stats); its id.
@@ -554,6 +585,7 @@ impl<'w> Mcts<'w> {
         let id = self.tree.nodes.len();
         assert!(id < u32::MAX as usize, "fewer than 2^32 nodes");
         self.stats.push(Stats::of(&node));
+        self.bars.push(f64::INFINITY);
         self.tree.nodes.push(node);
         id
     }
@@ -591,9 +623,11 @@ impl<'w> Mcts<'w> {
         let Some((subjective, objective)) = edge else {
             self.tree.nodes.truncate(before);
             self.stats.truncate(before);
+            self.bars.truncate(before);
             return false;
         };
         self.tree.expand(id, pos, subjective, objective);
+        self.bars[id] = self.bar(id);
         self.stats[id].acted = true;
         true
     }

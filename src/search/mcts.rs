@@ -554,13 +554,15 @@ impl<'w> Mcts<'w> {
             .iter()
             .map(|e| self.stats[e.subjective()].score)
             .fold(f64::NEG_INFINITY, f64::max);
+        let expandable = |e: &Edge| !Self::communication(e.kind) || best <= self.config.penalties.of(e.kind);
         if best > self.bars[id] {
+            debug_assert!(
+                !self.tree.pending_slots(id).iter().any(expandable),
+                "node {id}: nothing pending is expandable above its bar"
+            );
             return None;
         }
-        self.tree
-            .pending_slots(id)
-            .iter()
-            .position(|e| !Self::communication(e.kind) || best <= self.config.penalties.of(e.kind))
+        self.tree.pending_slots(id).iter().position(expandable)
     }
 
     /// Is an action of this kind a communication (skipped by

@@ -144,6 +144,25 @@ enum Truth {
     Suc,
 }
 
+/// Whether a root or decision node may expand a pending candidate: while
+/// its best expanded action scores strictly above `penalty`, it has nothing
+/// to expand (`docs/algorithm.md`, "Search Tree, Tree Policy, Back Up":
+/// lazy expansion).
+#[derive(Clone, Copy, Debug)]
+struct Bar {
+    /// The highest penalty among the pending candidates when all of them are
+    /// communications, else ∞ (∞ for the other nodes).
+    penalty: f64,
+    /// The best subjective score among the expanded actions (−∞ with none),
+    /// kept by the back-up while candidates are pending.
+    best: f64,
+}
+
+impl Bar {
+    /// The bar of a node with nothing known yet: anything may be expanded.
+    const OPEN: Bar = Bar { penalty: f64::INFINITY, best: f64::NEG_INFINITY };
+}
+
 /// The most nodes a search reserves room for before it starts.
 const RESERVED_NODES: usize = 4096;
 
@@ -157,11 +176,9 @@ pub struct Mcts<'w> {
     /// the authoritative copy while the search runs, written back into
     /// `tree` when it ends.
     stats: Vec<Stats>,
-    /// By node id, for a root or decision node: the highest penalty among
-    /// its pending candidates when all of them are communications, else ∞
-    /// (∞ for the other nodes). While its best expanded action scores
-    /// strictly above this bar, the node has nothing to expand.
-    bars: Vec<f64>,
+    /// By node id, what a root or decision node with pending candidates
+    /// needs to know whether it may expand one ([`Bar`]).
+    bars: Vec<Bar>,
     agents: Vec<AgentId>,
     /// By agent: the other agents, whom it may ask.
     others: Vec<Vec<AgentId>>,
@@ -221,7 +238,7 @@ impl<'w> Mcts<'w> {
             stats,
             bars: {
                 let mut bars = Vec::with_capacity(room);
-                bars.push(f64::INFINITY);
+                bars.push(Bar::OPEN);
                 bars
             },
             agents,
@@ -529,40 +546,48 @@ impl<'w> Mcts<'w> {
         let no_noop = !self.config.root_noop && self.tree.nodes[id].kind == NodeKind::RootDecision;
         self.tree.set_candidates(id, candidates, |a| (!only_noop || *a == Act::Noop) && !(no_noop && *a == Act::Noop));
         self.tree.nodes[id].ready = true;
-        self.bars[id] = self.bar(id);
+        self.bars[id].penalty = self.pending_penalty(id);
         Ok(())
     }
 
     /// The position in `pending` of the next candidate to expand, if any:
     /// communications are skipped while an expanded action scores strictly
-    /// above their penalty.
+    /// above their penalty. The pending candidates are looked at only when
+    /// one of them may be expanded (the best score is not above the node's
+    /// [`Bar`]).
     fn next_expandable(&self, id: NodeId) -> Option<usize> {
         if self.tree.nodes[id].pending == 0 {
             return None;
         }
-        self.next_pending(id)
-    }
-
-    /// [`Self::next_expandable`] for a node with candidates left. The
-    /// pending candidates are looked at only when one of them may be
-    /// expanded (the best score is not above the node's bar).
-    #[inline(never)]
-    fn next_pending(&self, id: NodeId) -> Option<usize> {
-        let best = self
-            .tree
-            .action_slots(id)
-            .iter()
-            .map(|e| self.stats[e.subjective()].score)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let expandable = |e: &Edge| !Self::communication(e.kind) || best <= self.config.penalties.of(e.kind);
-        if best > self.bars[id] {
+        let bar = self.bars[id];
+        debug_assert_eq!(bar.best.to_bits(), self.best_action_score(id).to_bits(), "node {id}: the bar's best score");
+        if bar.best > bar.penalty {
             debug_assert!(
-                !self.tree.pending_slots(id).iter().any(expandable),
+                !self.tree.pending_slots(id).iter().any(|e| self.expandable(e, bar.best)),
                 "node {id}: nothing pending is expandable above its bar"
             );
             return None;
         }
-        self.tree.pending_slots(id).iter().position(expandable)
+        self.next_pending(id, bar.best)
+    }
+
+    /// [`Self::next_expandable`] for a node with candidates left that may
+    /// expand one, `best` its best action's subjective score.
+    #[inline(never)]
+    fn next_pending(&self, id: NodeId, best: f64) -> Option<usize> {
+        self.tree.pending_slots(id).iter().position(|e| self.expandable(e, best))
+    }
+
+    /// May a pending candidate be expanded at a node whose best expanded
+    /// action scores `best`?
+    fn expandable(&self, e: &Edge, best: f64) -> bool {
+        !Self::communication(e.kind) || best <= self.config.penalties.of(e.kind)
+    }
+
+    /// The best subjective score among the expanded actions of a root or
+    /// decision node (−∞ with none).
+    fn best_action_score(&self, id: NodeId) -> f64 {
+        self.tree.action_slots(id).iter().map(|e| self.stats[e.subjective()].score).fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Is an action of this kind a communication (skipped by
@@ -571,9 +596,9 @@ impl<'w> Mcts<'w> {
         matches!(kind, ActKind::Explanation | ActKind::Question | ActKind::Intent)
     }
 
-    /// The bar of a root or decision node ([`Mcts::bars`]) for its pending
+    /// [`Bar::penalty`] of a root or decision node for its pending
     /// candidates as they are now.
-    fn bar(&self, id: NodeId) -> f64 {
+    fn pending_penalty(&self, id: NodeId) -> f64 {
         self.tree
             .pending_slots(id)
             .iter()
@@ -587,7 +612,7 @@ impl<'w> Mcts<'w> {
         let id = self.tree.nodes.len();
         assert!(id < u32::MAX as usize, "fewer than 2^32 nodes");
         self.stats.push(Stats::of(&node));
-        self.bars.push(f64::INFINITY);
+        self.bars.push(Bar::OPEN);
         self.tree.nodes.push(node);
         id
     }
@@ -629,7 +654,7 @@ impl<'w> Mcts<'w> {
             return false;
         };
         self.tree.expand(id, pos, subjective, objective);
-        self.bars[id] = self.bar(id);
+        self.bars[id].penalty = self.pending_penalty(id);
         self.stats[id].acted = true;
         true
     }
@@ -887,12 +912,19 @@ impl<'w> Mcts<'w> {
                 let max =
                     self.tree.action_slots(id).iter().map(|e| self.stats[e.subjective()].score).fold(0.0, f64::max);
                 self.stats[id].score = max;
+                if n.pending > 0 {
+                    self.bars[id].best = self.best_action_score(id);
+                }
             }
             NodeKind::Decision => {
+                let pending = n.pending > 0;
                 let (e, p_noop) = self.expectation(id);
                 let st = &mut self.stats[id];
                 st.score = e;
                 st.p_noop = p_noop;
+                if pending {
+                    self.bars[id].best = self.best_action_score(id);
+                }
             }
             NodeKind::Predict => {
                 let children = &self.stats[n.children.range()];

@@ -9,12 +9,12 @@
 //! The picture grows linearly with the model (`docs/formats.md`, "Limits"):
 //! a world's box lists at most `MAX_BOX_LINES` (12) constraints, a line or a
 //! name is cut at `MAX_LINE_CHARS` (120) characters, and when more than
-//! `JUNCTION_ABOVE` (16) arrows would join two rank levels of a class they go
-//! through one small dot (every world with a line into the dot finds every
-//! world the dot points to strictly more plausible).
+//! [`JUNCTION_ABOVE`] (16) arrows would join two rank levels of a class
+//! (a junction of the graph) they go through one small dot (every world with
+//! a line into the dot finds every world the dot points to strictly more
+//! plausible).
 
-use super::model_graph::{EdgeKind, ModelGraph};
-use std::collections::HashSet;
+use super::model_graph::{EdgeKind, ModelGraph, JUNCTION_ABOVE};
 use std::fmt::Write;
 
 /// The colour of a "nothing happened" world's line (its box is dashed).
@@ -23,8 +23,6 @@ const NOTHING_HAPPENED_COLOUR: &str = "#6a4c93";
 const MAX_BOX_LINES: usize = 12;
 /// Longest line (a constraint, a world name, a tooltip entry) in characters; longer ones are cut with `…`.
 const MAX_LINE_CHARS: usize = 120;
-/// Two adjacent rank levels joined by more arrows than this are joined through a dot.
-const JUNCTION_ABOVE: usize = 16;
 
 /// `s` cut to `MAX_LINE_CHARS` (120) characters, with `…`.
 fn cut(s: &str) -> String {
@@ -343,33 +341,8 @@ impl ModelGraph {
 
     /// The arrows (through junction dots where many join two rank levels) and the legend.
     fn write_arrows(&self, options: &DotOptions<'_>, out: &mut String) -> std::fmt::Result {
-        // Adjacent rank levels joined by many arrows: (agent, class, rank of the less plausible level).
-        let mut place = vec![Vec::new(); self.orders.len()];
-        let mut junctions = Vec::new();
-        for (a, classes) in self.orders.iter().enumerate() {
-            place[a] = vec![(0, 0); self.worlds.len()];
-            for (k, levels) in classes.iter().enumerate() {
-                for (r, level) in levels.iter().enumerate() {
-                    for &w in level {
-                        if let Some(p) = place[a].get_mut(w) {
-                            *p = (k, r);
-                        }
-                    }
-                    if r > 0 && level.len().saturating_mul(levels[r - 1].len()) > JUNCTION_ABOVE {
-                        junctions.push((a, k, r));
-                    }
-                }
-            }
-        }
-        let joined: HashSet<(usize, usize, usize)> = junctions.iter().copied().collect();
         let agent_name = |a: usize| escape(&cut(self.agents.get(a).map_or("?", String::as_str)));
         for e in &self.edges {
-            if e.kind == EdgeKind::MorePlausible {
-                let (k, r) = place.get(e.agent).and_then(|p| p.get(e.from)).copied().unwrap_or_default();
-                if joined.contains(&(e.agent, k, r)) {
-                    continue;
-                }
-            }
             let colour = agent_colour(e.agent);
             let dir = if e.kind == EdgeKind::EquallyPlausible { ", dir=both" } else { "" };
             let pen = if options.words.is_some() { ", penwidth=1.5" } else { "" };
@@ -381,7 +354,8 @@ impl ModelGraph {
                 agent_name(e.agent)
             )?;
         }
-        for &(a, k, r) in &junctions {
+        for j in &self.junctions {
+            let (a, k, r) = (j.agent, j.class, j.rank);
             let colour = agent_colour(a);
             let levels = &self.orders[a][k];
             writeln!(out, "  j{a}_{k}_{r} [shape=point, width=0.08, color=\"{colour}\"];")?;
@@ -399,7 +373,7 @@ impl ModelGraph {
         let lines: &[String] = if options.legend { &self.legend } else { &[] };
         let mut legend: String = lines.iter().map(|l| format!("{}\\l", escape(l))).collect();
         // A picture drawn without its legend (the page draws its own) gets no line about dots either.
-        if !junctions.is_empty() && !lines.is_empty() {
+        if !self.junctions.is_empty() && !lines.is_empty() {
             legend.push_str(&format!(
                 "Arrows through a dot (more than {JUNCTION_ABOVE} between two rank levels): every world with a line into the dot finds every world the dot points to strictly more plausible.\\l"
             ));

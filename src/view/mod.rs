@@ -13,8 +13,8 @@ mod world_name;
 
 pub use dot::{agent_colour, escape as dot_escape, html_text, wrap, DotOptions};
 pub use model_graph::{
-    kind_name, nothing_happened_line, EdgeKind, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode,
-    NOTHING_HAPPENED_LEGEND,
+    kind_name, nothing_happened_line, EdgeKind, Junction, KbConstraint, ModelGraph, PlausibilityEdge, WorldNode,
+    JUNCTION_ABOVE, NOTHING_HAPPENED_LEGEND,
 };
 pub use model_text::{model_text, worlds_text};
 pub use model_view::{

@@ -25,8 +25,13 @@ pub struct ModelGraph {
     pub worlds: Vec<WorldNode>,
     /// Per agent: classes → rank levels (most plausible first) → world indices.
     pub orders: Vec<Vec<Vec<Vec<usize>>>>,
-    /// The arrows to draw.
+    /// The arrows to draw, but for the pairs of rank levels in `junctions`.
     pub edges: Vec<PlausibilityEdge>,
+    /// The pairs of adjacent rank levels joined by more than
+    /// [`JUNCTION_ABOVE`] strict arrows, given once each instead of arrow by
+    /// arrow (pictures draw them through a dot), so that the graph grows
+    /// linearly with the model.
+    pub junctions: Vec<Junction>,
     /// How to read the picture, one sentence per line.
     pub legend: Vec<String>,
 }
@@ -105,6 +110,23 @@ pub enum EdgeKind {
     MorePlausible,
     /// Double-headed arrow: `from` and `to` are equally plausible.
     EquallyPlausible,
+}
+
+/// Two adjacent rank levels of a class joined by more strict arrows than
+/// this are a [`Junction`] of the graph, not that many edges.
+pub const JUNCTION_ABOVE: usize = 16;
+
+/// Two adjacent rank levels of one class of an agent, joined by more than
+/// [`JUNCTION_ABOVE`] strict arrows: every world of level `rank` finds every
+/// world of level `rank - 1` strictly more plausible.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct Junction {
+    /// Index of the agent in [`ModelGraph::agents`].
+    pub agent: usize,
+    /// Index of the class in the agent's [`ModelGraph::orders`].
+    pub class: usize,
+    /// The less plausible level's rank (at least 1).
+    pub rank: usize,
 }
 
 /// One arrow for one agent.
@@ -207,6 +229,7 @@ impl ModelGraph {
         let order = model.order();
         let mut orders = Vec::with_capacity(model.agents());
         let mut edges = Vec::new();
+        let mut junctions = Vec::new();
         for a in 0..model.agents() {
             let mut classes: Vec<Vec<Vec<usize>>> = vec![Vec::new(); order.class_count(a)];
             for w in 0..n {
@@ -217,7 +240,7 @@ impl ModelGraph {
                 }
                 levels[r].push(w);
             }
-            for levels in &classes {
+            for (k, levels) in classes.iter().enumerate() {
                 for (r, level) in levels.iter().enumerate() {
                     for pair in level.windows(2) {
                         edges.push(PlausibilityEdge {
@@ -227,7 +250,9 @@ impl ModelGraph {
                             kind: EdgeKind::EquallyPlausible,
                         });
                     }
-                    if r > 0 {
+                    if r > 0 && level.len().saturating_mul(levels[r - 1].len()) > JUNCTION_ABOVE {
+                        junctions.push(Junction { agent: a, class: k, rank: r });
+                    } else if r > 0 {
                         for &from in level {
                             for &to in &levels[r - 1] {
                                 edges.push(PlausibilityEdge { agent: a, from, to, kind: EdgeKind::MorePlausible });
@@ -243,6 +268,7 @@ impl ModelGraph {
             worlds,
             orders,
             edges,
+            junctions,
             legend: vec![
                 "Each box is a world listing its knowledge base; designated worlds are bold.".to_string(),
                 "A single arrow from w to v labelled a: agent a finds v strictly more plausible than w.".to_string(),
@@ -310,5 +336,39 @@ mod tests {
         let a: Vec<(usize, usize, EdgeKind)> =
             g.edges.iter().filter(|e| e.agent == 0).map(|e| (e.from, e.to, e.kind)).collect();
         assert_eq!(a, [(1, 2, EdgeKind::EquallyPlausible)]);
+    }
+
+    /// The graph of a model of `below + above` empty worlds where b finds
+    /// the first `above` strictly more plausible than the other `below`, and
+    /// a finds them all equally plausible.
+    fn two_levels(above: usize, below: usize) -> ModelGraph {
+        let names: Vec<String> = (0..above + below).map(|i| format!("w{i}")).collect();
+        let model = serde_json::json!({
+            "agents": ["a", "b"],
+            "worlds": names.iter().map(|n| serde_json::json!({"name": n, "kb": []})).collect::<Vec<_>>(),
+            "plausibility": {"a": [[names]], "b": [[&names[..above], &names[above..]]]},
+            "designated": ["w0"],
+        });
+        let mut m = load_model(&model.to_string(), "levels.json").unwrap();
+        ModelGraph::new(&m.language, &mut m.reasoner, &m.state)
+    }
+
+    #[test]
+    fn model_graph_joins_two_levels_of_many_arrows_once() {
+        let strict = |g: &ModelGraph| g.edges.iter().filter(|e| e.kind == EdgeKind::MorePlausible).count();
+        // 4 × 4 = 16 arrows: drawn one by one.
+        let g = two_levels(4, 4);
+        assert_eq!((strict(&g), g.junctions.len()), (JUNCTION_ABOVE, 0));
+        // 5 × 4 = 20 arrows: one junction of b's only class, from rank 1 to rank 0.
+        let g = two_levels(5, 4);
+        assert_eq!(strict(&g), 0);
+        assert_eq!(g.junctions, [Junction { agent: 1, class: 0, rank: 1 }]);
+        assert_eq!(g.orders[1][0].iter().map(Vec::len).collect::<Vec<_>>(), [5, 4]);
+        // The equally plausible arrows stay one per neighbouring pair: a's 8, b's 4 + 3.
+        assert_eq!(g.edges.len(), 8 + 4 + 3);
+        // 2048 × 2048: four million arrows one by one, one junction here.
+        let g = two_levels(2048, 2048);
+        assert_eq!((strict(&g), g.junctions.len()), (0, 1));
+        assert!(serde_json::to_string(&g).unwrap().len() < 2_000_000);
     }
 }

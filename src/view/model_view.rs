@@ -167,6 +167,7 @@ pub fn model_view(
     });
     let (dot, picture_dot, picture_dot_unfolded) = if no_picture.is_some() {
         graph.edges = Vec::new();
+        graph.junctions = Vec::new();
         (String::new(), String::new(), String::new())
     } else {
         let options = DotOptions { words: words.map(|_| said.as_slice()), true_world, legend: true, common: None };

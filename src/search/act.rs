@@ -28,6 +28,11 @@ impl ActKind {
     pub const ALL: [ActKind; 5] =
         [ActKind::Execution, ActKind::Noop, ActKind::Explanation, ActKind::Question, ActKind::Intent];
 
+    /// Is it a communication (explanation, question, intent)?
+    pub fn is_communication(self) -> bool {
+        matches!(self, ActKind::Explanation | ActKind::Question | ActKind::Intent)
+    }
+
     /// The kind's one name on the wire (`execution`, `noop`, `explanation`, `question`, `intent`).
     pub fn wire_name(self) -> &'static str {
         match self {
@@ -92,7 +97,7 @@ impl Act {
 
     /// Is this a communication (explanation, question, intent)?
     pub fn is_communication(&self) -> bool {
-        matches!(self.kind(), ActKind::Explanation | ActKind::Question | ActKind::Intent)
+        self.kind().is_communication()
     }
 
     /// The action model of `actor` taking this action.

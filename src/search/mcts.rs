@@ -581,7 +581,7 @@ impl<'w> Mcts<'w> {
     /// May a pending candidate be expanded at a node whose best expanded
     /// action scores `best`?
     fn expandable(&self, e: &Edge, best: f64) -> bool {
-        !Self::communication(e.kind) || best <= self.config.penalties.of(e.kind)
+        !e.kind.is_communication() || best <= self.config.penalties.of(e.kind)
     }
 
     /// The best subjective score among the expanded actions of a root or
@@ -590,19 +590,13 @@ impl<'w> Mcts<'w> {
         self.tree.action_slots(id).iter().map(|e| self.stats[e.subjective()].score).fold(f64::NEG_INFINITY, f64::max)
     }
 
-    /// Is an action of this kind a communication (skipped by
-    /// [`Self::next_pending`] while an expanded action scores above its penalty)?
-    fn communication(kind: ActKind) -> bool {
-        matches!(kind, ActKind::Explanation | ActKind::Question | ActKind::Intent)
-    }
-
     /// [`Bar::penalty`] of a root or decision node for its pending
     /// candidates as they are now.
     fn pending_penalty(&self, id: NodeId) -> f64 {
         self.tree
             .pending_slots(id)
             .iter()
-            .map(|e| if Self::communication(e.kind) { self.config.penalties.of(e.kind) } else { f64::INFINITY })
+            .map(|e| if e.kind.is_communication() { self.config.penalties.of(e.kind) } else { f64::INFINITY })
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
@@ -902,6 +896,10 @@ impl<'w> Mcts<'w> {
         if n.terminal {
             return;
         }
+        if n.pending > 0 {
+            // A root or decision node with candidates left: its bar's best score.
+            self.bars[id].best = self.best_action_score(id);
+        }
         match n.kind {
             NodeKind::Split => {
                 let min = self.stats[n.children.range()].iter().map(|c| c.score).fold(f64::INFINITY, f64::min);
@@ -912,19 +910,12 @@ impl<'w> Mcts<'w> {
                 let max =
                     self.tree.action_slots(id).iter().map(|e| self.stats[e.subjective()].score).fold(0.0, f64::max);
                 self.stats[id].score = max;
-                if n.pending > 0 {
-                    self.bars[id].best = self.best_action_score(id);
-                }
             }
             NodeKind::Decision => {
-                let pending = n.pending > 0;
                 let (e, p_noop) = self.expectation(id);
                 let st = &mut self.stats[id];
                 st.score = e;
                 st.p_noop = p_noop;
-                if pending {
-                    self.bars[id].best = self.best_action_score(id);
-                }
             }
             NodeKind::Predict => {
                 let children = &self.stats[n.children.range()];

@@ -609,15 +609,9 @@ impl<'a> Eval<'a> {
         memo: &'c mut ExtensionMemo,
         id: FormulaId,
     ) -> &'c WorldSet {
-        let n = self.model.len();
-        let key = (self.slot, id);
-        if path == TruthPath::Words && n <= 64 {
-            let all = super::world_set::full_word(n);
-            uncut(self.on::<u64>(reasoner, memo, id, &all, &mut Poll::never()));
-        } else {
-            uncut(self.on(reasoner, memo, id, &WorldSet::full(n), &mut Poll::never()));
-        }
-        memo.complete(&key).expect("an extension evaluated at every world")
+        let all = WorldSet::full(self.model.len());
+        uncut(self.holds(path, reasoner, memo, id, &all, &mut Poll::never()));
+        memo.complete(&(self.slot, id)).expect("an extension evaluated at every world")
     }
 
     /// The worlds of `need` (a set over the model's worlds) where `id`

@@ -670,6 +670,27 @@ mod tests {
     use rand::rngs::StdRng;
     use rand::{RngExt, SeedableRng};
 
+    /// A random order of `n` worlds for `agents` agents (class and rank of
+    /// every world drawn below `classes` and `levels`) and random designated
+    /// worlds, each with probability `p` (at least one).
+    fn random_order(
+        rng: &mut StdRng,
+        n: usize,
+        agents: usize,
+        classes: u32,
+        levels: u32,
+        p: f64,
+    ) -> (Plausibility, Vec<usize>) {
+        let class = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..classes)).collect()).collect();
+        let rank = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..levels)).collect()).collect();
+        let order = Plausibility::new(agents, n, class, rank).unwrap();
+        let mut designated: Vec<usize> = (0..n).filter(|_| rng.random_bool(p)).collect();
+        if designated.is_empty() {
+            designated.push(rng.random_range(0..n));
+        }
+        (order, designated)
+    }
+
     /// On random orders of 1 to 12 worlds, with KBs all distinct or not,
     /// the shortcut for distinct KBs gives exactly the general path's
     /// canonical parts.
@@ -692,34 +713,13 @@ mod tests {
                 (0..n).map(|_| KbId::new(rng.random_range(0..3))).collect()
             };
             let classes = rng.random_range(1..=n as u32);
-            let class = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..classes)).collect()).collect();
-            let rank = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..4)).collect()).collect();
-            let order = Plausibility::new(agents, n, class, rank).unwrap();
-            let mut designated: Vec<usize> = (0..n).filter(|_| rng.random_bool(0.4)).collect();
-            if designated.is_empty() {
-                designated.push(rng.random_range(0..n));
-            }
+            let (order, designated) = random_order(&mut rng, n, agents, classes, 4, 0.4);
             let mut poll = Poll::never();
-            assert!(contract_parts_with(
-                &kbs,
-                &order,
-                &designated,
-                &mut buffers,
-                &mut a,
-                &mut poll,
-                Shortcut::Discrete,
-                Refine::Sorting
-            ));
-            assert!(contract_parts_with(
-                &kbs,
-                &order,
-                &designated,
-                &mut buffers,
-                &mut b,
-                &mut poll,
-                Shortcut::None,
-                Refine::Sorting
-            ));
+            let mut run = |shortcut, out: &mut Canonical| {
+                contract_parts_with(&kbs, &order, &designated, &mut buffers, out, &mut poll, shortcut, Refine::Sorting)
+            };
+            assert!(run(Shortcut::Discrete, &mut a));
+            assert!(run(Shortcut::None, &mut b));
             assert_eq!((&a.kbs, &a.order, &a.designated, &a.first), (&b.kbs, &b.order, &b.designated, &b.first));
             shortcuts += usize::from(distinct);
         }
@@ -742,13 +742,7 @@ mod tests {
             let kbs: Vec<KbId> = (0..n).map(|_| KbId::new(rng.random_range(0..kinds))).collect();
             let classes = rng.random_range(1..=n as u32);
             let levels = rng.random_range(1..=n as u32);
-            let class = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..classes)).collect()).collect();
-            let rank = (0..agents).map(|_| (0..n).map(|_| rng.random_range(0..levels)).collect()).collect();
-            let order = Plausibility::new(agents, n, class, rank).unwrap();
-            let mut designated: Vec<usize> = (0..n).filter(|_| rng.random_bool(0.3)).collect();
-            if designated.is_empty() {
-                designated.push(rng.random_range(0..n));
-            }
+            let (order, designated) = random_order(&mut rng, n, agents, classes, levels, 0.3);
             for shortcut in [Shortcut::Discrete, Shortcut::None] {
                 let mut poll = Poll::never();
                 let run = |refine, buffers: &mut Buffers, out: &mut Canonical, poll: &mut Poll<'_>| {

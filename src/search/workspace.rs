@@ -1132,27 +1132,16 @@ mod tests {
                         if tries % 7 == 0 {
                             // A stop after a few polls: both stop, or both finish alike.
                             let fire = tries % 5;
-                            let (mut m, mut n) = (0, 0);
-                            let x = new.apply_polled(
-                                s,
-                                a,
-                                act,
-                                public,
-                                &mut Poll::new(&mut || {
-                                    m += 1;
-                                    m > fire
-                                }),
-                            );
-                            let y = old.apply_polled(
-                                s,
-                                a,
-                                act,
-                                public,
-                                &mut Poll::new(&mut || {
-                                    n += 1;
-                                    n > fire
-                                }),
-                            );
+                            let stopped = |ws: &mut Workspace| {
+                                let mut polls = 0;
+                                let mut stop = || {
+                                    polls += 1;
+                                    polls > fire
+                                };
+                                let t = ws.apply_polled(s, a, act, public, &mut Poll::new(&mut stop));
+                                (t, polls)
+                            };
+                            let ((x, m), (y, n)) = (stopped(&mut new), stopped(&mut old));
                             assert_eq!(x, y, "{what}: a stopped update differs");
                             assert_eq!(m, n, "{what}: the paths polled differently");
                         }

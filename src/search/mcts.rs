@@ -765,45 +765,60 @@ impl<'w> Mcts<'w> {
     /// and views that are settled (or do not matter, like noop's objective
     /// view) are passed over.
     ///
-    /// The actions are read as the node's dense run of 16-byte slots and the
-    /// children's statistics from the dense array (no [`Node`] is touched).
-    /// Without `skip_settled` (the default) every view is live: nothing is
-    /// tested per action and no `Option` is carried through the argmax.
-    #[inline(never)]
-    fn select_action(&mut self, id: NodeId) -> Option<NodeId> {
+    /// A node with one action (often a decision node that can only wait) is
+    /// answered where the walk is; several go through [`Self::select_ucb`].
+    #[inline(always)]
+    fn select_action(&self, id: NodeId) -> Option<NodeId> {
         if self.config.skip_settled {
             return self.select_live_action(id);
         }
+        match self.tree.action_slots(id) {
+            [] => None,
+            // One action: UCB1 picks it whatever its value.
+            [e] => Some(self.less_visited_view(e)),
+            _ => Some(self.select_ucb(id)),
+        }
+    }
+
+    /// The view of an action the tree policy goes into: the objective one
+    /// when it is a node of its own with fewer visits, else the subjective.
+    #[inline(always)]
+    fn less_visited_view(&self, e: &Edge) -> NodeId {
+        let (s, o) = (e.subjective(), e.objective());
+        if s != o && self.stats[o].visits < self.stats[s].visits {
+            o
+        } else {
+            s
+        }
+    }
+
+    /// [`Self::select_action`] at a node with two actions or more, without
+    /// `skip_settled`: every view is live, so nothing is tested per action
+    /// and no `Option` is carried through the argmax. The actions are read
+    /// as the node's dense run of 16-byte slots and the children's
+    /// statistics from the dense array (no [`Node`] is touched).
+    #[inline(never)]
+    fn select_ucb(&self, id: NodeId) -> NodeId {
         let actions = self.tree.action_slots(id);
         let stats = &self.stats;
-        let e = match actions {
-            [] => return None,
-            // One action: UCB1 picks it whatever its value.
-            [e] => e,
-            _ => {
-                let l = self.ln_table.of(stats[id].visits);
-                let c = self.config.exploration;
-                let value = |e: &Edge| {
-                    // The objective view is read only when it is a node of its own.
-                    let s = &stats[e.subjective()];
-                    let visits =
-                        if e.subjective == e.objective { s.visits } else { s.visits + stats[e.objective()].visits };
-                    Self::ucb(c, s.score, visits, l)
-                };
-                // The first action is the best so far; a later one replaces
-                // it only when strictly above, as UCB1's argmax does.
-                let (mut best, mut at) = (value(&actions[0]), 0);
-                for (i, e) in actions.iter().enumerate().skip(1) {
-                    let u = value(e);
-                    if u > best {
-                        (best, at) = (u, i);
-                    }
-                }
-                &actions[at]
-            }
+        let l = self.ln_table.of(stats[id].visits);
+        let c = self.config.exploration;
+        let value = |e: &Edge| {
+            // The objective view is read only when it is a node of its own.
+            let s = &stats[e.subjective()];
+            let visits = if e.subjective == e.objective { s.visits } else { s.visits + stats[e.objective()].visits };
+            Self::ucb(c, s.score, visits, l)
         };
-        let (s, o) = (e.subjective(), e.objective());
-        Some(if s != o && stats[o].visits < stats[s].visits { o } else { s })
+        // The first action is the best so far; a later one replaces it only
+        // when strictly above, as UCB1's argmax does.
+        let (mut best, mut at) = (value(&actions[0]), 0);
+        for (i, e) in actions.iter().enumerate().skip(1) {
+            let u = value(e);
+            if u > best {
+                (best, at) = (u, i);
+            }
+        }
+        self.less_visited_view(&actions[at])
     }
 
     /// [`Self::select_action`] with `skip_settled`: only live views count,
@@ -854,15 +869,24 @@ impl<'w> Mcts<'w> {
 
     /// UCB1 over the children of a split or predict node (with
     /// `skip_settled`, those not settled), on their score (`sign` -1: the
-    /// worst case first).
+    /// worst case first). A single child is picked where the walk is (most
+    /// splits and predict nodes have one: a call would cost more than the
+    /// choice); several go through [`Self::select_among`].
+    #[inline(always)]
     fn select_child(&self, id: NodeId, sign: f64) -> Option<NodeId> {
         let children = self.tree.nodes[id].children;
-        let skip = self.config.skip_settled;
         if children.len() == 1 {
             // One candidate: UCB1 picks it whatever its value.
             let c = children.start as NodeId;
-            return (!(skip && self.stats[c].settled)).then_some(c);
+            return (!(self.config.skip_settled && self.stats[c].settled)).then_some(c);
         }
+        self.select_among(id, children, sign)
+    }
+
+    /// [`Self::select_child`] over a node's several `children`.
+    #[inline(never)]
+    fn select_among(&self, id: NodeId, children: Children, sign: f64) -> Option<NodeId> {
+        let skip = self.config.skip_settled;
         let l = self.ln_table.of(self.stats[id].visits);
         let c = self.config.exploration;
         // The children are consecutive nodes: one run of the dense array.

@@ -403,6 +403,11 @@ impl<'w> Mcts<'w> {
     /// clock stopped it (or the workspace is full). A function of its own
     /// (not inlined), like the other phases of an iteration, so that a
     /// profile by symbol shows the phases apart.
+    ///
+    /// The tree is layered: a root or decision node's actions lead to split
+    /// nodes, a split's children are predict nodes and a predict node's are
+    /// decision nodes. So one round of the loop is the three steps in that
+    /// order, and no step asks which kind of node it is at.
     #[inline(never)]
     fn descend(&mut self, path: &mut Vec<NodeId>, clock: &mut Clock<'_>) -> Option<bool> {
         path.clear();
@@ -410,46 +415,40 @@ impl<'w> Mcts<'w> {
         let mut node = 0;
         let mut expanded = false;
         loop {
-            match self.tree.nodes[node].kind {
-                NodeKind::RootDecision | NodeKind::Decision => {
-                    if self.prepare(node, clock).is_err() {
-                        return None;
-                    }
-                    if let Some(pos) = self.next_expandable(node) {
-                        if !self.expand_action(node, pos, clock) {
-                            return None;
-                        }
-                        expanded = true;
-                        break;
-                    }
-                    let Some(child) = self.select_action(node) else { break };
-                    node = child;
-                }
-                NodeKind::Split => {
-                    let n = &self.tree.nodes[node];
-                    if n.terminal || n.children.is_empty() {
-                        break;
-                    }
-                    let Some(child) = self.select_predict(node) else { break };
-                    node = child;
-                }
-                NodeKind::Predict => {
-                    let n = &self.tree.nodes[node];
-                    if n.terminal || n.depth >= self.config.max_depth {
-                        break;
-                    }
-                    if n.children.is_empty() {
-                        self.expand_predict(node);
-                        expanded = true;
-                        if self.tree.nodes[node].children.is_empty() {
-                            break;
-                        }
-                    }
-                    let Some(child) = self.select_decision(node) else { break };
-                    node = child;
+            // A root or decision node: expand a candidate, or go into an action's view.
+            debug_assert!(matches!(self.tree.nodes[node].kind, NodeKind::RootDecision | NodeKind::Decision));
+            if self.prepare(node, clock).is_err() {
+                return None;
+            }
+            if let Some(pos) = self.next_expandable(node) {
+                return self.expand_action(node, pos, clock).then_some(true);
+            }
+            let Some(split) = self.select_action(node) else { break };
+            path.push(split);
+            // A split node: into one of its predict children (one per outcome).
+            let n = &self.tree.nodes[split];
+            debug_assert_eq!(n.kind, NodeKind::Split);
+            if n.terminal || n.children.is_empty() {
+                break;
+            }
+            let Some(predict) = self.select_predict(split) else { break };
+            path.push(predict);
+            // A predict node: its decision children are made on the first visit.
+            let n = &self.tree.nodes[predict];
+            debug_assert_eq!(n.kind, NodeKind::Predict);
+            if n.terminal || n.depth >= self.config.max_depth {
+                break;
+            }
+            if n.children.is_empty() {
+                self.expand_predict(predict);
+                expanded = true;
+                if self.tree.nodes[predict].children.is_empty() {
+                    break;
                 }
             }
-            path.push(node);
+            let Some(decision) = self.select_decision(predict) else { break };
+            path.push(decision);
+            node = decision;
         }
         Some(expanded)
     }

@@ -860,8 +860,8 @@ impl<'w> Mcts<'w> {
         };
         let e = &actions[i];
         Some(match views {
-            (true, true) if stats[e.objective()].visits < stats[e.subjective()].visits => e.objective(),
-            (true, _) => e.subjective(),
+            (true, true) => self.less_visited_view(e),
+            (true, false) => e.subjective(),
             _ => e.objective(),
         })
     }

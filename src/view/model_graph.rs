@@ -250,13 +250,14 @@ impl ModelGraph {
                             kind: EdgeKind::EquallyPlausible,
                         });
                     }
-                    if r > 0 && level.len().saturating_mul(levels[r - 1].len()) > JUNCTION_ABOVE {
+                    let Some(above) = r.checked_sub(1).map(|q| &levels[q]) else { continue };
+                    if level.len().saturating_mul(above.len()) > JUNCTION_ABOVE {
                         junctions.push(Junction { agent: a, class: k, rank: r });
-                    } else if r > 0 {
-                        for &from in level {
-                            for &to in &levels[r - 1] {
-                                edges.push(PlausibilityEdge { agent: a, from, to, kind: EdgeKind::MorePlausible });
-                            }
+                        continue;
+                    }
+                    for &from in level {
+                        for &to in above {
+                            edges.push(PlausibilityEdge { agent: a, from, to, kind: EdgeKind::MorePlausible });
                         }
                     }
                 }

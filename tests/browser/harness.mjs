@@ -89,27 +89,58 @@ export async function serve(dir = WEB) {
   };
 }
 
-/** Chromium with a fresh profile: {context, stop()}. */
-export async function launch() {
+/** How many times `launch()` starts Chromium when it dies while starting. */
+export const LAUNCH_ATTEMPTS = 3;
+
+/**
+ * Whether a launch failed because the browser process died before playwright
+ * could talk to it, killed by a signal (playwright's call log then says
+ * "<process did exit: exitCode=null, signal=SIGSEGV>").
+ * That is the machine's Chromium crashing at start-up, before any page of
+ * ours is loaded; any other launch error is not retried.
+ */
+export function diedWhileStarting(error) {
+  return /<process did exit: exitCode=[^,]*, signal=SIG[A-Z]+>/.test(String(error && error.message));
+}
+
+/**
+ * Chromium (`executablePath`, CHROMIUM unless given) with a fresh
+ * profile: {context, stop()}. A Chromium that dies
+ * while starting (seen once in CI: SIGSEGV before the first page) is started
+ * again with a new profile, up to LAUNCH_ATTEMPTS times in all, and each
+ * retry is written to stderr with the reason; the last failure is thrown.
+ */
+export async function launch({ executablePath = CHROMIUM } = {}) {
   const { chromium } = require("playwright-core");
-  const profile = await mkdtemp(join(tmpdir(), "epike-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1400, height: 900 },
-    acceptDownloads: true,
-  });
-  const removeNow = () => rmSync(profile, { recursive: true, force: true });
-  cleanups.add(removeNow);
-  return {
-    context,
-    stop: async () => {
-      cleanups.delete(removeNow);
-      await context.close().catch(() => {});
+  for (let attempt = 1; ; attempt++) {
+    const profile = await mkdtemp(join(tmpdir(), "epike-chromium-"));
+    let context;
+    try {
+      context = await chromium.launchPersistentContext(profile, {
+        executablePath,
+        headless: true,
+        args: CHROMIUM_ARGS,
+        viewport: { width: 1400, height: 900 },
+        acceptDownloads: true,
+      });
+    } catch (error) {
       await rm(profile, { recursive: true, force: true });
-    },
-  };
+      if (attempt >= LAUNCH_ATTEMPTS || !diedWhileStarting(error)) throw error;
+      const exit = /<process did exit: [^>]*>/.exec(error.message)[0];
+      process.stderr.write(`[harness] Chromium died while starting (${exit}); attempt ${attempt + 1} of ${LAUNCH_ATTEMPTS} with a new profile\n`);
+      continue;
+    }
+    const removeNow = () => rmSync(profile, { recursive: true, force: true });
+    cleanups.add(removeNow);
+    return {
+      context,
+      stop: async () => {
+        cleanups.delete(removeNow);
+        await context.close().catch(() => {});
+        await rm(profile, { recursive: true, force: true });
+      },
+    };
+  }
 }
 
 /** Save a full-page screenshot as target/screenshots/<name>.png; returns the path. */

@@ -127,7 +127,7 @@ export async function launch({ executablePath = CHROMIUM } = {}) {
       await rm(profile, { recursive: true, force: true });
       if (attempt >= LAUNCH_ATTEMPTS || !diedWhileStarting(error)) throw error;
       const exit = /<process did exit: [^>]*>/.exec(error.message)[0];
-      process.stderr.write(`[harness] Chromium died while starting (${exit}); attempt ${attempt + 1} of ${LAUNCH_ATTEMPTS} with a new profile\n`);
+      process.stderr.write(`[harness] ${executablePath} died while starting (${exit}); attempt ${attempt + 1} of ${LAUNCH_ATTEMPTS} with a new profile\n`);
       continue;
     }
     const removeNow = () => rmSync(profile, { recursive: true, force: true });

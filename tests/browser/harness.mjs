@@ -100,15 +100,21 @@ export const LAUNCH_ATTEMPTS = 3;
  * ours is loaded; any other launch error is not retried.
  */
 export function diedWhileStarting(error) {
-  return /<process did exit: exitCode=[^,]*, signal=SIG[A-Z]+>/.test(String(error && error.message));
+  return startupCrash(error) !== null;
+}
+
+/** How a Chromium that died while starting exited, as playwright's call log says it; null for any other error. */
+function startupCrash(error) {
+  const m = /<process did exit: exitCode=[^,]*, signal=SIG[A-Z]+>/.exec(String(error && error.message));
+  return m && m[0];
 }
 
 /**
- * Chromium (`executablePath`, CHROMIUM unless given) with a fresh
- * profile: {context, stop()}. A Chromium that dies
- * while starting (seen once in CI: SIGSEGV before the first page) is started
- * again with a new profile, up to LAUNCH_ATTEMPTS times in all, and each
- * retry is written to stderr with the reason; the last failure is thrown.
+ * Chromium (`executablePath`, CHROMIUM unless given) with a fresh profile:
+ * {context, stop()}. A Chromium that dies while starting (seen once in CI: a
+ * SIGSEGV before the first page) is started again with a new profile, up to
+ * LAUNCH_ATTEMPTS times in all, and each retry is written to stderr with how
+ * it exited; the last failure is thrown.
  */
 export async function launch({ executablePath = CHROMIUM } = {}) {
   const { chromium } = require("playwright-core");
@@ -125,8 +131,8 @@ export async function launch({ executablePath = CHROMIUM } = {}) {
       });
     } catch (error) {
       await rm(profile, { recursive: true, force: true });
-      if (attempt >= LAUNCH_ATTEMPTS || !diedWhileStarting(error)) throw error;
-      const exit = /<process did exit: [^>]*>/.exec(error.message)[0];
+      const exit = startupCrash(error);
+      if (attempt >= LAUNCH_ATTEMPTS || exit === null) throw error;
       process.stderr.write(`[harness] ${executablePath} died while starting (${exit}); attempt ${attempt + 1} of ${LAUNCH_ATTEMPTS} with a new profile\n`);
       continue;
     }
